@@ -1,0 +1,14 @@
+# robot_agent: one process per robot (mapping, view library, planner).
+foreach(part mapping planning)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
+    add_subdirectory(${part})
+  endif()
+endforeach()
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/app/CMakeLists.txt)
+  add_subdirectory(app)
+  add_subdirectory(dds)
+
+  add_executable(robot_agent main.cpp)
+  target_link_libraries(robot_agent PRIVATE murmur::robot_agent_app murmur::warnings)
+  set_target_properties(robot_agent PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+endif()

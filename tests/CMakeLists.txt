@@ -1,0 +1,15 @@
+# Tests mirror the source tree; benchmarks live in tests/benchmarks.
+set(MURMUR_TEST_DIRS
+  common idl
+  world_sim/app world_sim/scene world_sim/render world_sim/motion
+  robot_agent/app robot_agent/mapping robot_agent/planning
+  monitor/traffic monitor/evaluation monitor/dashboard
+  deploy integration network)
+foreach(dir ${MURMUR_TEST_DIRS})
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()
+if(MURMUR_BUILD_BENCHMARKS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/benchmarks/CMakeLists.txt)
+  add_subdirectory(benchmarks)
+endif()
