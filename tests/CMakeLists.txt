@@ -1,7 +1,7 @@
 # Tests mirror the source tree; benchmarks live in tests/benchmarks.
 set(MURMUR_TEST_DIRS
   common idl
-  world_sim/app world_sim/scene world_sim/render world_sim/motion
+  world_sim/app world_sim/scene world_sim/render world_sim/motion world_sim/tools
   robot_agent/app robot_agent/mapping robot_agent/planning
   monitor/traffic monitor/evaluation monitor/dashboard
   deploy integration network)

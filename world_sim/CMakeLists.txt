@@ -1,5 +1,5 @@
 # world_sim: ground truth of every experiment (clock, world, depth cameras, robot motion).
-foreach(part scene render motion)
+foreach(part scene render motion tools)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
     add_subdirectory(${part})
   endif()

@@ -1,5 +1,5 @@
-# Benchmarks mirror the source tree: tests/benchmarks/<module>/CMakeLists.txt.
-foreach(dir common world_sim robot_agent/mapping robot_agent/planning monitor network)
+# Benchmarks mirror the source tree: tests/benchmarks/<area>/CMakeLists.txt.
+foreach(dir common world_sim mapping_em mapping_grid planning monitor network)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()
