@@ -1,0 +1,14 @@
+#pragma once
+
+#include <string>
+
+#include "world_sim/scene/triangle_mesh.h"
+
+namespace murmur::scene {
+
+/// Loads all triangles of a mesh file (Collada, OBJ, STL, PLY, anything assimp reads) in the
+/// file's own frame, metres. Node transforms and Collada <unit> are applied; the Collada
+/// <up_axis> is ignored, as Gazebo does. Throws WorldLoadError naming the file on failure.
+TriangleMesh loadMeshFile(const std::string& path);
+
+}  // namespace murmur::scene

@@ -1,0 +1,44 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "common/config/config_issues.h"
+#include "world_sim/scene/world.h"
+
+namespace murmur::scene {
+
+/// SDF roll-pitch-yaw pose: R = Rz(yaw) Ry(pitch) Rx(roll) (extrinsic X-Y-Z), angles in radians.
+Eigen::Isometry3d poseFromXyzRpy(double x, double y, double z, double roll, double pitch, double yaw);
+
+/// Loads a Gazebo SDF world (or a single SDF model file) into a World, as Gazebo would place it:
+/// <include> of model://NAME resolved against model_paths, inline and nested models,
+/// model * link * visual pose composition, <visual> geometry (mesh, box, cylinder, sphere, plane)
+/// with <scale>. One ModelPlacement per top-level model or include. Not thread-safe per call.
+class SdfWorldLoader {
+ public:
+  struct Config {
+    /// Directories holding model folders, searched in order for model://NAME (like
+    /// GAZEBO_MODEL_PATH). The world file's folder and its ../models are always searched last.
+    std::vector<std::string> model_paths;
+
+    template <class V>
+    void visitFields(V& v) {
+      v("model_paths", model_paths);
+    }
+    void validate(murmur::config::Issues& issues) const;
+  };
+
+  SdfWorldLoader() : config_() {}
+  explicit SdfWorldLoader(Config config) : config_(std::move(config)) {}
+
+  /// Parses `world_path` and every file it refers to. Throws WorldLoadError naming the file and model.
+  World load(const std::string& world_path) const;
+
+ private:
+  Config config_;
+};
+
+}  // namespace murmur::scene

@@ -1,0 +1,43 @@
+#pragma once
+
+#include <cstddef>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "world_sim/scene/triangle_mesh.h"
+
+namespace murmur::scene {
+
+/// One model placed in the world: where it is and which triangles of World::mesh it owns.
+struct ModelPlacement {
+  std::string name;                                      ///< instance name (SDF <name> or generated)
+  std::string source;                                    ///< model://URI, file path, or generator part
+  Eigen::Isometry3d T_W_M = Eigen::Isometry3d::Identity();  ///< model frame in W
+  bool is_static = true;                                 ///< SDF <static>
+  std::size_t first_triangle = 0;                        ///< first triangle index in World::mesh
+  std::size_t triangle_count = 0;                        ///< number of consecutive triangles
+};
+
+/// The environment: all triangles in W (metres) plus per-model metadata. Immutable after loading.
+struct World {
+  TriangleMesh mesh;
+  std::vector<ModelPlacement> models;
+  Eigen::AlignedBox3d bounds_W;  ///< bounding box of mesh
+
+  /// Appends a model's triangles (already in W) and records its placement.
+  void addModel(ModelPlacement placement, const TriangleMesh& triangles_W);
+  /// Recomputes bounds_W from the mesh.
+  void updateBounds() { bounds_W = mesh.bounds(); }
+};
+
+/// A world (or one of its files or models) could not be loaded; the message names the file and model.
+class WorldLoadError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+}  // namespace murmur::scene

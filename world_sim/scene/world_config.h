@@ -1,0 +1,45 @@
+#pragma once
+
+#include <array>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "common/config/config_issues.h"
+#include "world_sim/scene/procedural_warehouse.h"
+#include "world_sim/scene/world.h"
+
+namespace murmur::scene {
+
+/// Where a world comes from.
+enum class WorldKind { kProcedural, kSdf, kMesh };
+
+/// YAML spellings of WorldKind.
+constexpr std::array<std::pair<WorldKind, const char*>, 3> enumNames(WorldKind) {
+  return {{{WorldKind::kProcedural, "procedural"}, {WorldKind::kSdf, "sdf"}, {WorldKind::kMesh, "mesh"}}};
+}
+
+/// Which world to load. The default is the procedural warehouse (no files needed).
+struct WorldConfig {
+  WorldKind kind = WorldKind::kProcedural;
+  std::string path;                      ///< .world/.sdf file (kSdf) or mesh file (kMesh)
+  std::vector<std::string> model_paths;  ///< searched for model://NAME (kSdf)
+  ProceduralWarehouse::Config procedural;
+
+  template <class V>
+  void visitFields(V& v) {
+    v("kind", kind);
+    v("path", path);
+    v("model_paths", model_paths);
+    v("procedural", procedural);
+  }
+  void validate(murmur::config::Issues& issues) const;
+};
+
+/// Loads the configured world. Throws WorldLoadError (message names the file and the model).
+World loadWorld(const WorldConfig& config);
+
+/// Guesses the kind from a path: .world/.sdf is kSdf, anything else kMesh, "" or "procedural" kProcedural.
+WorldConfig worldConfigFromPath(const std::string& path);
+
+}  // namespace murmur::scene
