@@ -1,0 +1,22 @@
+#pragma once
+
+#include <cstdint>
+#include <span>
+
+#include <Eigen/Core>
+
+namespace murmur::mapping {
+
+/// A frame's beams as plain views (no ownership): all share one sensor origin.
+/// Endpoints flagged in range end in a surface (free along the beam, occupied at the end);
+/// the others are no-return beams cut at max range (free only). Frame W, metres.
+struct BeamBatch {
+  Eigen::Vector3f origin_W = Eigen::Vector3f::Zero();  ///< sensor origin of every beam
+  std::span<const Eigen::Vector3f> ends_W;              ///< beam endpoints
+  std::span<const std::uint8_t> in_range;               ///< 1 = surface return, 0 = no return; size of ends_W
+
+  /// Number of beams.
+  std::size_t size() const { return ends_W.size(); }
+};
+
+}  // namespace murmur::mapping

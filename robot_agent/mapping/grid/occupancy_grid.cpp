@@ -1,0 +1,284 @@
+#include "robot_agent/mapping/grid/occupancy_grid.h"
+
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+#include <string>
+
+#include "robot_agent/mapping/grid/voxel_traversal.h"
+
+namespace murmur::mapping {
+namespace {
+
+int toFixed(float log_odds) { return static_cast<int>(std::lround(log_odds * OccupancyGrid::kLogOddsScale)); }
+
+int floorMod(int a, int n) {
+  const int r = a % n;
+  return r < 0 ? r + n : r;
+}
+
+float binaryEntropyBits(double log_odds) {
+  const double p = 1.0 / (1.0 + std::exp(-log_odds));
+  if (p <= 0.0 || p >= 1.0) return 0.0F;
+  return static_cast<float>(-(p * std::log2(p) + (1.0 - p) * std::log2(1.0 - p)));
+}
+
+// Walks a beam through the circular buffer keeping the storage index incrementally: a step
+// on an axis moves one stride and wraps at the buffer edge (no modulo per cell).
+struct StorageWalker {
+  Eigen::Vector3i size;
+  Eigen::Vector3i stride;
+  Eigen::Vector3i pos;
+  long long index = 0;
+
+  void start(const Eigen::Vector3i& cell) {
+    index = 0;
+    for (int i = 0; i < 3; ++i) {
+      pos[i] = floorMod(cell[i], size[i]);
+      index += static_cast<long long>(pos[i]) * stride[i];
+    }
+  }
+  void step(int axis, int dir) {
+    int& p = pos[axis];
+    p += dir;
+    index += dir * stride[axis];
+    if (p == size[axis]) {
+      p = 0;
+      index -= static_cast<long long>(size[axis]) * stride[axis];
+    } else if (p < 0) {
+      p = size[axis] - 1;
+      index += static_cast<long long>(size[axis]) * stride[axis];
+    }
+  }
+};
+
+struct UpdateWalker : StorageWalker {
+  std::int16_t* cells = nullptr;
+  int miss = 0;
+  int end_delta = 0;
+  int lo = 0;
+  int hi = 0;
+
+  void visit(bool at_end) {
+    std::int16_t& c = cells[index];
+    const int v = c + (at_end ? end_delta : miss);
+    c = static_cast<std::int16_t>(v < lo ? lo : (v > hi ? hi : v));
+  }
+};
+
+// Same walk, but cells outside `keep` (global cells) are stepped over without update.
+struct RestrictedUpdateWalker : UpdateWalker {
+  Eigen::Vector3i cell;
+  CellBox keep;
+
+  void start(const Eigen::Vector3i& c) {
+    UpdateWalker::start(c);
+    cell = c;
+  }
+  void step(int axis, int dir) {
+    UpdateWalker::step(axis, dir);
+    cell[axis] += dir;
+  }
+  void visit(bool at_end) {
+    if (keep.contains(cell)) UpdateWalker::visit(at_end);
+  }
+};
+
+struct EntropyWalker : StorageWalker {
+  const std::int16_t* cells = nullptr;
+  const OccupancyGrid* grid = nullptr;
+  int miss = 0;
+  int end_delta = 0;
+  int lo = 0;
+  int hi = 0;
+  BeamEntropyChange change;
+
+  void visit(bool at_end) {
+    const int before = cells[index];
+    const int sum = before + (at_end ? end_delta : miss);
+    const int after = sum < lo ? lo : (sum > hi ? hi : sum);
+    const float delta = std::abs(grid->entropyOfRaw(after) - grid->entropyOfRaw(before));
+    change.total_bits += delta;
+    if (!at_end || end_delta == miss) change.free_space_bits += delta;
+  }
+};
+
+}  // namespace
+
+void OccupancyGrid::Config::validate(config::Issues& issues) const {
+  issues.check(resolution_m > 0.0F && std::isfinite(resolution_m), "resolution_m", "must be > 0");
+  issues.check(size_x_cells > 0 && size_x_cells <= 4096, "size_x_cells", "must be in [1, 4096]");
+  issues.check(size_y_cells > 0 && size_y_cells <= 4096, "size_y_cells", "must be in [1, 4096]");
+  issues.check(size_z_cells > 0 && size_z_cells <= 4096, "size_z_cells", "must be in [1, 4096]");
+  issues.check(static_cast<long long>(size_x_cells) * size_y_cells * size_z_cells <= (1LL << 31), "size_z_cells",
+               "box must hold at most 2^31 cells");
+  issues.check(hit_log_odds > 0.0F, "hit_log_odds", "must be > 0");
+  issues.check(miss_log_odds < 0.0F, "miss_log_odds", "must be < 0");
+  issues.check(min_log_odds < 0.0F && min_log_odds >= -30.0F, "min_log_odds", "must be in [-30, 0)");
+  issues.check(max_log_odds > 0.0F && max_log_odds <= 30.0F, "max_log_odds", "must be in (0, 30]");
+}
+
+OccupancyGrid::OccupancyGrid(const Config& config, const Eigen::Vector3f& center_W)
+    : config_(config),
+      size_(config.size_x_cells, config.size_y_cells, config.size_z_cells),
+      hit_q_(toFixed(config.hit_log_odds)),
+      miss_q_(toFixed(config.miss_log_odds)),
+      min_q_(toFixed(config.min_log_odds)),
+      max_q_(toFixed(config.max_log_odds)) {
+  [[maybe_unused]] config::Issues issues;
+  config.validate(issues);
+  assert(issues.empty() && "invalid OccupancyGrid::Config");
+  cells_.assign(static_cast<std::size_t>(size_.x()) * size_.y() * size_.z(), 0);
+  entropy_bits_.resize(static_cast<std::size_t>(max_q_ - min_q_ + 1));
+  for (int q = min_q_; q <= max_q_; ++q) {
+    entropy_bits_[static_cast<std::size_t>(q - min_q_)] = binaryEntropyBits(q / static_cast<double>(kLogOddsScale));
+  }
+  box_ = boxCenteredOn(center_W);
+}
+
+Eigen::Vector3i OccupancyGrid::cellOf(const Eigen::Vector3f& p_W) const {
+  const float inv = 1.0F / config_.resolution_m;
+  return Eigen::Vector3i(static_cast<int>(std::floor(p_W.x() * inv)), static_cast<int>(std::floor(p_W.y() * inv)),
+                         static_cast<int>(std::floor(p_W.z() * inv)));
+}
+
+Eigen::Vector3f OccupancyGrid::cellCenter(const Eigen::Vector3i& cell) const {
+  return (cell.cast<float>().array() + 0.5F).matrix() * config_.resolution_m;
+}
+
+CellBox OccupancyGrid::boxCenteredOn(const Eigen::Vector3f& center_W) const {
+  const Eigen::Vector3i min = cellOf(center_W) - size_ / 2;
+  return CellBox{min, min + size_};
+}
+
+ExposedSlabs OccupancyGrid::moveTo(const Eigen::Vector3f& center_W) { return shiftTo(boxCenteredOn(center_W).min); }
+
+ExposedSlabs OccupancyGrid::shiftTo(const Eigen::Vector3i& new_min) {
+  ExposedSlabs out;
+  const CellBox old_box = box_;
+  const CellBox new_box{new_min, new_min + size_};
+  box_ = new_box;
+  if (new_min == old_box.min) return out;
+  if (old_box.intersect(new_box).empty()) {
+    clear();
+    out.boxes[0] = new_box;
+    out.count = 1;
+    return out;
+  }
+  // Peel the new box axis by axis: the part outside the old box on x, then on y within the
+  // x-overlap, then on z within the xy-overlap. The pieces are disjoint and cover B_new \ B_old.
+  CellBox rest = new_box;
+  for (int axis = 0; axis < 3; ++axis) {
+    CellBox slab = rest;
+    if (new_min[axis] > old_box.min[axis]) {
+      slab.min[axis] = old_box.max[axis];
+      rest.max[axis] = old_box.max[axis];
+    } else if (new_min[axis] < old_box.min[axis]) {
+      slab.max[axis] = old_box.min[axis];
+      rest.min[axis] = old_box.min[axis];
+    } else {
+      continue;
+    }
+    clearBox(slab);
+    out.boxes[static_cast<std::size_t>(out.count++)] = slab;
+  }
+  return out;
+}
+
+void OccupancyGrid::clear() { std::fill(cells_.begin(), cells_.end(), std::int16_t{0}); }
+
+void OccupancyGrid::clearBox(const CellBox& cells) {
+  for (int z = cells.min.z(); z < cells.max.z(); ++z) {
+    for (int y = cells.min.y(); y < cells.max.y(); ++y) {
+      const std::size_t row = storageIndex(Eigen::Vector3i(0, y, z));
+      for (int x = cells.min.x(); x < cells.max.x(); ++x) cells_[row + static_cast<std::size_t>(floorMod(x, size_.x()))] = 0;
+    }
+  }
+}
+
+std::size_t OccupancyGrid::storageIndex(const Eigen::Vector3i& cell) const {
+  const auto x = static_cast<std::size_t>(floorMod(cell.x(), size_.x()));
+  const auto y = static_cast<std::size_t>(floorMod(cell.y(), size_.y()));
+  const auto z = static_cast<std::size_t>(floorMod(cell.z(), size_.z()));
+  return (z * static_cast<std::size_t>(size_.y()) + y) * static_cast<std::size_t>(size_.x()) + x;
+}
+
+void OccupancyGrid::integrateBeam(const Eigen::Vector3f& origin_W, const Eigen::Vector3f& end_W, bool in_range) {
+  integrateClipped(origin_W, end_W, in_range, box_);
+}
+
+void OccupancyGrid::integrateBeam(const Eigen::Vector3f& origin_W, const Eigen::Vector3f& end_W, bool in_range,
+                                  const CellBox& restrict_to) {
+  const CellBox keep = restrict_to.intersect(box_);
+  if (keep.empty()) return;
+  // Walk the beam clipped to the whole box and skip cells outside `keep`: the cells of a beam
+  // then do not depend on which part of the box is being filled (Fig. 3, no double counting).
+  RestrictedUpdateWalker w;
+  w.size = size_;
+  w.stride = Eigen::Vector3i(1, size_.x(), size_.x() * size_.y());
+  w.cells = cells_.data();
+  w.miss = miss_q_;
+  w.end_delta = in_range ? hit_q_ : miss_q_;
+  w.lo = min_q_;
+  w.hi = max_q_;
+  w.keep = keep;
+  traverseSegment(origin_W, end_W, config_.resolution_m, box_, w);
+}
+
+void OccupancyGrid::integrateClipped(const Eigen::Vector3f& origin_W, const Eigen::Vector3f& end_W, bool in_range,
+                                     const CellBox& clip) {
+  UpdateWalker w;
+  w.size = size_;
+  w.stride = Eigen::Vector3i(1, size_.x(), size_.x() * size_.y());
+  w.cells = cells_.data();
+  w.miss = miss_q_;
+  w.end_delta = in_range ? hit_q_ : miss_q_;
+  w.lo = min_q_;
+  w.hi = max_q_;
+  traverseSegment(origin_W, end_W, config_.resolution_m, clip, w);
+}
+
+void OccupancyGrid::integrate(const BeamBatch& beams) {
+  assert(beams.in_range.size() == beams.ends_W.size());
+  for (std::size_t i = 0; i < beams.ends_W.size(); ++i) {
+    integrateClipped(beams.origin_W, beams.ends_W[i], beams.in_range[i] != 0, box_);
+  }
+}
+
+BeamEntropyChange OccupancyGrid::beamEntropyChange(const Eigen::Vector3f& origin_W, const Eigen::Vector3f& end_W,
+                                                   bool in_range) const {
+  EntropyWalker w;
+  w.size = size_;
+  w.stride = Eigen::Vector3i(1, size_.x(), size_.x() * size_.y());
+  w.cells = cells_.data();
+  w.grid = this;
+  w.miss = miss_q_;
+  w.end_delta = in_range ? hit_q_ : miss_q_;
+  w.lo = min_q_;
+  w.hi = max_q_;
+  traverseSegment(origin_W, end_W, config_.resolution_m, box_, w);
+  return w.change;
+}
+
+std::int16_t OccupancyGrid::rawLogOdds(const Eigen::Vector3i& cell) const {
+  if (!box_.contains(cell)) return 0;
+  return cells_[storageIndex(cell)];
+}
+
+float OccupancyGrid::probability(const Eigen::Vector3i& cell) const {
+  return 1.0F / (1.0F + std::exp(-logOdds(cell)));
+}
+
+float OccupancyGrid::entropyBits(const Eigen::Vector3i& cell) const { return entropyOfRaw(rawLogOdds(cell)); }
+
+double OccupancyGrid::totalEntropyBits() const {
+  double sum = 0.0;
+  for (const std::int16_t q : cells_) sum += entropyOfRaw(q);
+  return sum;
+}
+
+long long OccupancyGrid::observedCellCount() const {
+  return static_cast<long long>(std::count_if(cells_.begin(), cells_.end(), [](std::int16_t q) { return q != 0; }));
+}
+
+}  // namespace murmur::mapping
