@@ -1,0 +1,42 @@
+#pragma once
+
+#include <span>
+#include <vector>
+
+#include "common/config/config_issues.h"
+
+namespace murmur::planning {
+
+/// Cauchy-Schwarz quadratic mutual information between one range beam and the cells it
+/// crosses (Charrow et al., ICRA 2015), with Gaussian range noise. The formula and its
+/// derivation are in docs/planning.md. Holds scratch buffers: not thread-safe, one per thread.
+class BeamCsqmi {
+ public:
+  struct Config {
+    double range_noise_sigma_m = 0.05;  ///< standard deviation of the range reading
+    double kernel_cutoff_sigmas = 5.0;  ///< pairs of events farther apart than this x sqrt(2) sigma are ignored
+
+    template <class V>
+    void visitFields(V& v) {
+      v("range_noise_sigma_m", range_noise_sigma_m);
+      v("kernel_cutoff_sigmas", kernel_cutoff_sigmas);
+    }
+    void validate(config::Issues& issues) const;
+  };
+
+  explicit BeamCsqmi(Config config);
+
+  const Config& config() const { return config_; }
+  /// I_CS in nats of a beam crossing cells at non-decreasing ranges `ranges_m` with occupancy
+  /// probabilities `occupancy` (same length), the no-return event at `max_range_m` (>= every
+  /// range). Cells with occupancy exactly 0 may be left out: they change nothing.
+  double evaluate(std::span<const double> ranges_m, std::span<const double> occupancy, double max_range_m);
+
+ private:
+  Config config_;
+  double inv_four_sigma2_ = 0.0;  // g(d) / g(0) = exp(-d^2 / (4 sigma^2))
+  double cutoff_m_ = 0.0;
+  std::vector<double> range_, p_, w_;
+};
+
+}  // namespace murmur::planning

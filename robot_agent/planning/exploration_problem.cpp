@@ -1,0 +1,45 @@
+#include "robot_agent/planning/exploration_problem.h"
+
+namespace murmur::planning {
+
+void ExplorationProblem::Config::validate(config::Issues& issues) const {
+  issues.check(alpha >= 0.0, "alpha", "must be >= 0");
+}
+
+ExplorationProblem::ExplorationProblem(Config config, const GridSnapshot& grid, const MotionPrimitiveLibrary& primitives,
+                                       const SafeSet& safe, InformationReward& information,
+                                       const DistanceField* distance)
+    : config_(config), grid_(grid), primitives_(primitives), safe_(safe), information_(information), distance_(distance) {}
+
+std::optional<ExplorationProblem::State> ExplorationProblem::step(const State& s, int a, bool last) const {
+  const std::optional<motion::PolySegment> seg =
+      primitives_.segment(s, a, last ? PrimitiveEnding::kStop : PrimitiveEnding::kMoving);
+  if (!seg || !safe_.isSafe(*seg)) return std::nullopt;
+  return seg->evaluate(seg->duration_s);
+}
+
+double ExplorationProblem::reward(std::span<const State> path) {
+  if (path.size() < 2) return 0.0;
+  views_.clear();
+  for (std::size_t t = 1; t < path.size(); ++t) views_.push_back({path[t].position_m, path[t].yaw_rad});
+  double r = information_.sequence(grid_, views_);
+  if (distance_ && config_.alpha > 0.0) r += config_.alpha * distance_->reward(path.front().position_m, path.back().position_m);
+  return r;
+}
+
+std::optional<motion::PolyTrajectory> ExplorationProblem::trajectory(double start_time_s, const State& start,
+                                                                     std::span<const int> actions) const {
+  std::vector<motion::PolySegment> segments;
+  State s = start;
+  for (std::size_t i = 0; i < actions.size(); ++i) {
+    const bool last = i + 1 == actions.size();
+    const std::optional<motion::PolySegment> seg =
+        primitives_.segment(s, actions[i], last ? PrimitiveEnding::kStop : PrimitiveEnding::kMoving);
+    if (!seg) return std::nullopt;
+    segments.push_back(*seg);
+    s = seg->evaluate(seg->duration_s);
+  }
+  return motion::PolyTrajectory(start_time_s, std::move(segments));
+}
+
+}  // namespace murmur::planning

@@ -1,0 +1,60 @@
+#pragma once
+
+#include <optional>
+#include <span>
+#include <vector>
+
+#include "common/config/config_issues.h"
+#include "common/motion/poly_trajectory.h"
+#include "robot_agent/planning/distance_field.h"
+#include "robot_agent/planning/grid_snapshot.h"
+#include "robot_agent/planning/information_reward.h"
+#include "robot_agent/planning/motion_primitives.h"
+#include "robot_agent/planning/safe_set.h"
+
+namespace murmur::planning {
+
+/// Problem (2) of the paper for Mcts: states are flat states, actions the motion primitives
+/// (the last one ends at rest), an action is allowed only if its segment is safe, and a full
+/// sequence scores R_inf(views at x_1..x_T) + alpha R_dist(x_T). Borrows its parts, which must
+/// outlive it; not thread-safe (the information reward keeps scratch buffers).
+class ExplorationProblem {
+ public:
+  using State = motion::FlatState;
+
+  struct Config {
+    double alpha = 5.0;  ///< weight of R_dist (nats per metre); 0 disables it (experiment E3)
+
+    template <class V>
+    void visitFields(V& v) {
+      v("alpha", alpha);
+    }
+    void validate(config::Issues& issues) const;
+  };
+
+  /// `distance` may be null (no distance reward).
+  ExplorationProblem(Config config, const GridSnapshot& grid, const MotionPrimitiveLibrary& primitives,
+                     const SafeSet& safe, InformationReward& information, const DistanceField* distance);
+
+  /// Number of primitives.
+  int numActions() const { return primitives_.size(); }
+  /// End state of primitive `a` from `s`, std::nullopt if infeasible or unsafe.
+  std::optional<State> step(const State& s, int a, bool last) const;
+  /// R_inf + alpha R_dist of the sequence x_0 .. x_T (x_0 itself takes no view).
+  double reward(std::span<const State> path);
+  /// The segments of `actions` from `start` (all feasible), the last one ending at rest.
+  /// std::nullopt if some primitive is infeasible.
+  std::optional<motion::PolyTrajectory> trajectory(double start_time_s, const State& start,
+                                                   std::span<const int> actions) const;
+
+ private:
+  Config config_;
+  const GridSnapshot& grid_;
+  const MotionPrimitiveLibrary& primitives_;
+  const SafeSet& safe_;
+  InformationReward& information_;
+  const DistanceField* distance_;
+  std::vector<ViewPose> views_;
+};
+
+}  // namespace murmur::planning

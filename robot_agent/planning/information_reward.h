@@ -1,0 +1,61 @@
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "common/config/config_issues.h"
+#include "robot_agent/planning/beam_csqmi.h"
+#include "robot_agent/planning/camera_model.h"
+#include "robot_agent/planning/grid_snapshot.h"
+
+namespace murmur::planning {
+
+/// R_inf (Sec. V-A): CSQMI of camera views against a GridSnapshot, summed over the camera's
+/// subsampled beams. For a sequence of views, cells crossed by an earlier view of the sequence
+/// count as known at their most likely state (free below p = 0.5, else occupied) for the
+/// later views, so no cell is counted twice (docs/planning.md). Holds scratch buffers: not
+/// thread-safe, one per thread.
+class InformationReward {
+ public:
+  struct Config {
+    CameraModel::Config camera;
+    BeamCsqmi::Config csqmi;
+    double min_reach_probability = 1e-4;  ///< stop a beam once P(no return so far) drops below
+
+    template <class V>
+    void visitFields(V& v) {
+      v("camera", camera);
+      v("csqmi", csqmi);
+      v("min_reach_probability", min_reach_probability);
+    }
+    void validate(config::Issues& issues) const;
+  };
+
+  explicit InformationReward(Config config);
+
+  const Config& config() const { return config_; }
+  const CameraModel& camera() const { return camera_; }
+  /// CSQMI (nats) of one beam from origin_W along unit dir_W, cells taken as in the grid.
+  double beam(const GridSnapshot& grid, const Eigen::Vector3d& origin_W, const Eigen::Vector3d& dir_W);
+  /// R_inf of one view (nats): sum over the subsampled beams, treated as independent.
+  double view(const GridSnapshot& grid, const ViewPose& pose);
+  /// Joint R_inf of views taken in order (nats); `gains`, if given, receives each view's share.
+  double sequence(const GridSnapshot& grid, std::span<const ViewPose> poses, std::vector<double>* gains = nullptr);
+
+ private:
+  double traceBeam(const GridSnapshot& grid, const Eigen::Vector3d& origin_W, const Eigen::Vector3d& dir_W,
+                   bool record);
+  double viewInternal(const GridSnapshot& grid, const ViewPose& pose, bool record);
+
+  Config config_;
+  CameraModel camera_;
+  BeamCsqmi csqmi_;
+  std::vector<std::uint32_t> claim_epoch_;  // == epoch_: cell claimed by an earlier view
+  std::uint32_t epoch_ = 0;
+  bool claims_active_ = false;
+  std::vector<std::int64_t> pending_;       // cells crossed by the current view
+  std::vector<double> ranges_, occupancy_;
+};
+
+}  // namespace murmur::planning

@@ -1,0 +1,164 @@
+#include "robot_agent/planning/safe_set.h"
+
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+#include <limits>
+
+namespace murmur::planning {
+namespace {
+
+constexpr float kInf = std::numeric_limits<float>::infinity();
+
+// Felzenszwalb & Huttenlocher (2012), 1D lower envelope of parabolas f(q) + (p - q)^2 over a
+// strided line. Entries at +inf are not sites and are skipped. Scratch arrays are reused.
+struct Envelope1d {
+  std::vector<float> f;
+  std::vector<int> v;
+  std::vector<double> z;
+
+  void run(float* data, int n, std::int64_t stride) {
+    f.resize(static_cast<std::size_t>(n));
+    v.resize(static_cast<std::size_t>(n));
+    z.resize(static_cast<std::size_t>(n) + 1);
+    int count = 0;
+    for (int q = 0; q < n; ++q) {
+      f[static_cast<std::size_t>(q)] = data[q * stride];
+      if (f[static_cast<std::size_t>(q)] < kInf) ++count;
+    }
+    if (count == 0) return;
+    int k = -1;
+    for (int q = 0; q < n; ++q) {
+      const double fq = f[static_cast<std::size_t>(q)];
+      if (!(fq < kInf)) continue;
+      if (k < 0) {
+        k = 0;
+        v[0] = q;
+        z[0] = -std::numeric_limits<double>::infinity();
+        z[1] = std::numeric_limits<double>::infinity();
+        continue;
+      }
+      // z[0] = -inf stops the loop at k = 0.
+      double s = 0.0;
+      while (true) {
+        const int r = v[static_cast<std::size_t>(k)];
+        s = ((fq + double(q) * q) - (double(f[static_cast<std::size_t>(r)]) + double(r) * r)) / (2.0 * (q - r));
+        if (s > z[static_cast<std::size_t>(k)]) break;
+        --k;
+      }
+      ++k;
+      v[static_cast<std::size_t>(k)] = q;
+      z[static_cast<std::size_t>(k)] = s;
+      z[static_cast<std::size_t>(k) + 1] = std::numeric_limits<double>::infinity();
+    }
+    k = 0;
+    for (int q = 0; q < n; ++q) {
+      while (z[static_cast<std::size_t>(k) + 1] < q) ++k;
+      const int r = v[static_cast<std::size_t>(k)];
+      const double dq = q - r;
+      data[q * stride] = static_cast<float>(dq * dq + f[static_cast<std::size_t>(r)]);
+    }
+  }
+};
+
+}  // namespace
+
+void SafeSet::Config::validate(config::Issues& issues) const {
+  issues.check(collision_radius_m >= 0.0, "collision_radius_m", "must be >= 0");
+  issues.check(truncation_m > collision_radius_m, "truncation_m", "must be > collision_radius_m");
+  issues.check(free_max_probability >= 0.0 && free_max_probability < 1.0, "free_max_probability", "must be in [0, 1)");
+  issues.check(sample_interval_s > 0.0, "sample_interval_s", "must be > 0");
+}
+
+std::vector<float> squaredEdt(const std::vector<std::uint8_t>& sites, const Eigen::Vector3i& dims) {
+  const int nx = dims.x(), ny = dims.y(), nz = dims.z();
+  const std::int64_t nxy = std::int64_t{nx} * ny;
+  std::vector<float> d2(sites.size(), kInf);
+  assert(static_cast<std::int64_t>(sites.size()) == nxy * nz);
+  // Pass 1 (x): distance to the nearest site on the row, two sweeps.
+  for (std::int64_t row = 0; row < std::int64_t{ny} * nz; ++row) {
+    const std::int64_t base = row * nx;
+    int last = -1;
+    for (int i = 0; i < nx; ++i) {
+      if (sites[static_cast<std::size_t>(base + i)]) last = i;
+      if (last >= 0) d2[static_cast<std::size_t>(base + i)] = static_cast<float>(i - last);
+    }
+    last = -1;
+    for (int i = nx - 1; i >= 0; --i) {
+      if (sites[static_cast<std::size_t>(base + i)]) last = i;
+      float& cell = d2[static_cast<std::size_t>(base + i)];
+      if (last >= 0) cell = std::min(cell, static_cast<float>(last - i));
+      if (cell < kInf) cell *= cell;
+    }
+  }
+  // Passes 2 (y) and 3 (z): parabola envelopes on the squared distances.
+  Envelope1d env;
+  for (int k = 0; k < nz; ++k)
+    for (int i = 0; i < nx; ++i) env.run(d2.data() + k * nxy + i, ny, nx);
+  for (std::int64_t ij = 0; ij < nxy; ++ij) env.run(d2.data() + ij, nz, nxy);
+  return d2;
+}
+
+void SafeSet::update(const GridSnapshot& grid) {
+  assert(static_cast<std::int64_t>(grid.occupancy.size()) == grid.size());
+  geometry_.origin_W = grid.origin_W;
+  geometry_.resolution_m = grid.resolution_m;
+  geometry_.dims = grid.dims;
+  std::vector<std::uint8_t> sites(grid.occupancy.size());
+  const auto p_free = static_cast<float>(config_.free_max_probability);
+  for (std::size_t i = 0; i < sites.size(); ++i) sites[i] = grid.occupancy[i] > p_free ? 1 : 0;
+  std::vector<float> d2 = squaredEdt(sites, grid.dims);
+  const auto h = static_cast<float>(grid.resolution_m);
+  const auto trunc = static_cast<float>(config_.truncation_m);
+  distance_m_.resize(d2.size());
+  const int nx = grid.dims.x(), ny = grid.dims.y(), nz = grid.dims.z();
+  std::size_t idx = 0;
+  for (int k = 0; k < nz; ++k) {
+    for (int j = 0; j < ny; ++j) {
+      for (int i = 0; i < nx; ++i, ++idx) {
+        float sq = d2[idx];
+        if (config_.boundary_is_obstacle) {
+          // The nearest outside cell centre lies straight across the nearest face.
+          const int face = std::min({i + 1, nx - i, j + 1, ny - j, k + 1, nz - k});
+          sq = std::min(sq, static_cast<float>(face) * static_cast<float>(face));
+        }
+        distance_m_[idx] = std::min(trunc, std::sqrt(sq) * h);
+      }
+    }
+  }
+}
+
+std::vector<std::uint8_t> SafeSet::safeMask() const {
+  std::vector<std::uint8_t> mask(distance_m_.size());
+  const auto r = static_cast<float>(config_.collision_radius_m);
+  for (std::size_t i = 0; i < mask.size(); ++i) mask[i] = distance_m_[i] >= r ? 1 : 0;
+  return mask;
+}
+
+std::optional<double> SafeSet::clearance_m(const Eigen::Vector3d& p_W) const {
+  const std::optional<std::int64_t> idx = geometry_.indexOf(p_W);
+  if (!idx || distance_m_.empty()) return std::nullopt;
+  return distance_m(*idx);
+}
+
+bool SafeSet::isSafe(const Eigen::Vector3d& p_W) const {
+  const std::optional<double> c = clearance_m(p_W);
+  return c && *c >= config_.collision_radius_m;
+}
+
+bool SafeSet::isSafe(const motion::PolySegment& segment) const {
+  const int n = std::max(1, static_cast<int>(std::ceil(segment.duration_s / config_.sample_interval_s)));
+  for (int i = 0; i <= n; ++i) {
+    if (!isSafe(segment.evaluate(segment.duration_s * i / n).position_m)) return false;
+  }
+  return true;
+}
+
+bool SafeSet::isSafe(const motion::PolyTrajectory& trajectory) const {
+  if (trajectory.empty()) return false;
+  for (const motion::PolySegment& seg : trajectory.segments())
+    if (!isSafe(seg)) return false;
+  return true;
+}
+
+}  // namespace murmur::planning

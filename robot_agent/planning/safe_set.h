@@ -1,0 +1,73 @@
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "common/config/config_issues.h"
+#include "common/motion/poly_trajectory.h"
+#include "robot_agent/planning/grid_snapshot.h"
+
+namespace murmur::planning {
+
+/// The safe set of Sec. V: the Euclidean distance from every cell to the nearest occupied OR
+/// unknown cell (exact, by the separable Felzenszwalb-Huttenlocher transform, then truncated),
+/// and the collision-radius test on trajectories. Distances are between cell centres. Not
+/// thread-safe while update() runs; const queries are thread-safe.
+class SafeSet {
+ public:
+  struct Config {
+    double collision_radius_m = 0.5;    ///< robot radius plus margin (include a cell diagonal)
+    double truncation_m = 2.0;          ///< stored distances are clamped to this
+    double free_max_probability = 0.35; ///< cells with p above this are obstacles (occupied or unknown)
+    double sample_interval_s = 0.05;    ///< time between samples when checking a trajectory
+    bool boundary_is_obstacle = false;  ///< also measure distance to the outside of the grid
+
+    template <class V>
+    void visitFields(V& v) {
+      v("collision_radius_m", collision_radius_m);
+      v("truncation_m", truncation_m);
+      v("free_max_probability", free_max_probability);
+      v("sample_interval_s", sample_interval_s);
+      v("boundary_is_obstacle", boundary_is_obstacle);
+    }
+    void validate(config::Issues& issues) const;
+  };
+
+  explicit SafeSet(Config config) : config_(config) {}
+
+  const Config& config() const { return config_; }
+  /// Recomputes the distance transform of `grid` (keeps its geometry, not a reference).
+  void update(const GridSnapshot& grid);
+
+  /// Truncated distance (m) from cell `index` to the nearest obstacle cell.
+  float distance_m(std::int64_t index) const { return distance_m_[static_cast<std::size_t>(index)]; }
+  /// All truncated distances, in the grid's cell order.
+  const std::vector<float>& distances_m() const { return distance_m_; }
+  /// True if the cell keeps at least the collision radius.
+  bool isSafeCell(std::int64_t index) const { return distance_m(index) >= config_.collision_radius_m; }
+  /// Per-cell 1 = safe, 0 = not (input to the fast-marching distance field).
+  std::vector<std::uint8_t> safeMask() const;
+  /// Clearance at a point of W (its cell's distance), std::nullopt outside the grid.
+  std::optional<double> clearance_m(const Eigen::Vector3d& p_W) const;
+  /// True if p_W is in the grid and its cell keeps the collision radius.
+  bool isSafe(const Eigen::Vector3d& p_W) const;
+  /// True if every sample (every sample_interval_s, and the end) of the segment is safe.
+  bool isSafe(const motion::PolySegment& segment) const;
+  /// True if every sample of every segment is safe; false for an empty trajectory.
+  bool isSafe(const motion::PolyTrajectory& trajectory) const;
+
+  /// Grid geometry of the last update (occupancy left empty).
+  const GridSnapshot& geometry() const { return geometry_; }
+
+ private:
+  Config config_;
+  GridSnapshot geometry_;
+  std::vector<float> distance_m_;
+};
+
+/// Squared exact Euclidean distance transform, in cell units, of a binary 3D grid (sites = 1),
+/// x fastest. Cells farther than any site (no site at all) get +infinity.
+std::vector<float> squaredEdt(const std::vector<std::uint8_t>& sites, const Eigen::Vector3i& dims);
+
+}  // namespace murmur::planning
