@@ -1,3 +1,3 @@
 murmur_add_test(test_world_scene
   SOURCES test_sdf_world_loader.cpp test_aws_warehouse.cpp test_procedural_warehouse.cpp
-  LINK murmur::world_scene)
+  LINK murmur::world_scene murmur::world_motion)

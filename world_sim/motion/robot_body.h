@@ -1,0 +1,53 @@
+#pragma once
+
+#include <optional>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "common/motion/poly_trajectory.h"
+#include "world_sim/motion/collision_checker.h"
+
+namespace murmur::motion {
+
+/// Ground-truth kinematic quadrotor: it tracks its commanded PolyTrajectory exactly, except that
+/// it never passes through the world. A robot without a trajectory hovers where it is.
+class RobotBody {
+ public:
+  /// What happened during one step().
+  enum class StepStatus { kHovering, kMoved, kCollided };
+
+  /// True state (frame W, SI units).
+  struct State {
+    Eigen::Vector3d position_W = Eigen::Vector3d::Zero();
+    Eigen::Vector3d velocity_W = Eigen::Vector3d::Zero();
+    double yaw_rad = 0.0;
+    double time_s = 0.0;  ///< simulated time of this state
+    int collisions = 0;   ///< contacts so far (each stops the robot)
+  };
+
+  /// The checker must outlive the body. The start should be free of contact.
+  RobotBody(const CollisionChecker& checker, const Eigen::Vector3d& start_W, double start_yaw_rad,
+            double start_time_s = 0.0);
+
+  /// Replaces the tracked command (takes effect at the next step()).
+  void setTrajectory(PolyTrajectory trajectory);
+  /// Drops the command: the robot hovers at its current pose.
+  void clearTrajectory() { trajectory_.reset(); }
+  /// Advances to simulated time t_s: evaluates the command at t_s and sweeps the sphere from the
+  /// previous pose. On contact the robot stops at its last free pose, the collision is counted and
+  /// the command is dropped (it hovers until the next setTrajectory()).
+  StepStatus step(double t_s);
+
+  const State& state() const { return state_; }
+  /// Body pose in W (x forward, y left, z up; yaw only, a kinematic flat-output model).
+  Eigen::Isometry3d T_W_B() const;
+  bool hasTrajectory() const { return trajectory_.has_value(); }
+
+ private:
+  const CollisionChecker* checker_;
+  std::optional<PolyTrajectory> trajectory_;
+  State state_;
+};
+
+}  // namespace murmur::motion

@@ -1,0 +1,38 @@
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "common/config/config_issues.h"
+#include "world_sim/motion/collision_checker.h"
+
+namespace murmur::motion {
+
+/// Seeded sampling of robot start positions in free space near the floor.
+struct StartPoseSampler {
+  struct Config {
+    double floor_z_m = 0.0;           ///< height of the floor in W
+    double height_above_floor_m = 1.0;
+    double clearance_margin_m = 0.3;  ///< extra free distance beyond the robot radius
+    double min_separation_m = 1.5;    ///< between any two starts
+    double border_m = 0.5;            ///< kept away from the world bounds in x and y
+    int max_attempts = 20000;
+
+    template <class V>
+    void visitFields(V& v) {
+      v("floor_z_m", floor_z_m); v("height_above_floor_m", height_above_floor_m);
+      v("clearance_margin_m", clearance_margin_m); v("min_separation_m", min_separation_m);
+      v("border_m", border_m); v("max_attempts", max_attempts);
+    }
+    void validate(murmur::config::Issues& issues) const;
+  };
+
+  /// Up to `count` positions inside bounds_W (fewer if max_attempts runs out), deterministic in seed.
+  static std::vector<Eigen::Vector3d> sample(const CollisionChecker& checker, const Eigen::AlignedBox3d& bounds_W,
+                                             int count, std::uint64_t seed, const Config& config);
+};
+
+}  // namespace murmur::motion

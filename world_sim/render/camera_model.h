@@ -1,0 +1,62 @@
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "common/config/config_issues.h"
+
+namespace murmur::render {
+
+/// Pinhole depth camera, conventions of idl/depth_frame.idl: optical frame C has x right, y down,
+/// z forward; pixel (u, v) (u to the right, v downwards) looks along
+/// ((u + 0.5 - cx) / fx, (v + 0.5 - cy) / fy, 1) in C. Depth is z in C; returns with
+/// z > max_range_m are "no return" (encoded 0). The body frame B is x forward, y left, z up.
+struct CameraModel {
+  struct Config {
+    int width = 160;                ///< pixels
+    int height = 120;               ///< pixels
+    double hfov_deg = 90.0;         ///< horizontal field of view, used when fx_px <= 0
+    double fx_px = 0.0;             ///< explicit intrinsics when > 0 (then fy_px, cx_px, cy_px too)
+    double fy_px = 0.0;
+    double cx_px = 0.0;
+    double cy_px = 0.0;
+    double max_range_m = 10.0;      ///< on depth z, at most 65.535 m (uint16 millimetres)
+    double rate_hz = 10.0;          ///< frames per simulated second
+    Eigen::Vector3d mount_position_m{0.1, 0.0, 0.0};  ///< camera centre in B
+    double mount_pitch_down_deg = 0.0;  ///< forward-facing, tilted down by this angle
+
+    template <class V>
+    void visitFields(V& v) {
+      v("width", width); v("height", height); v("hfov_deg", hfov_deg); v("fx_px", fx_px); v("fy_px", fy_px);
+      v("cx_px", cx_px); v("cy_px", cy_px); v("max_range_m", max_range_m); v("rate_hz", rate_hz);
+      v("mount_position_m", mount_position_m); v("mount_pitch_down_deg", mount_pitch_down_deg);
+    }
+    void validate(murmur::config::Issues& issues) const;
+  };
+
+  int width = 160;
+  int height = 120;
+  double fx = 80.0;  ///< pixels
+  double fy = 80.0;
+  double cx = 80.0;  ///< principal point, pixels (image centre is width / 2)
+  double cy = 60.0;
+  double max_range_m = 10.0;
+  Eigen::Isometry3d T_B_C = Eigen::Isometry3d::Identity();  ///< optical frame in the body frame
+
+  /// Intrinsics and mounting from a config (square pixels and centred principal point from the FOV).
+  static CameraModel fromConfig(const Config& config);
+  /// Centred principal point, square pixels, forward-facing mount at the body origin.
+  static CameraModel fromFov(int width, int height, double hfov_rad, double max_range_m);
+  /// Ray of pixel (u, v) in C, scaled so that its z is 1.
+  Eigen::Vector3d ray_C(int u, int v) const { return {(u + 0.5 - cx) / fx, (v + 0.5 - cy) / fy, 1.0}; }
+  /// Number of pixels.
+  std::size_t pixelCount() const { return static_cast<std::size_t>(width) * static_cast<std::size_t>(height); }
+};
+
+/// Optical frame of a forward-facing camera at p_B_C (body FLU), pitched down by pitch_down_rad.
+Eigen::Isometry3d forwardCameraMount(const Eigen::Vector3d& p_B_C, double pitch_down_rad);
+
+/// Body pose from position (frame W) and yaw about z (radians).
+Eigen::Isometry3d bodyPose(const Eigen::Vector3d& p_W_B, double yaw_rad);
+
+}  // namespace murmur::render
