@@ -1,0 +1,62 @@
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "common/config/config_issues.h"
+
+namespace murmur::dds {
+
+/// TEAM domain transport: the (bandwidth-limited) radio network between robots.
+struct TeamTransportConfig {
+  /// Local IPv4 addresses DDS may use; the default keeps all traffic on loopback.
+  std::vector<std::string> interfaces{"127.0.0.1"};
+  /// Unicast discovery peers ("a.b.c.d" or "a.b.c.d:port"); multicast discovery stays on.
+  std::vector<std::string> initial_peers{"127.0.0.1"};
+  /// Flow controller limit per robot participant, bytes per second (0 = unlimited).
+  std::int64_t bandwidth_bytes_per_s = 0;
+  /// Flow controller period; 50-100 ms wastes little of the budget (ARCHITECTURE section 8).
+  int flow_period_ms = 100;
+  /// Largest datagram: near the MTU so a lost fragment costs one repair, not 44.
+  int max_message_size_bytes = 1400;
+  /// Reliable writers' heartbeat period: 100 ms keeps lossy links from stalling.
+  int heartbeat_period_ms = 100;
+  /// Participant lease: a dead robot is noticed after about this long.
+  double lease_duration_s = 2.0;
+
+  template <class V>
+  void visitFields(V& v) {
+    v("interfaces", interfaces);
+    v("initial_peers", initial_peers);
+    v("bandwidth_bytes_per_s", bandwidth_bytes_per_s);
+    v("flow_period_ms", flow_period_ms);
+    v("max_message_size_bytes", max_message_size_bytes);
+    v("heartbeat_period_ms", heartbeat_period_ms);
+    v("lease_duration_s", lease_duration_s);
+  }
+  void validate(config::Issues& issues) const;
+};
+
+/// DDS settings of a run (ARCHITECTURE section 1: two domains per process).
+struct DdsConfig {
+  int sim_domain = 10;           ///< SIM domain id (sensor/actuator bus)
+  int team_domain = 11;          ///< TEAM domain id (radio network)
+  std::string profiles_file;     ///< optional Fast DDS XML profiles overriding the presets
+  std::int64_t sim_shm_segment_bytes = 8 * 1024 * 1024;  ///< shared-memory segment per SIM participant
+  int max_participants_per_host = 40;  ///< unicast discovery probes this many participant ids per peer
+  TeamTransportConfig team;
+
+  template <class V>
+  void visitFields(V& v) {
+    v("sim_domain", sim_domain);
+    v("team_domain", team_domain);
+    v("profiles_file", profiles_file);
+    v("sim_shm_segment_bytes", sim_shm_segment_bytes);
+    v("max_participants_per_host", max_participants_per_host);
+    v("team", team);
+  }
+  void validate(config::Issues& issues) const;
+};
+
+}  // namespace murmur::dds

@@ -1,0 +1,81 @@
+#include "common/dds/participant_qos.h"
+
+#include <memory>
+
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/rtps/flowcontrol/FlowControllerDescriptor.hpp>
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
+#include <fastrtps/utils/IPLocator.h>
+
+#include "common/dds/dds_node.h"
+#include "common/dds/qos_presets.h"
+
+namespace murmur::dds {
+
+namespace fdds = eprosima::fastdds::dds;
+namespace frtps = eprosima::fastrtps::rtps;
+
+namespace {
+
+void addPeers(fdds::DomainParticipantQos& qos, const std::vector<std::string>& peers) {
+  for (const std::string& peer : peers) {
+    frtps::Locator_t locator;
+    const auto colon = peer.find(':');
+    frtps::IPLocator::setIPv4(locator, peer.substr(0, colon));
+    // Without a port Fast DDS probes the well-known ports of participant ids
+    // 0..maxInitialPeersRange-1 on that host.
+    if (colon != std::string::npos) locator.port = static_cast<std::uint32_t>(std::stoi(peer.substr(colon + 1)));
+    qos.wire_protocol().builtin.initialPeersList.push_back(locator);
+  }
+}
+
+void setLease(fdds::DomainParticipantQos& qos, double lease_s) {
+  auto& discovery = qos.wire_protocol().builtin.discovery_config;
+  discovery.leaseDuration = eprosima::fastrtps::Duration_t(lease_s);
+  discovery.leaseDuration_announcementperiod = eprosima::fastrtps::Duration_t(lease_s / 4.0);
+}
+
+}  // namespace
+
+fdds::DomainParticipantQos participantQos(Domain domain, const DdsConfig& config, const std::string& name) {
+  fdds::DomainParticipantQos qos = fdds::PARTICIPANT_QOS_DEFAULT;
+  const std::string profile = domain == Domain::kSim ? "murmur.sim.participant" : "murmur.team.participant";
+  if (!config.profiles_file.empty() &&
+      fdds::DomainParticipantFactory::get_instance()->get_participant_qos_from_profile(profile, qos) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+    qos.name(name);
+    return qos;
+  }
+  qos.name(name);
+  qos.transport().use_builtin_transports = false;
+  auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
+  udp->maxInitialPeersRange = static_cast<std::uint32_t>(config.max_participants_per_host);
+  if (domain == Domain::kSim) {
+    // The on-board bus: shared memory for data, UDP on loopback only for discovery.
+    auto shm = std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>();
+    shm->segment_size(static_cast<std::uint32_t>(config.sim_shm_segment_bytes));
+    shm->max_message_size(static_cast<std::uint32_t>(config.sim_shm_segment_bytes / 2));
+    udp->interfaceWhiteList.push_back("127.0.0.1");
+    qos.transport().user_transports.push_back(shm);
+    qos.transport().user_transports.push_back(udp);
+    addPeers(qos, {"127.0.0.1"});
+    setLease(qos, 2.0);
+  } else {
+    udp->maxMessageSize = static_cast<std::uint32_t>(config.team.max_message_size_bytes);
+    for (const std::string& address : config.team.interfaces) udp->interfaceWhiteList.push_back(address);
+    qos.transport().user_transports.push_back(udp);
+    addPeers(qos, config.team.initial_peers);
+    setLease(qos, config.team.lease_duration_s);
+    auto limiter = std::make_shared<eprosima::fastdds::rtps::FlowControllerDescriptor>();
+    limiter->name = kTeamFlowController;
+    limiter->scheduler = eprosima::fastdds::rtps::FlowControllerSchedulerPolicy::FIFO;
+    limiter->period_ms = static_cast<std::uint64_t>(config.team.flow_period_ms);
+    limiter->max_bytes_per_period = config.team.bandwidth_bytes_per_s == 0
+                                        ? 0  // 0 = no limit
+                                        : static_cast<std::int32_t>(config.team.bandwidth_bytes_per_s * config.team.flow_period_ms / 1000);
+    qos.flow_controllers().push_back(limiter);
+  }
+  return qos;
+}
+
+}  // namespace murmur::dds

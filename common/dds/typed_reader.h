@@ -1,0 +1,94 @@
+#pragma once
+
+#include <array>
+#include <atomic>
+#include <cstdint>
+#include <string>
+
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
+
+#include "common/dds/dds_node.h"
+#include "common/dds/qos_presets.h"
+#include "common/util/bounded_queue.h"
+
+namespace murmur::dds {
+
+/// A sample as the reader's owner sees it.
+template <class Message>
+struct Received {
+  Message message;
+  std::uint32_t serialized_bytes = 0;    ///< CDR payload size of the sample
+  std::array<std::uint8_t, 16> writer_guid{};  ///< who wrote it (deduplicate on this, not on robot ids)
+  std::int64_t source_timestamp_ns = 0;  ///< writer's wall clock
+};
+
+/// Reader of one topic: its listener takes each sample and pushes it into a bounded queue;
+/// the owner drains the queue on its own thread (STYLE: no work in DDS callbacks). Nothing
+/// received can throw through the callback.
+template <class PubSubType>
+class TypedReader : private eprosima::fastdds::dds::DataReaderListener {
+ public:
+  using Message = typename PubSubType::type;
+  using Queue = util::BoundedQueue<Received<Message>>;
+
+  /// Creates the DataReader with the topic's preset QoS (or its XML profile). Throws DdsError.
+  TypedReader(DdsNode& node, Topic topic, std::size_t queue_capacity, int robot = 0)
+      : node_(node), type_(new PubSubType()), name_(dds::topicName(topic, robot)), queue_(queue_capacity) {
+    eprosima::fastdds::dds::Topic* dds_topic = node.topic(name_, type_);
+    eprosima::fastdds::dds::DataReaderQos qos = readerQos(topic, node.config());
+    if (!node.config().profiles_file.empty()) node.subscriber()->get_datareader_qos_from_profile(readerProfileName(topic), qos);
+    reader_ = node.subscriber()->create_datareader(dds_topic, qos, this);
+    if (reader_ == nullptr) throw DdsError("cannot create reader for " + name_);
+  }
+  ~TypedReader() override {
+    reader_->set_listener(nullptr);
+    node_.subscriber()->delete_datareader(reader_);
+  }
+  TypedReader(const TypedReader&) = delete;
+  TypedReader& operator=(const TypedReader&) = delete;
+
+  /// Samples received, oldest first.
+  Queue& queue() { return queue_; }
+  /// Samples the listener failed to take or decode (counted, never thrown).
+  std::uint64_t errors() const { return errors_.load(); }
+  /// Number of writers currently matched.
+  int matchedWriters() const {
+    eprosima::fastdds::dds::SubscriptionMatchedStatus status;
+    reader_->get_subscription_matched_status(status);
+    return status.current_count;
+  }
+  const std::string& topicName() const { return name_; }
+
+ private:
+  void on_data_available(eprosima::fastdds::dds::DataReader* reader) override {
+    try {
+      for (;;) {
+        Received<Message> received;
+        eprosima::fastdds::dds::SampleInfo info;
+        if (reader->take_next_sample(&received.message, &info) != eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) break;
+        if (!info.valid_data) continue;
+        received.serialized_bytes = type_.get_serialized_size_provider(&received.message)();
+        const auto& guid = info.sample_identity.writer_guid();
+        for (std::size_t i = 0; i < 12; ++i) received.writer_guid[i] = guid.guidPrefix.value[i];
+        for (std::size_t i = 0; i < 4; ++i) received.writer_guid[12 + i] = guid.entityId.value[i];
+        received.source_timestamp_ns = info.source_timestamp.to_ns();
+        queue_.push(std::move(received));
+      }
+    } catch (...) {
+      errors_.fetch_add(1);
+    }
+  }
+
+  DdsNode& node_;
+  eprosima::fastdds::dds::TypeSupport type_;
+  std::string name_;
+  Queue queue_;
+  eprosima::fastdds::dds::DataReader* reader_ = nullptr;
+  std::atomic<std::uint64_t> errors_{0};
+};
+
+}  // namespace murmur::dds

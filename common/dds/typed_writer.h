@@ -1,0 +1,83 @@
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <string>
+
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
+
+#include "common/dds/dds_node.h"
+#include "common/dds/qos_presets.h"
+
+namespace murmur::dds {
+
+/// Cumulative counters of one writer: what it handed to DDS (CDR payload bytes, including
+/// the 4-byte encapsulation header; RTPS headers come on top).
+struct WriterStats {
+  std::uint64_t samples = 0;
+  std::uint64_t payload_bytes = 0;
+  std::uint64_t failed = 0;  ///< write() calls DDS refused
+};
+
+/// Writer of one topic for the generated type `PubSubType` (e.g. murmur::msg::ClockPubSubType).
+/// Thread-safe; counts samples and serialized bytes for traffic accounting.
+template <class PubSubType>
+class TypedWriter {
+ public:
+  using Message = typename PubSubType::type;
+
+  /// Creates the DataWriter with the topic's preset QoS (or its XML profile). Throws DdsError.
+  TypedWriter(DdsNode& node, Topic topic, int robot = 0)
+      : node_(node), type_(new PubSubType()), name_(dds::topicName(topic, robot)) {
+    eprosima::fastdds::dds::Topic* dds_topic = node.topic(name_, type_);
+    eprosima::fastdds::dds::DataWriterQos qos = writerQos(topic, node.config());
+    if (!node.config().profiles_file.empty()) node.publisher()->get_datawriter_qos_from_profile(writerProfileName(topic), qos);
+    writer_ = node.publisher()->create_datawriter(dds_topic, qos);
+    if (writer_ == nullptr) throw DdsError("cannot create writer for " + name_);
+  }
+  ~TypedWriter() { node_.publisher()->delete_datawriter(writer_); }
+  TypedWriter(const TypedWriter&) = delete;
+  TypedWriter& operator=(const TypedWriter&) = delete;
+
+  /// Publishes one sample; false if DDS refused it (counted in stats().failed).
+  bool write(const Message& message) {
+    Message copy = message;  // DDS takes a non-const pointer
+    const std::uint32_t bytes = type_.get_serialized_size_provider(&copy)();
+    if (!writer_->write(&copy)) {
+      failed_.fetch_add(1);
+      return false;
+    }
+    samples_.fetch_add(1);
+    bytes_.fetch_add(bytes);
+    return true;
+  }
+
+  /// Serialized size of a message in bytes (what write() would count).
+  std::uint32_t serializedSize(const Message& message) const {
+    Message copy = message;
+    return type_.get_serialized_size_provider(&copy)();
+  }
+
+  WriterStats stats() const { return {samples_.load(), bytes_.load(), failed_.load()}; }
+  /// Number of readers currently matched.
+  int matchedReaders() const {
+    eprosima::fastdds::dds::PublicationMatchedStatus status;
+    writer_->get_publication_matched_status(status);
+    return status.current_count;
+  }
+  const std::string& topicName() const { return name_; }
+  eprosima::fastdds::dds::DataWriter* raw() { return writer_; }
+
+ private:
+  DdsNode& node_;
+  mutable eprosima::fastdds::dds::TypeSupport type_;
+  std::string name_;
+  eprosima::fastdds::dds::DataWriter* writer_ = nullptr;
+  std::atomic<std::uint64_t> samples_{0};
+  std::atomic<std::uint64_t> bytes_{0};
+  std::atomic<std::uint64_t> failed_{0};
+};
+
+}  // namespace murmur::dds

@@ -1,0 +1,58 @@
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "common/dds/dds_node.h"
+#include "common/dds/typed_reader.h"
+#include "idl/clockPubSubTypes.h"
+#include "idl/map_deltaPubSubTypes.h"
+#include "idl/point_deltaPubSubTypes.h"
+#include "idl/telemetryPubSubTypes.h"
+#include "idl/view_deltaPubSubTypes.h"
+
+namespace murmur::monitor {
+
+/// One sample overheard on the TEAM domain.
+struct TeamSample {
+  dds::Topic topic;
+  int robot;
+  std::uint32_t bytes;  ///< CDR payload size
+};
+
+/// The latest tick seen on the SIM domain.
+struct ClockSample {
+  std::uint32_t tick;
+  std::uint64_t stamp_ns;
+  bool final_tick;
+};
+
+/// The monitor's passive endpoints: readers only, never a writer of map data.
+class MonitorBus {
+ public:
+  /// Creates both participants and the readers. Throws dds::DdsError.
+  explicit MonitorBus(const dds::DdsConfig& config);
+
+  /// Everything received on TEAM since the last call.
+  std::vector<TeamSample> drainTeam();
+  /// Telemetry samples received since the last call (also counted in drainTeam()).
+  std::vector<msg::Telemetry> drainTelemetry();
+  /// The newest clock tick received since the last call, if any.
+  std::optional<ClockSample> latestClock();
+
+ private:
+  template <class Reader>
+  void drainCounts(Reader& reader, dds::Topic topic, std::vector<TeamSample>& out);
+
+  dds::DdsNode sim_;
+  dds::DdsNode team_;
+  dds::TypedReader<msg::ClockPubSubType> clock_reader_;
+  dds::TypedReader<msg::TelemetryPubSubType> telemetry_reader_;
+  dds::TypedReader<msg::MapDeltaPubSubType> map_reader_;
+  dds::TypedReader<msg::ViewDeltaPubSubType> view_reader_;
+  dds::TypedReader<msg::PointDeltaPubSubType> point_reader_;
+  std::vector<msg::Telemetry> telemetry_;
+};
+
+}  // namespace murmur::monitor

@@ -1,0 +1,34 @@
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+
+#include "common/cli/process_options.h"
+#include "common/logging/logging.h"
+#include "common/util/shutdown.h"
+#include "monitor/app/monitor_app.h"
+
+int main(int argc, char** argv) {
+  using namespace murmur;
+  CLI::App app{"monitor: passive ground station measuring team traffic and exploration progress"};
+  cli::ProcessOptions options;
+  cli::addProcessOptions(app, options);
+  CLI11_PARSE(app, argc, argv);
+  try {
+    monitor::MonitorConfig config;
+    cli::loadScenario(options).read(config);
+    if (options.check_only) {
+      std::cout << config::ScenarioDocument::effective(config) << "\n";
+      return 0;
+    }
+    auto log = logging::makeProcessLogger("monitor", "monitor", options.log_level);
+    log->info("effective configuration:\n{}", config::ScenarioDocument::effective(config));
+    util::Shutdown::installSignalHandlers();
+    monitor::MonitorApp monitor(config, options.run_dir, log);
+    monitor.run();
+    if (!options.run_dir.empty()) cli::writeJson(options.run_dir + "/monitor.json", monitor.summary());
+    return 0;
+  } catch (const std::exception& e) {
+    std::cerr << "monitor: " << e.what() << "\n";
+    return 1;
+  }
+}

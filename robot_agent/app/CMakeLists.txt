@@ -1,0 +1,3 @@
+murmur_add_library(murmur_robot_agent_app ALIAS murmur::robot_agent_app
+  SOURCES robot_agent_app.cpp incarnation_store.cpp
+  PUBLIC_LINK murmur::robot_agent_dds murmur::config murmur::logging murmur::util murmur::cli)

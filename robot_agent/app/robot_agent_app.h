@@ -1,0 +1,39 @@
+#pragma once
+
+#include <cstdint>
+#include <memory>
+
+#include <spdlog/logger.h>
+
+#include "robot_agent/app/robot_agent_config.h"
+#include "robot_agent/dds/robot_bus.h"
+
+namespace murmur::robot_agent {
+
+/// How a robot's run ended.
+enum class AgentOutcome { kFinished, kInterrupted };
+
+/// One robot: joins the lockstep clock, processes each tick and reports telemetry.
+/// (Mapping and planning plug into `processTick`.)
+class RobotAgentApp {
+ public:
+  RobotAgentApp(RobotAgentConfig config, std::uint16_t robot, std::uint16_t incarnation, std::shared_ptr<spdlog::logger> log);
+
+  /// Runs until the final tick or a stop request.
+  AgentOutcome run();
+
+ private:
+  void processTick(const TickEvent& tick);
+  void publishTelemetry(const TickEvent& tick, msg::RobotState state);
+
+  RobotAgentConfig config_;
+  std::uint16_t robot_;
+  std::uint16_t incarnation_;
+  std::shared_ptr<spdlog::logger> log_;
+  RobotBus bus_;
+  std::uint32_t last_tick_ = 0;
+  std::uint64_t ticks_processed_ = 0;
+  double last_telemetry_s_ = -1e9;
+};
+
+}  // namespace murmur::robot_agent

@@ -1,0 +1,43 @@
+#pragma once
+
+#include <string>
+
+#include "common/config/scenario_common.h"
+#include "common/dds/dds_config.h"
+
+namespace murmur::robot_agent {
+
+/// The `robot` section: process-level behaviour of every robot.
+struct RobotProcessConfig {
+  double telemetry_period_s = 1.0;  ///< simulated seconds between Telemetry samples
+  double hello_period_s = 0.5;      ///< wall seconds between hellos until world_sim lists the robot
+  std::string state_dir;            ///< where the incarnation counter lives ("" = <run-dir>/state or ./murmur_state)
+
+  template <class V>
+  void visitFields(V& v) {
+    v("telemetry_period_s", telemetry_period_s);
+    v("hello_period_s", hello_period_s);
+    v("state_dir", state_dir);
+  }
+  void validate(config::Issues& issues) const {
+    issues.check(telemetry_period_s > 0.0, "telemetry_period_s", "must be > 0");
+    issues.check(hello_period_s > 0.0, "hello_period_s", "must be > 0");
+  }
+};
+
+/// The scenario sections robot_agent reads.
+struct RobotAgentConfig {
+  config::ScenarioCommon common;
+  dds::DdsConfig dds;
+  RobotProcessConfig robot;
+
+  template <class V>
+  void visitFields(V& v) {
+    common.visitFields(v);
+    v("dds", dds);
+    v("robot", robot);
+  }
+  void validate(config::Issues& issues) const { common.validate(issues); }
+};
+
+}  // namespace murmur::robot_agent
