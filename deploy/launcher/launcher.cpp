@@ -1,0 +1,196 @@
+#include "deploy/launcher/launcher.h"
+
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+
+#include "common/cli/process_options.h"
+#include "common/config/scenario_document.h"
+#include "common/util/shutdown.h"
+
+namespace murmur::launch {
+namespace fs = std::filesystem;
+namespace {
+
+double wallNow() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
+
+std::string timestamp() {
+  const std::time_t t = std::time(nullptr);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y%m%d-%H%M%S", std::localtime(&t));
+  return buf;
+}
+
+nlohmann::json readJsonOrNull(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) return nullptr;
+  try {
+    return nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception&) {
+    return {{"error", "unreadable " + path}};
+  }
+}
+
+}  // namespace
+
+Launcher::Launcher(LauncherOptions options) : options_(std::move(options)) {}
+
+std::vector<std::string> Launcher::commonArgs() const {
+  return {"--scenario", scenario_copy_, "--run-dir", run_dir_, "--log-level", options_.log_level};
+}
+
+void Launcher::prepare() {
+  std::vector<std::string> overrides = options_.overrides;
+  if (options_.domain_base >= 0) {
+    overrides.push_back("dds.sim_domain=" + std::to_string(options_.domain_base));
+    overrides.push_back("dds.team_domain=" + std::to_string(options_.domain_base + 1));
+  }
+  const config::ScenarioDocument doc =
+      options_.scenario_path.empty() ? config::ScenarioDocument::parse("{}", overrides)
+                                     : config::ScenarioDocument::loadFile(options_.scenario_path, overrides);
+  doc.read(config_);
+  run_dir_ = options_.run_dir.empty() ? options_.runs_dir + "/" + timestamp() + "-" + config_.common.name : options_.run_dir;
+  fs::create_directories(run_dir_ + "/logs");
+  run_dir_ = fs::canonical(run_dir_).string();
+  scenario_copy_ = run_dir_ + "/scenario.yaml";
+  cli::writeFileAtomically(scenario_copy_, doc.text() + "\n");
+}
+
+std::vector<ProcessSpec> Launcher::plan() const {
+  std::vector<ProcessSpec> specs;
+  auto make = [&](const std::string& name, const std::string& role, const std::string& exe, std::vector<std::string> extra) {
+    ProcessSpec spec{name, role, {options_.bin_dir + "/" + exe}, run_dir_ + "/logs/" + name + ".log"};
+    for (const std::string& a : commonArgs()) spec.argv.push_back(a);
+    for (const std::string& a : extra) spec.argv.push_back(a);
+    specs.push_back(std::move(spec));
+  };
+  make("world_sim", "world_sim", "world_sim", {});
+  for (int id = 1; id <= config_.common.team.robots; ++id) make("robot_" + std::to_string(id), "robot", "robot_agent", {"--id", std::to_string(id)});
+  if (config_.launch.monitor) make("monitor", "monitor", "monitor", {});
+  return specs;
+}
+
+bool Launcher::checkScenario() {
+  // Every process validates the sections it owns; run each once with --check.
+  std::vector<std::pair<std::string, std::vector<std::string>>> checks = {
+      {"world_sim", {}}, {"robot_agent", {"--id", "1"}}, {"monitor", {}}};
+  bool ok = true;
+  for (const auto& [exe, extra] : checks) {
+    ProcessSupervisor checker;
+    ProcessSpec spec{"check " + exe, "check", {options_.bin_dir + "/" + exe, "--scenario", scenario_copy_, "--check"},
+                     run_dir_ + "/logs/check_" + exe + ".log"};
+    for (const std::string& a : extra) spec.argv.push_back(a);
+    std::ofstream(spec.log_path).close();
+    checker.start(spec);
+    bool done = false;
+    while (!done) checker.pump(100, [&](const ProcessSupervisor::Child& c) {
+        done = true;
+        if (!c.exit->success()) ok = false;
+      });
+  }
+  return ok;
+}
+
+RunStatus Launcher::supervise() {
+  bool world_done = false, robot_died = false, monitor_failed = false, world_failed = false;
+  double world_end = 0.0, term_sent = 0.0;
+  bool interrupted = false;
+  auto on_exit = [&](const ProcessSupervisor::Child& c) {
+    const ProcessExit& e = *c.exit;
+    const bool stopping = interrupted || term_sent > 0.0;
+    if (c.spec.role == "world_sim") {
+      world_done = true;
+      world_end = wallNow();
+      world_failed = !e.success() && !stopping;
+      std::cout << "[launch] world_sim " << e.describe() << (world_failed ? ": stopping the run" : "") << "\n";
+    } else if (!e.success() && !stopping) {
+      std::cout << "[launch] " << c.spec.name << " died: " << e.describe() << (c.spec.role == "robot" ? "; the team carries on" : "")
+                << "\n";
+      deaths_.push_back({{"process", c.spec.name}, {"pid", c.pid}, {"exit_code", e.exit_code}, {"signal", e.signal}});
+      if (c.spec.role == "robot") robot_died = true;
+      if (c.spec.role == "monitor") monitor_failed = true;
+    } else {
+      std::cout << "[launch] " << c.spec.name << " " << e.describe() << "\n";
+    }
+    std::cout << std::flush;
+  };
+  while (supervisor_.anyRunning()) {
+    supervisor_.pump(100, on_exit);
+    const double now = wallNow();
+    if (util::Shutdown::requested() && !interrupted) {
+      interrupted = true;
+      std::cout << "[launch] stop requested: forwarding SIGTERM to every process\n" << std::flush;
+      supervisor_.signalAll(SIGTERM);
+      term_sent = now;
+    }
+    if (world_done && term_sent == 0.0 && (world_failed || now - world_end > config_.launch.grace_s)) {
+      if (supervisor_.anyRunning()) std::cout << "[launch] world_sim has ended: stopping the remaining processes\n" << std::flush;
+      supervisor_.signalAll(SIGTERM);
+      term_sent = now;
+    }
+    if (term_sent > 0.0 && now - term_sent > config_.launch.kill_after_s) {
+      supervisor_.signalAll(SIGKILL);
+      term_sent = now;  // keep killing until reaped
+    }
+  }
+  if (interrupted) return RunStatus::kInterrupted;
+  if (world_failed) return RunStatus::kWorldSimFailed;
+  if (robot_died) return RunStatus::kRobotDied;
+  if (monitor_failed) return RunStatus::kMonitorFailed;
+  return RunStatus::kOk;
+}
+
+void Launcher::writeSummary(RunStatus status, double wall_s) {
+  nlohmann::json processes = nlohmann::json::array();
+  for (const auto& c : supervisor_.children()) {
+    processes.push_back({{"name", c.spec.name}, {"role", c.spec.role}, {"pid", c.pid},
+                         {"exit_code", c.exit ? c.exit->exit_code : -1}, {"signal", c.exit ? c.exit->signal : 0}});
+  }
+  nlohmann::json summary = {{"scenario", config_.common.name},
+                            {"run_dir", run_dir_},
+                            {"robots", config_.common.team.robots},
+                            {"status", static_cast<int>(status)},
+                            {"wall_s", wall_s},
+                            {"processes", processes},
+                            {"deaths", deaths_},
+                            {"world_sim", readJsonOrNull(run_dir_ + "/world_sim.json")},
+                            {"monitor", readJsonOrNull(run_dir_ + "/monitor.json")}};
+  cli::writeJson(run_dir_ + "/summary.json", summary);
+}
+
+RunStatus Launcher::run() {
+  const double start = wallNow();
+  try {
+    prepare();
+  } catch (const std::exception& e) {
+    std::cerr << "murmur_launch: " << e.what() << "\n";
+    return RunStatus::kBadScenario;
+  }
+  std::cout << "[launch] run folder " << run_dir_ << "\n" << std::flush;
+  if (!checkScenario()) {
+    std::cerr << "murmur_launch: the scenario was rejected (see the messages above)\n";
+    return RunStatus::kBadScenario;
+  }
+  util::Shutdown::installSignalHandlers();
+  nlohmann::json pids = nlohmann::json::object();
+  for (const ProcessSpec& spec : plan()) {
+    const std::size_t index = supervisor_.start(spec);
+    pids[spec.name] = supervisor_.children()[index].pid;
+  }
+  cli::writeJson(run_dir_ + "/processes.json", pids);
+  std::cout << "[launch] started world_sim, " << config_.common.team.robots << " robots"
+            << (config_.launch.monitor ? " and the monitor" : "") << "\n" << std::flush;
+  const RunStatus status = supervise();
+  writeSummary(status, wallNow() - start);
+  std::cout << "[launch] run " << (status == RunStatus::kOk ? "completed" : "FAILED") << " (status " << static_cast<int>(status)
+            << "); summary in " << run_dir_ << "/summary.json\n" << std::flush;
+  return status;
+}
+
+}  // namespace murmur::launch

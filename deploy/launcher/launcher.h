@@ -1,0 +1,52 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "deploy/launcher/launch_config.h"
+#include "deploy/launcher/process_supervisor.h"
+
+namespace murmur::launch {
+
+/// Command-line options of murmur_launch.
+struct LauncherOptions {
+  std::string scenario_path;
+  std::vector<std::string> overrides;
+  std::string runs_dir = "runs";
+  std::string run_dir;       ///< explicit run folder (default: <runs_dir>/<time>-<scenario>)
+  int domain_base = -1;      ///< SIM = base, TEAM = base + 1 (-1: from the scenario)
+  std::string bin_dir;       ///< where world_sim, robot_agent and monitor are
+  std::string log_level = "info";
+};
+
+/// Exit codes of a run.
+enum class RunStatus : int { kOk = 0, kWorldSimFailed = 1, kRobotDied = 2, kMonitorFailed = 3, kBadScenario = 4, kInterrupted = 130 };
+
+/// Starts world_sim, the robots and the monitor of one scenario, supervises them and writes
+/// the run folder (scenario copy, one log per process, summary.json).
+class Launcher {
+ public:
+  explicit Launcher(LauncherOptions options);
+  /// Runs the scenario to its end; returns the run's status.
+  RunStatus run();
+  const std::string& runDir() const { return run_dir_; }
+
+ private:
+  void prepare();
+  bool checkScenario();
+  std::vector<ProcessSpec> plan() const;
+  RunStatus supervise();
+  void writeSummary(RunStatus status, double wall_s);
+  std::vector<std::string> commonArgs() const;
+
+  LauncherOptions options_;
+  LaunchConfig config_;
+  std::string run_dir_;
+  std::string scenario_copy_;
+  ProcessSupervisor supervisor_;
+  nlohmann::json deaths_ = nlohmann::json::array();
+};
+
+}  // namespace murmur::launch
