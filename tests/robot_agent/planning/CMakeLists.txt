@@ -1,3 +1,7 @@
 murmur_add_test(test_planning_motion_primitives SOURCES test_motion_primitives.cpp LINK murmur::planning)
 murmur_add_test(test_planning_safe_set SOURCES test_safe_set.cpp LINK murmur::planning)
 murmur_add_test(test_planning_beam_csqmi SOURCES test_beam_csqmi.cpp LINK murmur::planning)
+murmur_add_test(test_planning_information_reward SOURCES test_information_reward.cpp LINK murmur::planning)
+murmur_add_test(test_planning_distance_field SOURCES test_distance_field.cpp LINK murmur::planning)
+murmur_add_test(test_planning_mcts SOURCES test_mcts.cpp LINK murmur::planning)
+murmur_add_test(test_planning_exploration_problem SOURCES test_exploration_problem.cpp LINK murmur::planning)

@@ -1,0 +1,82 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "robot_agent/planning/exploration_problem.h"
+#include "robot_agent/planning/mcts.h"
+
+namespace murmur::planning {
+namespace {
+
+constexpr double kRestTol = 1e-9;
+
+static_assert(MctsProblem<ExplorationProblem>);
+
+// 8 m x 8 m x 3 m at 0.1 m: known free within 3 m (x, y) of the centre, unknown elsewhere;
+// with `corridor`, the free space also reaches the +x face.
+GridSnapshot arena(bool corridor = false) {
+  GridSnapshot g = GridSnapshot::filled(Eigen::Vector3d::Zero(), 0.1, {80, 80, 30}, 0.5F);
+  for (std::int64_t i = 0; i < g.size(); ++i) {
+    const Eigen::Vector3d c = g.cellCenter_W(g.unlinear(i));
+    const bool in_x = std::abs(c.x() - 4.0) < 3.0 || (corridor && c.x() > 4.0);
+    if (in_x && std::abs(c.y() - 4.0) < 3.0 && c.z() > 0.2 && c.z() < 2.8)
+      g.occupancy[static_cast<std::size_t>(i)] = 0.05F;
+  }
+  return g;
+}
+
+struct Fixture {
+  explicit Fixture(bool corridor = false) : grid(arena(corridor)) { safe.update(grid); }
+  GridSnapshot grid;
+  MotionPrimitiveLibrary primitives{MotionPrimitiveLibrary::Config{}};
+  SafeSet safe{SafeSet::Config{}};
+  InformationReward information{[] {
+    InformationReward::Config c;
+    c.camera.beam_stride_px = 32;
+    return c;
+  }()};
+  DistanceField distance{DistanceField::Config{}};
+};
+
+TEST(ExplorationProblem, PlansASafeTrajectoryThatEndsAtRest) {
+  Fixture f;
+  ExplorationProblem problem(ExplorationProblem::Config{}, f.grid, f.primitives, f.safe, f.information, nullptr);
+  const motion::FlatState start = restState({4.0, 4.0, 1.5}, 0.3);
+  Mcts::Config mc;
+  const auto result = Mcts(mc).plan(problem, start, TerminationCondition(300), 5);
+  ASSERT_EQ(result.status, PlanStatus::kPlanned);
+  EXPECT_GT(result.reward, 0.0);
+  const auto traj = problem.trajectory(2.0, start, result.actions);
+  ASSERT_TRUE(traj);
+  EXPECT_EQ(static_cast<int>(traj->segments().size()), mc.horizon);
+  EXPECT_TRUE(f.safe.isSafe(*traj));
+  const motion::FlatState end = *traj->evaluate(traj->endTime());
+  EXPECT_LT(end.velocity_mps.norm(), kRestTol);
+  EXPECT_LT((end.position_m - result.states.back().position_m).norm(), kRestTol);
+  EXPECT_NEAR(problem.reward(result.states), result.reward, 1e-9 * result.reward);
+}
+
+TEST(ExplorationProblem, DistanceRewardDrawsThePlanTowardsAViewOutsideTheGrid) {
+  Fixture f(true);
+  const std::vector<Eigen::Vector3d> views{{20.0, 4.0, 1.5}};  // far beyond the +x face
+  f.distance.compute(f.grid, f.safe.safeMask(), views);
+  const motion::FlatState start = restState({4.0, 4.0, 1.5}, M_PI / 2);  // facing sideways
+  ExplorationProblem::Config pc;
+  pc.alpha = 1000.0;  // distance dominates
+  ExplorationProblem problem(pc, f.grid, f.primitives, f.safe, f.information, &f.distance);
+  const auto result = Mcts(Mcts::Config{}).plan(problem, start, TerminationCondition(300), 9);
+  ASSERT_EQ(result.status, PlanStatus::kPlanned);
+  EXPECT_LT(f.distance.distance_m(result.states.back().position_m), f.distance.distance_m(start.position_m) - 0.3);
+  EXPECT_GT(result.states.back().position_m.x(), start.position_m.x() + 0.3);
+}
+
+TEST(ExplorationProblem, NoSafePlanWhenStartingInUnknownSpace) {
+  Fixture f;
+  ExplorationProblem problem(ExplorationProblem::Config{}, f.grid, f.primitives, f.safe, f.information, nullptr);
+  const auto result = Mcts(Mcts::Config{}).plan(problem, restState({0.5, 0.5, 1.5}, 0.0), TerminationCondition(300), 1);
+  EXPECT_EQ(result.status, PlanStatus::kNoSafePlan);
+  EXPECT_TRUE(result.actions.empty());
+}
+
+}  // namespace
+}  // namespace murmur::planning

@@ -1,0 +1,139 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <set>
+#include <vector>
+
+#include "robot_agent/planning/information_reward.h"
+#include "robot_agent/planning/ray_traversal.h"
+
+namespace murmur::planning {
+namespace {
+
+constexpr double kTraversalTol = 1e-9;  // metres, interval bookkeeping
+constexpr double kRepeatTol = 1e-9;     // relative: a repeated view adds (almost) nothing
+
+// A 6 m x 6 m x 3 m grid: known free in a 2 m box around (1.5, 3, 1.5), unknown elsewhere,
+// with a known occupied wall at x = 5.
+GridSnapshot roomGrid() {
+  GridSnapshot g = GridSnapshot::filled(Eigen::Vector3d::Zero(), 0.1, {60, 60, 30}, 0.5F);
+  for (std::int64_t i = 0; i < g.size(); ++i) {
+    const Eigen::Vector3d c = g.cellCenter_W(g.unlinear(i));
+    if ((c - Eigen::Vector3d(1.5, 3.0, 1.5)).cwiseAbs().maxCoeff() < 1.0) g.occupancy[static_cast<std::size_t>(i)] = 0.1F;
+    if (c.x() > 5.0) g.occupancy[static_cast<std::size_t>(i)] = 0.97F;
+  }
+  return g;
+}
+
+InformationReward::Config smallCamera() {
+  InformationReward::Config c;
+  c.camera.beam_stride_px = 32;  // 10 x 8 beams
+  return c;
+}
+
+TEST(RayTraversal, VisitsTheCellsOfDenseSamplesInOrderWithContiguousIntervals) {
+  const GridSnapshot g = GridSnapshot::filled({-1.0, -0.5, 0.2}, 0.1, {20, 15, 10}, 0.5F);
+  std::mt19937 rng(1);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int trial = 0; trial < 200; ++trial) {
+    const Eigen::Vector3d origin(-1.0 + 1.0 + u(rng), 0.25 + 0.7 * u(rng), 0.7 + 0.5 * u(rng));
+    const Eigen::Vector3d dir = Eigen::Vector3d(u(rng), u(rng), u(rng)).normalized();
+    const double max_range = 1.5 + u(rng);
+    std::vector<std::int64_t> cells;
+    double t_prev = 0.0, first_t = -1.0;
+    traverseRay(g, origin, dir, max_range, [&](std::int64_t idx, double t_in, double t_out) {
+      if (first_t < 0.0) first_t = t_in;
+      else EXPECT_NEAR(t_in, t_prev, kTraversalTol);
+      EXPECT_LE(t_in, t_out);
+      // The midpoint of the interval lies in the visited cell.
+      EXPECT_EQ(*g.indexOf(origin + dir * (0.5 * (t_in + t_out))), idx);
+      t_prev = t_out;
+      cells.push_back(idx);
+      return true;
+    });
+    // Every cell hit by dense sampling of the (in-grid part of the) ray is visited.
+    const std::set<std::int64_t> visited(cells.begin(), cells.end());
+    EXPECT_EQ(visited.size(), cells.size());
+    for (double t = 0.0; t <= max_range; t += 1e-3) {
+      const auto idx = g.indexOf(origin + dir * t);
+      if (idx) {
+        EXPECT_TRUE(visited.count(*idx)) << "trial " << trial << " t " << t;
+      }
+    }
+  }
+}
+
+TEST(InformationReward, ZeroWhenEverythingIsKnownAndPositiveWithUnknown) {
+  InformationReward info(smallCamera());
+  GridSnapshot known = GridSnapshot::filled(Eigen::Vector3d::Zero(), 0.1, {60, 60, 30}, 0.0F);
+  for (std::int64_t i = 0; i < known.size(); ++i)
+    if (known.unlinear(i).x() >= 45) known.occupancy[static_cast<std::size_t>(i)] = 1.0F;
+  const ViewPose pose{{1.5, 3.0, 1.5}, 0.0};
+  EXPECT_NEAR(info.view(known, pose), 0.0, 1e-9);
+  const GridSnapshot room = roomGrid();
+  EXPECT_GT(info.view(room, pose), 1.0);
+}
+
+TEST(InformationReward, RepeatedViewAddsAlmostNothing) {
+  InformationReward info(smallCamera());
+  const GridSnapshot room = roomGrid();
+  const ViewPose pose{{1.5, 3.0, 1.5}, 0.2};
+  const double single = info.view(room, pose);
+  std::vector<double> gains;
+  const std::vector<ViewPose> twice{pose, pose};
+  const double joint = info.sequence(room, twice, &gains);
+  ASSERT_EQ(gains.size(), 2U);
+  EXPECT_NEAR(gains[0], single, kRepeatTol * single);
+  EXPECT_NEAR(joint, single, 1e-3 * single);
+  EXPECT_LT(gains[1], 1e-3 * single);
+}
+
+TEST(InformationReward, OverlappingViewsAddLessThanTheirSumDisjointViewsAddTheirSum) {
+  InformationReward info(smallCamera());
+  const GridSnapshot room = roomGrid();
+  const ViewPose a{{1.5, 3.0, 1.5}, 0.0};
+  const ViewPose b{{1.5, 3.0, 1.5}, 0.5};  // 90 degree fov: overlaps a by 2/3
+  const double ra = info.view(room, a), rb = info.view(room, b);
+  const std::vector<ViewPose> ab{a, b};
+  const double joint = info.sequence(room, ab);
+  EXPECT_LT(joint, ra + rb - 0.1 * std::min(ra, rb));
+  EXPECT_GE(joint, std::max(ra, rb) - 1e-9 * ra);
+  // Views that cross no common cell: the joint reward is exactly the sum.
+  const ViewPose c{{1.5, 1.0, 1.5}, -M_PI / 2};
+  const ViewPose d{{1.5, 5.0, 1.5}, M_PI / 2};
+  const std::vector<ViewPose> cd{c, d};
+  EXPECT_NEAR(info.sequence(room, cd), info.view(room, c) + info.view(room, d), 1e-9);
+  // Order matters only through the claims: the first view keeps its full value.
+  const std::vector<ViewPose> ba{b, a};
+  std::vector<double> gains;
+  info.sequence(room, ba, &gains);
+  EXPECT_NEAR(gains[0], rb, 1e-9 * rb);
+}
+
+TEST(InformationReward, SequencesAreIndependentOfEachOther) {
+  InformationReward info(smallCamera());
+  const GridSnapshot room = roomGrid();
+  const ViewPose a{{1.5, 3.0, 1.5}, 0.0};
+  const std::vector<ViewPose> aa{a, a};
+  const double first = info.sequence(room, aa);
+  for (int i = 0; i < 5; ++i) EXPECT_DOUBLE_EQ(info.sequence(room, aa), first);
+  EXPECT_DOUBLE_EQ(info.view(room, a), info.sequence(room, std::span<const ViewPose>(&a, 1)));
+}
+
+TEST(CameraModel, BeamsAreUnitAndSpanTheFieldOfView) {
+  CameraModel::Config c;
+  const CameraModel cam(c);
+  EXPECT_EQ(cam.beamCount(), 20 * 15);
+  double max_yaw = 0.0;
+  for (const Eigen::Vector3d& d : cam.directions_B()) {
+    EXPECT_NEAR(d.norm(), 1.0, 1e-12);
+    EXPECT_GT(d.x(), 0.0);
+    max_yaw = std::max(max_yaw, std::atan2(std::abs(d.y()), d.x()));
+  }
+  EXPECT_LT(max_yaw, 0.5 * c.horizontal_fov_rad);
+  EXPECT_GT(max_yaw, 0.4 * c.horizontal_fov_rad);
+}
+
+}  // namespace
+}  // namespace murmur::planning
