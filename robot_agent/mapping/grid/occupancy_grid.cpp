@@ -97,7 +97,7 @@ struct EntropyWalker : StorageWalker {
     const int before = cells[index];
     const int sum = before + (at_end ? end_delta : miss);
     const int after = sum < lo ? lo : (sum > hi ? hi : sum);
-    const float delta = std::abs(grid->entropyOfRaw(after) - grid->entropyOfRaw(before));
+    const float delta = grid->entropyOfRaw(before) - grid->entropyOfRaw(after);
     change.total_bits += delta;
     if (!at_end || end_delta == miss) change.free_space_bits += delta;
   }

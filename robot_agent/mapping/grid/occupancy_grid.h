@@ -18,9 +18,10 @@ struct ExposedSlabs {
   int count = 0;                    ///< 0 when the box did not move
 };
 
-/// Entropy change of one beam applied alone to the grid (Sec. IV-B2), bits.
+/// Entropy reduction of one beam applied alone to the grid (Sec. IV-B2), bits; negative
+/// where the beam contradicts the map (a miss on an occupied cell raises its entropy).
 struct BeamEntropyChange {
-  float total_bits = 0.0F;       ///< sum over the beam's cells of |H after - H before|
+  float total_bits = 0.0F;       ///< sum over the beam's cells of (H before - H after)
   float free_space_bits = 0.0F;  ///< the part from cells the beam marks free
 };
 
@@ -86,7 +87,7 @@ class OccupancyGrid {
                      const CellBox& restrict_to);
   /// Integrates every beam of `beams` in order.
   void integrate(const BeamBatch& beams);
-  /// Entropy change the beam alone would cause, against the current contents (no update).
+  /// Entropy reduction the beam alone would cause, against the current contents (no update).
   BeamEntropyChange beamEntropyChange(const Eigen::Vector3f& origin_W, const Eigen::Vector3f& end_W,
                                       bool in_range) const;
 

@@ -1,0 +1,70 @@
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "common/config/config_issues.h"
+#include "robot_agent/mapping/gaussian_component.h"
+#include "robot_agent/mapping/gmm/gmm_store.h"
+#include "robot_agent/mapping/grid/occupancy_grid.h"
+
+namespace murmur::mapping {
+
+/// Monte Carlo ray tracing from the GMM into the local grid (Sec. IV-B1, Fig. 3).
+/// A component's samples are a pure function of (seed, id, support): the same component
+/// always casts the same beams, so refilling a slab reproduces what a fresh rebuild of the
+/// box would give. Components are traced in id order. Stateless apart from its config.
+class McRayTracer {
+ public:
+  struct Config {
+    float samples_per_support = 1.0F;     ///< beams cast per point of support (1: as many as it models)
+    int max_samples_per_component = 4096;  ///< cap per component
+    float truncate_sigma = 3.0F;  ///< samples beyond this Mahalanobis radius are redrawn; <= store sigma_extent
+
+    template <class V>
+    void visitFields(V& v) {
+      v("samples_per_support", samples_per_support);
+      v("max_samples_per_component", max_samples_per_component);
+      v("truncate_sigma", truncate_sigma);
+    }
+    /// Reports out-of-range values.
+    void validate(config::Issues& issues) const;
+  };
+
+  /// What one call did.
+  struct Stats {
+    std::size_t components = 0;  ///< components whose beams were sampled
+    std::size_t beams = 0;       ///< sampled beams cast
+    std::size_t beams_hitting = 0;  ///< of those, beams that met the target cells
+  };
+
+  /// A tracer with the default config.
+  McRayTracer();
+  /// Asserts a valid config.
+  explicit McRayTracer(const Config& config);
+
+  /// Fills the slabs a move exposed: each slab gets only the part of each beam inside it.
+  Stats traceExposed(const GmmStore& store, const ExposedSlabs& slabs, std::uint64_t seed, OccupancyGrid& grid) const;
+  /// Traces every stored component whose beams can meet `cells` into those cells only.
+  /// Asserts truncate_sigma <= the store's sigma_extent (else the box query could miss beams).
+  Stats traceCells(const GmmStore& store, const CellBox& cells, std::uint64_t seed, OccupancyGrid& grid) const;
+  /// Traces the given components (e.g. teammates' new ones) into the whole current box.
+  Stats traceComponents(std::span<const GaussianComponent> components, std::uint64_t seed, OccupancyGrid& grid) const;
+
+  /// Number of beams cast for a component of this support (>= 1 for positive support).
+  int sampleCount(float support) const;
+  /// The component's samples in W, drawn from the Gaussian truncated at truncate_sigma so that
+  /// every beam stays inside the store's beam box; appended to `out` (deterministic in seed, id).
+  void sample(const GaussianComponent& component, std::uint64_t seed, std::vector<Eigen::Vector3f>& out) const;
+
+ private:
+  void traceOne(const GaussianComponent& component, std::uint64_t seed, const CellBox& cells, OccupancyGrid& grid,
+                std::vector<Eigen::Vector3f>& scratch, Stats& stats) const;
+
+  Config config_;
+};
+
+}  // namespace murmur::mapping

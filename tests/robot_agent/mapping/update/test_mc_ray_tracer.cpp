@@ -1,0 +1,164 @@
+#include <cmath>
+#include <numbers>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "robot_agent/mapping/update/mc_ray_tracer.h"
+#include "tests/robot_agent/mapping/update/synthetic_frame.h"
+
+namespace murmur::mapping {
+namespace {
+
+constexpr std::uint64_t kSeed = 1234;
+
+OccupancyGrid::Config roomGridConfig() {
+  OccupancyGrid::Config c;
+  c.size_x_cells = 96;
+  c.size_y_cells = 80;
+  c.size_z_cells = 40;
+  return c;
+}
+
+std::vector<test::Frame> roomFrames(const test::Room& room) {
+  std::vector<test::Frame> frames;
+  const float q = 0.5F * std::numbers::pi_v<float>;
+  for (int k = 0; k < 4; ++k) frames.push_back(test::renderFrame(room, Eigen::Vector3f(0.0F, 0.0F, 1.5F), q * k));
+  frames.push_back(test::renderFrame(room, Eigen::Vector3f(-1.0F, 0.5F, 1.2F), 0.3F));
+  return frames;
+}
+
+GmmStore storeFrom(const std::vector<test::Frame>& frames) {
+  GmmStore store;
+  std::uint32_t counter = 0;
+  for (const auto& f : frames) {
+    for (const auto& c : test::tileComponents(f, 13, 1, counter)) EXPECT_EQ(store.insert(c), GmmStore::Status::kOk);
+  }
+  return store;
+}
+
+int sign(int v) { return (v > 0) - (v < 0); }
+
+// Cells (of `box`) where the two grids differ in stored log-odds.
+long long countDifferences(const OccupancyGrid& a, const OccupancyGrid& b, const CellBox& box) {
+  long long n = 0;
+  for (int z = box.min.z(); z < box.max.z(); ++z)
+    for (int y = box.min.y(); y < box.max.y(); ++y)
+      for (int x = box.min.x(); x < box.max.x(); ++x) n += a.rawLogOdds({x, y, z}) != b.rawLogOdds({x, y, z});
+  return n;
+}
+
+// Metric: over the cells observed (log-odds != 0) in either grid, the fraction whose state
+// (occupied l > 0, free l < 0, unknown l = 0) is the same in both.
+TEST(McRayTracer, OccupancyFromGmmAgreesWithDirectIntegration) {
+  constexpr double kMinAgreement = 0.90;
+  const test::Room room;
+  const auto frames = roomFrames(room);
+  const Eigen::Vector3f center(0.0F, 0.0F, 1.5F);
+  OccupancyGrid direct(roomGridConfig(), center);
+  for (const auto& f : frames) direct.integrate(f.batch());
+  const GmmStore store = storeFrom(frames);
+  OccupancyGrid rebuilt(roomGridConfig(), center);
+  const McRayTracer tracer;
+  const auto stats = tracer.traceCells(store, rebuilt.box(), kSeed, rebuilt);
+  EXPECT_EQ(stats.components, store.size());
+  long long either = 0;
+  long long agree = 0;
+  const CellBox b = direct.box();
+  for (int z = b.min.z(); z < b.max.z(); ++z)
+    for (int y = b.min.y(); y < b.max.y(); ++y)
+      for (int x = b.min.x(); x < b.max.x(); ++x) {
+        const int d = direct.rawLogOdds({x, y, z});
+        const int r = rebuilt.rawLogOdds({x, y, z});
+        if (d == 0 && r == 0) continue;
+        ++either;
+        agree += sign(d) == sign(r);
+      }
+  const double agreement = static_cast<double>(agree) / static_cast<double>(either);
+  RecordProperty("agreement", std::to_string(agreement));
+  EXPECT_GE(agreement, kMinAgreement) << agree << " of " << either;
+  EXPECT_GT(either, 50000);
+}
+
+// Fig. 3: a slab refilled after a move gets only the beam parts inside it, so a move and a
+// move back leave exactly the grid a fresh rebuild of the box gives (same samples per
+// component); so does the moved box itself.
+TEST(McRayTracer, MoveAndMoveBackEqualsFreshRebuild) {
+  constexpr long long kMaxBoundaryCells = 0;  // measure-zero entry cases only; none expected
+  const test::Room room;
+  const GmmStore store = storeFrom(roomFrames(room));
+  const McRayTracer tracer;
+  const Eigen::Vector3f center(0.0F, 0.0F, 1.5F);
+  OccupancyGrid grid(roomGridConfig(), center);
+  tracer.traceCells(store, grid.box(), kSeed, grid);
+  const CellBox b0 = grid.box();
+  const Eigen::Vector3i b1_min = b0.min + Eigen::Vector3i(7, -4, 3);
+
+  const ExposedSlabs out = grid.shiftTo(b1_min);
+  ASSERT_EQ(out.count, 3);
+  tracer.traceExposed(store, out, kSeed, grid);
+  OccupancyGrid fresh1(roomGridConfig(), center);
+  fresh1.shiftTo(b1_min);
+  tracer.traceCells(store, fresh1.box(), kSeed, fresh1);
+  EXPECT_LE(countDifferences(grid, fresh1, grid.box()), kMaxBoundaryCells);
+
+  const ExposedSlabs back = grid.shiftTo(b0.min);
+  tracer.traceExposed(store, back, kSeed, grid);
+  OccupancyGrid fresh0(roomGridConfig(), center);
+  tracer.traceCells(store, fresh0.box(), kSeed, fresh0);
+  EXPECT_LE(countDifferences(grid, fresh0, b0), kMaxBoundaryCells);
+
+  // Sensitivity: tracing whole beams into the slab (no trimming) double counts.
+  OccupancyGrid untrimmed(roomGridConfig(), center);
+  tracer.traceCells(store, untrimmed.box(), kSeed, untrimmed);
+  untrimmed.shiftTo(b1_min);
+  tracer.traceCells(store, untrimmed.box(), kSeed, untrimmed);
+  EXPECT_GT(countDifferences(untrimmed, fresh1, untrimmed.box()), 1000);
+}
+
+TEST(McRayTracer, TraceComponentsMatchesStoreTraceAndSamplesAreDeterministic) {
+  const test::Room room;
+  std::uint32_t counter = 0;
+  const auto frame = test::renderFrame(room, Eigen::Vector3f(0.5F, 0.0F, 1.0F), 1.0F);
+  const auto components = test::tileComponents(frame, 13, 2, counter);
+  GmmStore store;
+  for (const auto& c : components) store.insert(c);
+  const McRayTracer tracer;
+  OccupancyGrid a(roomGridConfig(), Eigen::Vector3f(0.0F, 0.0F, 1.5F));
+  OccupancyGrid b = a;
+  tracer.traceComponents(components, kSeed, a);  // already in id order
+  tracer.traceCells(store, b.box(), kSeed, b);
+  EXPECT_EQ(countDifferences(a, b, a.box()), 0);
+  EXPECT_GT(a.observedCellCount(), 1000);
+
+  GaussianComponent c = components.front();
+  c.support = 20000.0F;
+  McRayTracer::Config config;
+  config.max_samples_per_component = 20000;
+  const McRayTracer many(config);
+  std::vector<Eigen::Vector3f> s1;
+  std::vector<Eigen::Vector3f> s2;
+  many.sample(c, kSeed, s1);
+  many.sample(c, kSeed, s2);
+  ASSERT_EQ(s1.size(), 20000U);
+  EXPECT_EQ(s1, s2);
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const auto& p : s1) mean += p.cast<double>();
+  mean /= static_cast<double>(s1.size());
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (const auto& p : s1) cov += (p.cast<double>() - mean) * (p.cast<double>() - mean).transpose();
+  cov /= static_cast<double>(s1.size());
+  constexpr double kMomentTolerance = 0.05;  // relative, 20k samples
+  // Truncation at 3 sigma scales the covariance by E[chi2_3 | chi2_3 <= 9] / 3
+  // = P(chi2_5 <= 9) / P(chi2_3 <= 9).
+  constexpr double kTruncatedVarianceFactor = 0.917820;
+  EXPECT_LT((mean - c.mean_W.cast<double>()).norm(), kMomentTolerance * std::sqrt(c.covariance.trace()));
+  const Eigen::Matrix3d expected = kTruncatedVarianceFactor * c.covariance.cast<double>();
+  EXPECT_LT((cov - expected).norm(), kMomentTolerance * expected.norm());
+  EXPECT_EQ(tracer.sampleCount(0.0F), 0);
+  EXPECT_EQ(tracer.sampleCount(0.2F), 1);
+  EXPECT_EQ(tracer.sampleCount(160.0F), 160);
+}
+
+}  // namespace
+}  // namespace murmur::mapping

@@ -1,0 +1,64 @@
+#include <numbers>
+
+#include <gtest/gtest.h>
+
+#include "robot_agent/mapping/update/novelty_filter.h"
+#include "tests/robot_agent/mapping/update/synthetic_frame.h"
+
+namespace murmur::mapping {
+namespace {
+
+OccupancyGrid::Config roomGridConfig() {
+  OccupancyGrid::Config c;
+  c.size_x_cells = 96;
+  c.size_y_cells = 80;
+  c.size_z_cells = 40;
+  return c;
+}
+
+double fraction(const NoveltyFilter::Result& r, const test::Frame& f) {
+  return static_cast<double>(r.novel.size()) / static_cast<double>(f.ends_W.size());
+}
+
+TEST(NoveltyFilter, SameFrameTwiceIsNotNovelANewAreaIs) {
+  constexpr double kMinNovelFirst = 0.95;   // a frame into an empty map
+  constexpr double kMaxNovelRepeat = 0.05;  // the same frame again
+  constexpr double kMinNovelNewArea = 0.90;  // turned around: mostly unseen
+  const test::Room room;
+  const Eigen::Vector3f origin(0.0F, 0.0F, 1.5F);
+  const test::Frame f = test::renderFrame(room, origin, 0.0F);
+  OccupancyGrid grid(roomGridConfig(), origin);
+  const NoveltyFilter filter;
+  const auto first = filter.evaluate(grid, f.batch());
+  EXPECT_GE(fraction(first, f), kMinNovelFirst);
+  grid.integrate(f.batch());
+  const auto repeat = filter.evaluate(grid, f.batch());
+  EXPECT_LE(fraction(repeat, f), kMaxNovelRepeat);
+  EXPECT_LT(repeat.total_bits, 0.05 * first.total_bits);
+  const test::Frame back = test::renderFrame(room, origin, std::numbers::pi_v<float>);
+  const auto turned = filter.evaluate(grid, back.batch());
+  EXPECT_GE(fraction(turned, back), kMinNovelNewArea);
+  RecordProperty("novel_first", std::to_string(fraction(first, f)));
+  RecordProperty("novel_repeat", std::to_string(fraction(repeat, f)));
+  RecordProperty("novel_turned", std::to_string(fraction(turned, back)));
+  ASSERT_EQ(first.novel.size(), first.free_space.size());
+}
+
+TEST(NoveltyFilter, EntropyChangeOfOneBeamIsTheSumOverItsCells) {
+  OccupancyGrid grid(roomGridConfig(), Eigen::Vector3f::Zero());
+  const Eigen::Vector3f o(0.05F, 0.05F, 0.05F);
+  const Eigen::Vector3f e(1.05F, 0.05F, 0.05F);  // 11 cells: 10 free, 1 hit
+  const BeamEntropyChange c = grid.beamEntropyChange(o, e, true);
+  const auto h = [](double l) {
+    const double p = 1.0 / (1.0 + std::exp(-l));
+    return -(p * std::log2(p) + (1 - p) * std::log2(1 - p));
+  };
+  EXPECT_NEAR(c.free_space_bits, 10 * (1.0 - h(-0.4)), 1e-4);
+  EXPECT_NEAR(c.total_bits, 10 * (1.0 - h(-0.4)) + (1.0 - h(0.85)), 1e-4);
+  const BeamEntropyChange free_only = grid.beamEntropyChange(o, e, false);
+  EXPECT_NEAR(free_only.total_bits, free_only.free_space_bits, 1e-6);
+  EXPECT_NEAR(free_only.total_bits, 11 * (1.0 - h(-0.4)), 1e-4);
+}
+
+}  // namespace
+}  // namespace murmur::mapping
