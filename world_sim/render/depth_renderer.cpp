@@ -34,7 +34,7 @@ std::uint16_t encode(double z_m, double max_range_m, const DepthNoise& noise, st
     z_m += sigma * gauss;
     if (z_m <= 0.0 || z_m > max_range_m) return 0;
   }
-  return static_cast<std::uint16_t>(std::min(65535.0, std::lround(z_m * 1000.0) * 1.0));
+  return static_cast<std::uint16_t>(std::min(65535L, std::lround(z_m * 1000.0)));
 }
 
 /// Packet types for 8 and 16 lanes, and the matching Embree call.
@@ -65,7 +65,9 @@ struct DepthRenderer::Impl {
     device = rtcNewDevice(nullptr);
     if (device == nullptr) throw std::runtime_error("Embree device creation failed");
     scene = rtcNewScene(device);
-    rtcSetSceneFlags(scene, RTC_SCENE_FLAG_ROBUST);  // no cracks between triangles sharing an edge
+    // ROBUST costs about a quarter of the throughput; the default intersector showed no cracks
+    // along shared edges in the tests (tessellated floor), so it is opt-in.
+    if (c.robust) rtcSetSceneFlags(scene, RTC_SCENE_FLAG_ROBUST);
     rtcSetSceneBuildQuality(scene, RTC_BUILD_QUALITY_HIGH);  // built once, traced millions of times
     if (mesh.triangleCount() > 0) {
       RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);

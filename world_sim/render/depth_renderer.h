@@ -37,12 +37,13 @@ class DepthRenderer {
  public:
   struct Config {
     int threads = 1;      ///< threads per render() call, including the caller
-    int packet_size = 8;  ///< 8 (4x2 tiles, rtcIntersect8) or 16 (4x4 tiles, rtcIntersect16)
+    int packet_size = 16;  ///< 16 (4x4 tiles, rtcIntersect16) or 8 (4x2 tiles, rtcIntersect8)
+    bool robust = false;   ///< Embree RTC_SCENE_FLAG_ROBUST (slower, avoids accuracy shortcuts)
     DepthNoise noise;
 
     template <class V>
     void visitFields(V& v) {
-      v("threads", threads); v("packet_size", packet_size); v("noise", noise);
+      v("threads", threads); v("packet_size", packet_size); v("robust", robust); v("noise", noise);
     }
     void validate(murmur::config::Issues& issues) const;
   };

@@ -66,6 +66,7 @@ TEST_P(BoxRoom, EveryPixelMatchesAnalyticDepth) {
   DepthRenderer::Config config;
   config.threads = GetParam().threads;
   config.packet_size = GetParam().packet_size;
+  config.robust = GetParam().threads == 2;
   const DepthRenderer renderer(room(), config);
   // Odd size and non-multiple of the tile: exercises the masked lanes at the borders.
   CameraModel cam = CameraModel::fromFov(157, 119, 1.5, 20.0);
@@ -158,6 +159,36 @@ TEST(DepthRenderer, NoiseIsSeededAndHasTheModelledSpread) {
   EXPECT_NEAR(stddev, sigma, 0.05 * sigma);
   const double p = static_cast<double>(dropped) / static_cast<double>(a.size());
   EXPECT_NEAR(p, 0.1, 4.0 * std::sqrt(0.1 * 0.9 / static_cast<double>(a.size())));
+}
+
+TEST(DepthRenderer, NoCracksAlongSharedEdgesOfATessellatedFloor) {
+  // A closed room whose floor is 400 small tiles: every ray must return (no leaks through edges).
+  scene::TriangleMesh mesh = room();
+  for (int i = -10; i < 10; ++i) {
+    for (int j = -10; j < 10; ++j) {
+      Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+      T.translation() = Eigen::Vector3d(0.2 * i + 0.1, 0.2 * j + 0.1, 0.5);
+      mesh.append(scene::makePlane(Eigen::Vector3d::UnitZ(), {0.2, 0.2}), T);
+    }
+  }
+  for (bool robust : {false, true}) {
+    DepthRenderer::Config config;
+    config.robust = robust;
+    const DepthRenderer renderer(mesh, config);
+    const CameraModel cam = CameraModel::fromFov(80, 60, 1.5, 20.0);
+    std::vector<std::uint16_t> img(cam.pixelCount());
+    std::uint64_t s = 1;
+    int misses = 0;
+    for (int k = 0; k < 60; ++k) {
+      s = s * 6364136223846793005ULL + 1442695040888963407ULL;
+      const double a = static_cast<double>(s >> 40) / (1 << 24), b = static_cast<double>((s >> 16) & 0xffffff) / (1 << 24);
+      const Eigen::Isometry3d T_W_C = bodyPose({a * 3 - 1.5, b * 2 - 1.0, 0.8 + a}, k * 0.37) *
+                                      forwardCameraMount(Eigen::Vector3d::Zero(), (b - 0.3) * 2.0);
+      renderer.render(cam, T_W_C, img);
+      for (std::uint16_t d : img) misses += d == 0 ? 1 : 0;
+    }
+    EXPECT_EQ(misses, 0) << "robust " << robust;
+  }
 }
 
 TEST(DepthRenderer, CastRayReturnsDistance) {

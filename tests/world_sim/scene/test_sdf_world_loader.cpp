@@ -31,7 +31,6 @@ void expectBox(const World& world, const std::string& name, const Eigen::Vector3
   const ModelPlacement& m = find(world, name);
   ASSERT_EQ(m.triangle_count, 12U) << name;
   const Eigen::AlignedBox3d box = modelBounds(world, m);
-  EXPECT_TRUE(box.min().isApprox(lo, kVertexTolM) || (box.min() - lo).norm() < kVertexTolM) << box.min().transpose();
   EXPECT_LT((box.max() - hi).norm(), kVertexTolM) << name << " max " << box.max().transpose();
   EXPECT_LT((box.min() - lo).norm(), kVertexTolM) << name << " min " << box.min().transpose();
   for (std::size_t t = m.first_triangle; t < m.first_triangle + m.triangle_count; ++t) {
