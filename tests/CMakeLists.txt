@@ -1,4 +1,5 @@
 # Tests mirror the source tree; benchmarks live in tests/benchmarks.
+add_subdirectory(support)
 set(MURMUR_TEST_DIRS
   common idl
   world_sim/app world_sim/scene world_sim/render world_sim/motion world_sim/tools

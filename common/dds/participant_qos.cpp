@@ -38,6 +38,19 @@ void setLease(fdds::DomainParticipantQos& qos, double lease_s) {
 
 }  // namespace
 
+FlowBudget flowBudget(const TeamTransportConfig& team) {
+  if (team.bandwidth_bytes_per_s <= 0) return {static_cast<std::uint64_t>(team.flow_period_ms), 0};  // 0 = no limit
+  // The controller sends whole datagrams while they fit in the period's budget, so a budget
+  // that is not a multiple of the datagram size wastes the remainder every period (measured:
+  // 2000 B per 100 ms with 1400 B datagrams gave 12.7 kB/s of a 20 kB/s cap). Stretch the
+  // period to the smallest whole number of datagrams at the configured rate.
+  const std::int64_t datagram = team.max_message_size_bytes;
+  const std::int64_t rate = team.bandwidth_bytes_per_s;
+  std::int64_t datagrams = std::max<std::int64_t>(1, (rate * team.flow_period_ms / 1000) / datagram);
+  const std::int64_t period_ms = std::max<std::int64_t>(1, (datagrams * datagram * 1000 + rate / 2) / rate);
+  return {static_cast<std::uint64_t>(period_ms), static_cast<std::int32_t>(rate * period_ms / 1000)};
+}
+
 fdds::DomainParticipantQos participantQos(Domain domain, const DdsConfig& config, const std::string& name) {
   fdds::DomainParticipantQos qos = fdds::PARTICIPANT_QOS_DEFAULT;
   const std::string profile = domain == Domain::kSim ? "murmur.sim.participant" : "murmur.team.participant";
@@ -69,10 +82,9 @@ fdds::DomainParticipantQos participantQos(Domain domain, const DdsConfig& config
     auto limiter = std::make_shared<eprosima::fastdds::rtps::FlowControllerDescriptor>();
     limiter->name = kTeamFlowController;
     limiter->scheduler = eprosima::fastdds::rtps::FlowControllerSchedulerPolicy::FIFO;
-    limiter->period_ms = static_cast<std::uint64_t>(config.team.flow_period_ms);
-    limiter->max_bytes_per_period = config.team.bandwidth_bytes_per_s == 0
-                                        ? 0  // 0 = no limit
-                                        : static_cast<std::int32_t>(config.team.bandwidth_bytes_per_s * config.team.flow_period_ms / 1000);
+    const FlowBudget budget = flowBudget(config.team);
+    limiter->period_ms = budget.period_ms;
+    limiter->max_bytes_per_period = budget.bytes_per_period;
     qos.flow_controllers().push_back(limiter);
   }
   return qos;

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cstdint>
 #include <string>
 
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
@@ -8,6 +9,16 @@
 #include "common/dds/topics.h"
 
 namespace murmur::dds {
+
+/// A flow controller's budget: bytes_per_period every period_ms (0 bytes = unlimited).
+struct FlowBudget {
+  std::uint64_t period_ms;
+  std::int32_t bytes_per_period;
+};
+
+/// The TEAM flow controller's budget for a bandwidth cap: the period is the configured one,
+/// stretched so that a whole number of datagrams fits in it (the average rate stays the cap).
+FlowBudget flowBudget(const TeamTransportConfig& team);
 
 /// Participant QoS for a domain: transports, discovery peers, lease and (TEAM) the flow
 /// controller. A profile named "murmur.sim.participant" / "murmur.team.participant" in the

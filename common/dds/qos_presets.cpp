@@ -81,6 +81,9 @@ fdds::DataWriterQos writerQos(Topic topic, const DdsConfig& config) {
   const Preset p = presetOf(topic);
   fdds::DataWriterQos qos = fdds::DATAWRITER_QOS_DEFAULT;
   applyCommon(qos, p);
+  // TEAM traffic models a radio: it must cross the transport (and its flow controller),
+  // never a shared-memory shortcut between processes on the same host.
+  if (domainOf(topic) == Domain::kTeam) qos.data_sharing().off();
   if (p.reliable) {
     const auto hb_ms = static_cast<std::uint32_t>(config.team.heartbeat_period_ms);
     qos.reliable_writer_qos().times.heartbeatPeriod = eprosima::fastrtps::Duration_t(static_cast<int32_t>(hb_ms / 1000), (hb_ms % 1000) * 1000000U);
@@ -97,6 +100,7 @@ fdds::DataReaderQos readerQos(Topic topic, const DdsConfig& /*config*/) {
   const Preset p = presetOf(topic);
   fdds::DataReaderQos qos = fdds::DATAREADER_QOS_DEFAULT;
   applyCommon(qos, p);
+  if (domainOf(topic) == Domain::kTeam) qos.data_sharing().off();
   return qos;
 }
 
