@@ -1,0 +1,10 @@
+find_package(nlohmann_json 3 REQUIRED)
+murmur_add_test(test_launch
+  SOURCES test_launch.cpp launch_runner.cpp
+  LINK murmur::test_support nlohmann_json::nlohmann_json
+  LABELS integration
+  TIMEOUT 240)
+# The launcher runs the built executables: build them before the test.
+if(MURMUR_BUILD_TESTS)
+  add_dependencies(test_launch murmur_launch world_sim robot_agent monitor)
+endif()

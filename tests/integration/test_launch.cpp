@@ -1,0 +1,107 @@
+#include <gtest/gtest.h>
+
+#include <signal.h>
+
+#include <chrono>
+#include <filesystem>
+#include <thread>
+
+#include "tests/integration/launch_runner.h"
+#include "tests/support/test_domain.h"
+
+namespace murmur::testing {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::vector<std::string> baseArgs(const std::string& run_dir, const TestDomains& domains) {
+  return {"--scenario", MURMUR_SOURCE_DIR "/deploy/scenarios/default.yaml",
+          "--run-dir", run_dir,
+          "--domain-base", std::to_string(domains.sim()),
+          "--set", "team.robots=2",
+          "--set", "duration_s=5.0",
+          "--set", "clock.tick_period_s=0.1"};
+}
+
+const nlohmann::json* robotRecord(const nlohmann::json& world, int robot) {
+  for (const auto& r : world["robots"])
+    if (r["robot"] == robot) return &r;
+  return nullptr;
+}
+
+TEST(Launch, TwoRobotsRunFiftyLockstepTicks) {
+  TestDomains domains;
+  const std::string run_dir = freshDir("lockstep");
+  std::vector<std::string> args = baseArgs(run_dir, domains);
+  args.insert(args.end(), {"--set", "clock.max_real_time_factor=0"});
+  LaunchRunner launcher(args, run_dir + ".out");
+  ASSERT_EQ(launcher.wait(120.0), 0) << "see " << run_dir << ".out";
+
+  const nlohmann::json summary = readJson(run_dir + "/summary.json");
+  ASSERT_FALSE(summary.empty()) << "no summary.json in " << run_dir;
+  EXPECT_TRUE(fs::exists(run_dir + "/scenario.yaml"));
+  for (const char* log : {"world_sim", "robot_1", "robot_2", "monitor"})
+    EXPECT_TRUE(fs::exists(run_dir + "/logs/" + log + ".log")) << log;
+  EXPECT_TRUE(fs::exists(run_dir + "/traffic.csv"));
+
+  const nlohmann::json& world = summary["world_sim"];
+  EXPECT_EQ(world["outcome"], "completed");
+  EXPECT_EQ(world["ticks_done"], 50);
+  for (int robot : {1, 2}) {
+    const nlohmann::json* r = robotRecord(world, robot);
+    ASSERT_NE(r, nullptr) << "robot " << robot << " never joined";
+    EXPECT_EQ((*r)["acked_ticks"], 50) << "robot " << robot;
+    EXPECT_EQ((*r)["last_acked_tick"], 50) << "robot " << robot;
+    EXPECT_EQ((*r)["out_of_order_acks"], 0) << "robot " << robot;
+    EXPECT_EQ((*r)["joined_tick"], 1) << "robot " << robot;
+    const nlohmann::json& telemetry = summary["monitor"]["robots"][std::to_string(robot)]["topics"]["telemetry"];
+    // One telemetry sample per simulated second plus the final one; best effort on
+    // loopback may drop one.
+    EXPECT_GE(telemetry["samples"].get<int>(), 4) << "robot " << robot;
+    EXPECT_GT(telemetry["payload_bytes"].get<int>(), 0);
+  }
+}
+
+TEST(Launch, AKilledRobotIsDeclaredDeadAndTheOtherFinishes) {
+  TestDomains domains;
+  const std::string run_dir = freshDir("kill");
+  std::vector<std::string> args = baseArgs(run_dir, domains);
+  // Paced at real time so that the kill lands mid-run; a short ack timeout.
+  args.insert(args.end(), {"--set", "clock.max_real_time_factor=1.0", "--set", "clock.ack_timeout_s=1.0"});
+  LaunchRunner launcher(args, run_dir + ".out");
+
+  // Wait for the run to start, then kill robot 2 with SIGKILL.
+  nlohmann::json pids;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while ((pids = readJson(run_dir + "/processes.json")).empty() && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  ASSERT_TRUE(pids.contains("robot_2")) << "the launcher never started the robots";
+  std::this_thread::sleep_for(std::chrono::milliseconds(2000));
+  ASSERT_EQ(kill(pids["robot_2"].get<int>(), SIGKILL), 0);
+
+  const int status = launcher.wait(120.0);
+  EXPECT_EQ(status, 2) << "the launcher's exit status must report the dead robot; see " << run_dir << ".out";
+  const nlohmann::json summary = readJson(run_dir + "/summary.json");
+  ASSERT_FALSE(summary.empty());
+  ASSERT_EQ(summary["deaths"].size(), 1U);
+  EXPECT_EQ(summary["deaths"][0]["process"], "robot_2");
+  EXPECT_EQ(summary["deaths"][0]["signal"], SIGKILL);
+
+  const nlohmann::json& world = summary["world_sim"];
+  EXPECT_EQ(world["outcome"], "completed");
+  EXPECT_EQ(world["ticks_done"], 50);
+  const nlohmann::json* dead = robotRecord(world, 2);
+  ASSERT_NE(dead, nullptr);
+  EXPECT_EQ((*dead)["state"], "dead");
+  ASSERT_FALSE((*dead)["dead_at_tick"].is_null());
+  // Declared dead at the first tick it failed to ack, i.e. within one timeout.
+  EXPECT_EQ((*dead)["dead_at_tick"].get<int>(), (*dead)["last_acked_tick"].get<int>() + 1);
+  EXPECT_LT((*dead)["last_acked_tick"].get<int>(), 50);
+  const nlohmann::json* alive = robotRecord(world, 1);
+  ASSERT_NE(alive, nullptr);
+  EXPECT_EQ((*alive)["acked_ticks"], 50);
+  EXPECT_EQ((*alive)["state"], "live");
+}
+
+}  // namespace
+}  // namespace murmur::testing

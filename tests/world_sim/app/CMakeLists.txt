@@ -1,0 +1,1 @@
+murmur_add_test(test_lockstep_coordinator SOURCES test_lockstep_coordinator.cpp LINK murmur::world_sim_core)
