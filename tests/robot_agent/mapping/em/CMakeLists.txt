@@ -1,0 +1,3 @@
+murmur_add_test(test_gmm_fitter
+  SOURCES test_gmm_fitter.cpp test_gmm_fitter_degenerate.cpp
+  LINK murmur::mapping_em murmur::mapping_frame)
