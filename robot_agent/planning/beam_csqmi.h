@@ -14,7 +14,7 @@ class BeamCsqmi {
  public:
   struct Config {
     double range_noise_sigma_m = 0.05;  ///< standard deviation of the range reading
-    double kernel_cutoff_sigmas = 5.0;  ///< pairs of events farther apart than this x sqrt(2) sigma are ignored
+    double kernel_cutoff_sigmas = 4.0;  ///< pairs of events farther apart than this x sqrt(2) sigma are ignored
 
     template <class V>
     void visitFields(V& v) {

@@ -23,7 +23,7 @@ class CameraModel {
     int height_px = 240;
     double horizontal_fov_rad = 1.5707963267948966;  ///< square pixels: vertical fov follows
     double max_range_m = 5.0;
-    int beam_stride_px = 16;  ///< one beam every stride pixels in u and v (centred)
+    int beam_stride_px = 32;  ///< one beam every stride pixels in u and v (centred): 10 x 8 beams
 
     template <class V>
     void visitFields(V& v) {

@@ -1,11 +1,11 @@
 #include "robot_agent/planning/distance_field.h"
 
 #include <algorithm>
+#include <array>
+#include <bit>
 #include <cassert>
 #include <cmath>
-#include <functional>
 #include <limits>
-#include <queue>
 #include <utility>
 
 namespace murmur::planning {
@@ -27,6 +27,48 @@ double l1Update(double a0, double a1, double a2, double h) {
   return d;
 }
 
+// Monotone priority queue (radix heap) on the bit patterns of non-negative floats, which order
+// like the floats. Fast marching only pushes values above the last one popped (an update is at
+// least h / 3 above its smallest accepted neighbour), so this is exact; it avoids the cache
+// misses of a binary heap with stale entries.
+class RadixHeap {
+ public:
+  bool empty() const { return size_ == 0; }
+  void push(float value, std::uint32_t cell) {
+    const std::uint32_t key = std::max(std::bit_cast<std::uint32_t>(value), last_);
+    buckets_[bucketOf(key)].push_back({key, cell});
+    ++size_;
+  }
+  /// Removes an entry of smallest key; returns its cell.
+  std::uint32_t pop() {
+    if (buckets_[0].empty()) {
+      std::size_t b = 1;
+      while (buckets_[b].empty()) ++b;
+      std::uint32_t lowest = buckets_[b].front().key;
+      for (const Item& it : buckets_[b]) lowest = std::min(lowest, it.key);
+      last_ = lowest;
+      for (const Item& it : buckets_[b]) buckets_[bucketOf(it.key)].push_back(it);
+      buckets_[b].clear();
+    }
+    const Item it = buckets_[0].back();
+    buckets_[0].pop_back();
+    --size_;
+    return it.cell;
+  }
+
+ private:
+  struct Item {
+    std::uint32_t key;
+    std::uint32_t cell;
+  };
+  std::size_t bucketOf(std::uint32_t key) const {
+    return key == last_ ? 0 : static_cast<std::size_t>(32 - std::countl_zero(key ^ last_));
+  }
+  std::array<std::vector<Item>, 33> buckets_;
+  std::uint32_t last_ = 0;
+  std::size_t size_ = 0;
+};
+
 }  // namespace
 
 void DistanceField::Config::validate(config::Issues& issues) const {
@@ -42,55 +84,52 @@ std::int64_t DistanceField::solve(const GridSnapshot& geometry, const std::vecto
   const std::size_t n = traversable.size();
   values_.assign(n, kInf);
   accepted_.assign(n, 0);
-  using Entry = std::pair<float, std::int32_t>;
-  assert(n < static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max()));
-  std::vector<Entry> storage;
-  storage.reserve(n / 8 + seeds.size());
-  std::priority_queue<Entry, std::vector<Entry>, std::greater<>> heap(std::greater<>{}, std::move(storage));
+  assert(n < (std::size_t{1} << 32));
+  RadixHeap heap;
   for (const Seed& s : seeds) {
     const auto i = static_cast<std::size_t>(s.index);
+    assert(s.distance_m >= 0.0);
     if (!traversable[i]) continue;
     const auto v = static_cast<float>(s.distance_m);
     if (v < values_[i]) {
       values_[i] = v;
-      heap.emplace(v, static_cast<std::int32_t>(i));
+      heap.push(v, static_cast<std::uint32_t>(s.index));
     }
   }
-  const int nx = geometry.dims.x(), ny = geometry.dims.y(), nz = geometry.dims.z();
-  const std::int64_t sx = 1, sy = nx, sz = std::int64_t{nx} * ny;
+  const Eigen::Vector3i dims = geometry.dims;
+  const std::int64_t stride[3] = {1, dims.x(), std::int64_t{dims.x()} * dims.y()};
   const double h = geometry.resolution_m;
-  // Smaller accepted neighbour value along an axis (+inf if none).
-  auto axisMin = [&](std::int64_t idx, int coord, int dim, std::int64_t stride) {
+  // Smaller accepted neighbour value of cell `idx` (coordinates c) along `axis`, +inf if none.
+  auto axisMin = [&](std::int64_t idx, const Eigen::Vector3i& c, int axis) {
     float a = kInf;
-    if (coord > 0 && accepted_[static_cast<std::size_t>(idx - stride)]) a = values_[static_cast<std::size_t>(idx - stride)];
-    if (coord + 1 < dim && accepted_[static_cast<std::size_t>(idx + stride)])
-      a = std::min(a, values_[static_cast<std::size_t>(idx + stride)]);
+    const std::int64_t st = stride[axis];
+    if (c[axis] > 0 && accepted_[static_cast<std::size_t>(idx - st)]) a = values_[static_cast<std::size_t>(idx - st)];
+    if (c[axis] + 1 < dims[axis] && accepted_[static_cast<std::size_t>(idx + st)])
+      a = std::min(a, values_[static_cast<std::size_t>(idx + st)]);
     return static_cast<double>(a);
   };
   std::int64_t accepted = 0;
   while (!heap.empty()) {
-    const auto [value, cell] = heap.top();
-    heap.pop();
+    const auto cell = static_cast<std::int64_t>(heap.pop());
     const auto ci = static_cast<std::size_t>(cell);
-    if (accepted_[ci] || value > values_[ci]) continue;  // stale entry
+    if (accepted_[ci]) continue;  // stale entry: the cell was pushed again with a lower value
     accepted_[ci] = 1;
     ++accepted;
-    const int i = static_cast<int>(cell % nx);
-    const int j = static_cast<int>((cell / nx) % ny);
-    const int k = static_cast<int>(cell / sz);
-    const std::int64_t nbr[6] = {cell - sx, cell + sx, cell - sy, cell + sy, cell - sz, cell + sz};
-    const bool inside[6] = {i > 0, i + 1 < nx, j > 0, j + 1 < ny, k > 0, k + 1 < nz};
-    for (int q = 0; q < 6; ++q) {
-      if (!inside[q]) continue;
-      const std::int64_t nb = nbr[q];
-      const auto nbi = static_cast<std::size_t>(nb);
-      if (accepted_[nbi] || !traversable[nbi]) continue;
-      const int ni = static_cast<int>(nb % nx), nj = static_cast<int>((nb / nx) % ny), nk = static_cast<int>(nb / sz);
-      const double d = l1Update(axisMin(nb, ni, nx, sx), axisMin(nb, nj, ny, sy), axisMin(nb, nk, nz, sz), h);
-      const auto df = static_cast<float>(d);
-      if (df < values_[nbi]) {
-        values_[nbi] = df;
-        heap.emplace(df, static_cast<std::int32_t>(nb));
+    const Eigen::Vector3i c = geometry.unlinear(cell);
+    for (int axis = 0; axis < 3; ++axis) {
+      for (int dir = -1; dir <= 1; dir += 2) {
+        Eigen::Vector3i nc = c;
+        nc[axis] += dir;
+        if (nc[axis] < 0 || nc[axis] >= dims[axis]) continue;
+        const std::int64_t nb = cell + dir * stride[axis];
+        const auto nbi = static_cast<std::size_t>(nb);
+        if (accepted_[nbi] || !traversable[nbi]) continue;
+        const double d = l1Update(axisMin(nb, nc, 0), axisMin(nb, nc, 1), axisMin(nb, nc, 2), h);
+        const auto df = static_cast<float>(d);
+        if (df < values_[nbi]) {
+          values_[nbi] = df;
+          heap.push(df, static_cast<std::uint32_t>(nb));
+        }
       }
     }
   }

@@ -10,7 +10,7 @@ namespace murmur::planning {
 namespace {
 
 constexpr double kBruteForceTol = 1e-9;  // closed form vs enumeration + quadrature, nats
-constexpr double kTruncationTol = 1e-4;  // default kernel cutoff (5 sigma-sqrt2) vs untruncated, relative
+constexpr double kTruncationTol = 1e-3;  // default kernel cutoff (4 sqrt(2) sigma) vs untruncated, relative
 constexpr double kSigma = 0.05;
 
 // Brute force: enumerate all 2^n maps m with p(m) = prod p(m_i); the reading given m is

@@ -123,6 +123,7 @@ TEST(InformationReward, SequencesAreIndependentOfEachOther) {
 
 TEST(CameraModel, BeamsAreUnitAndSpanTheFieldOfView) {
   CameraModel::Config c;
+  c.beam_stride_px = 16;
   const CameraModel cam(c);
   EXPECT_EQ(cam.beamCount(), 20 * 15);
   double max_yaw = 0.0;
