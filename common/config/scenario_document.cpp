@@ -85,13 +85,21 @@ void ScenarioDocument::applyOverride(const std::string& assignment) {
   chain.back()[keys.back()] = value;
 }
 
+void ScenarioDocument::reportUnknownSections(Issues& issues) const {
+  std::string known;
+  for (const std::string& s : knownSections()) known += (known.empty() ? "" : ", ") + s;
+  for (const auto& entry : root_) {
+    const std::string key = entry.first.as<std::string>();
+    if (!knownSections().count(key)) issues.add(key, "unknown section (known sections: " + known + ")");
+  }
+}
+
 YAML::Node ScenarioDocument::ownSections(const std::set<std::string>& own_keys) const {
+  // Sections owned by another process are theirs to check; unknown ones were reported.
   YAML::Node own(YAML::NodeType::Map);
   for (const auto& entry : root_) {
     const std::string key = entry.first.as<std::string>();
-    // Sections owned by another process are theirs to check; anything unknown stays in
-    // so the reader reports it.
-    if (own_keys.count(key) || !knownSections().count(key)) own[key] = entry.second;
+    if (own_keys.count(key)) own[key] = entry.second;
   }
   return own;
 }

@@ -38,6 +38,7 @@ class ScenarioDocument {
   template <class T>
   void read(T& config) const {
     Issues issues;
+    reportUnknownSections(issues);
     const YAML::Node own = ownSections(fieldKeys(config));
     YamlReader::read(own, config, issues, "");
     if (!issues.empty()) throw ConfigError(dedupe(issues.all()));
@@ -60,6 +61,7 @@ class ScenarioDocument {
   ScenarioDocument(YAML::Node root, std::string source) : root_(std::move(root)), source_(std::move(source)) {}
 
   void applyOverride(const std::string& assignment);
+  void reportUnknownSections(Issues& issues) const;
   YAML::Node ownSections(const std::set<std::string>& own_keys) const;
   static std::vector<Issues::Issue> dedupe(const std::vector<Issues::Issue>& issues);
 

@@ -65,7 +65,7 @@ void MonitorApp::run() {
   }
   const double now = wallNow();
   poll(now);
-  report(now);
+  if (now - last_report > 0.2 * config_.monitor.print_period_s) report(now);
   if (!run_dir_.empty()) writeCsv();
 }
 

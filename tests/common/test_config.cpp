@@ -39,7 +39,8 @@ TEST(Config, UnknownKeyNamesItsFullPath) {
 
 TEST(Config, UnknownTopLevelSectionIsRejected) {
   const std::string error = errorOf("wrold: {}\n");
-  EXPECT_NE(error.find("wrold: unknown key"), std::string::npos) << error;
+  EXPECT_NE(error.find("wrold: unknown section (known sections: "), std::string::npos) << error;
+  EXPECT_NE(error.find("world"), std::string::npos) << "suggests the real sections: " << error;
 }
 
 TEST(Config, SectionsOwnedByOtherProcessesAreLeftToThem) {

@@ -1,0 +1,90 @@
+#!/usr/bin/env bash
+# murmur's one entry point: set-up (Debian packages), build, run, test.
+#   bash deploy/murmur.sh setup    install missing Debian packages (as root), nothing else
+#   bash deploy/murmur.sh build    setup + configure + build (Release) into build/
+#   bash deploy/murmur.sh run      build + the default scenario with the live monitor
+#   bash deploy/murmur.sh test     build + the whole test suite through ctest
+# Extra arguments after `run` go to murmur_launch (e.g. --set team.robots=5).
+set -euo pipefail
+
+ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+BUILD_DIR="${MURMUR_BUILD_DIR:-$ROOT/build}"
+JOBS="${MURMUR_JOBS:-$(nproc)}"
+
+# Every Debian package murmur needs to build, test and run.
+PACKAGES=(
+  build-essential cmake ninja-build pkg-config git
+  libfastrtps-dev libfastcdr-dev fastddsgen
+  libeigen3-dev libspdlog-dev libfmt-dev libgtest-dev libgmock-dev libbenchmark-dev
+  libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libtinyxml2-dev libtbb-dev
+  libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev libopencv-ml-dev
+  libembree-dev libassimp-dev liboctomap-dev libcpp-httplib-dev
+  iproute2 nftables openssl python3 python3-matplotlib
+)
+
+log() { printf '[murmur] %s\n' "$*"; }
+
+setup() {
+  local missing=()
+  for pkg in "${PACKAGES[@]}"; do
+    if ! dpkg-query -W -f='${Status}' "$pkg" 2>/dev/null | grep -q "install ok installed"; then
+      missing+=("$pkg")
+    fi
+  done
+  if [ ${#missing[@]} -eq 0 ]; then
+    return 0
+  fi
+  if [ "$(id -u)" -ne 0 ]; then
+    log "missing Debian packages: ${missing[*]}"
+    log "run this script as root (or install them with apt-get) and try again"
+    exit 1
+  fi
+  log "installing ${#missing[@]} Debian packages: ${missing[*]}"
+  export DEBIAN_FRONTEND=noninteractive
+  apt-get update -qq
+  apt-get install -y -qq --no-install-recommends "${missing[@]}" > /tmp/murmur-apt.log 2>&1 || {
+    tail -30 /tmp/murmur-apt.log
+    log "apt-get install failed (full log: /tmp/murmur-apt.log)"
+    exit 1
+  }
+}
+
+build() {
+  setup
+  if [ ! -f "$BUILD_DIR/build.ninja" ]; then
+    log "configuring (Release) in $BUILD_DIR"
+    cmake -S "$ROOT" -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=Release > "$BUILD_DIR.configure.log" 2>&1 || {
+      cat "$BUILD_DIR.configure.log"
+      exit 1
+    }
+  fi
+  log "building with $JOBS jobs"
+  local start=$SECONDS
+  if ! cmake --build "$BUILD_DIR" -j "$JOBS" > "$BUILD_DIR.build.log" 2>&1; then
+    grep -E "error|Error|FAILED" -A5 "$BUILD_DIR.build.log" | head -80
+    log "build failed (full log: $BUILD_DIR.build.log)"
+    exit 1
+  fi
+  log "build done in $((SECONDS - start)) s"
+}
+
+cmd="${1:-run}"
+shift || true
+case "$cmd" in
+  setup) setup ;;
+  build) build ;;
+  run)
+    build
+    cd "$ROOT"
+    exec "$BUILD_DIR/bin/murmur_launch" --scenario "$ROOT/deploy/scenarios/default.yaml" --runs-dir "$ROOT/runs" "$@"
+    ;;
+  test)
+    build
+    log "running the test suite"
+    exec ctest --test-dir "$BUILD_DIR" --output-on-failure -j "$JOBS" --timeout 900 "$@"
+    ;;
+  *)
+    echo "usage: bash deploy/murmur.sh {setup|build|run|test} [args]" >&2
+    exit 2
+    ;;
+esac
