@@ -12,7 +12,7 @@ namespace {
 
 int toFixed(float log_odds) { return static_cast<int>(std::lround(log_odds * OccupancyGrid::kLogOddsScale)); }
 
-int floorMod(int a, int n) {
+int floorMod(int a, int n) {  // Euclidean: result in [0, n)
   const int r = a % n;
   return r < 0 ? r + n : r;
 }
@@ -23,77 +23,32 @@ float binaryEntropyBits(double log_odds) {
   return static_cast<float>(-(p * std::log2(p) + (1.0 - p) * std::log2(1.0 - p)));
 }
 
-// Walks a beam through the circular buffer keeping the storage index incrementally: a step
-// on an axis moves one stride and wraps at the buffer edge (no modulo per cell).
-struct StorageWalker {
-  Eigen::Vector3i size;
-  Eigen::Vector3i stride;
-  Eigen::Vector3i pos;
-  long long index = 0;
+// Applies a beam's log-odds to the cells it crosses, with clamping.
+struct Update {
+  std::int16_t* cells;
+  int miss;
+  int end_delta;
+  int lo;
+  int hi;
 
-  void start(const Eigen::Vector3i& cell) {
-    index = 0;
-    for (int i = 0; i < 3; ++i) {
-      pos[i] = floorMod(cell[i], size[i]);
-      index += static_cast<long long>(pos[i]) * stride[i];
-    }
-  }
-  void step(int axis, int dir) {
-    int& p = pos[axis];
-    p += dir;
-    index += dir * stride[axis];
-    if (p == size[axis]) {
-      p = 0;
-      index -= static_cast<long long>(size[axis]) * stride[axis];
-    } else if (p < 0) {
-      p = size[axis] - 1;
-      index += static_cast<long long>(size[axis]) * stride[axis];
-    }
-  }
-};
-
-struct UpdateWalker : StorageWalker {
-  std::int16_t* cells = nullptr;
-  int miss = 0;
-  int end_delta = 0;
-  int lo = 0;
-  int hi = 0;
-
-  void visit(bool at_end) {
+  void operator()(int /*x*/, int /*y*/, int /*z*/, std::size_t index, bool at_end) const {
     std::int16_t& c = cells[index];
     const int v = c + (at_end ? end_delta : miss);
     c = static_cast<std::int16_t>(v < lo ? lo : (v > hi ? hi : v));
   }
 };
 
-// Same walk, but cells outside `keep` (global cells) are stepped over without update.
-struct RestrictedUpdateWalker : UpdateWalker {
-  Eigen::Vector3i cell;
-  CellBox keep;
-
-  void start(const Eigen::Vector3i& c) {
-    UpdateWalker::start(c);
-    cell = c;
-  }
-  void step(int axis, int dir) {
-    UpdateWalker::step(axis, dir);
-    cell[axis] += dir;
-  }
-  void visit(bool at_end) {
-    if (keep.contains(cell)) UpdateWalker::visit(at_end);
-  }
-};
-
-struct EntropyWalker : StorageWalker {
-  const std::int16_t* cells = nullptr;
-  const OccupancyGrid* grid = nullptr;
-  int miss = 0;
-  int end_delta = 0;
-  int lo = 0;
-  int hi = 0;
+// Sums the entropy reduction the beam would cause, without writing.
+struct EntropyReduction {
+  const std::int16_t* cells;
+  const OccupancyGrid* grid;
+  int miss;
+  int end_delta;
+  int lo;
+  int hi;
   BeamEntropyChange change;
 
-  void visit(bool at_end) {
+  void operator()(int /*x*/, int /*y*/, int /*z*/, std::size_t index, bool at_end) {
     const int before = cells[index];
     const int sum = before + (at_end ? end_delta : miss);
     const int after = sum < lo ? lo : (sum > hi ? hi : sum);
@@ -213,29 +168,20 @@ void OccupancyGrid::integrateBeam(const Eigen::Vector3f& origin_W, const Eigen::
   if (keep.empty()) return;
   // Walk the beam clipped to the whole box and skip cells outside `keep`: the cells of a beam
   // then do not depend on which part of the box is being filled (Fig. 3, no double counting).
-  RestrictedUpdateWalker w;
-  w.size = size_;
-  w.stride = Eigen::Vector3i(1, size_.x(), size_.x() * size_.y());
-  w.cells = cells_.data();
-  w.miss = miss_q_;
-  w.end_delta = in_range ? hit_q_ : miss_q_;
-  w.lo = min_q_;
-  w.hi = max_q_;
-  w.keep = keep;
-  traverseSegment(origin_W, end_W, config_.resolution_m, box_, w);
+  const Update update{cells_.data(), miss_q_, in_range ? hit_q_ : miss_q_, min_q_, max_q_};
+  traverseSegment(origin_W, end_W, config_.resolution_m, box_, size_,
+                  [&](int x, int y, int z, std::size_t index, bool at_end) {
+                    if (x >= keep.min.x() && x < keep.max.x() && y >= keep.min.y() && y < keep.max.y() &&
+                        z >= keep.min.z() && z < keep.max.z()) {
+                      update(x, y, z, index, at_end);
+                    }
+                  });
 }
 
 void OccupancyGrid::integrateClipped(const Eigen::Vector3f& origin_W, const Eigen::Vector3f& end_W, bool in_range,
                                      const CellBox& clip) {
-  UpdateWalker w;
-  w.size = size_;
-  w.stride = Eigen::Vector3i(1, size_.x(), size_.x() * size_.y());
-  w.cells = cells_.data();
-  w.miss = miss_q_;
-  w.end_delta = in_range ? hit_q_ : miss_q_;
-  w.lo = min_q_;
-  w.hi = max_q_;
-  traverseSegment(origin_W, end_W, config_.resolution_m, clip, w);
+  const Update update{cells_.data(), miss_q_, in_range ? hit_q_ : miss_q_, min_q_, max_q_};
+  traverseSegment(origin_W, end_W, config_.resolution_m, clip, size_, update);
 }
 
 void OccupancyGrid::integrate(const BeamBatch& beams) {
@@ -247,17 +193,9 @@ void OccupancyGrid::integrate(const BeamBatch& beams) {
 
 BeamEntropyChange OccupancyGrid::beamEntropyChange(const Eigen::Vector3f& origin_W, const Eigen::Vector3f& end_W,
                                                    bool in_range) const {
-  EntropyWalker w;
-  w.size = size_;
-  w.stride = Eigen::Vector3i(1, size_.x(), size_.x() * size_.y());
-  w.cells = cells_.data();
-  w.grid = this;
-  w.miss = miss_q_;
-  w.end_delta = in_range ? hit_q_ : miss_q_;
-  w.lo = min_q_;
-  w.hi = max_q_;
-  traverseSegment(origin_W, end_W, config_.resolution_m, box_, w);
-  return w.change;
+  EntropyReduction e{cells_.data(), this, miss_q_, in_range ? hit_q_ : miss_q_, min_q_, max_q_, {}};
+  traverseSegment(origin_W, end_W, config_.resolution_m, box_, size_, e);
+  return e.change;
 }
 
 std::int16_t OccupancyGrid::rawLogOdds(const Eigen::Vector3i& cell) const {

@@ -1,6 +1,8 @@
 #pragma once
 
+#include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <limits>
 
 #include <Eigen/Core>
@@ -10,22 +12,22 @@
 namespace murmur::mapping {
 
 /// Exact voxel traversal (Amanatides & Woo 1987) of the segment a_W -> b_W clipped to `box`,
-/// at `resolution_m`. Calls walker.start(first_cell) once, then walker.visit(false) and
-/// walker.step(axis, dir) alternately for every cell boundary crossed, and finally
-/// walker.visit(ends_here) for the last cell, where ends_here is true iff b_W lies inside
-/// the box (the last cell is then the cell holding b_W). Returns false (no call) when the
-/// segment misses the box.
+/// at `resolution_m`. Calls visit(x, y, z, storage_index, ends_here) once per cell crossed, in
+/// order, where (x, y, z) is the global cell, storage_index its index in a circular buffer of
+/// dimensions `buffer_size` (x fastest; index of g = sum_i (g_i mod size_i) * stride_i), and
+/// ends_here is true only for the last cell and only if b_W lies inside the box (the last cell
+/// is then the cell holding b_W). Returns false (no call) when the segment misses the box.
 ///
 /// The number of steps per axis is fixed in advance from the first and last cells, so the
 /// walk always ends exactly in the last cell whatever the rounding. Crossing times are
-/// recomputed from the boundary index and a_W (never accumulated), so the cell sequence is a
-/// function of the segment alone and a walk clipped to a sub-box visits the same cells as the
-/// unclipped walk inside it, except in measure-zero cases: a segment through a cell edge or
-/// corner (simultaneous crossings, broken by the fixed axis order x < y < z) and an entry
-/// point within rounding of such an edge on the clip face.
-template <class Walker>
+/// recomputed from the boundary index (never accumulated), so the cell sequence is a function
+/// of the segment alone and a walk clipped to a sub-box visits the same cells as the unclipped
+/// walk inside it, except in measure-zero cases: a segment through a cell edge or corner
+/// (simultaneous crossings, broken by the fixed axis order x < y < z) and an entry point within
+/// rounding of such an edge on the clip face.
+template <class Visit>
 inline bool traverseSegment(const Eigen::Vector3f& a_W, const Eigen::Vector3f& b_W, float resolution_m,
-                            const CellBox& box, Walker& walker) {
+                            const CellBox& box, const Eigen::Vector3i& buffer_size, Visit&& visit) {
   if (box.empty()) return false;
   const Eigen::Vector3f d = b_W - a_W;
   float t0 = 0.0F;
@@ -59,35 +61,90 @@ inline bool traverseSegment(const Eigen::Vector3f& a_W, const Eigen::Vector3f& b
   const bool ends_here = (t1 == 1.0F) && box.contains(last);
   last = last.cwiseMax(box.min).cwiseMin(hi_cell);
 
-  int remaining[3];
-  int dir[3];
-  float t_max[3];
-  float inv_d[3];
-  int boundary[3];
+  // Per axis: steps left, direction, next boundary index (as float: exact integers), and the
+  // crossing time t = boundary * k - c with k = res / d, c = a / d.
   constexpr float kInf = std::numeric_limits<float>::infinity();
+  int rem[3];
+  int dir[3];
+  float bnd[3];
+  float k[3];
+  float c[3];
+  float t[3];
   for (int i = 0; i < 3; ++i) {
     const int diff = last[i] - first[i];
-    remaining[i] = diff >= 0 ? diff : -diff;
+    rem[i] = diff >= 0 ? diff : -diff;
     dir[i] = diff >= 0 ? 1 : -1;
-    inv_d[i] = d[i] != 0.0F ? 1.0F / d[i] : 0.0F;
-    boundary[i] = first[i] + (dir[i] > 0 ? 1 : 0);
-    t_max[i] = remaining[i] > 0 ? (static_cast<float>(boundary[i]) * resolution_m - a_W[i]) * inv_d[i] : kInf;
+    const float inv_d = d[i] != 0.0F ? 1.0F / d[i] : 0.0F;
+    k[i] = resolution_m * inv_d;
+    c[i] = a_W[i] * inv_d;
+    bnd[i] = static_cast<float>(first[i] + (dir[i] > 0 ? 1 : 0));
+    t[i] = rem[i] > 0 ? bnd[i] * k[i] - c[i] : kInf;
   }
-  walker.start(first);
-  int steps = remaining[0] + remaining[1] + remaining[2];
+  // Storage position per axis, with the position where it wraps and the index jump there.
+  const std::ptrdiff_t stride[3] = {1, buffer_size.x(), static_cast<std::ptrdiff_t>(buffer_size.x()) * buffer_size.y()};
+  int pos[3];
+  int wrap_at[3];
+  int wrap_to[3];
+  std::ptrdiff_t step_delta[3];
+  std::ptrdiff_t wrap_delta[3];
+  std::ptrdiff_t index = 0;
+  for (int i = 0; i < 3; ++i) {
+    const int n = buffer_size[i];
+    const int r = first[i] % n;
+    pos[i] = r < 0 ? r + n : r;
+    index += pos[i] * stride[i];
+    wrap_at[i] = dir[i] > 0 ? n : -1;
+    wrap_to[i] = dir[i] > 0 ? 0 : n - 1;
+    step_delta[i] = dir[i] * stride[i];
+    wrap_delta[i] = (dir[i] > 0 ? -n : n) * stride[i];
+  }
+  int cx = first.x(), cy = first.y(), cz = first.z();
+  int px = pos[0], py = pos[1], pz = pos[2];
+  float tx = t[0], ty = t[1], tz = t[2];
+  float bx = bnd[0], by = bnd[1], bz = bnd[2];
+  int rx = rem[0], ry = rem[1], rz = rem[2];
+  int steps = rx + ry + rz;
   while (steps-- > 0) {
-    walker.visit(false);
-    const int axis = t_max[0] <= t_max[1] ? (t_max[0] <= t_max[2] ? 0 : 2) : (t_max[1] <= t_max[2] ? 1 : 2);
-    walker.step(axis, dir[axis]);
-    if (--remaining[axis] == 0) {
-      t_max[axis] = kInf;
+    visit(cx, cy, cz, static_cast<std::size_t>(index), false);
+    // Ties go to the lower axis. An axis with no step left has t = inf.
+    if (tx <= ty && tx <= tz) {
+      cx += dir[0];
+      index += step_delta[0];
+      if ((px += dir[0]) == wrap_at[0]) {
+        px = wrap_to[0];
+        index += wrap_delta[0];
+      }
+      bx += static_cast<float>(dir[0]);
+      tx = --rx > 0 ? bx * k[0] - c[0] : kInf;
+    } else if (ty <= tz) {
+      cy += dir[1];
+      index += step_delta[1];
+      if ((py += dir[1]) == wrap_at[1]) {
+        py = wrap_to[1];
+        index += wrap_delta[1];
+      }
+      by += static_cast<float>(dir[1]);
+      ty = --ry > 0 ? by * k[1] - c[1] : kInf;
     } else {
-      boundary[axis] += dir[axis];
-      t_max[axis] = (static_cast<float>(boundary[axis]) * resolution_m - a_W[axis]) * inv_d[axis];
+      cz += dir[2];
+      index += step_delta[2];
+      if ((pz += dir[2]) == wrap_at[2]) {
+        pz = wrap_to[2];
+        index += wrap_delta[2];
+      }
+      bz += static_cast<float>(dir[2]);
+      tz = --rz > 0 ? bz * k[2] - c[2] : kInf;
     }
   }
-  walker.visit(ends_here);
+  visit(cx, cy, cz, static_cast<std::size_t>(index), ends_here);
   return true;
+}
+
+/// traverseSegment with the buffer dimensions of `box` itself (for callers that only need cells).
+template <class Visit>
+inline bool traverseSegment(const Eigen::Vector3f& a_W, const Eigen::Vector3f& b_W, float resolution_m,
+                            const CellBox& box, Visit&& visit) {
+  return traverseSegment(a_W, b_W, resolution_m, box, Eigen::Vector3i(box.max - box.min), visit);
 }
 
 }  // namespace murmur::mapping

@@ -14,7 +14,7 @@ namespace murmur::mapping {
 class NoveltyFilter {
  public:
   struct Config {
-    float threshold_bits = 0.3F;              ///< points whose beam reduces entropy less are dropped
+    float threshold_bits = 0.4F;              ///< points whose beam reduces entropy less are dropped (docs/mapping.md)
     float free_space_threshold_bits = 0.15F;  ///< a novel beam "carries free space" above this on its free cells
 
     template <class V>

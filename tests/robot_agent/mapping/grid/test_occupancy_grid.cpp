@@ -33,18 +33,16 @@ class CopyShiftGrid {
   void integrate(const Eigen::Vector3f& a, const Eigen::Vector3f& b, bool in_range, const CellBox& keep) {
     struct W {
       CopyShiftGrid* g;
-      Eigen::Vector3i cell;
       CellBox keep;
       int end_delta;
-      void start(const Eigen::Vector3i& c) { cell = c; }
-      void step(int axis, int dir) { cell[axis] += dir; }
-      void visit(bool at_end) {
+      void operator()(int x, int y, int z, std::size_t /*index*/, bool at_end) {
+        const Eigen::Vector3i cell(x, y, z);
         if (!keep.contains(cell)) return;
         std::int16_t& v = g->cells_[index(g->box_, cell)];
         const int s = v + (at_end ? end_delta : fixedPoint(g->c_.miss_log_odds));
         v = static_cast<std::int16_t>(std::clamp(s, fixedPoint(g->c_.min_log_odds), fixedPoint(g->c_.max_log_odds)));
       }
-    } w{this, {}, keep, in_range ? fixedPoint(c_.hit_log_odds) : fixedPoint(c_.miss_log_odds)};
+    } w{this, keep, in_range ? fixedPoint(c_.hit_log_odds) : fixedPoint(c_.miss_log_odds)};
     traverseSegment(a, b, c_.resolution_m, box_, w);
   }
   std::int16_t at(const Eigen::Vector3i& g) const { return cells_[index(box_, g)]; }

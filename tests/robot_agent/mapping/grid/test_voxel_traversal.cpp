@@ -12,15 +12,10 @@ namespace {
 
 struct CollectWalker {
   std::vector<Eigen::Vector3i> cells;
-  Eigen::Vector3i cell;
   bool ended = false;
-  int visits = 0;
-  void start(const Eigen::Vector3i& c) { cell = c; }
-  void step(int axis, int dir) { cell[axis] += dir; }
-  void visit(bool at_end) {
-    cells.push_back(cell);
+  void operator()(int x, int y, int z, std::size_t /*index*/, bool at_end) {
+    cells.emplace_back(x, y, z);
     ended = at_end;
-    ++visits;
   }
 };
 

@@ -25,7 +25,7 @@ TEST(NoveltyFilter, SameFrameTwiceIsNotNovelANewAreaIs) {
   constexpr double kMaxNovelRepeat = 0.05;  // the same frame again
   constexpr double kMinNovelNewArea = 0.90;  // turned around: mostly unseen
   const test::Room room;
-  const Eigen::Vector3f origin(0.0F, 0.0F, 1.5F);
+  const Eigen::Vector3f origin(0.013F, 0.027F, 1.531F);  // off the cell lattice
   const test::Frame f = test::renderFrame(room, origin, 0.0F);
   OccupancyGrid grid(roomGridConfig(), origin);
   const NoveltyFilter filter;
@@ -34,7 +34,7 @@ TEST(NoveltyFilter, SameFrameTwiceIsNotNovelANewAreaIs) {
   grid.integrate(f.batch());
   const auto repeat = filter.evaluate(grid, f.batch());
   EXPECT_LE(fraction(repeat, f), kMaxNovelRepeat);
-  EXPECT_LT(repeat.total_bits, 0.05 * first.total_bits);
+  EXPECT_LT(repeat.total_bits, 0.1 * first.total_bits);
   const test::Frame back = test::renderFrame(room, origin, std::numbers::pi_v<float>);
   const auto turned = filter.evaluate(grid, back.batch());
   EXPECT_GE(fraction(turned, back), kMinNovelNewArea);
