@@ -46,6 +46,7 @@ class CollisionChecker {
     double free_fraction = 1.0;                             ///< of the segment travelled before contact
   };
 
+  /// Copies the mesh and bins its triangles into a uniform grid (cells of about cell_size_m).
   CollisionChecker(scene::TriangleMesh mesh_W, const Config& config);
 
   /// True when the sphere of radius_m at p_W touches no triangle.
@@ -54,6 +55,7 @@ class CollisionChecker {
   double clearance(const Eigen::Vector3d& p_W, double search_m) const;
   /// Moves the sphere from a_W to b_W; stops at the last free sample on contact. a_W is assumed free.
   SweepResult sweep(const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W) const;
+  /// The configuration it was built with.
   const Config& config() const { return config_; }
 
  private:

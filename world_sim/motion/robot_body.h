@@ -39,9 +39,11 @@ class RobotBody {
   /// the command is dropped (it hovers until the next setTrajectory()).
   StepStatus step(double t_s);
 
+  /// True state after the last step().
   const State& state() const { return state_; }
   /// Body pose in W (x forward, y left, z up; yaw only, a kinematic flat-output model).
   Eigen::Isometry3d T_W_B() const;
+  /// False after a collision or clearTrajectory() until the next setTrajectory().
   bool hasTrajectory() const { return trajectory_.has_value(); }
 
  private:

@@ -96,25 +96,32 @@ struct DepthRenderer::Impl {
     RTCIntersectContext context;
     rtcInitIntersectContext(&context);
     context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-    const Eigen::Matrix3f R = T_W_C.linear().cast<float>();
+    // Direction with unit z in C, so the hit distance t is the depth z directly:
+    // d_W(u, v) = d00 + u * du + v * dv (R_W_C applied once per frame, not per pixel).
+    const Eigen::Matrix3d R = T_W_C.linear();
+    const Eigen::Vector3f du = (R.col(0) / cam.fx).cast<float>();
+    const Eigen::Vector3f dv = (R.col(1) / cam.fy).cast<float>();
+    const Eigen::Vector3f d00 = (R * cam.ray_C(0, 0)).cast<float>();
     const Eigen::Vector3f o = T_W_C.translation().cast<float>();
+    const float tfar = static_cast<float>(cam.max_range_m);
     const int v0 = tile_row * P::kTileH;
     alignas(64) typename P::RayHit rh;
     alignas(64) int valid[N];
+    for (int k = 0; k < N; ++k) {  // fields Embree only reads
+      rh.ray.org_x[k] = o.x(); rh.ray.org_y[k] = o.y(); rh.ray.org_z[k] = o.z();
+      rh.ray.tnear[k] = 0.0F;
+      rh.ray.time[k] = 0.0F;
+      rh.ray.mask[k] = 0xFFFFFFFFU;
+      rh.ray.id[k] = static_cast<unsigned>(k);
+      rh.ray.flags[k] = 0;
+    }
     for (int u0 = 0; u0 < cam.width; u0 += P::kTileW) {
       for (int k = 0; k < N; ++k) {
         const int u = u0 + k % P::kTileW, v = v0 + k / P::kTileW;
         valid[k] = (u < cam.width && v < cam.height) ? -1 : 0;
-        // Direction with unit z in C: the hit distance t is the depth z directly.
-        const Eigen::Vector3f d = R * cam.ray_C(u, v).cast<float>();
-        rh.ray.org_x[k] = o.x(); rh.ray.org_y[k] = o.y(); rh.ray.org_z[k] = o.z();
+        const Eigen::Vector3f d = d00 + static_cast<float>(u) * du + static_cast<float>(v) * dv;
         rh.ray.dir_x[k] = d.x(); rh.ray.dir_y[k] = d.y(); rh.ray.dir_z[k] = d.z();
-        rh.ray.tnear[k] = 0.0F;
-        rh.ray.tfar[k] = static_cast<float>(cam.max_range_m);
-        rh.ray.time[k] = 0.0F;
-        rh.ray.mask[k] = 0xFFFFFFFFU;
-        rh.ray.id[k] = static_cast<unsigned>(k);
-        rh.ray.flags[k] = 0;
+        rh.ray.tfar[k] = tfar;
         rh.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
         rh.hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
       }
@@ -168,11 +175,15 @@ void DepthRenderer::renderSingleRay(const CameraModel& camera, const Eigen::Isom
   assert(depth_mm.size() == camera.pixelCount());
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
-  const Eigen::Matrix3f R = T_W_C.linear().cast<float>();
+  // Same ray set-up as the packet path, so the comparison isolates the intersection calls.
+  const Eigen::Matrix3d R = T_W_C.linear();
+  const Eigen::Vector3f du = (R.col(0) / camera.fx).cast<float>();
+  const Eigen::Vector3f dv = (R.col(1) / camera.fy).cast<float>();
+  const Eigen::Vector3f d00 = (R * camera.ray_C(0, 0)).cast<float>();
   const Eigen::Vector3f o = T_W_C.translation().cast<float>();
   for (int v = 0; v < camera.height; ++v) {
     for (int u = 0; u < camera.width; ++u) {
-      const Eigen::Vector3f d = R * camera.ray_C(u, v).cast<float>();
+      const Eigen::Vector3f d = d00 + static_cast<float>(u) * du + static_cast<float>(v) * dv;
       RTCRayHit rh{};
       rh.ray.org_x = o.x(); rh.ray.org_y = o.y(); rh.ray.org_z = o.z();
       rh.ray.dir_x = d.x(); rh.ray.dir_y = d.y(); rh.ray.dir_z = d.z();

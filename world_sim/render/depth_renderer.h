@@ -48,7 +48,9 @@ class DepthRenderer {
     void validate(murmur::config::Issues& issues) const;
   };
 
+  /// Copies the mesh into an Embree scene and builds its BVH once. Throws std::runtime_error if Embree fails.
   DepthRenderer(const scene::TriangleMesh& mesh_W, const Config& config);
+  /// Releases the Embree scene and device, joins the worker threads.
   ~DepthRenderer();
   DepthRenderer(const DepthRenderer&) = delete;
   DepthRenderer& operator=(const DepthRenderer&) = delete;

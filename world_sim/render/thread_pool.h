@@ -16,6 +16,7 @@ class ThreadPool {
  public:
   /// threads: total threads including the caller (1 = run inline, no workers started).
   explicit ThreadPool(int threads);
+  /// Joins the workers.
   ~ThreadPool();
   ThreadPool(const ThreadPool&) = delete;
   ThreadPool& operator=(const ThreadPool&) = delete;

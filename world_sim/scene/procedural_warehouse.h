@@ -59,7 +59,9 @@ class ProceduralWarehouse {
     void validate(murmur::config::Issues& issues) const;
   };
 
+  /// The default warehouse (the default world of the default scenario).
   ProceduralWarehouse() : config_() {}
+  /// A warehouse from explicit parameters (validate() them first).
   explicit ProceduralWarehouse(Config config) : config_(std::move(config)) {}
 
   /// Builds the world. Deterministic in config (including the seed).

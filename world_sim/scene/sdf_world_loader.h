@@ -31,7 +31,9 @@ class SdfWorldLoader {
     void validate(murmur::config::Issues& issues) const;
   };
 
+  /// Only the world-relative model paths.
   SdfWorldLoader() : config_() {}
+  /// With extra model paths searched first.
   explicit SdfWorldLoader(Config config) : config_(std::move(config)) {}
 
   /// Parses `world_path` and every file it refers to. Throws WorldLoadError naming the file and model.

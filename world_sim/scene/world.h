@@ -24,8 +24,8 @@ struct ModelPlacement {
 
 /// The environment: all triangles in W (metres) plus per-model metadata. Immutable after loading.
 struct World {
-  TriangleMesh mesh;
-  std::vector<ModelPlacement> models;
+  TriangleMesh mesh;                   ///< every model's visual triangles, frame W, metres
+  std::vector<ModelPlacement> models;  ///< in file (or generation) order
   Eigen::AlignedBox3d bounds_W;  ///< bounding box of mesh
 
   /// Appends a model's triangles (already in W) and records its placement.

@@ -5,6 +5,7 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include <benchmark/benchmark.h>
@@ -24,14 +25,15 @@ const std::string kAwsWorld =
 struct Scene {
   murmur::scene::World world;
   std::vector<Eigen::Isometry3d> poses_W_C;  // cycled through, one per frame
-  std::map<std::pair<int, int>, std::unique_ptr<DepthRenderer>> renderers;  // (threads, packet)
+  std::map<std::tuple<int, int, bool>, std::unique_ptr<DepthRenderer>> renderers;  // (threads, packet, robust)
 
-  const DepthRenderer& renderer(int threads, int packet) {
-    auto& slot = renderers[{threads, packet}];
+  const DepthRenderer& renderer(int threads, int packet, bool robust) {
+    auto& slot = renderers[{threads, packet, robust}];
     if (!slot) {
       DepthRenderer::Config c;
       c.threads = threads;
-      c.packet_size = packet;
+      c.packet_size = packet == 1 ? 16 : packet;
+      c.robust = robust;
       slot = std::make_unique<DepthRenderer>(world.mesh, c);
     }
     return *slot;
@@ -74,7 +76,8 @@ Scene* proceduralScene() {
   return scene.get();
 }
 
-void renderFrames(benchmark::State& state, Scene* (*get)(), int width, int height, int threads, int packet) {
+void renderFrames(benchmark::State& state, Scene* (*get)(), int width, int height, int threads, int packet,
+                  bool robust) {
   Scene* scene = get();
   if (scene == nullptr) {
     state.SkipWithError("AWS warehouse data not found");
@@ -82,7 +85,7 @@ void renderFrames(benchmark::State& state, Scene* (*get)(), int width, int heigh
   }
   const CameraModel camera = CameraModel::fromFov(width, height, 90.0 * M_PI / 180.0, 20.0);
   std::vector<std::uint16_t> depth(camera.pixelCount());
-  const DepthRenderer& renderer = scene->renderer(threads, packet);
+  const DepthRenderer& renderer = scene->renderer(threads, packet, robust);
   std::size_t frame = 0;
   const std::clock_t cpu_start = std::clock();  // process CPU time: all render threads
   for (auto _ : state) {
@@ -113,18 +116,22 @@ int main(int argc, char** argv) {
   for (const World& w : {World{"aws", awsScene}, World{"procedural100x60x12", proceduralScene}}) {
     for (auto [width, height] : {std::pair{160, 120}, std::pair{320, 240}}) {
       const std::string base = std::string("Render/") + w.name + "/" + std::to_string(width) + "x" + std::to_string(height);
-      benchmark::RegisterBenchmark((base + "/single_ray/threads:1").c_str(), renderFrames, w.get, width, height, 1, 1)
+      benchmark::RegisterBenchmark((base + "/single_ray/threads:1").c_str(), renderFrames, w.get, width, height, 1, 1, false)
           ->UseRealTime()
           ->Unit(benchmark::kMillisecond);
       for (int packet : {8, 16}) {
         for (int threads : {1, 2}) {
           benchmark::RegisterBenchmark(
               (base + "/packet" + std::to_string(packet) + "/threads:" + std::to_string(threads)).c_str(), renderFrames,
-              w.get, width, height, threads, packet)
+              w.get, width, height, threads, packet, false)
               ->UseRealTime()
               ->Unit(benchmark::kMillisecond);
         }
       }
+      benchmark::RegisterBenchmark((base + "/packet16_robust/threads:1").c_str(), renderFrames, w.get, width, height,
+                                   1, 16, true)
+          ->UseRealTime()
+          ->Unit(benchmark::kMillisecond);
     }
   }
   benchmark::Initialize(&argc, argv);

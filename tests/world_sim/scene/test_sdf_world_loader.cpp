@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include "world_sim/scene/mesh_file_loader.h"
 #include "world_sim/scene/sdf_world_loader.h"
 #include "world_sim/scene/world_config.h"
 
@@ -100,6 +101,19 @@ TEST(SdfWorldLoader, MalformedAndAbsentFilesThrow) {
   EXPECT_THROW(SdfWorldLoader().load(kData + "worlds/does_not_exist.world"), WorldLoadError);
   WorldConfig mesh = worldConfigFromPath(kData + "models/test_box/meshes/absent.obj");
   EXPECT_THROW(loadWorld(mesh), WorldLoadError);
+}
+
+TEST(MeshFileLoader, ColladaUnitsAppliedAndUpAxisIgnored) {
+  // Triangle (100,0,0), (0,200,0), (0,0,300) cm under a node translated by 10 cm along x, Z_UP.
+  const TriangleMesh mesh = loadMeshFile(kData + "meshes/z_up_centimetres.dae");
+  ASSERT_EQ(mesh.triangleCount(), 1U);
+  const Eigen::Vector3d expected[3] = {{1.1, 0.0, 0.0}, {0.1, 2.0, 0.0}, {0.1, 0.0, 3.0}};
+  for (int k = 0; k < 3; ++k) {
+    const Eigen::Vector3d p = mesh.corner(0, k);
+    bool found = false;
+    for (const Eigen::Vector3d& e : expected) found = found || (p - e).norm() < kVertexTolM;
+    EXPECT_TRUE(found) << p.transpose();
+  }
 }
 
 TEST(LoadWorld, SingleMeshFileIsAWorld) {
