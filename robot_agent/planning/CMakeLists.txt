@@ -7,6 +7,7 @@ murmur_add_library(murmur_planning ALIAS murmur::planning
     beam_csqmi.cpp
     camera_model.cpp
     information_reward.cpp
+    view_prefix_cache.cpp
     distance_field.cpp
     mcts.cpp
     exploration_problem.cpp

@@ -4,12 +4,19 @@ namespace murmur::planning {
 
 void ExplorationProblem::Config::validate(config::Issues& issues) const {
   issues.check(alpha >= 0.0, "alpha", "must be >= 0");
+  issues.check(view_cache_entries >= 0, "view_cache_entries", "must be >= 0");
 }
 
 ExplorationProblem::ExplorationProblem(Config config, const GridSnapshot& grid, const MotionPrimitiveLibrary& primitives,
                                        const SafeSet& safe, InformationReward& information,
                                        const DistanceField* distance)
-    : config_(config), grid_(grid), primitives_(primitives), safe_(safe), information_(information), distance_(distance) {}
+    : config_(config),
+      grid_(grid),
+      primitives_(primitives),
+      safe_(safe),
+      information_(information),
+      distance_(distance),
+      cache_(static_cast<std::size_t>(config.view_cache_entries)) {}
 
 std::optional<ExplorationProblem::State> ExplorationProblem::step(const State& s, int a, bool last) const {
   const std::optional<motion::PolySegment> seg =
@@ -22,7 +29,7 @@ double ExplorationProblem::reward(std::span<const State> path) {
   if (path.size() < 2) return 0.0;
   views_.clear();
   for (std::size_t t = 1; t < path.size(); ++t) views_.push_back({path[t].position_m, path[t].yaw_rad});
-  double r = information_.sequence(grid_, views_);
+  double r = information_.sequence(grid_, views_, nullptr, &cache_);
   if (distance_ && config_.alpha > 0.0) r += config_.alpha * distance_->reward(path.front().position_m, path.back().position_m);
   return r;
 }

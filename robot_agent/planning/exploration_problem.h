@@ -17,17 +17,20 @@ namespace murmur::planning {
 /// Problem (2) of the paper for Mcts: states are flat states, actions the motion primitives
 /// (the last one ends at rest), an action is allowed only if its segment is safe, and a full
 /// sequence scores R_inf(views at x_1..x_T) + alpha R_dist(x_T). Borrows its parts, which must
-/// outlive it; not thread-safe (the information reward keeps scratch buffers).
+/// outlive it; not thread-safe (the information reward keeps scratch buffers). Make one per
+/// replan: it memoises view gains of sequence prefixes, valid while the grid is unchanged.
 class ExplorationProblem {
  public:
   using State = motion::FlatState;
 
   struct Config {
-    double alpha = 5.0;  ///< weight of R_dist (nats per metre); 0 disables it (experiment E3)
+    double alpha = 5.0;             ///< weight of R_dist (nats per metre); 0 disables it (experiment E3)
+    int view_cache_entries = 1024;  ///< sequence prefixes memoised per problem (~20 kB each)
 
     template <class V>
     void visitFields(V& v) {
       v("alpha", alpha);
+      v("view_cache_entries", view_cache_entries);
     }
     void validate(config::Issues& issues) const;
   };
@@ -55,6 +58,7 @@ class ExplorationProblem {
   InformationReward& information_;
   const DistanceField* distance_;
   std::vector<ViewPose> views_;
+  ViewPrefixCache cache_;
 };
 
 }  // namespace murmur::planning

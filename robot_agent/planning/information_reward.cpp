@@ -59,7 +59,8 @@ double InformationReward::view(const GridSnapshot& grid, const ViewPose& pose) {
   return viewInternal(grid, pose, false);
 }
 
-double InformationReward::sequence(const GridSnapshot& grid, std::span<const ViewPose> poses, std::vector<double>* gains) {
+double InformationReward::sequence(const GridSnapshot& grid, std::span<const ViewPose> poses, std::vector<double>* gains,
+                                   ViewPrefixCache* cache) {
   assert(static_cast<std::int64_t>(grid.occupancy.size()) == grid.size());
   if (gains) gains->clear();
   if (claim_epoch_.size() != grid.occupancy.size()) {
@@ -75,10 +76,18 @@ double InformationReward::sequence(const GridSnapshot& grid, std::span<const Vie
   }
   double total = 0.0;
   for (std::size_t v = 0; v < poses.size(); ++v) {
-    pending_.clear();
     const bool record = v + 1 < poses.size();
-    const double gain = viewInternal(grid, poses[v], record);
-    for (std::int64_t index : pending_) claim_epoch_[static_cast<std::size_t>(index)] = epoch_;
+    const std::span<const ViewPose> prefix = poses.first(v + 1);
+    double gain = 0.0;
+    if (const ViewPrefixCache::Entry* hit = (record && cache) ? cache->find(prefix) : nullptr) {
+      gain = hit->gain;
+      for (std::int32_t index : hit->cells) claim_epoch_[static_cast<std::size_t>(index)] = epoch_;
+    } else {
+      pending_.clear();
+      gain = viewInternal(grid, poses[v], record);
+      for (std::int64_t index : pending_) claim_epoch_[static_cast<std::size_t>(index)] = epoch_;
+      if (record && cache) cache->insert(prefix, gain, pending_);
+    }
     total += gain;
     if (gains) gains->push_back(gain);
   }

@@ -8,6 +8,7 @@
 #include "robot_agent/planning/beam_csqmi.h"
 #include "robot_agent/planning/camera_model.h"
 #include "robot_agent/planning/grid_snapshot.h"
+#include "robot_agent/planning/view_prefix_cache.h"
 
 namespace murmur::planning {
 
@@ -41,7 +42,9 @@ class InformationReward {
   /// R_inf of one view (nats): sum over the subsampled beams, treated as independent.
   double view(const GridSnapshot& grid, const ViewPose& pose);
   /// Joint R_inf of views taken in order (nats); `gains`, if given, receives each view's share.
-  double sequence(const GridSnapshot& grid, std::span<const ViewPose> poses, std::vector<double>* gains = nullptr);
+  /// With a `cache` (of this grid), prefixes already evaluated are looked up, not re-traced.
+  double sequence(const GridSnapshot& grid, std::span<const ViewPose> poses, std::vector<double>* gains = nullptr,
+                  ViewPrefixCache* cache = nullptr);
 
  private:
   double traceBeam(const GridSnapshot& grid, const Eigen::Vector3d& origin_W, const Eigen::Vector3d& dir_W,

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <set>
@@ -119,6 +120,34 @@ TEST(InformationReward, SequencesAreIndependentOfEachOther) {
   const double first = info.sequence(room, aa);
   for (int i = 0; i < 5; ++i) EXPECT_DOUBLE_EQ(info.sequence(room, aa), first);
   EXPECT_DOUBLE_EQ(info.view(room, a), info.sequence(room, std::span<const ViewPose>(&a, 1)));
+}
+
+TEST(InformationReward, PrefixCacheGivesTheSameRewardsAsRecomputing) {
+  InformationReward info(smallCamera());
+  const GridSnapshot room = roomGrid();
+  ViewPrefixCache cache(64);
+  std::mt19937 rng(4);
+  std::uniform_real_distribution<double> u(-0.5, 0.5);
+  // Sequences sharing prefixes (a small tree of poses), evaluated in a scrambled order.
+  std::vector<std::vector<ViewPose>> seqs;
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b < 3; ++b)
+      for (int c = 0; c < 2; ++c)
+        seqs.push_back({{{1.5, 3.0, 1.5}, 0.4 * a}, {{1.6 + 0.1 * b, 3.0, 1.5}, 0.3 * b}, {{1.7, 3.1, 1.5 + 0.1 * c}, u(rng)}});
+  std::shuffle(seqs.begin(), seqs.end(), rng);
+  for (int pass = 0; pass < 2; ++pass) {
+    for (const auto& seq : seqs) {
+      std::vector<double> g_plain, g_cached;
+      const double plain = info.sequence(room, seq, &g_plain);
+      const double cached = info.sequence(room, seq, &g_cached, &cache);
+      EXPECT_EQ(plain, cached);
+      EXPECT_EQ(g_plain, g_cached);
+    }
+  }
+  EXPECT_EQ(cache.size(), 3U + 9U);  // distinct prefixes of length 1 and 2
+  ViewPrefixCache tiny(2);
+  for (const auto& seq : seqs) EXPECT_EQ(info.sequence(room, seq, nullptr, &tiny), info.sequence(room, seq));
+  EXPECT_EQ(tiny.size(), 2U);
 }
 
 TEST(CameraModel, BeamsAreUnitAndSpanTheFieldOfView) {
