@@ -2,7 +2,7 @@
 
 #include <cassert>
 #include <cmath>
-#include <string>
+#include <utility>
 
 namespace murmur::planning {
 namespace {

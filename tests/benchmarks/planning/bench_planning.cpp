@@ -3,6 +3,8 @@
 #include <benchmark/benchmark.h>
 
 #include <cmath>
+#include <limits>
+#include <queue>
 #include <random>
 #include <vector>
 
@@ -125,6 +127,54 @@ void BM_FastMarching200x200x60(benchmark::State& state) {
 }
 BENCHMARK(BM_FastMarching200x200x60)->Unit(benchmark::kMillisecond);
 
+// Baseline in the same run: a textbook Dijkstra (binary heap with stale entries, 6-connected,
+// step h) over the same domain and the same seeds as BM_FastMarching200x200x60.
+void BM_DijkstraBaseline200x200x60(benchmark::State& state) {
+  const GridSnapshot& g = syntheticGrid();
+  std::vector<std::uint8_t> domain(g.occupancy.size());
+  for (std::size_t i = 0; i < domain.size(); ++i) domain[i] = g.occupancy[i] < 0.9F;
+  const std::vector<Eigen::Vector3d> views = someViews();
+  std::int64_t accepted = 0;
+  for (auto _ : state) {
+    std::vector<float> d(domain.size(), std::numeric_limits<float>::infinity());
+    std::vector<std::uint8_t> done(domain.size(), 0);
+    using E = std::pair<float, std::int32_t>;
+    std::priority_queue<E, std::vector<E>, std::greater<>> q;
+    for (const Eigen::Vector3d& v : views) {
+      const auto idx = g.indexOf(v);
+      if (idx && domain[static_cast<std::size_t>(*idx)]) {
+        d[static_cast<std::size_t>(*idx)] = 0.0F;
+        q.emplace(0.0F, static_cast<std::int32_t>(*idx));
+      }
+    }
+    const std::int64_t stride[3] = {1, g.dims.x(), std::int64_t{g.dims.x()} * g.dims.y()};
+    accepted = 0;
+    while (!q.empty()) {
+      const auto [v, cell] = q.top();
+      q.pop();
+      if (done[static_cast<std::size_t>(cell)]) continue;
+      done[static_cast<std::size_t>(cell)] = 1;
+      ++accepted;
+      const Eigen::Vector3i c = g.unlinear(cell);
+      for (int axis = 0; axis < 3; ++axis) {
+        for (int dir = -1; dir <= 1; dir += 2) {
+          if (c[axis] + dir < 0 || c[axis] + dir >= g.dims[axis]) continue;
+          const auto nb = static_cast<std::size_t>(cell + dir * stride[axis]);
+          const float nv = v + static_cast<float>(g.resolution_m);
+          if (!done[nb] && domain[nb] && nv < d[nb]) {
+            d[nb] = nv;
+            q.emplace(nv, static_cast<std::int32_t>(nb));
+          }
+        }
+      }
+    }
+    benchmark::DoNotOptimize(d.data());
+  }
+  state.SetItemsProcessed(state.iterations() * accepted);
+  state.counters["cells"] = static_cast<double>(accepted);
+}
+BENCHMARK(BM_DijkstraBaseline200x200x60)->Unit(benchmark::kMillisecond);
+
 void BM_FastMarchingSafeSet200x200x60(benchmark::State& state) {
   const GridSnapshot& g = syntheticGrid();
   SafeSet safe(SafeSet::Config{});
@@ -149,13 +199,15 @@ void BM_MctsReplan(benchmark::State& state) {
   InformationReward info(ic);
   DistanceField field(DistanceField::Config{});
   field.compute(g, safe.safeMask(), someViews());
-  ExplorationProblem problem(ExplorationProblem::Config{}, g, primitives, safe, info, &field);
+  ExplorationProblem::Config pc;
+  pc.view_cache_entries = static_cast<int>(state.range(2));
   Mcts::Config mc;
   mc.horizon = static_cast<int>(state.range(0));
   const Mcts mcts(mc);
   std::int64_t iterations = 0;
   std::uint64_t seed = 1;
   for (auto _ : state) {
+    ExplorationProblem problem(pc, g, primitives, safe, info, &field);  // one per replan
     const auto result = mcts.plan(problem, restState({10.0, 10.0, 2.0}, 0.3), TerminationCondition(mc.iterationBudget()), seed++);
     iterations += result.stats.iterations;
     benchmark::DoNotOptimize(result.reward);
@@ -164,8 +216,15 @@ void BM_MctsReplan(benchmark::State& state) {
   state.counters["budget"] = static_cast<double>(mc.iterationBudget());
   state.counters["beams"] = info.camera().beamCount();
 }
-// Arguments: horizon, beam stride (32 = the default 80 beams, 16 = 300 beams).
-BENCHMARK(BM_MctsReplan)->Args({3, 32})->Args({3, 16})->Args({5, 32})->Unit(benchmark::kMillisecond);
+// Arguments: horizon, beam stride (32 = the default 80 beams, 16 = 300 beams), prefix cache
+// entries (0 = no cache: the baseline for the memo).
+BENCHMARK(BM_MctsReplan)
+    ->Args({3, 32, 1024})
+    ->Args({3, 32, 0})
+    ->Args({3, 16, 1024})
+    ->Args({5, 32, 1024})
+    ->Args({5, 32, 4096})
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace murmur::planning
