@@ -158,30 +158,24 @@ std::size_t OccupancyGrid::storageIndex(const Eigen::Vector3i& cell) const {
   return (z * static_cast<std::size_t>(size_.y()) + y) * static_cast<std::size_t>(size_.x()) + x;
 }
 
-void OccupancyGrid::integrateBeam(const Eigen::Vector3f& origin_W, const Eigen::Vector3f& end_W, bool in_range) {
-  integrateClipped(origin_W, end_W, in_range, box_);
+bool OccupancyGrid::integrateBeam(const Eigen::Vector3f& origin_W, const Eigen::Vector3f& end_W, bool in_range) {
+  return integrateClipped(origin_W, end_W, in_range, box_);
 }
 
-void OccupancyGrid::integrateBeam(const Eigen::Vector3f& origin_W, const Eigen::Vector3f& end_W, bool in_range,
+bool OccupancyGrid::integrateBeam(const Eigen::Vector3f& origin_W, const Eigen::Vector3f& end_W, bool in_range,
                                   const CellBox& restrict_to) {
   const CellBox keep = restrict_to.intersect(box_);
-  if (keep.empty()) return;
-  // Walk the beam clipped to the whole box and skip cells outside `keep`: the cells of a beam
-  // then do not depend on which part of the box is being filled (Fig. 3, no double counting).
+  // Walk only the part of the beam inside `keep` (Fig. 3). Crossing times depend on the
+  // segment alone (voxel_traversal.h), so these are the cells the whole-box walk would give
+  // there, up to the measure-zero entry cases documented with traverseSegment.
   const Update update{cells_.data(), miss_q_, in_range ? hit_q_ : miss_q_, min_q_, max_q_};
-  traverseSegment(origin_W, end_W, config_.resolution_m, box_, size_,
-                  [&](int x, int y, int z, std::size_t index, bool at_end) {
-                    if (x >= keep.min.x() && x < keep.max.x() && y >= keep.min.y() && y < keep.max.y() &&
-                        z >= keep.min.z() && z < keep.max.z()) {
-                      update(x, y, z, index, at_end);
-                    }
-                  });
+  return traverseSegment(origin_W, end_W, config_.resolution_m, keep, size_, update);
 }
 
-void OccupancyGrid::integrateClipped(const Eigen::Vector3f& origin_W, const Eigen::Vector3f& end_W, bool in_range,
+bool OccupancyGrid::integrateClipped(const Eigen::Vector3f& origin_W, const Eigen::Vector3f& end_W, bool in_range,
                                      const CellBox& clip) {
   const Update update{cells_.data(), miss_q_, in_range ? hit_q_ : miss_q_, min_q_, max_q_};
-  traverseSegment(origin_W, end_W, config_.resolution_m, clip, size_, update);
+  return traverseSegment(origin_W, end_W, config_.resolution_m, clip, size_, update);
 }
 
 void OccupancyGrid::integrate(const BeamBatch& beams) {

@@ -81,9 +81,10 @@ class OccupancyGrid {
   void clear();
 
   /// Integrates one beam: free along it, occupied at the endpoint if `in_range` and inside.
-  void integrateBeam(const Eigen::Vector3f& origin_W, const Eigen::Vector3f& end_W, bool in_range);
+  /// Returns false if the beam misses the box.
+  bool integrateBeam(const Eigen::Vector3f& origin_W, const Eigen::Vector3f& end_W, bool in_range);
   /// As integrateBeam, but only cells inside `restrict_to` (global cells) are updated.
-  void integrateBeam(const Eigen::Vector3f& origin_W, const Eigen::Vector3f& end_W, bool in_range,
+  bool integrateBeam(const Eigen::Vector3f& origin_W, const Eigen::Vector3f& end_W, bool in_range,
                      const CellBox& restrict_to);
   /// Integrates every beam of `beams` in order.
   void integrate(const BeamBatch& beams);
@@ -112,7 +113,7 @@ class OccupancyGrid {
  private:
   std::size_t storageIndex(const Eigen::Vector3i& cell) const;
   void clearBox(const CellBox& cells);
-  void integrateClipped(const Eigen::Vector3f& origin_W, const Eigen::Vector3f& end_W, bool in_range,
+  bool integrateClipped(const Eigen::Vector3f& origin_W, const Eigen::Vector3f& end_W, bool in_range,
                         const CellBox& clip);
 
   Config config_;

@@ -30,18 +30,20 @@ inline bool traverseSegment(const Eigen::Vector3f& a_W, const Eigen::Vector3f& b
                             const CellBox& box, const Eigen::Vector3i& buffer_size, Visit&& visit) {
   if (box.empty()) return false;
   const Eigen::Vector3f d = b_W - a_W;
+  float inv_d[3];
   float t0 = 0.0F;
   float t1 = 1.0F;
   for (int i = 0; i < 3; ++i) {
     const float lo = static_cast<float>(box.min[i]) * resolution_m;
     const float hi = static_cast<float>(box.max[i]) * resolution_m;
     if (d[i] == 0.0F) {
+      inv_d[i] = 0.0F;
       if (a_W[i] < lo || a_W[i] >= hi) return false;
       continue;
     }
-    const float inv = 1.0F / d[i];
-    float ta = (lo - a_W[i]) * inv;
-    float tb = (hi - a_W[i]) * inv;
+    inv_d[i] = 1.0F / d[i];
+    float ta = (lo - a_W[i]) * inv_d[i];
+    float tb = (hi - a_W[i]) * inv_d[i];
     if (ta > tb) std::swap(ta, tb);
     t0 = std::max(t0, ta);
     t1 = std::min(t1, tb);
@@ -49,17 +51,24 @@ inline bool traverseSegment(const Eigen::Vector3f& a_W, const Eigen::Vector3f& b
   if (!(t0 <= t1)) return false;
 
   const float inv_res = 1.0F / resolution_m;
-  const Eigen::Vector3i hi_cell = box.max - Eigen::Vector3i::Ones();
-  auto cellAt = [&](const Eigen::Vector3f& p) {
-    Eigen::Vector3i c;
-    for (int i = 0; i < 3; ++i) c[i] = static_cast<int>(std::floor(p[i] * inv_res));
-    return c;
+  auto floorToInt = [](float v) {  // std::floor without SSE4.1 is a library call
+    const int i = static_cast<int>(v);
+    return i - static_cast<int>(v < static_cast<float>(i));
   };
-  Eigen::Vector3i first = (t0 == 0.0F) ? cellAt(a_W) : cellAt(a_W + t0 * d);
-  first = first.cwiseMax(box.min).cwiseMin(hi_cell);
-  Eigen::Vector3i last = (t1 == 1.0F) ? cellAt(b_W) : cellAt(a_W + t1 * d);
-  const bool ends_here = (t1 == 1.0F) && box.contains(last);
-  last = last.cwiseMax(box.min).cwiseMin(hi_cell);
+  const bool ends_here_t = t1 == 1.0F;
+  int first[3];
+  int last[3];
+  bool end_inside = ends_here_t;
+  for (int i = 0; i < 3; ++i) {
+    const float pa = t0 == 0.0F ? a_W[i] : a_W[i] + t0 * d[i];
+    const float pb = ends_here_t ? b_W[i] : a_W[i] + t1 * d[i];
+    const int fa = floorToInt(pa * inv_res);
+    const int fb = floorToInt(pb * inv_res);
+    end_inside = end_inside && fb >= box.min[i] && fb < box.max[i];
+    first[i] = std::min(std::max(fa, box.min[i]), box.max[i] - 1);
+    last[i] = std::min(std::max(fb, box.min[i]), box.max[i] - 1);
+  }
+  const bool ends_here = end_inside;
 
   // Per axis: steps left, direction, next boundary index (as float: exact integers), and the
   // crossing time t = boundary * k - c with k = res / d, c = a / d.
@@ -74,9 +83,8 @@ inline bool traverseSegment(const Eigen::Vector3f& a_W, const Eigen::Vector3f& b
     const int diff = last[i] - first[i];
     rem[i] = diff >= 0 ? diff : -diff;
     dir[i] = diff >= 0 ? 1 : -1;
-    const float inv_d = d[i] != 0.0F ? 1.0F / d[i] : 0.0F;
-    k[i] = resolution_m * inv_d;
-    c[i] = a_W[i] * inv_d;
+    k[i] = resolution_m * inv_d[i];
+    c[i] = a_W[i] * inv_d[i];
     bnd[i] = static_cast<float>(first[i] + (dir[i] > 0 ? 1 : 0));
     t[i] = rem[i] > 0 ? bnd[i] * k[i] - c[i] : kInf;
   }
@@ -98,7 +106,7 @@ inline bool traverseSegment(const Eigen::Vector3f& a_W, const Eigen::Vector3f& b
     step_delta[i] = dir[i] * stride[i];
     wrap_delta[i] = (dir[i] > 0 ? -n : n) * stride[i];
   }
-  int cx = first.x(), cy = first.y(), cz = first.z();
+  int cx = first[0], cy = first[1], cz = first[2];
   int px = pos[0], py = pos[1], pz = pos[2];
   float tx = t[0], ty = t[1], tz = t[2];
   float bx = bnd[0], by = bnd[1], bz = bnd[2];

@@ -1,6 +1,7 @@
 #include "robot_agent/mapping/update/mc_ray_tracer.h"
 
 #include <algorithm>
+#include <array>
 #include <cassert>
 #include <cmath>
 #include <numbers>
@@ -17,53 +18,67 @@ std::uint64_t splitmix64(std::uint64_t& state) {
   return z ^ (z >> 31);
 }
 
-// Standard normals by Box-Muller from a splitmix64 stream: portable and bit-reproducible
-// (std::normal_distribution is not specified across standard libraries).
+// Standard-normal quantiles at u = i / kSize, for inverse-CDF sampling with linear
+// interpolation: portable and bit-reproducible (std::normal_distribution is not specified
+// across standard libraries) and ~10x cheaper than Box-Muller. Interpolation only coarsens the
+// two end intervals (|z| > 3.37), which the 3-sigma truncation rejects anyway.
+class NormalQuantiles {
+ public:
+  static constexpr int kBits = 12;
+  static constexpr int kSize = 1 << kBits;
+
+  NormalQuantiles() {
+    for (int i = 0; i <= kSize; ++i) {
+      const double u = std::clamp(static_cast<double>(i) / kSize, 1e-9, 1.0 - 1e-9);
+      double lo = -8.0;
+      double hi = 8.0;
+      for (int it = 0; it < 50; ++it) {  // bisection on Phi(x) = erfc(-x / sqrt 2) / 2
+        const double mid = 0.5 * (lo + hi);
+        (0.5 * std::erfc(-mid / std::numbers::sqrt2) < u ? lo : hi) = mid;
+      }
+      q_[static_cast<std::size_t>(i)] = static_cast<float>(0.5 * (lo + hi));
+    }
+  }
+  /// A standard normal from 32 uniform bits.
+  float operator()(std::uint32_t bits) const {
+    const std::uint32_t i = bits >> (32 - kBits);
+    const float frac = static_cast<float>(bits & ((1U << (32 - kBits)) - 1U)) * (1.0F / (1U << (32 - kBits)));
+    const float a = q_[i];
+    return a + frac * (q_[i + 1] - a);
+  }
+
+ private:
+  std::array<float, kSize + 1> q_{};
+};
+
+const NormalQuantiles& normalQuantiles() {
+  static const NormalQuantiles table;
+  return table;
+}
+
 class NormalStream {
  public:
-  explicit NormalStream(std::uint64_t seed) : state_(seed) {}
+  explicit NormalStream(std::uint64_t seed) : state_(seed), table_(normalQuantiles()) {}
   float next() {
     if (has_spare_) {
       has_spare_ = false;
-      return spare_;
+      return table_(static_cast<std::uint32_t>(spare_bits_));
     }
-    const double u1 = (static_cast<double>(splitmix64(state_) >> 11) + 1.0) * 0x1.0p-53;  // (0, 1]
-    const double u2 = static_cast<double>(splitmix64(state_) >> 11) * 0x1.0p-53;         // [0, 1)
-    const double r = std::sqrt(-2.0 * std::log(u1));
-    const double a = 2.0 * std::numbers::pi * u2;
-    spare_ = static_cast<float>(r * std::sin(a));
+    const std::uint64_t bits = splitmix64(state_);
+    spare_bits_ = bits;
     has_spare_ = true;
-    return static_cast<float>(r * std::cos(a));
+    return table_(static_cast<std::uint32_t>(bits >> 32));
   }
 
  private:
   std::uint64_t state_;
-  float spare_ = 0.0F;
+  const NormalQuantiles& table_;
+  std::uint64_t spare_bits_ = 0;
   bool has_spare_ = false;
 };
 
 Aabb worldBox(const CellBox& cells, float resolution_m) {
   return Aabb{cells.min.cast<float>() * resolution_m, cells.max.cast<float>() * resolution_m};
-}
-
-// Slab test of the segment a -> b against a closed box (a cheap reject before traversal).
-bool segmentMeets(const Eigen::Vector3f& a, const Eigen::Vector3f& b, const Aabb& box) {
-  float t0 = 0.0F;
-  float t1 = 1.0F;
-  for (int i = 0; i < 3; ++i) {
-    const float d = b[i] - a[i];
-    if (d == 0.0F) {
-      if (a[i] < box.min_W[i] || a[i] > box.max_W[i]) return false;
-      continue;
-    }
-    float ta = (box.min_W[i] - a[i]) / d;
-    float tb = (box.max_W[i] - a[i]) / d;
-    if (ta > tb) std::swap(ta, tb);
-    t0 = std::max(t0, ta);
-    t1 = std::min(t1, tb);
-    if (t0 > t1) return false;
-  }
-  return true;
 }
 
 }  // namespace
@@ -109,22 +124,15 @@ void McRayTracer::traceOne(const GaussianComponent& c, std::uint64_t seed, const
   scratch.clear();
   sample(c, seed, scratch);
   const CellBox target = cells.intersect(grid.box());
-  // Inflated a little: the pre-test only saves work and must never reject a beam whose
-  // traversal (different rounding) would touch a target cell.
-  constexpr float kRejectMarginM = 1e-3F;
-  const Aabb target_W = worldBox(target, grid.config().resolution_m).inflated(kRejectMarginM);
   const bool whole_box = target.min == grid.box().min && target.max == grid.box().max;
   ++stats.components;
   for (const Eigen::Vector3f& end_W : scratch) {
     ++stats.beams;
-    if (!segmentMeets(c.origin_W, end_W, target_W)) continue;
-    ++stats.beams_hitting;
-    // Out-of-range components model no-return beams: free space only (Sec. IV-A).
-    if (whole_box) {
-      grid.integrateBeam(c.origin_W, end_W, c.in_range);
-    } else {
-      grid.integrateBeam(c.origin_W, end_W, c.in_range, target);
-    }
+    // Out-of-range components model no-return beams: free space only (Sec. IV-A). Only the
+    // part of the beam inside `target` is walked (Fig. 3).
+    const bool hit = whole_box ? grid.integrateBeam(c.origin_W, end_W, c.in_range)
+                               : grid.integrateBeam(c.origin_W, end_W, c.in_range, target);
+    stats.beams_hitting += hit ? 1 : 0;
   }
 }
 

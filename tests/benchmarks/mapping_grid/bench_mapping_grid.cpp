@@ -112,26 +112,33 @@ void BM_OctomapInsertPointCloudDiscretize(benchmark::State& state) { octomapInse
 BENCHMARK(BM_OctomapInsertPointCloud)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_OctomapInsertPointCloudDiscretize)->Unit(benchmark::kMillisecond);
 
-// The GMM of a warehouse-like room seen from 12 poses, fitted per 13x13-pixel tile
-// (~160 points per component, R_c of Sec. IV-A).
-GmmStore roomStore() {
-  test::Room room;
-  room.min_W = Eigen::Vector3f(-9.95F, -7.95F, -0.05F);
-  room.max_W = Eigen::Vector3f(10.05F, 8.05F, 6.05F);
-  GmmStore store;
-  std::uint32_t counter = 0;
-  for (int k = 0; k < 12; ++k) {
-    const float yaw = static_cast<float>(k) * std::numbers::pi_v<float> / 6.0F;
-    const Eigen::Vector3f p(1.5F * std::cos(yaw), 1.5F * std::sin(yaw), 1.5F);
-    for (const auto& c : test::tileComponents(test::renderFrame(room, p, yaw), 13, 1, counter)) store.insert(c);
-  }
+// The GMM of a 40 x 16 x 6 m hall mapped from 204 poses (every 2 m on three lines, four
+// headings each), fitted per 13x13-pixel tile (~160 points per component, R_c of Sec. IV-A).
+const GmmStore& hallStore() {
+  static const GmmStore store = [] {
+    test::Room hall;
+    hall.min_W = Eigen::Vector3f(-19.95F, -7.95F, -0.05F);
+    hall.max_W = Eigen::Vector3f(20.05F, 8.05F, 6.05F);
+    hall.pillar_min_W = Eigen::Vector3f(4.55F, -0.45F, -0.05F);
+    hall.pillar_max_W = Eigen::Vector3f(5.05F, 0.55F, 6.05F);
+    GmmStore s;
+    std::uint32_t counter = 0;
+    for (int ix = -8; ix <= 8; ++ix)
+      for (int iy = -1; iy <= 1; ++iy)
+        for (int k = 0; k < 4; ++k) {
+          const Eigen::Vector3f p(2.0F * ix + 0.013F, 4.0F * iy + 0.027F, 1.531F);
+          const float yaw = static_cast<float>(k) * 0.5F * std::numbers::pi_v<float>;
+          for (const auto& c : test::tileComponents(test::renderFrame(hall, p, yaw), 13, 1, counter)) s.insert(c);
+        }
+    return s;
+  }();
   return store;
 }
 
 // One 0.1 m step of the robot (1 m/s at 30 Hz moves a cell every third frame): the box slides
 // one cell in x, and the 1 x 160 x 64 slab that enters is filled from the GMM.
 void BM_McRayTraceNewSlab(benchmark::State& state) {
-  const GmmStore store = roomStore();
+  const GmmStore& store = hallStore();
   OccupancyGrid grid(OccupancyGrid::Config{}, Eigen::Vector3f(0.0F, 0.0F, 1.5F));
   const McRayTracer tracer;
   tracer.traceCells(store, grid.box(), 1, grid);
@@ -150,7 +157,7 @@ void BM_McRayTraceNewSlab(benchmark::State& state) {
 BENCHMARK(BM_McRayTraceNewSlab)->Unit(benchmark::kMillisecond);
 
 void BM_McRayTraceWholeBox(benchmark::State& state) {
-  const GmmStore store = roomStore();
+  const GmmStore& store = hallStore();
   OccupancyGrid grid(OccupancyGrid::Config{}, Eigen::Vector3f(0.0F, 0.0F, 1.5F));
   const McRayTracer tracer;
   McRayTracer::Stats stats;
@@ -159,11 +166,15 @@ void BM_McRayTraceWholeBox(benchmark::State& state) {
     stats = tracer.traceCells(store, grid.box(), 1, grid);
   }
   state.counters["beams"] = static_cast<double>(stats.beams);
+  state.counters["components"] = static_cast<double>(stats.components);
 }
 BENCHMARK(BM_McRayTraceWholeBox)->Unit(benchmark::kMillisecond);
 
+// Standard deviations up to 0.25 m: the size of components fitted to ~160 depth points.
+constexpr float kBenchMaxSdM = 0.25F;
+
 void BM_StoreInsert(benchmark::State& state) {
-  const auto components = test::randomComponents(static_cast<int>(state.range(0)), 50.0F, 1);
+  const auto components = test::randomComponents(static_cast<int>(state.range(0)), 50.0F, 1, kBenchMaxSdM);
   for (auto _ : state) {
     GmmStore store;
     for (const auto& c : components) store.insert(c);
@@ -177,7 +188,7 @@ BENCHMARK(BM_StoreInsert)->Arg(20000)->Unit(benchmark::kMillisecond);
 // arg 1 = a one-cell slab of it, arg 2 = a point (component matching).
 void BM_StoreBoxQuery(benchmark::State& state) {
   GmmStore store;
-  for (const auto& c : test::randomComponents(50000, 50.0F, 2)) store.insert(c);
+  for (const auto& c : test::randomComponents(50000, 50.0F, 2, kBenchMaxSdM)) store.insert(c);
   const Eigen::Vector3f half = state.range(0) == 0   ? Eigen::Vector3f(8.0F, 8.0F, 3.2F)
                                : state.range(0) == 1 ? Eigen::Vector3f(0.05F, 8.0F, 3.2F)
                                                      : Eigen::Vector3f::Zero();

@@ -10,11 +10,12 @@
 namespace murmur::mapping::test {
 
 /// Random valid components: means in a cube of half-edge `extent_m`, random orientations,
-/// standard deviations 0.01..0.6 m, sensor origin within 5 m of the mean.
-inline std::vector<GaussianComponent> randomComponents(int n, float extent_m, std::uint32_t seed) {
+/// standard deviations 0.01..max_sd_m, sensor origin within 2.5 m per axis of the mean.
+inline std::vector<GaussianComponent> randomComponents(int n, float extent_m, std::uint32_t seed,
+                                                       float max_sd_m = 0.6F) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<float> u(-1.0F, 1.0F);
-  std::uniform_real_distribution<float> sd(0.01F, 0.6F);
+  std::uniform_real_distribution<float> sd(0.01F, max_sd_m);
   std::vector<GaussianComponent> out;
   for (int i = 0; i < n; ++i) {
     GaussianComponent c;
