@@ -113,10 +113,10 @@ GmmFitter::Stats GmmFitter::fitGathered(const Eigen::Vector3f& origin_W, bool in
   alive_.assign(count, 1);
   boxes_.resize(count);
   acc_.resize(count);
-  const Eigen::Index padded = (static_cast<Eigen::Index>(count) + 3) & ~Eigen::Index{3};
+  const Eigen::Index padded = (static_cast<Eigen::Index>(count) + 7) & ~Eigen::Index{7};
   soa_.resize(padded, 10);
   cell_acc_.resize(padded, 10);
-  lp_.resize(padded);
+  lp_.resize(4 * padded);  // the kernel scratch: four points at a time
   const double inv_n = 1.0 / static_cast<double>(n);
   std::vector<float>& half = scratch_;  // k-sigma half-extents, for the cell size
   half.resize(count);

@@ -41,7 +41,7 @@ class GmmFitter {
     double covariance_floor_m2 = 1e-4;        ///< smallest covariance eigenvalue, m^2 (1 cm std)
     double neighbourhood_sigma = 3.0;         ///< truncation: responsibility 0 beyond k Mahalanobis units
     double min_support_points = 1.0;          ///< components modelling fewer points are dropped
-    EmInitialisation initialisation = EmInitialisation::kPixelTiles;
+    EmInitialisation initialisation = EmInitialisation::kSpatialMedian;  ///< measured better (docs)
 
     template <class V>
     void visitFields(V& v) {
@@ -131,8 +131,8 @@ class GmmFitter {
   std::vector<Accumulator> acc_;
   std::vector<std::uint32_t> all_alive_;
   std::vector<float> scratch_;
-  Eigen::Array<float, Eigen::Dynamic, 10> soa_;  // E-step candidates of one cell, one column per field
-  Eigen::Array<float, Eigen::Dynamic, 10> cell_acc_;  // E-step sums of one cell, one column per statistic
+  Eigen::Array<float, Eigen::Dynamic, 10> soa_;       // E-step candidates of one cell (detail::CellTable)
+  Eigen::Array<float, Eigen::Dynamic, 10> cell_acc_;  // E-step sums of one cell, same layout
   Eigen::ArrayXf lp_;                           // per-candidate log-density, then responsibility
 };
 

@@ -3,10 +3,12 @@
 // iterations) and OpenCV's cv::ml::EM. Counters: ll = exact mean log-likelihood per point of the
 // returned mixture (nats), iters = EM iterations, cand = components evaluated per point.
 
+#include <cmath>
 #include <map>
 #include <utility>
 #include <vector>
 
+#include <Eigen/Eigenvalues>
 #include <benchmark/benchmark.h>
 #include <opencv2/core.hpp>
 #include <opencv2/ml.hpp>
@@ -51,8 +53,8 @@ void BM_FastEm(benchmark::State& state) {
   const int width = static_cast<int>(state.range(0));
   const PointCloud& cloud = frameCloud(width);
   GmmFitter::Config config;
-  config.initialisation = state.range(1) == 0 ? murmur::mapping::EmInitialisation::kPixelTiles
-                                              : murmur::mapping::EmInitialisation::kSpatialMedian;
+  config.initialisation = state.range(1) == 0 ? murmur::mapping::EmInitialisation::kSpatialMedian
+                                              : murmur::mapping::EmInitialisation::kPixelTiles;
   GmmFitter fitter(config);
   std::vector<GaussianComponent> out;
   GmmFitter::Stats stats;
@@ -67,7 +69,7 @@ void BM_FastEm(benchmark::State& state) {
   state.counters["cand"] = stats.mean_candidates;
   state.counters["ll"] = murmur::mapping::meanLogLikelihood(cloud.points_W, out);
 }
-BENCHMARK(BM_FastEm)->ArgNames({"width", "spatial_init"})->Args({160, 0})->Args({320, 0})->Args({160, 1})->Args({320, 1})
+BENCHMARK(BM_FastEm)->ArgNames({"width", "pixel_tiles"})->Args({160, 0})->Args({320, 0})->Args({160, 1})->Args({320, 1})
     ->Unit(benchmark::kMillisecond);
 
 void BM_DenseTextbookEm(benchmark::State& state) {
@@ -87,6 +89,82 @@ void BM_DenseTextbookEm(benchmark::State& state) {
   state.counters["ll"] = murmur::mapping::meanLogLikelihood(cloud.points_W, result.components);
 }
 BENCHMARK(BM_DenseTextbookEm)->ArgName("width")->Arg(160)->Unit(benchmark::kMillisecond);
+
+// Dense EM as one would first write it efficiently in plain C++: every point against every
+// component with precomputed precisions, log-sum-exp, sufficient statistics relative to the
+// current means (no N x J matrix), the same eigenvalue floor; no neighbourhoods, no SIMD.
+std::vector<GaussianComponent> plainDenseEm(const std::vector<Eigen::Vector3f>& points,
+                                            const std::vector<GaussianComponent>& initial, int iterations,
+                                            double floor_m2) {
+  std::vector<GaussianComponent> mix = initial;
+  const std::size_t J = mix.size();
+  std::vector<Eigen::Vector3d> mean(J);
+  std::vector<Eigen::Matrix3d> precision(J);
+  std::vector<double> log_norm(J);
+  std::vector<double> lp(J);
+  std::vector<double> r_sum(J);
+  std::vector<Eigen::Vector3d> s1(J);
+  std::vector<Eigen::Matrix3d> s2(J);
+  for (int it = 0; it < iterations; ++it) {
+    double total = 0.0;
+    for (const GaussianComponent& c : mix) total += c.support;
+    for (std::size_t j = 0; j < J; ++j) {
+      mean[j] = mix[j].mean_W.cast<double>();
+      const Eigen::Matrix3d cov = mix[j].covariance.cast<double>();
+      precision[j] = cov.inverse();
+      log_norm[j] = std::log(mix[j].support / total) - 0.5 * std::log(cov.determinant()) - 1.5 * std::log(2 * M_PI);
+      r_sum[j] = 0.0;
+      s1[j].setZero();
+      s2[j].setZero();
+    }
+    for (const Eigen::Vector3f& p : points) {
+      const Eigen::Vector3d x = p.cast<double>();
+      double best = -INFINITY;
+      for (std::size_t j = 0; j < J; ++j) {
+        const Eigen::Vector3d d = x - mean[j];
+        lp[j] = log_norm[j] - 0.5 * d.dot(precision[j] * d);
+        best = std::max(best, lp[j]);
+      }
+      double sum = 0.0;
+      for (double& v : lp) sum += (v = std::exp(v - best));
+      for (std::size_t j = 0; j < J; ++j) {
+        const double r = lp[j] / sum;
+        const Eigen::Vector3d d = x - mean[j];
+        r_sum[j] += r;
+        s1[j] += r * d;
+        s2[j].noalias() += r * d * d.transpose();
+      }
+    }
+    for (std::size_t j = 0; j < J; ++j) {
+      if (r_sum[j] <= 0.0) continue;
+      const Eigen::Vector3d shift = s1[j] / r_sum[j];
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(s2[j] / r_sum[j] - shift * shift.transpose());
+      const Eigen::Vector3d lambda = es.eigenvalues().cwiseMax(floor_m2);
+      mix[j].mean_W = (mean[j] + shift).cast<float>();
+      mix[j].covariance = (es.eigenvectors() * lambda.asDiagonal() * es.eigenvectors().transpose()).cast<float>();
+      mix[j].support = static_cast<float>(r_sum[j]);
+    }
+  }
+  return mix;
+}
+
+void BM_DensePlainEm(benchmark::State& state) {
+  const int width = static_cast<int>(state.range(0));
+  const PointCloud& cloud = frameCloud(width);
+  GmmFitter fitter;
+  const std::vector<GaussianComponent> initial = fitter.initialMixture(cloud.points_W, cloud.pixels);
+  const int iterations = fastIterations(width);
+  std::vector<GaussianComponent> result;
+  for (auto _ : state) {
+    result = plainDenseEm(cloud.points_W, initial, iterations, fitter.config().covariance_floor_m2);
+    benchmark::DoNotOptimize(result.data());
+  }
+  state.counters["points"] = static_cast<double>(cloud.size());
+  state.counters["J"] = static_cast<double>(initial.size());
+  state.counters["iters"] = iterations;
+  state.counters["ll"] = murmur::mapping::meanLogLikelihood(cloud.points_W, result);
+}
+BENCHMARK(BM_DensePlainEm)->ArgName("width")->Arg(160)->Unit(benchmark::kMillisecond);
 
 // cv::ml::EM from the same initial mixture (trainE), generic covariances. Far too slow for the
 // full iteration count, so it runs `range(1)` iterations; its time per iteration is the figure.

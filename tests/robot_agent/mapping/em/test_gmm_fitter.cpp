@@ -135,12 +135,12 @@ TEST(GmmFitter, MatchesDenseTextbookEmOnADepthFrame) { expectFastMatchesDense(16
 
 TEST(GmmFitter, MatchesDenseTextbookEmOnReturnsAndNoReturnBeams) { expectFastMatchesDense(80, 60, 9.0F); }
 
-TEST(GmmFitter, SpatialInitialisationAlsoMatchesDenseEm) {
+TEST(GmmFitter, PixelTileInitialisationAlsoMatchesDenseEm) {
   const testing::TestFrame frame = testing::warehouseTestFrame(80, 60);
   PointCloud cloud;
   ASSERT_EQ(DepthToPoints().convert(frame.view(), frame.T_W_C, cloud), DepthToPoints::Status::kOk);
   GmmFitter::Config config;
-  config.initialisation = EmInitialisation::kSpatialMedian;
+  config.initialisation = EmInitialisation::kPixelTiles;
   GmmFitter fitter(config);
   std::vector<GaussianComponent> fast;
   const GmmFitter::Stats s = fitter.fitPoints(cloud.points_W, cloud.pixels, cloud.origin_W, true, fast);
