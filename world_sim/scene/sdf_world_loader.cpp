@@ -43,12 +43,13 @@ class Parser {
   explicit Parser(std::vector<std::string> model_paths) : model_paths_(std::move(model_paths)) {}
 
   void loadFile(const fs::path& path, World& world);
+  std::vector<std::string> takeWarnings() { return std::move(warnings_); }
 
  private:
   [[noreturn]] void fail(const std::string& what) const {
     throw WorldLoadError("model '" + model_ + "' in " + file_.string() + ": " + what);
   }
-  Eigen::Isometry3d pose(const tinyxml2::XMLElement& e) const;
+  Eigen::Isometry3d pose(const tinyxml2::XMLElement& e);
   Eigen::Vector3d vector3(const char* text, const Eigen::Vector3d& fallback, const char* what) const;
   double scalar(const tinyxml2::XMLElement& e, const char* name, double fallback) const;
   fs::path resolveUri(const std::string& uri) const;
@@ -64,11 +65,29 @@ class Parser {
   fs::path file_;      // SDF file being parsed
   std::string model_;  // model being parsed
   std::map<fs::path, TriangleMesh> meshes_;
+  std::vector<std::string> warnings_;
 };
 
-Eigen::Isometry3d Parser::pose(const tinyxml2::XMLElement& e) const {
+/// The SDF file of a model folder: model.config's <sdf> entry (as Gazebo reads it), else model.sdf.
+fs::path modelFileIn(const fs::path& dir) {
+  tinyxml2::XMLDocument config;
+  if (config.LoadFile((dir / "model.config").string().c_str()) == tinyxml2::XML_SUCCESS) {
+    const tinyxml2::XMLElement* model = config.FirstChildElement("model");
+    const tinyxml2::XMLElement* sdf = model != nullptr ? model->FirstChildElement("sdf") : nullptr;
+    const std::string name = sdf != nullptr ? trimmed(sdf->GetText()) : std::string();
+    if (!name.empty() && fs::is_regular_file(dir / name)) return dir / name;
+  }
+  return dir / "model.sdf";
+}
+
+Eigen::Isometry3d Parser::pose(const tinyxml2::XMLElement& e) {
   const tinyxml2::XMLElement* p = e.FirstChildElement("pose");
   if (p == nullptr) return Eigen::Isometry3d::Identity();
+  const std::string frame = trimmed(p->Attribute("relative_to"));
+  if (!frame.empty() || !trimmed(p->Attribute("frame")).empty()) {
+    warnings_.push_back("model '" + model_ + "' in " + file_.string() + ": pose frame '" + frame +
+                        trimmed(p->Attribute("frame")) + "' ignored, pose taken relative to its parent");
+  }
   const std::vector<double> v = parseNumbers(p->GetText());
   if (v.size() != 6 && !v.empty()) fail("<pose> needs 6 numbers, got '" + trimmed(p->GetText()) + "'");
   if (v.empty()) return Eigen::Isometry3d::Identity();
@@ -140,6 +159,9 @@ void Parser::addVisual(const tinyxml2::XMLElement& visual, const Eigen::Isometry
     const std::vector<double> size = parseNumbers(childText(*p, "size"));
     const Eigen::Vector2d size_m = size.size() == 2 ? Eigen::Vector2d(size[0], size[1]) : Eigen::Vector2d(1.0, 1.0);
     out.append(makePlane(vector3(childText(*p, "normal"), Eigen::Vector3d::UnitZ(), "normal"), size_m), T_W_V);
+  } else if (const auto* other = geometry->FirstChildElement()) {
+    warnings_.push_back("model '" + model_ + "' in " + file_.string() + ": <" + other->Name() +
+                        "> geometry is not supported, visual '" + trimmed(visual.Attribute("name")) + "' skipped");
   }
 }
 
@@ -179,7 +201,7 @@ void Parser::addInclude(const tinyxml2::XMLElement& include, const Eigen::Isomet
   const std::string uri = trimmed(childText(include, "uri"));
   if (uri.empty()) fail("<include> without <uri>");
   fs::path sdf = resolveUri(uri);
-  if (fs::is_directory(sdf)) sdf /= "model.sdf";
+  if (fs::is_directory(sdf)) sdf = modelFileIn(sdf);
   if (!fs::is_regular_file(sdf)) fail("model file not found: " + sdf.string() + " (from " + uri + ")");
 
   tinyxml2::XMLDocument doc;
@@ -267,6 +289,7 @@ World SdfWorldLoader::load(const std::string& world_path) const {
   Parser parser(paths);
   World world;
   parser.loadFile(path, world);
+  world.warnings = parser.takeWarnings();
   return world;
 }
 

@@ -27,6 +27,7 @@ struct World {
   TriangleMesh mesh;                   ///< every model's visual triangles, frame W, metres
   std::vector<ModelPlacement> models;  ///< in file (or generation) order
   Eigen::AlignedBox3d bounds_W;  ///< bounding box of mesh
+  std::vector<std::string> warnings;  ///< loader notes: unsupported elements skipped, frames ignored
 
   /// Appends a model's triangles (already in W) and records its placement.
   void addModel(ModelPlacement placement, const TriangleMesh& triangles_W);

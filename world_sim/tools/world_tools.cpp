@@ -130,6 +130,7 @@ int worldInfoTool(const WorldInfoOptions& options, std::ostream& out, std::ostre
           << "bounds max: " << b.max().transpose() << " m\n"
           << "size: " << b.sizes().transpose() << " m\n";
     }
+    for (const std::string& w : world.warnings) out << "warning: " << w << "\n";
     if (options.list_models) {
       for (const scene::ModelPlacement& m : world.models) {
         out << "  " << m.name << "  " << m.source << "  at (" << m.T_W_M.translation().transpose() << ")  "

@@ -74,6 +74,19 @@ TEST(SdfWorldLoader, NestedPosesAndScalePlaceBoxesAtKnownWorldPoses) {
   EXPECT_NEAR(ground.sizes().x(), 20.0, kVertexTolM);
 }
 
+TEST(SdfWorldLoader, UnsupportedGeometryIsSkippedWithAWarning) {
+  const World world = SdfWorldLoader().load(kData + "worlds/nested.world");
+  ASSERT_EQ(world.warnings.size(), 1U);
+  EXPECT_NE(world.warnings[0].find("heightmap"), std::string::npos) << world.warnings[0];
+  EXPECT_NE(world.warnings[0].find("ground"), std::string::npos) << world.warnings[0];
+}
+
+TEST(SdfWorldLoader, ModelConfigNamesTheSdfFile) {
+  const World world = SdfWorldLoader().load(kData + "worlds/config_named.world");
+  ASSERT_EQ(world.models.size(), 1U);
+  expectBox(world, "config_named", {-1.0, -1.0, 0.0}, {1.0, 1.0, 2.0});
+}
+
 TEST(SdfWorldLoader, MissingModelNamesTheModelAndFile) {
   try {
     SdfWorldLoader().load(kData + "worlds/missing_model.world");

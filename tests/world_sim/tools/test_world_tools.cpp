@@ -61,6 +61,7 @@ TEST(WorldTools, InfoPrintsCountsAndBounds) {
   EXPECT_NE(out.str().find("models: 4"), std::string::npos) << out.str();
   EXPECT_NE(out.str().find("triangles: 38"), std::string::npos) << out.str();
   EXPECT_NE(out.str().find("box_a"), std::string::npos);
+  EXPECT_NE(out.str().find("warning: model 'ground'"), std::string::npos) << out.str();
 }
 
 TEST(WorldTools, TopDownMapsHeights) {
