@@ -39,7 +39,7 @@ class GmmFitter {
     int max_iterations = 30;                  ///< EM iterations at most
     double log_likelihood_tolerance = 1e-3;   ///< stop when the mean log-likelihood gains less, nats/point
     double covariance_floor_m2 = 1e-4;        ///< smallest covariance eigenvalue, m^2 (1 cm std)
-    double neighbourhood_sigma = 3.0;         ///< truncation: responsibility 0 beyond k Mahalanobis units
+    double neighbourhood_sigma = 4.0;         ///< truncation: responsibility 0 beyond k Mahalanobis units
     double min_support_points = 1.0;          ///< components modelling fewer points are dropped
     EmInitialisation initialisation = EmInitialisation::kSpatialMedian;  ///< measured better (docs)
 
