@@ -24,8 +24,10 @@ class BeamCsqmi {
     void validate(config::Issues& issues) const;
   };
 
+  /// A beam evaluator with a valid Config.
   explicit BeamCsqmi(Config config);
 
+  /// The configuration in use.
   const Config& config() const { return config_; }
   /// I_CS in nats of a beam crossing cells at non-decreasing ranges `ranges_m` with occupancy
   /// probabilities `occupancy` (same length), the no-return event at `max_range_m` (>= every

@@ -36,8 +36,10 @@ class CameraModel {
     void validate(config::Issues& issues) const;
   };
 
+  /// Precomputes the beam directions of a valid Config.
   explicit CameraModel(Config config);
 
+  /// The configuration in use.
   const Config& config() const { return config_; }
   /// Unit beam directions in B.
   const std::vector<Eigen::Vector3d>& directions_B() const { return directions_B_; }

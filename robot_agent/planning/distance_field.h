@@ -41,8 +41,10 @@ class DistanceField {
     std::int64_t accepted_cells = 0;  ///< cells that received a finite distance
   };
 
+  /// An empty field (every distance +infinity until compute() or solve()).
   explicit DistanceField(Config config) : config_(config) {}
 
+  /// The configuration in use.
   const Config& config() const { return config_; }
   /// Sec. V-C: views inside the grid are zero sources; traversable cells on the grid's faces
   /// start at the scaled Euclidean distance to the nearest view outside. `traversable` has

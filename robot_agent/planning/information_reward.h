@@ -33,9 +33,12 @@ class InformationReward {
     void validate(config::Issues& issues) const;
   };
 
+  /// An evaluator with a valid Config.
   explicit InformationReward(Config config);
 
+  /// The configuration in use.
   const Config& config() const { return config_; }
+  /// The camera whose beams are traced.
   const CameraModel& camera() const { return camera_; }
   /// CSQMI (nats) of one beam from origin_W along unit dir_W, cells taken as in the grid.
   double beam(const GridSnapshot& grid, const Eigen::Vector3d& origin_W, const Eigen::Vector3d& dir_W);

@@ -81,7 +81,9 @@ class Mcts {
     int firstAction() const { return actions.empty() ? -1 : actions.front(); }
   };
 
+  /// A planner with a valid Config.
   explicit Mcts(Config config) : config_(config) {}
+  /// The configuration in use.
   const Config& config() const { return config_; }
 
   /// Searches from `root` until `stop` says so. Deterministic for a given seed.

@@ -54,6 +54,7 @@ class MotionPrimitiveLibrary {
   /// Builds the action set (the cartesian product, climb fastest). Config must be valid.
   explicit MotionPrimitiveLibrary(Config config);
 
+  /// The configuration in use.
   const Config& config() const { return config_; }
   /// Number of actions.
   int size() const { return static_cast<int>(actions_.size()); }

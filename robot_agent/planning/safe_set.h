@@ -34,8 +34,10 @@ class SafeSet {
     void validate(config::Issues& issues) const;
   };
 
+  /// An empty safe set (nothing is safe until update()).
   explicit SafeSet(Config config) : config_(config) {}
 
+  /// The configuration in use.
   const Config& config() const { return config_; }
   /// Recomputes the distance transform of `grid` (keeps its geometry, not a reference).
   void update(const GridSnapshot& grid);

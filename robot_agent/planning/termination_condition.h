@@ -19,6 +19,7 @@ class TerminationCondition {
   bool shouldStop(std::int64_t iterations_done) const {
     return iterations_done >= max_iterations_ || (stop_early_ && stop_early_());
   }
+  /// The iteration cap.
   std::int64_t maxIterations() const { return max_iterations_; }
 
  private:

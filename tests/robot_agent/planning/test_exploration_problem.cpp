@@ -70,6 +70,31 @@ TEST(ExplorationProblem, DistanceRewardDrawsThePlanTowardsAViewOutsideTheGrid) {
   EXPECT_GT(result.states.back().position_m.x(), start.position_m.x() + 0.3);
 }
 
+// Receding horizon: execute the first primitive of each plan, replan from its end state (still
+// moving); the executed path stays continuous and safe, and every plan ends at rest.
+TEST(ExplorationProblem, RecedingHorizonLoopStaysContinuousAndSafe) {
+  Fixture f;
+  motion::FlatState state = restState({4.0, 4.0, 1.5}, 0.0);
+  std::vector<motion::PolySegment> executed;
+  for (int replan = 0; replan < 6; ++replan) {
+    ExplorationProblem problem(ExplorationProblem::Config{}, f.grid, f.primitives, f.safe, f.information, nullptr);
+    const auto result = Mcts(Mcts::Config{}).plan(problem, state, TerminationCondition(150), 40 + replan);
+    ASSERT_EQ(result.status, PlanStatus::kPlanned) << "replan " << replan;
+    const auto plan = problem.trajectory(0.0, state, result.actions);
+    ASSERT_TRUE(plan);
+    ASSERT_TRUE(f.safe.isSafe(*plan));
+    EXPECT_LT(plan->evaluate(plan->endTime())->velocity_mps.norm(), kRestTol);
+    const motion::PolySegment& first = plan->segments().front();
+    const motion::FlatState begin = first.evaluate(0.0);
+    EXPECT_LT((begin.position_m - state.position_m).norm(), kRestTol);
+    EXPECT_LT((begin.velocity_mps - state.velocity_mps).norm(), kRestTol);
+    EXPECT_LT((begin.acceleration_mps2 - state.acceleration_mps2).norm(), kRestTol);
+    executed.push_back(first);
+    state = first.evaluate(first.duration_s);
+  }
+  EXPECT_TRUE(f.safe.isSafe(motion::PolyTrajectory(0.0, executed)));
+}
+
 TEST(ExplorationProblem, NoSafePlanWhenStartingInUnknownSpace) {
   Fixture f;
   ExplorationProblem problem(ExplorationProblem::Config{}, f.grid, f.primitives, f.safe, f.information, nullptr);
