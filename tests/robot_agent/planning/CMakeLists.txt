@@ -5,3 +5,4 @@ murmur_add_test(test_planning_information_reward SOURCES test_information_reward
 murmur_add_test(test_planning_distance_field SOURCES test_distance_field.cpp LINK murmur::planning)
 murmur_add_test(test_planning_mcts SOURCES test_mcts.cpp LINK murmur::planning)
 murmur_add_test(test_planning_exploration_problem SOURCES test_exploration_problem.cpp LINK murmur::planning)
+murmur_add_test(test_planning_configs SOURCES test_planning_configs.cpp LINK murmur::planning)

@@ -1,0 +1,78 @@
+#include <gtest/gtest.h>
+
+#include <string>
+#include <vector>
+
+#include "robot_agent/planning/exploration_problem.h"
+#include "robot_agent/planning/mcts.h"
+
+namespace murmur::planning {
+namespace {
+
+// Collects the YAML keys of a Config through visitFields, recursing into nested structs.
+struct KeyCollector {
+  std::vector<std::string> keys;
+  std::string prefix;
+  template <class T>
+  void operator()(const char* key, T& value) {
+    if constexpr (requires { value.visitFields(*this); }) {
+      const std::string saved = prefix;
+      prefix += std::string(key) + ".";
+      value.visitFields(*this);
+      prefix = saved;
+    } else {
+      keys.push_back(prefix + key);
+    }
+  }
+};
+
+template <class C>
+std::vector<std::string> keysOf(C config) {
+  KeyCollector collector;
+  config.visitFields(collector);
+  return collector.keys;
+}
+
+template <class C>
+bool validByDefault() {
+  config::Issues issues;
+  C{}.validate(issues);
+  return issues.empty();
+}
+
+TEST(PlanningConfigs, DefaultsAreValidAndEveryFieldHasAKey) {
+  EXPECT_TRUE(validByDefault<MotionPrimitiveLibrary::Config>());
+  EXPECT_TRUE(validByDefault<SafeSet::Config>());
+  EXPECT_TRUE(validByDefault<BeamCsqmi::Config>());
+  EXPECT_TRUE(validByDefault<CameraModel::Config>());
+  EXPECT_TRUE(validByDefault<InformationReward::Config>());
+  EXPECT_TRUE(validByDefault<DistanceField::Config>());
+  EXPECT_TRUE(validByDefault<Mcts::Config>());
+  EXPECT_TRUE(validByDefault<ExplorationProblem::Config>());
+  EXPECT_EQ(keysOf(MotionPrimitiveLibrary::Config{}).size(), 9U);
+  EXPECT_EQ(keysOf(SafeSet::Config{}).size(), 5U);
+  EXPECT_EQ(keysOf(DistanceField::Config{}).size(), 1U);
+  EXPECT_EQ(keysOf(Mcts::Config{}).size(), 4U);
+  EXPECT_EQ(keysOf(ExplorationProblem::Config{}).size(), 2U);
+  const std::vector<std::string> info = keysOf(InformationReward::Config{});
+  ASSERT_EQ(info.size(), 5U + 2U + 1U);
+  EXPECT_EQ(info.front(), "camera.width_px");
+  EXPECT_EQ(info.back(), "min_reach_probability");
+}
+
+TEST(PlanningConfigs, BadNestedValuesAreReportedWithTheirPath) {
+  InformationReward::Config c;
+  c.csqmi.range_noise_sigma_m = 0.0;
+  config::Issues issues;
+  c.validate(issues);
+  ASSERT_EQ(issues.all().size(), 1U);
+  EXPECT_EQ(issues.all()[0].key, "csqmi.range_noise_sigma_m");
+  SafeSet::Config s;
+  s.truncation_m = 0.1;
+  config::Issues safe_issues;
+  s.validate(safe_issues);
+  EXPECT_EQ(safe_issues.all().size(), 1U);
+}
+
+}  // namespace
+}  // namespace murmur::planning
