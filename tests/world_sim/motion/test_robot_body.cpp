@@ -10,7 +10,8 @@ namespace murmur::motion {
 namespace {
 
 constexpr double kTickS = 0.1;
-constexpr double kJointTolM = 1e-9;
+constexpr double kJointTolM = 1e-9;     // position jump allowed at a joint
+constexpr double kJointSpeedMps = 2.0;  // bounds the test trajectory's speed near the joints
 
 scene::ProceduralWarehouse::Config smallWarehouse() {
   scene::ProceduralWarehouse::Config c;
@@ -106,7 +107,8 @@ TEST(RobotBody, MotionIsContinuousAtSegmentJoints) {
     constexpr double kEps = 1e-7;
     before.step(joint - kEps);
     after.step(joint + kEps);
-    EXPECT_LT((before.state().position_W - after.state().position_W).norm(), kJointTolM + 2.0 * kEps * 2.0);
+    // Evaluated 2 eps apart: the gap is the motion in that time plus any jump at the joint.
+    EXPECT_LT((before.state().position_W - after.state().position_W).norm(), kJointTolM + kJointSpeedMps * 2.0 * kEps);
     EXPECT_LT((before.state().velocity_W - after.state().velocity_W).norm(), 1e-5);
     EXPECT_LT((before.state().position_W - p[i + 1]).norm(), 1e-6);
   }
