@@ -199,6 +199,17 @@ TEST(DepthRenderer, CastRayReturnsDistance) {
   EXPECT_FALSE(renderer.castRay({0.0, 0.0, 1.0}, {0.0, 0.0, -1.0}, 0.5).has_value());
 }
 
+TEST(CameraModel, MountIsForwardFacingAndPitchTiltsDown) {
+  constexpr double kTol = 1e-12;
+  const Eigen::Matrix3d level = forwardCameraMount(Eigen::Vector3d::Zero(), 0.0).linear();
+  EXPECT_LT((level * Eigen::Vector3d::UnitZ() - Eigen::Vector3d::UnitX()).norm(), kTol);   // forward = x_B
+  EXPECT_LT((level * Eigen::Vector3d::UnitX() + Eigen::Vector3d::UnitY()).norm(), kTol);   // right = -y_B
+  EXPECT_LT((level * Eigen::Vector3d::UnitY() + Eigen::Vector3d::UnitZ()).norm(), kTol);   // down = -z_B
+  const Eigen::Vector3d axis_B = forwardCameraMount(Eigen::Vector3d::Zero(), 0.5).linear() * Eigen::Vector3d::UnitZ();
+  EXPECT_NEAR(axis_B.x(), std::cos(0.5), kTol);
+  EXPECT_NEAR(axis_B.z(), -std::sin(0.5), kTol);
+}
+
 TEST(CameraModel, ConfigIntrinsicsAndValidation) {
   CameraModel::Config config;
   config.width = 320;
