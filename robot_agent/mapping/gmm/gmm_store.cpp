@@ -183,6 +183,7 @@ std::size_t GmmStore::memoryBytes() const {
 
 void GmmStore::collect(const Aabb& query_W, bool beam, std::vector<const Entry*>& out) const {
   out.clear();
+  if (!query_W.min_W.allFinite() || !query_W.max_W.allFinite()) return;
   const Aabb search_W = beam ? Aabb{query_W.min_W - max_beam_reach_m_, query_W.max_W + max_beam_reach_m_} : query_W;
   auto consider = [&](ComponentId id) {
     const Entry& e = entries_.at(id);

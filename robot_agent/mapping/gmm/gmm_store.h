@@ -70,7 +70,8 @@ class GmmStore {
   /// Heap memory held by the store (entries, hash tables, index lists), bytes, estimated.
   std::size_t memoryBytes() const;
 
-  /// Entries whose ellipsoid box meets `box_W`, sorted by id (deterministic). Clears `out`.
+  /// Entries whose ellipsoid box meets `box_W`, sorted by id (deterministic). Clears `out`;
+  /// a non-finite box meets nothing.
   void queryBox(const Aabb& box_W, std::vector<const Entry*>& out) const;
   /// Entries whose beam box (ellipsoid box plus sensor origin) meets `box_W`, sorted by id.
   void queryBeamBox(const Aabb& box_W, std::vector<const Entry*>& out) const;

@@ -16,7 +16,8 @@ namespace murmur::mapping {
 /// order, where (x, y, z) is the global cell, storage_index its index in a circular buffer of
 /// dimensions `buffer_size` (x fastest; index of g = sum_i (g_i mod size_i) * stride_i), and
 /// ends_here is true only for the last cell and only if b_W lies inside the box (the last cell
-/// is then the cell holding b_W). Returns false (no call) when the segment misses the box.
+/// is then the cell holding b_W). Returns false (no call) when the segment misses the box or
+/// an endpoint is not finite.
 ///
 /// The number of steps per axis is fixed in advance from the first and last cells, so the
 /// walk always ends exactly in the last cell whatever the rounding. Crossing times are
@@ -28,7 +29,7 @@ namespace murmur::mapping {
 template <class Visit>
 inline bool traverseSegment(const Eigen::Vector3f& a_W, const Eigen::Vector3f& b_W, float resolution_m,
                             const CellBox& box, const Eigen::Vector3i& buffer_size, Visit&& visit) {
-  if (box.empty()) return false;
+  if (box.empty() || !a_W.allFinite() || !b_W.allFinite()) return false;
   const Eigen::Vector3f d = b_W - a_W;
   float inv_d[3];
   float t0 = 0.0F;
@@ -52,6 +53,7 @@ inline bool traverseSegment(const Eigen::Vector3f& a_W, const Eigen::Vector3f& b
 
   const float inv_res = 1.0F / resolution_m;
   auto floorToInt = [](float v) {  // std::floor without SSE4.1 is a library call
+    v = std::min(std::max(v, -1e9F), 1e9F);  // keep the conversion defined; clamped to the box below
     const int i = static_cast<int>(v);
     return i - static_cast<int>(v < static_cast<float>(i));
   };

@@ -38,6 +38,7 @@ ComponentUpdater::Result ComponentUpdater::apply(const BeamBatch& beams, std::sp
   for (std::size_t n = 0; n < novel.size(); ++n) {
     const std::uint32_t i = novel[n];
     const Eigen::Vector3f& z = beams.ends_W[i];
+    if (!z.allFinite()) continue;  // neither matched nor handed to EM
     const bool in_range = beams.in_range[i] != 0;
     // Out-of-range beams carry free space only; in-range ones when their free part is novel.
     const bool needs_origin = !in_range || free_space[n] != 0;

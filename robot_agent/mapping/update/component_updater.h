@@ -44,7 +44,8 @@ class ComponentUpdater {
   /// NoveltyFilter) against `store` and adds the fractional supports to it. A point matches the
   /// components k of its kind (in range or not) with d_nk = (z-mu_k)^T Sigma_k^-1 (z-mu_k) < d_ll,
   /// and each gets d_nk^-1 / sum_i d_ni^-1; all points are matched against the store as it was
-  /// on entry (order-independent). Asserts d_ll <= store sigma_extent^2 (the index's reach).
+  /// on entry (order-independent). Non-finite points are dropped (neither matched nor returned).
+  /// Asserts d_ll <= store sigma_extent^2 (the index's reach).
   Result apply(const BeamBatch& beams, std::span<const std::uint32_t> novel, std::span<const std::uint8_t> free_space,
                GmmStore& store) const;
 

@@ -1,4 +1,5 @@
 #include <cmath>
+#include <limits>
 #include <random>
 #include <vector>
 
@@ -139,6 +140,15 @@ TEST(OccupancyGrid, BeamSemanticsAndClamping) {
   grid.integrateBeam(o, f, false);
   EXPECT_FLOAT_EQ(grid.logOdds(grid.cellOf(f)), -0.4F);
   EXPECT_FLOAT_EQ(grid.entropyBits(Eigen::Vector3i(100, 100, 100)), 1.0F);  // outside: unknown
+  // Non-finite or absurd endpoints change nothing and never index out of the buffer.
+  const long long before = grid.observedCellCount();
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  const float inf = std::numeric_limits<float>::infinity();
+  EXPECT_FALSE(grid.integrateBeam(o, Eigen::Vector3f(nan, 0.0F, 0.0F), true));
+  EXPECT_FALSE(grid.integrateBeam(Eigen::Vector3f(inf, 0.0F, 0.0F), e, true));
+  EXPECT_EQ(grid.observedCellCount(), before);
+  EXPECT_TRUE(grid.integrateBeam(o, Eigen::Vector3f(3e20F, 1e20F, 0.05F), true));  // cut at the box face
+  EXPECT_GT(grid.observedCellCount(), before);
 }
 
 TEST(OccupancyGrid, EntropyOfUnknownAndObservedCells) {
