@@ -1,5 +1,6 @@
 #include <cmath>
 #include <limits>
+#include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -92,7 +93,11 @@ TEST_P(BoxRoom, BeyondMaxRangeIsZero) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Packets, BoxRoom,
-                         ::testing::Values(Variant{1, 8}, Variant{2, 8}, Variant{1, 16}, Variant{2, 16}));
+                         ::testing::Values(Variant{1, 8}, Variant{2, 8}, Variant{1, 16}, Variant{2, 16}),
+                         [](const ::testing::TestParamInfo<Variant>& info) {
+                           return "packet" + std::to_string(info.param.packet_size) + "_threads" +
+                                  std::to_string(info.param.threads);
+                         });
 
 TEST(DepthRenderer, PrincipalPointLooksAlongAxisAndImageAxesAreRightAndDown) {
   // Camera at (0, 0, 1.5) looking along +x (body yaw 0): right is -y, down is -z in W.
