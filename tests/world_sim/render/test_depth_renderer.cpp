@@ -61,6 +61,8 @@ struct Variant {
   int packet_size;
 };
 
+void PrintTo(const Variant& v, std::ostream* os) { *os << v.packet_size << "-ray packets, " << v.threads << " threads"; }
+
 class BoxRoom : public ::testing::TestWithParam<Variant> {};
 
 TEST_P(BoxRoom, EveryPixelMatchesAnalyticDepth) {
@@ -94,9 +96,9 @@ TEST_P(BoxRoom, BeyondMaxRangeIsZero) {
 
 INSTANTIATE_TEST_SUITE_P(Packets, BoxRoom,
                          ::testing::Values(Variant{1, 8}, Variant{2, 8}, Variant{1, 16}, Variant{2, 16}),
-                         [](const ::testing::TestParamInfo<Variant>& info) {
-                           return "packet" + std::to_string(info.param.packet_size) + "_threads" +
-                                  std::to_string(info.param.threads);
+                         [](const ::testing::TestParamInfo<Variant>& param_info) {
+                           return "packet" + std::to_string(param_info.param.packet_size) + "_threads" +
+                                  std::to_string(param_info.param.threads);
                          });
 
 TEST(DepthRenderer, PrincipalPointLooksAlongAxisAndImageAxesAreRightAndDown) {
