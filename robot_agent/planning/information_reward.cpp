@@ -12,6 +12,8 @@ void InformationReward::Config::validate(config::Issues& issues) const {
   issues.nested("camera", camera);
   issues.nested("csqmi", csqmi);
   issues.check(min_reach_probability >= 0.0 && min_reach_probability < 1.0, "min_reach_probability", "must be in [0, 1)");
+  issues.check(known_free_below >= 0.0 && known_free_below < 0.5, "known_free_below", "must be in [0, 0.5)");
+  issues.check(known_occupied_above > 0.5 && known_occupied_above <= 1.0, "known_occupied_above", "must be in (0.5, 1]");
 }
 
 InformationReward::InformationReward(Config config)
@@ -24,9 +26,13 @@ double InformationReward::traceBeam(const GridSnapshot& grid, const Eigen::Vecto
   double reach = 1.0;
   const double min_reach = config_.min_reach_probability;
   const bool claims = claims_active_;
+  const double known_free = config_.known_free_below, known_occupied = config_.known_occupied_above;
   traverseRay(grid, origin_W, dir_W, config_.camera.max_range_m, [&](std::int64_t index, double t_in, double t_out) {
     double o = grid.occupancy[static_cast<std::size_t>(index)];
-    if (claims && claim_epoch_[static_cast<std::size_t>(index)] == epoch_) o = o < 0.5 ? 0.0 : 1.0;
+    // A cell at the map's clamping bound cannot become more certain: treat it as known.
+    if (o <= known_free) o = 0.0;
+    else if (o >= known_occupied) o = 1.0;
+    else if (claims && claim_epoch_[static_cast<std::size_t>(index)] == epoch_) o = o < 0.5 ? 0.0 : 1.0;
     if (record) pending_.push_back(index);
     if (o > 0.0) {  // known free cells change nothing (docs/planning.md)
       ranges_.push_back(0.5 * (t_in + t_out));

@@ -23,12 +23,16 @@ class InformationReward {
     CameraModel::Config camera;
     BeamCsqmi::Config csqmi;
     double min_reach_probability = 1e-4;  ///< stop a beam once P(no return so far) drops below
+    double known_free_below = 0.0;        ///< p <= this counts as known free (set to the map's lower clamp)
+    double known_occupied_above = 1.0;    ///< p >= this counts as known occupied (the map's upper clamp)
 
     template <class V>
     void visitFields(V& v) {
       v("camera", camera);
       v("csqmi", csqmi);
       v("min_reach_probability", min_reach_probability);
+      v("known_free_below", known_free_below);
+      v("known_occupied_above", known_occupied_above);
     }
     void validate(config::Issues& issues) const;
   };

@@ -76,6 +76,20 @@ TEST(InformationReward, ZeroWhenEverythingIsKnownAndPositiveWithUnknown) {
   EXPECT_GT(info.view(room, pose), 1.0);
 }
 
+TEST(InformationReward, CellsAtTheMapClampsCountAsKnown) {
+  GridSnapshot g = GridSnapshot::filled(Eigen::Vector3d::Zero(), 0.1, {60, 60, 30}, 0.12F);
+  for (std::int64_t i = 0; i < g.size(); ++i)
+    if (g.unlinear(i).x() >= 45) g.occupancy[static_cast<std::size_t>(i)] = 0.97F;
+  const ViewPose pose{{1.5, 3.0, 1.5}, 0.0};
+  InformationReward plain(smallCamera());
+  EXPECT_GT(plain.view(g, pose), 1.0);  // p = 0.12 cells are uncertain to CSQMI
+  InformationReward::Config c = smallCamera();
+  c.known_free_below = 0.125;
+  c.known_occupied_above = 0.965;
+  InformationReward clamped(c);
+  EXPECT_NEAR(clamped.view(g, pose), 0.0, 1e-9);
+}
+
 TEST(InformationReward, RepeatedViewAddsAlmostNothing) {
   InformationReward info(smallCamera());
   const GridSnapshot room = roomGrid();
