@@ -3,14 +3,12 @@
 #include <algorithm>
 #include <cassert>
 #include <limits>
-#include <numeric>
 
 #include "robot_agent/mapping/em/gaussian_math.h"
 
 namespace murmur::mapping {
 
-template <class Key>
-void MedianSplitInitialiser::split(std::size_t begin, std::size_t end, int count, int dims, const Key& key) {
+void MedianSplitInitialiser::split(std::size_t begin, std::size_t end, int count, int dims) {
   if (count <= 1) {
     ranges_.emplace_back(begin, end);
     return;
@@ -21,9 +19,8 @@ void MedianSplitInitialiser::split(std::size_t begin, std::size_t end, int count
     float lo = std::numeric_limits<float>::max();
     float hi = std::numeric_limits<float>::lowest();
     for (std::size_t k = begin; k < end; ++k) {
-      const float x = key(order_[k], d);
-      lo = std::min(lo, x);
-      hi = std::max(hi, x);
+      lo = std::min(lo, items_[k].key[d]);
+      hi = std::max(hi, items_[k].key[d]);
     }
     if (hi - lo > widest) {
       widest = hi - lo;
@@ -32,12 +29,10 @@ void MedianSplitInitialiser::split(std::size_t begin, std::size_t end, int count
   }
   const int left = count / 2;
   const std::size_t mid = begin + (end - begin) * static_cast<std::size_t>(left) / static_cast<std::size_t>(count);
-  const auto first = order_.begin() + static_cast<std::ptrdiff_t>(begin);
-  std::nth_element(first, order_.begin() + static_cast<std::ptrdiff_t>(mid),
-                   order_.begin() + static_cast<std::ptrdiff_t>(end),
-                   [&](std::size_t a, std::size_t b) { return key(a, axis) < key(b, axis); });
-  split(begin, mid, left, dims, key);
-  split(mid, end, count - left, dims, key);
+  const auto at = [&](std::size_t k) { return items_.begin() + static_cast<std::ptrdiff_t>(k); };
+  std::nth_element(at(begin), at(mid), at(end), [axis](const Item& a, const Item& b) { return a.key[axis] < b.key[axis]; });
+  split(begin, mid, left, dims);
+  split(mid, end, count - left, dims);
 }
 
 void MedianSplitInitialiser::initialise(std::span<const Eigen::Vector3f> points_W, std::span<const PixelIndex> pixels,
@@ -47,27 +42,32 @@ void MedianSplitInitialiser::initialise(std::span<const Eigen::Vector3f> points_
   const std::size_t n = points_W.size();
   if (n == 0 || count < 1) return;
   assert(static_cast<std::size_t>(count) <= n);
-  order_.resize(n);
-  std::iota(order_.begin(), order_.end(), std::size_t{0});
-  ranges_.clear();
-  if (pixels.size() == n) {
-    split(0, n, count, 2, [&](std::size_t i, int d) {
-      return static_cast<float>(d == 0 ? pixels[i].u : pixels[i].v);
-    });
-  } else {
-    split(0, n, count, 3, [&](std::size_t i, int d) { return points_W[i][d]; });
+  items_.resize(n);
+  const bool use_pixels = pixels.size() == n;
+  for (std::size_t i = 0; i < n; ++i) {
+    Item& it = items_[i];
+    it.p = points_W[i];
+    if (use_pixels) {
+      it.key[0] = static_cast<float>(pixels[i].u);
+      it.key[1] = static_cast<float>(pixels[i].v);
+      it.key[2] = 0.0F;
+    } else {
+      for (int d = 0; d < 3; ++d) it.key[d] = points_W[i][d];
+    }
   }
+  ranges_.clear();
+  split(0, n, count, use_pixels ? 2 : 3);
 
   components.reserve(ranges_.size());
   for (const auto& [begin, end] : ranges_) {
     // Two passes in double (mean, then centred scatter): exact enough far from the origin.
     Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-    for (std::size_t k = begin; k < end; ++k) mean += points_W[order_[k]].cast<double>();
+    for (std::size_t k = begin; k < end; ++k) mean += items_[k].p.cast<double>();
     const double size = static_cast<double>(end - begin);
     mean /= size;
     Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
     for (std::size_t k = begin; k < end; ++k) {
-      const Eigen::Vector3d d = points_W[order_[k]].cast<double>() - mean;
+      const Eigen::Vector3d d = items_[k].p.cast<double>() - mean;
       scatter.noalias() += d * d.transpose();
     }
     const FlooredGaussian g = floorCovariance(scatter / size, covariance_floor_m2);

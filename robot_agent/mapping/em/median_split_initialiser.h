@@ -24,10 +24,13 @@ class MedianSplitInitialiser {
                   double covariance_floor_m2, std::vector<GaussianComponent>& components);
 
  private:
-  template <class Key>
-  void split(std::size_t begin, std::size_t end, int count, int dims, const Key& key);
+  struct Item {  // points are permuted in place (contiguous, no index indirection)
+    Eigen::Vector3f p;
+    float key[3];  // coordinates being cut: u, v (pixel mode) or x, y, z
+  };
+  void split(std::size_t begin, std::size_t end, int count, int dims);
 
-  std::vector<std::size_t> order_;
+  std::vector<Item> items_;
   std::vector<std::pair<std::size_t, std::size_t>> ranges_;
 };
 
