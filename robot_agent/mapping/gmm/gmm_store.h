@@ -17,11 +17,13 @@ namespace murmur::mapping {
 /// k-sigma bounding boxes for box queries. Pure in-memory structure; not thread-safe.
 class GmmStore {
  public:
+  /// Parameters, with working defaults (docs/mapping.md).
   struct Config {
     float index_cell_m = 1.0F;  ///< edge of the hash-grid cells of the spatial index
     float sigma_extent = 3.0F;  ///< ellipsoid indexed: (x-mu)^T Sigma^-1 (x-mu) <= sigma_extent^2
     int max_cells_per_component = 512;  ///< larger boxes go to a list scanned on every query
 
+    /// Lists every field with its YAML key.
     template <class V>
     void visitFields(V& v) {
       v("index_cell_m", index_cell_m);
@@ -34,7 +36,7 @@ class GmmStore {
 
   /// A stored component with what the store derives from it.
   struct Entry {
-    GaussianComponent component;
+    GaussianComponent component;  ///< as inserted, covariance symmetrised
     Eigen::Matrix3f information;  ///< covariance inverse
     Aabb box_W;                   ///< bounding box of the sigma_extent ellipsoid
     Aabb beam_box_W;              ///< box_W merged with the sensor origin: holds every sampled beam

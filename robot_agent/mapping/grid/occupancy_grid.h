@@ -34,6 +34,7 @@ class OccupancyGrid {
   /// Fixed-point scale of the stored log-odds (1 unit = 1/1000 of a log-odds).
   static constexpr float kLogOddsScale = 1000.0F;
 
+  /// Parameters, with working defaults (docs/mapping.md).
   struct Config {
     float resolution_m = 0.1F;    ///< cell edge
     int size_x_cells = 160;       ///< box extent along x (16 m at 0.1 m)
@@ -44,6 +45,7 @@ class OccupancyGrid {
     float min_log_odds = -2.0F;   ///< clamp (p 0.12)
     float max_log_odds = 3.5F;    ///< clamp (p 0.97)
 
+    /// Lists every field with its YAML key.
     template <class V>
     void visitFields(V& v) {
       v("resolution_m", resolution_m);

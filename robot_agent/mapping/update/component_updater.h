@@ -15,10 +15,12 @@ namespace murmur::mapping {
 /// raise those components' supports instead of spawning new ones.
 class ComponentUpdater {
  public:
+  /// Parameters, with working defaults (docs/mapping.md).
   struct Config {
     float d_ll = 9.0F;   ///< squared Mahalanobis gate (3 sigma; chi^2_3 mass 0.97); <= store sigma_extent^2
     float d_s_m = 0.5F;  ///< free-space beams match only components seen from within this distance
 
+    /// Lists every field with its YAML key.
     template <class V>
     void visitFields(V& v) {
       v("d_ll", d_ll);

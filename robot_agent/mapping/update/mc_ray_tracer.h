@@ -19,11 +19,13 @@ namespace murmur::mapping {
 /// box would give. Components are traced in id order. Stateless apart from its config.
 class McRayTracer {
  public:
+  /// Parameters, with working defaults (docs/mapping.md).
   struct Config {
     float samples_per_support = 1.0F;     ///< beams cast per point of support (1: as many as it models)
     int max_samples_per_component = 4096;  ///< cap per component
     float truncate_sigma = 3.0F;  ///< samples beyond this Mahalanobis radius are redrawn; <= store sigma_extent
 
+    /// Lists every field with its YAML key.
     template <class V>
     void visitFields(V& v) {
       v("samples_per_support", samples_per_support);

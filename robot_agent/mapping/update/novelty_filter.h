@@ -13,10 +13,12 @@ namespace murmur::mapping {
 /// local grid, beams independent (an overestimate, as the paper notes). The grid is only read.
 class NoveltyFilter {
  public:
+  /// Parameters, with working defaults (docs/mapping.md).
   struct Config {
     float threshold_bits = 0.4F;              ///< points whose beam reduces entropy less are dropped (docs/mapping.md)
     float free_space_threshold_bits = 0.15F;  ///< a novel beam "carries free space" above this on its free cells
 
+    /// Lists every field with its YAML key.
     template <class V>
     void visitFields(V& v) {
       v("threshold_bits", threshold_bits);
