@@ -19,7 +19,7 @@ struct CellTable {
 /// Evaluates points (xyz triples, n of them) against the cell's candidates, adds their
 /// responsibility-weighted sums (r, r d, r d d^T upper, d = x - mean; same column layout as the
 /// table, stride `stride`) into sums, and returns the sum over points of their log-likelihood.
-/// scratch: at least 4 * padded floats. Points whose every log-density is -inf add nothing.
+/// scratch: at least 4 * (padded + 8) floats. Points whose every log-density is -inf add nothing.
 using EStepCellFn = double (*)(const CellTable& cell, const float* xyz, std::size_t n, float* scratch, float* sums);
 
 /// SSE2 build (any x86-64; portable vector extensions elsewhere).

@@ -5,110 +5,180 @@
 
 namespace {
 
-using VF = float __attribute__((vector_size(4 * MURMUR_EM_WIDTH), aligned(4)));
-using VI = int __attribute__((vector_size(4 * MURMUR_EM_WIDTH), aligned(4)));
 constexpr int kW = MURMUR_EM_WIDTH;
+using VF = float __attribute__((vector_size(4 * kW), aligned(4)));  // full vector
+using VI = int __attribute__((vector_size(4 * kW), aligned(4)));
+using HF = float __attribute__((vector_size(16), aligned(4)));      // 4-float tail
+using HI = int __attribute__((vector_size(16), aligned(4)));
 
-inline VF load(const float* p) { return *reinterpret_cast<const VF*>(p); }
-inline void store(float* p, VF v) { *reinterpret_cast<VF*>(p) = v; }
-inline VF splat(float x) { return VF{} + x; }
-inline VF vmax(VF a, VF b) { return a > b ? a : b; }
+template <class V>
+inline V load(const float* p) {
+  return *reinterpret_cast<const V*>(p);
+}
+template <class V>
+inline void store(float* p, V v) {
+  *reinterpret_cast<V*>(p) = v;
+}
+template <class V>
+inline V splat(float x) {
+  return V{} + x;
+}
+template <class V>
+inline V vmax(V a, V b) {
+  return a > b ? a : b;
+}
 
 // exp(x) for x in [-80, 0]: x = n ln2 + r with |r| <= ln2 / 2 (two-part ln2), exp(r) by the
 // classic Cephes expf polynomial (relative error ~2e-7), 2^n put into the exponent bits.
-inline VF vexp(VF x) {
-  const VF t = x * 1.44269504088896341F;
-  const VF n = (t + 12582912.0F) - 12582912.0F;  // round to nearest (1.5 * 2^23 trick)
-  const VF r = x - n * 0.693359375F + n * 2.12194440e-4F;
-  VF p = splat(1.9875691500e-4F);
+template <class V, class I>
+inline V vexp(V x) {
+  const V t = x * 1.44269504088896341F;
+  const V n = (t + 12582912.0F) - 12582912.0F;  // round to nearest (1.5 * 2^23 trick)
+  const V r = x - n * 0.693359375F + n * 2.12194440e-4F;
+  V p = splat<V>(1.9875691500e-4F);
   p = p * r + 1.3981999507e-3F;
   p = p * r + 8.3334519073e-3F;
   p = p * r + 4.1665795894e-2F;
   p = p * r + 1.6666665459e-1F;
   p = p * r + 5.0000001201e-1F;
   p = p * r * r + r + 1.0F;
-  const VI bits = (__builtin_convertvector(n, VI) + 127) << 23;
-  VF scale;
+  const I bits = (__builtin_convertvector(n, I) + 127) << 23;
+  V scale;
   __builtin_memcpy(&scale, &bits, sizeof scale);
   return p * scale;
 }
 
 // Horizontal reductions in log2(width) shuffle steps.
-inline float hmax(VF v) {
-  for (int step = kW / 2; step > 0; step /= 2) {
-    VF shifted;
-    for (int w = 0; w < kW; ++w) shifted[w] = v[(w + step) % kW];
+template <class V>
+inline float hmax(V v) {
+  constexpr int w_n = static_cast<int>(sizeof(V) / 4);
+  for (int step = w_n / 2; step > 0; step /= 2) {
+    V shifted;
+    for (int w = 0; w < w_n; ++w) shifted[w] = v[(w + step) % w_n];
     v = vmax(v, shifted);
   }
   return v[0];
 }
-inline float hsum(VF v) {
-  for (int step = kW / 2; step > 0; step /= 2) {
-    VF shifted;
-    for (int w = 0; w < kW; ++w) shifted[w] = v[(w + step) % kW];
+template <class V>
+inline float hsum(V v) {
+  constexpr int w_n = static_cast<int>(sizeof(V) / 4);
+  for (int step = w_n / 2; step > 0; step /= 2) {
+    V shifted;
+    for (int w = 0; w < w_n; ++w) shifted[w] = v[(w + step) % w_n];
     v += shifted;
   }
   return v[0];
 }
 
+constexpr int kPoints = 4;  // points interleaved per step
+
+// Pass 1 over one vector of candidates at row k: log-densities of the points into lp, running max.
+template <class V>
+inline void logDensities(const float* T, std::ptrdiff_t s, std::ptrdiff_t k, const float* px, const float* py,
+                         const float* pz, float* const* lp, V* best) {
+  const V mx = load<V>(T + k);
+  const V my = load<V>(T + s + k);
+  const V mz = load<V>(T + 2 * s + k);
+  for (int p = 0; p < kPoints; ++p) {
+    const V dx = px[p] - mx;
+    const V dy = py[p] - my;
+    const V dz = pz[p] - mz;
+    const V q = load<V>(T + 3 * s + k) * dx * dx + load<V>(T + 4 * s + k) * dy * dy +
+                load<V>(T + 5 * s + k) * dz * dz + load<V>(T + 6 * s + k) * dx * dy +
+                load<V>(T + 7 * s + k) * dx * dz + load<V>(T + 8 * s + k) * dy * dz;
+    const V l = load<V>(T + 9 * s + k) - 0.5F * q;
+    store(lp[p] + k, l);
+    best[p] = vmax(best[p], l);
+  }
+}
+
+// Pass 2 for one point and vector: exp relative to the best, clamped at -80 so that far
+// candidates give a tiny normal float, never a (slow) denormal.
+template <class V, class I>
+inline V expRelative(float* lp, std::ptrdiff_t k, float best) {
+  const V e = vexp<V, I>(vmax(load<V>(lp + k) - best, splat<V>(-80.0F)));
+  store(lp + k, e);
+  return e;
+}
+
+// Pass 3 over one vector: the points' responsibility-weighted statistics into sums.
+template <class V>
+inline void accumulate(const float* T, std::ptrdiff_t s, std::ptrdiff_t k, const float* px, const float* py,
+                       const float* pz, float* const* lp, const float* weight, float* sums) {
+  const V mx = load<V>(T + k);
+  const V my = load<V>(T + s + k);
+  const V mz = load<V>(T + 2 * s + k);
+  V acc[10] = {};
+  for (int p = 0; p < kPoints; ++p) {
+    const V r = load<V>(lp[p] + k) * weight[p];
+    const V dx = px[p] - mx;
+    const V dy = py[p] - my;
+    const V dz = pz[p] - mz;
+    const V rx = r * dx;
+    const V ry = r * dy;
+    const V rz = r * dz;
+    acc[0] += r;
+    acc[1] += rx;
+    acc[2] += ry;
+    acc[3] += rz;
+    acc[4] += rx * dx;
+    acc[5] += rx * dy;
+    acc[6] += rx * dz;
+    acc[7] += ry * dy;
+    acc[8] += ry * dz;
+    acc[9] += rz * dz;
+  }
+  for (int a = 0; a < 10; ++a) store(sums + a * s + k, load<V>(sums + a * s + k) + acc[a]);
+}
+
 }  // namespace
 
-// Points are taken kPair at a time: their dependency chains (max, exp, sum, divide) interleave
-// and the shared sums are loaded and stored once per pair.
+// Points are taken kPoints at a time: their dependency chains (max, exp, sum, divide) interleave
+// and the shared sums are loaded and stored once per group. Candidates go kW at a time, with a
+// 4-wide tail when at most 4 remain (less padding work for the common 9-12 candidates).
 double MURMUR_EM_KERNEL(const CellTable& cell, const float* xyz, std::size_t n, float* scratch, float* sums) {
-  constexpr int kPair = 4;
   const std::ptrdiff_t s = cell.stride;
   const float* T = cell.table;
-  const std::ptrdiff_t kp = (cell.candidates + kW - 1) / kW * kW;
+  const std::ptrdiff_t full = cell.candidates / kW * kW;
+  const std::ptrdiff_t rest = cell.candidates - full;
+  const bool half_tail = kW > 4 && rest > 0 && rest <= 4;
+  const std::ptrdiff_t kp = rest == 0 || half_tail ? full : full + kW;  // end of full vectors
+  const std::ptrdiff_t stride_lp = full + kW;
   double ll = 0.0;
   double product = 1.0;  // log of normalisers batched: 64 sums in [1, 512] stay within double range
   int batched = 0;
-  for (std::size_t i = 0; i < n; i += kPair) {
-    const int m = n - i >= static_cast<std::size_t>(kPair) ? kPair : static_cast<int>(n - i);
-    float px[kPair];
-    float py[kPair];
-    float pz[kPair];
-    for (int p = 0; p < kPair; ++p) {
+  for (std::size_t i = 0; i < n; i += kPoints) {
+    const int m = n - i >= static_cast<std::size_t>(kPoints) ? kPoints : static_cast<int>(n - i);
+    float px[kPoints];
+    float py[kPoints];
+    float pz[kPoints];
+    float* lp[kPoints];
+    VF best_v[kPoints];
+    HF best_h[kPoints];
+    for (int p = 0; p < kPoints; ++p) {
       const std::size_t at = i + static_cast<std::size_t>(p < m ? p : 0);
       px[p] = xyz[3 * at];
       py[p] = xyz[3 * at + 1];
       pz[p] = xyz[3 * at + 2];
+      lp[p] = scratch + p * stride_lp;
+      best_v[p] = splat<VF>(-__builtin_inff());
+      best_h[p] = splat<HF>(-__builtin_inff());
     }
-    float* lp[kPair];
-    for (int p = 0; p < kPair; ++p) lp[p] = scratch + p * kp;
-    VF best_v[kPair];
-    for (int p = 0; p < kPair; ++p) best_v[p] = splat(-__builtin_inff());
-    for (std::ptrdiff_t k = 0; k < kp; k += kW) {
-      const VF mx = load(T + k);
-      const VF my = load(T + s + k);
-      const VF mz = load(T + 2 * s + k);
-      for (int p = 0; p < kPair; ++p) {
-        const VF dx = px[p] - mx;
-        const VF dy = py[p] - my;
-        const VF dz = pz[p] - mz;
-        const VF q = load(T + 3 * s + k) * dx * dx + load(T + 4 * s + k) * dy * dy + load(T + 5 * s + k) * dz * dz +
-                     load(T + 6 * s + k) * dx * dy + load(T + 7 * s + k) * dx * dz + load(T + 8 * s + k) * dy * dz;
-        const VF l = load(T + 9 * s + k) - 0.5F * q;
-        store(lp[p] + k, l);
-        best_v[p] = vmax(best_v[p], l);
-      }
-    }
-    float weight[kPair];  // 1 / normaliser, 0 for a point that carries no weight
-    for (int p = 0; p < kPair; ++p) {
-      const float best = hmax(best_v[p]);
+    for (std::ptrdiff_t k = 0; k < kp; k += kW) logDensities<VF>(T, s, k, px, py, pz, lp, best_v);
+    if (half_tail) logDensities<HF>(T, s, kp, px, py, pz, lp, best_h);
+    float weight[kPoints];  // 1 / normaliser, 0 for a point that carries no weight
+    for (int p = 0; p < kPoints; ++p) {
+      const float bv = hmax(best_v[p]);
+      const float bh = hmax(best_h[p]);
+      const float best = bv > bh ? bv : bh;
       if (p >= m || !__builtin_isfinite(best)) {
         weight[p] = 0.0F;
-        for (std::ptrdiff_t k = 0; k < kp; k += kW) store(lp[p] + k, VF{});
         continue;
       }
-      // Clamped at -80: far candidates give a tiny normal float, never a (slow) denormal.
       VF sum_v = VF{};
-      for (std::ptrdiff_t k = 0; k < kp; k += kW) {
-        const VF e = vexp(vmax(load(lp[p] + k) - best, splat(-80.0F)));
-        store(lp[p] + k, e);
-        sum_v += e;
-      }
-      const float total = hsum(sum_v);
+      for (std::ptrdiff_t k = 0; k < kp; k += kW) sum_v += expRelative<VF, VI>(lp[p], k, best);
+      float total = hsum(sum_v);
+      if (half_tail) total += hsum(expRelative<HF, HI>(lp[p], kp, best));
       weight[p] = 1.0F / total;
       ll += static_cast<double>(best);
       product *= static_cast<double>(total);
@@ -118,33 +188,12 @@ double MURMUR_EM_KERNEL(const CellTable& cell, const float* xyz, std::size_t n, 
         batched = 0;
       }
     }
-    for (std::ptrdiff_t k = 0; k < kp; k += kW) {
-      const VF mx = load(T + k);
-      const VF my = load(T + s + k);
-      const VF mz = load(T + 2 * s + k);
-      VF acc[10];
-      for (VF& a : acc) a = VF{};
-      for (int p = 0; p < kPair; ++p) {
-        const VF r = load(lp[p] + k) * weight[p];
-        const VF dx = px[p] - mx;
-        const VF dy = py[p] - my;
-        const VF dz = pz[p] - mz;
-        const VF rx = r * dx;
-        const VF ry = r * dy;
-        const VF rz = r * dz;
-        acc[0] += r;
-        acc[1] += rx;
-        acc[2] += ry;
-        acc[3] += rz;
-        acc[4] += rx * dx;
-        acc[5] += rx * dy;
-        acc[6] += rx * dz;
-        acc[7] += ry * dy;
-        acc[8] += ry * dz;
-        acc[9] += rz * dz;
-      }
-      for (int a = 0; a < 10; ++a) store(sums + a * s + k, load(sums + a * s + k) + acc[a]);
+    for (int p = 0; p < kPoints; ++p) {  // a point without weight must add exact zeros
+      if (weight[p] != 0.0F) continue;
+      for (std::ptrdiff_t k = 0; k < stride_lp; ++k) lp[p][k] = 0.0F;
     }
+    for (std::ptrdiff_t k = 0; k < kp; k += kW) accumulate<VF>(T, s, k, px, py, pz, lp, weight, sums);
+    if (half_tail) accumulate<HF>(T, s, kp, px, py, pz, lp, weight, sums);
   }
   return ll + __builtin_log(product);
 }

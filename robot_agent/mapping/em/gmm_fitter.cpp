@@ -116,7 +116,7 @@ GmmFitter::Stats GmmFitter::fitGathered(const Eigen::Vector3f& origin_W, bool in
   const Eigen::Index padded = (static_cast<Eigen::Index>(count) + 7) & ~Eigen::Index{7};
   soa_.resize(padded, 10);
   cell_acc_.resize(padded, 10);
-  lp_.resize(4 * padded);  // the kernel scratch: four points at a time
+  lp_.resize(4 * (padded + 8));  // the kernel scratch: four points at a time
   const double inv_n = 1.0 / static_cast<double>(n);
   std::vector<float>& half = scratch_;  // k-sigma half-extents, for the cell size
   half.resize(count);

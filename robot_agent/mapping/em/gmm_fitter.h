@@ -28,12 +28,13 @@ constexpr std::array<std::pair<EmInitialisation, const char*>, 2> enumNames(EmIn
 }
 
 /// Fast expectation-maximisation of a full-covariance 3D Gaussian mixture (Sec. IV-A), fast by
-/// structure: image-layout initialisation, per-cell candidate components (k-sigma boxes in a
-/// uniform grid, which is the responsibility truncation and its bound), a vectorised E-step,
-/// closed-form 3x3 algebra, no per-point allocation. docs/mapping_em.md.
+/// structure: median-split initialisation (3D or image tiles), per-cell candidate components
+/// (k-sigma ellipsoids in a uniform grid: the responsibility truncation, with its bound), a SIMD
+/// E-step, closed-form 3x3 algebra, no per-point allocation. docs/mapping_em.md.
 /// Reuses internal buffers between calls: one instance per thread.
 class GmmFitter {
  public:
+  /// Parameters; the defaults are the paper's R_c and values measured in docs/mapping_em.md.
   struct Config {
     int points_per_component = 160;           ///< R_c: J = max(1, |Z| / R_c) (Sec. IV-A)
     int max_iterations = 30;                  ///< EM iterations at most

@@ -69,12 +69,12 @@ double reference(const Case& c, std::vector<double>& sums) {
 }
 
 void expectMatchesReference(EStepCellFn kernel) {
-  for (const int candidates : {1, 3, 8, 13, 30}) {
+  for (const int candidates : {1, 3, 8, 13, 17, 30}) {
     SCOPED_TRACE(candidates);
     const Case c = randomCase(candidates, 300, 11U + static_cast<unsigned>(candidates));
     std::vector<double> ref_sums;
     const double ref_ll = reference(c, ref_sums);
-    std::vector<float> scratch(static_cast<std::size_t>(4 * c.stride));
+    std::vector<float> scratch(static_cast<std::size_t>(4 * (c.stride + 8)));
     std::vector<float> sums(static_cast<std::size_t>(10 * c.stride), 0.0F);
     const CellTable table{c.table.data(), c.stride, c.candidates};
     const double ll = kernel(table, c.xyz.data(), c.xyz.size() / 3, scratch.data(), sums.data());
@@ -94,6 +94,7 @@ TEST(EStepKernel, BaselineMatchesScalarReference) { expectMatchesReference(&eSte
 
 TEST(EStepKernel, Avx2MatchesScalarReference) {
   if (eStepCellAvx2() == nullptr || eStepCellBest() != eStepCellAvx2()) GTEST_SKIP() << "no AVX2+FMA here";
+  EXPECT_TRUE(__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma"));
   expectMatchesReference(eStepCellAvx2());
 }
 
