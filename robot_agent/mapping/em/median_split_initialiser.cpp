@@ -8,31 +8,35 @@
 
 namespace murmur::mapping {
 
-void MedianSplitInitialiser::split(std::size_t begin, std::size_t end, int count, int dims) {
+void MedianSplitInitialiser::split(std::size_t begin, std::size_t end, int count, bool pixel_mode) {
   if (count <= 1) {
     ranges_.emplace_back(begin, end);
     return;
   }
+  // Widest axis of the node's bounding box (one pass for all axes).
+  Eigen::Array<float, 5, 1> lo = Eigen::Array<float, 5, 1>::Constant(std::numeric_limits<float>::max());
+  Eigen::Array<float, 5, 1> hi = Eigen::Array<float, 5, 1>::Constant(std::numeric_limits<float>::lowest());
+  for (std::size_t k = begin; k < end; ++k) {
+    const Item& it = items_[k];
+    Eigen::Array<float, 5, 1> x;
+    x << it.p.x(), it.p.y(), it.p.z(), it.u, it.v;
+    lo = lo.min(x);
+    hi = hi.max(x);
+  }
+  const Eigen::Array<float, 5, 1> extent = hi - lo;
   int axis = 0;
-  float widest = -1.0F;
-  for (int d = 0; d < dims; ++d) {
-    float lo = std::numeric_limits<float>::max();
-    float hi = std::numeric_limits<float>::lowest();
-    for (std::size_t k = begin; k < end; ++k) {
-      lo = std::min(lo, items_[k].key[d]);
-      hi = std::max(hi, items_[k].key[d]);
-    }
-    if (hi - lo > widest) {
-      widest = hi - lo;
-      axis = d;
-    }
+  if (pixel_mode) {
+    axis = extent[4] > extent[3] ? 4 : 3;
+  } else {
+    extent.head<3>().maxCoeff(&axis);
   }
   const int left = count / 2;
   const std::size_t mid = begin + (end - begin) * static_cast<std::size_t>(left) / static_cast<std::size_t>(count);
   const auto at = [&](std::size_t k) { return items_.begin() + static_cast<std::ptrdiff_t>(k); };
-  std::nth_element(at(begin), at(mid), at(end), [axis](const Item& a, const Item& b) { return a.key[axis] < b.key[axis]; });
-  split(begin, mid, left, dims);
-  split(mid, end, count - left, dims);
+  const auto key = [axis](const Item& it) { return axis < 3 ? it.p[axis] : (axis == 3 ? it.u : it.v); };
+  std::nth_element(at(begin), at(mid), at(end), [&](const Item& a, const Item& b) { return key(a) < key(b); });
+  split(begin, mid, left, pixel_mode);
+  split(mid, end, count - left, pixel_mode);
 }
 
 void MedianSplitInitialiser::initialise(std::span<const Eigen::Vector3f> points_W, std::span<const PixelIndex> pixels,
@@ -43,20 +47,14 @@ void MedianSplitInitialiser::initialise(std::span<const Eigen::Vector3f> points_
   if (n == 0 || count < 1) return;
   assert(static_cast<std::size_t>(count) <= n);
   items_.resize(n);
-  const bool use_pixels = pixels.size() == n;
+  const bool pixel_mode = pixels.size() == n;
   for (std::size_t i = 0; i < n; ++i) {
-    Item& it = items_[i];
-    it.p = points_W[i];
-    if (use_pixels) {
-      it.key[0] = static_cast<float>(pixels[i].u);
-      it.key[1] = static_cast<float>(pixels[i].v);
-      it.key[2] = 0.0F;
-    } else {
-      for (int d = 0; d < 3; ++d) it.key[d] = points_W[i][d];
-    }
+    items_[i].p = points_W[i];
+    items_[i].u = pixel_mode ? static_cast<float>(pixels[i].u) : 0.0F;
+    items_[i].v = pixel_mode ? static_cast<float>(pixels[i].v) : 0.0F;
   }
   ranges_.clear();
-  split(0, n, count, use_pixels ? 2 : 3);
+  split(0, n, count, pixel_mode);
 
   components.reserve(ranges_.size());
   for (const auto& [begin, end] : ranges_) {

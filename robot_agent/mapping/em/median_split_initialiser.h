@@ -24,11 +24,12 @@ class MedianSplitInitialiser {
                   double covariance_floor_m2, std::vector<GaussianComponent>& components);
 
  private:
-  struct Item {  // points are permuted in place (contiguous, no index indirection)
+  struct Item {  // permuted in place: contiguous, no index indirection
     Eigen::Vector3f p;
-    float key[3];  // coordinates being cut: u, v (pixel mode) or x, y, z
+    float u = 0.0F;  // pixel coordinates (pixel mode only)
+    float v = 0.0F;
   };
-  void split(std::size_t begin, std::size_t end, int count, int dims);
+  void split(std::size_t begin, std::size_t end, int count, bool pixel_mode);
 
   std::vector<Item> items_;
   std::vector<std::pair<std::size_t, std::size_t>> ranges_;

@@ -167,7 +167,8 @@ void BM_DensePlainEm(benchmark::State& state) {
 BENCHMARK(BM_DensePlainEm)->ArgName("width")->Arg(160)->Unit(benchmark::kMillisecond);
 
 // cv::ml::EM from the same initial mixture (trainE), generic covariances. Far too slow for the
-// full iteration count, so it runs `range(1)` iterations; its time per iteration is the figure.
+// full iteration count, so it runs with maxIters = range(1) = 2, which in OpenCV 4.6 is two
+// E-steps and one M-step; its time per E-step is the figure.
 void BM_OpenCvEm(benchmark::State& state) {
   const int width = static_cast<int>(state.range(0));
   const int iterations = static_cast<int>(state.range(1));
@@ -219,6 +220,28 @@ void BM_OpenCvEm(benchmark::State& state) {
   state.counters["iters"] = iterations;
   state.counters["ll"] = murmur::mapping::meanLogLikelihood(cloud.points_W, fitted);
 }
+// The fast fitter under OpenCV's settings for a like-for-like log-likelihood: one M-step from
+// the same initialisation, and practically no covariance floor (OpenCV floors at DBL_EPSILON).
+void BM_FastEmOpenCvSettings(benchmark::State& state) {
+  const PointCloud& cloud = frameCloud(static_cast<int>(state.range(0)));
+  GmmFitter::Config config;
+  config.max_iterations = 1;
+  config.covariance_floor_m2 = 1e-12;
+  GmmFitter fitter(config);
+  std::vector<GaussianComponent> out;
+  GmmFitter::Stats stats;
+  for (auto _ : state) {
+    out.clear();
+    stats = fitter.fitPoints(cloud.points_W, cloud.pixels, cloud.origin_W, true, out);
+    benchmark::DoNotOptimize(out.data());
+  }
+  state.counters["points"] = static_cast<double>(stats.points);
+  state.counters["J"] = stats.initial_components;
+  state.counters["iters"] = stats.iterations;
+  state.counters["ll"] = murmur::mapping::meanLogLikelihood(cloud.points_W, out);
+}
+BENCHMARK(BM_FastEmOpenCvSettings)->ArgName("width")->Arg(160)->Unit(benchmark::kMillisecond);
+
 BENCHMARK(BM_OpenCvEm)->ArgNames({"width", "iters"})->Args({160, 2})->Iterations(1)->Repetitions(1)
     ->Unit(benchmark::kMillisecond);
 
