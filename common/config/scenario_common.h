@@ -33,7 +33,6 @@ constexpr std::array<std::pair<ClockMode, const char*>, 2> enumNames(ClockMode) 
 struct ClockConfig {
   ClockMode mode = ClockMode::kLockstep;
   double tick_period_s = 0.1;         ///< simulated seconds per tick
-  int camera_every_ticks = 1;         ///< a camera frame every N ticks
   double max_real_time_factor = 0.0;  ///< lockstep: never run faster than this (0 = as fast as possible)
   double real_time_factor = 1.0;      ///< free-running: simulated seconds per wall second
   double ack_timeout_s = 10.0;        ///< lockstep: wall seconds without an ack before a robot is declared dead
@@ -43,7 +42,6 @@ struct ClockConfig {
   void visitFields(V& v) {
     v("mode", mode);
     v("tick_period_s", tick_period_s);
-    v("camera_every_ticks", camera_every_ticks);
     v("max_real_time_factor", max_real_time_factor);
     v("real_time_factor", real_time_factor);
     v("ack_timeout_s", ack_timeout_s);
@@ -51,7 +49,6 @@ struct ClockConfig {
   }
   void validate(Issues& issues) const {
     issues.check(tick_period_s > 0.0 && tick_period_s <= 10.0, "tick_period_s", "must be in (0, 10], got " + std::to_string(tick_period_s));
-    issues.check(camera_every_ticks >= 1, "camera_every_ticks", "must be >= 1, got " + std::to_string(camera_every_ticks));
     issues.check(max_real_time_factor >= 0.0, "max_real_time_factor", "must be >= 0, got " + std::to_string(max_real_time_factor));
     issues.check(real_time_factor > 0.0, "real_time_factor", "must be > 0, got " + std::to_string(real_time_factor));
     issues.check(ack_timeout_s > 0.0, "ack_timeout_s", "must be > 0, got " + std::to_string(ack_timeout_s));

@@ -7,7 +7,7 @@ namespace murmur::config {
 const std::set<std::string>& knownSections() {
   static const std::set<std::string> sections = {
       "name",  "description", "duration_s", "team",    "dds",     "clock",      "world",   "sensor",
-      "robot", "mapping",     "planning",   "monitor", "network", "experiment", "security", "launch"};
+      "robot", "mapping",     "planning",   "monitor", "network", "experiment", "security", "launch", "sim"};
   return sections;
 }
 

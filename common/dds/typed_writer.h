@@ -60,6 +60,13 @@ class TypedWriter {
     return type_.get_serialized_size_provider(&copy)();
   }
 
+  /// Blocks until every reliable reader acknowledged what was written, or `timeout_ms` passed
+  /// (also lets an asynchronous writer drain its queue). True if all was acknowledged.
+  bool waitForAcknowledgments(int timeout_ms) {
+    const eprosima::fastrtps::Duration_t timeout(timeout_ms / 1000, static_cast<std::uint32_t>(timeout_ms % 1000) * 1000000U);
+    return writer_->wait_for_acknowledgments(timeout) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
+  }
+
   WriterStats stats() const { return {samples_.load(), bytes_.load(), failed_.load()}; }
   /// Number of readers currently matched.
   int matchedReaders() const {

@@ -1,6 +1,7 @@
 #include "robot_agent/app/robot_agent_app.h"
 
 #include <chrono>
+#include <cmath>
 
 #include "common/util/shutdown.h"
 
@@ -44,24 +45,47 @@ AgentOutcome RobotAgentApp::run() {
     }
     if (!joined) log_->info("joined the team clock at tick {}", tick->tick);
     joined = true;
-    processTick(*tick);
-    bus_.sendAck(tick->tick);
+    const bool frame_ok = processTick(*tick);
+    if (frame_ok) bus_.sendAck(tick->tick);
+    else bus_.sendFrameMissing(tick->tick);
     if (tick->final_tick) {
       publishTelemetry(*tick, msg::STATE_STOPPING);
-      log_->info("final tick {} processed ({} ticks in all)", tick->tick, ticks_processed_);
+      bus_.flush(2000);
+      log_->info("final tick {} processed ({} ticks, {} frames, {} frames missing)", tick->tick, ticks_processed_, frames_,
+                 frames_missing_);
       return AgentOutcome::kFinished;
     }
   }
   bus_.sendBye(last_tick_);
+  bus_.flush(1000);
   log_->info("stopping on request after tick {}", last_tick_);
   return AgentOutcome::kInterrupted;
 }
 
-void RobotAgentApp::processTick(const TickEvent& tick) {
+bool RobotAgentApp::processTick(const TickEvent& tick) {
   last_tick_ = tick.tick;
   ++ticks_processed_;
+  bool frame_ok = true;
+  if (tick.camera_tick) {
+    const int wait_ms = static_cast<int>(config_.robot.frame_wait_s * 1000.0);
+    if (std::optional<SensorFrame> frame = bus_.frameFor(tick.tick, wait_ms)) {
+      processFrame(*frame);
+    } else {
+      ++frames_missing_;
+      frame_ok = false;
+      log_->warn("no depth frame for camera tick {} within {:.1f} s", tick.tick, config_.robot.frame_wait_s);
+    }
+  }
   const double sim_s = static_cast<double>(tick.stamp_ns) * 1e-9;
   if (sim_s - last_telemetry_s_ >= config_.robot.telemetry_period_s) publishTelemetry(tick, msg::STATE_EXPLORING);
+  return frame_ok;
+}
+
+void RobotAgentApp::processFrame(const SensorFrame& frame) {
+  ++frames_;
+  raw_depth_bytes_ += frame.depth_mm.size() * sizeof(std::uint16_t);
+  position_W_ = frame.T_W_B.translation();
+  yaw_rad_ = std::atan2(frame.T_W_B.linear()(1, 0), frame.T_W_B.linear()(0, 0));
 }
 
 void RobotAgentApp::publishTelemetry(const TickEvent& tick, msg::RobotState state) {
@@ -72,6 +96,12 @@ void RobotAgentApp::publishTelemetry(const TickEvent& tick, msg::RobotState stat
   t.tick(tick.tick);
   t.stamp_ns(tick.stamp_ns);
   t.state(state);
+  t.x_m(static_cast<float>(position_W_.x()));
+  t.y_m(static_cast<float>(position_W_.y()));
+  t.z_m(static_cast<float>(position_W_.z()));
+  t.yaw_rad(static_cast<float>(yaw_rad_));
+  t.frames(frames_);
+  t.raw_depth_bytes(raw_depth_bytes_);
   bus_.publishTelemetry(t);
 }
 

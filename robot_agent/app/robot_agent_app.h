@@ -23,7 +23,9 @@ class RobotAgentApp {
   AgentOutcome run();
 
  private:
-  void processTick(const TickEvent& tick);
+  /// Processes one tick; false if its depth frame never arrived.
+  bool processTick(const TickEvent& tick);
+  void processFrame(const SensorFrame& frame);
   void publishTelemetry(const TickEvent& tick, msg::RobotState state);
 
   RobotAgentConfig config_;
@@ -34,6 +36,11 @@ class RobotAgentApp {
   std::uint32_t last_tick_ = 0;
   std::uint64_t ticks_processed_ = 0;
   double last_telemetry_s_ = -1e9;
+  std::uint64_t frames_ = 0;
+  std::uint64_t frames_missing_ = 0;
+  std::uint64_t raw_depth_bytes_ = 0;
+  Eigen::Vector3d position_W_ = Eigen::Vector3d::Zero();
+  double yaw_rad_ = 0.0;
 };
 
 }  // namespace murmur::robot_agent

@@ -12,16 +12,19 @@ struct RobotProcessConfig {
   double telemetry_period_s = 1.0;  ///< simulated seconds between Telemetry samples
   double hello_period_s = 0.5;      ///< wall seconds between hellos until world_sim lists the robot
   std::string state_dir;            ///< where the incarnation counter lives ("" = <run-dir>/state or ./murmur_state)
+  double frame_wait_s = 5.0;        ///< wall seconds to wait for the depth frame of a camera tick
 
   template <class V>
   void visitFields(V& v) {
     v("telemetry_period_s", telemetry_period_s);
     v("hello_period_s", hello_period_s);
     v("state_dir", state_dir);
+    v("frame_wait_s", frame_wait_s);
   }
   void validate(config::Issues& issues) const {
     issues.check(telemetry_period_s > 0.0, "telemetry_period_s", "must be > 0");
     issues.check(hello_period_s > 0.0, "hello_period_s", "must be > 0");
+    issues.check(frame_wait_s > 0.0, "frame_wait_s", "must be > 0");
   }
 };
 

@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <chrono>
+#include <thread>
 #include <string>
+#include <utility>
 
 namespace murmur::robot_agent {
 
@@ -13,6 +15,7 @@ RobotBus::RobotBus(const dds::DdsConfig& config, std::uint16_t robot, std::uint1
       team_(dds::Domain::kTeam, config, "robot_" + std::to_string(robot)),
       clock_reader_(sim_, dds::Topic::kClock, 16),
       ack_writer_(sim_, dds::Topic::kAck),
+      frame_reader_(sim_, dds::Topic::kDepthFrame, 4, robot),
       telemetry_writer_(team_, dds::Topic::kTelemetry) {}
 
 std::optional<TickEvent> RobotBus::nextTick(int timeout_ms) {
@@ -29,6 +32,50 @@ std::optional<TickEvent> RobotBus::nextTick(int timeout_ms) {
   return tick;
 }
 
+namespace {
+
+Eigen::Isometry3d fromPose(const msg::Pose& p) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  Eigen::Quaterniond q(p.qw(), p.qx(), p.qy(), p.qz());
+  if (q.norm() > 1e-6) T.linear() = q.normalized().toRotationMatrix();
+  T.translation() = Eigen::Vector3d(p.position_m().x(), p.position_m().y(), p.position_m().z());
+  return T;
+}
+
+SensorFrame toFrame(msg::DepthFrame&& m) {
+  SensorFrame f;
+  f.tick = m.tick();
+  f.stamp_ns = m.stamp_ns();
+  f.T_W_B = fromPose(m.T_W_B());
+  f.T_W_C = fromPose(m.T_W_C());
+  f.fx = m.fx();
+  f.fy = m.fy();
+  f.cx = m.cx();
+  f.cy = m.cy();
+  f.max_range_m = m.max_range_m();
+  f.width = m.width();
+  f.height = m.height();
+  f.depth_mm = std::move(m.depth_mm());
+  return f;
+}
+
+}  // namespace
+
+std::optional<SensorFrame> RobotBus::frameFor(std::uint32_t tick, int timeout_ms) {
+  if (early_frame_ && early_frame_->tick == tick) return std::exchange(early_frame_, std::nullopt);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(timeout_ms);
+  while (std::chrono::steady_clock::now() < deadline) {
+    auto received = frame_reader_.queue().popFor(std::chrono::milliseconds(5));
+    if (!received) continue;
+    if (received->message.tick() == tick) return toFrame(std::move(received->message));
+    if (received->message.tick() > tick) {
+      early_frame_ = toFrame(std::move(received->message));
+      return std::nullopt;
+    }
+  }
+  return std::nullopt;
+}
+
 void RobotBus::sendAckStatus(std::uint32_t tick, msg::AckStatus status) {
   msg::Ack ack;
   ack.robot(robot_);
@@ -41,6 +88,7 @@ void RobotBus::sendAckStatus(std::uint32_t tick, msg::AckStatus status) {
 
 void RobotBus::sendHello() { sendAckStatus(0, msg::ACK_HELLO); }
 void RobotBus::sendAck(std::uint32_t tick) { sendAckStatus(tick, msg::ACK_OK); }
+void RobotBus::sendFrameMissing(std::uint32_t tick) { sendAckStatus(tick, msg::ACK_FRAME_MISSING); }
 void RobotBus::sendBye(std::uint32_t tick) { sendAckStatus(tick, msg::ACK_BYE); }
 
 void RobotBus::publishTelemetry(msg::Telemetry telemetry) {
@@ -48,6 +96,17 @@ void RobotBus::publishTelemetry(msg::Telemetry telemetry) {
   telemetry.telemetry_samples(own.samples + 1);
   telemetry.telemetry_bytes(own.payload_bytes + telemetry_writer_.serializedSize(telemetry));
   telemetry_writer_.write(telemetry);
+}
+
+}  // namespace murmur::robot_agent
+
+namespace murmur::robot_agent {
+
+void RobotBus::flush(int timeout_ms) {
+  ack_writer_.waitForAcknowledgments(timeout_ms);
+  // Telemetry is best effort and published asynchronously: give its thread a moment.
+  telemetry_writer_.waitForAcknowledgments(timeout_ms);
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
 }
 
 }  // namespace murmur::robot_agent

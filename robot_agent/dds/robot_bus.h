@@ -7,7 +7,10 @@
 #include "common/dds/dds_node.h"
 #include "common/dds/typed_reader.h"
 #include "common/dds/typed_writer.h"
+#include <Eigen/Geometry>
+
 #include "idl/clockPubSubTypes.h"
+#include "idl/depth_framePubSubTypes.h"
 #include "idl/telemetryPubSubTypes.h"
 
 namespace murmur::robot_agent {
@@ -21,6 +24,17 @@ struct TickEvent {
   bool includes_me = false;  ///< world_sim waits for this robot at this tick
 };
 
+/// One depth image from the robot's camera with its true poses (idl/depth_frame.idl).
+struct SensorFrame {
+  std::uint32_t tick = 0;
+  std::uint64_t stamp_ns = 0;
+  Eigen::Isometry3d T_W_B = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d T_W_C = Eigen::Isometry3d::Identity();
+  float fx = 0.0F, fy = 0.0F, cx = 0.0F, cy = 0.0F, max_range_m = 0.0F;
+  int width = 0, height = 0;
+  std::vector<std::uint16_t> depth_mm;
+};
+
 /// A robot's two DDS participants (SIM: its sensors and motors; TEAM: its radio) and their
 /// endpoints. Thin adapter: converts between messages and plain values.
 class RobotBus {
@@ -30,11 +44,17 @@ class RobotBus {
 
   /// Next tick, waiting at most `timeout_ms`.
   std::optional<TickEvent> nextTick(int timeout_ms);
+  /// The depth frame of `tick`, waiting at most `timeout_ms`; older frames are discarded.
+  std::optional<SensorFrame> frameFor(std::uint32_t tick, int timeout_ms);
   void sendHello();
   void sendAck(std::uint32_t tick);
+  void sendFrameMissing(std::uint32_t tick);
   void sendBye(std::uint32_t tick);
   /// Publishes telemetry (best effort); the byte counters of this bus's writers are filled in.
   void publishTelemetry(msg::Telemetry telemetry);
+
+  /// Waits (bounded) until what was written has left: call before the process exits.
+  void flush(int timeout_ms);
 
   /// Traffic this robot produced on TEAM so far.
   dds::WriterStats telemetryStats() const { return telemetry_writer_.stats(); }
@@ -48,6 +68,8 @@ class RobotBus {
   dds::DdsNode team_;
   dds::TypedReader<msg::ClockPubSubType> clock_reader_;
   dds::TypedWriter<msg::AckPubSubType> ack_writer_;
+  dds::TypedReader<msg::DepthFramePubSubType> frame_reader_;
+  std::optional<SensorFrame> early_frame_;  ///< a frame of a later tick that arrived first
   dds::TypedWriter<msg::TelemetryPubSubType> telemetry_writer_;
 };
 

@@ -33,9 +33,21 @@ const char* stateName(RobotRecord::State state) {
 WorldSimApp::WorldSimApp(WorldSimConfig config, std::shared_ptr<spdlog::logger> log)
     : config_(std::move(config)),
       log_(std::move(log)),
-      bus_(config_.dds),
+      world_(scene::loadWorld(config_.world)),
+      camera_(render::CameraModel::fromConfig(config_.sensor.camera)),
+      bus_(config_.dds, config_.common.team.robots),
       coordinator_(LockstepCoordinator::Config{config_.common.clock.ack_timeout_s}) {
-  wall_start_s_ = wallNow();
+  const Eigen::Vector3d size = world_.bounds_W.sizes();
+  log_->info("world: {} triangles, {} models, {:.1f} x {:.1f} x {:.1f} m", world_.mesh.triangleCount(), world_.models.size(),
+             size.x(), size.y(), size.z());
+  renderer_ = std::make_unique<render::DepthRenderer>(world_.mesh, config_.sensor.render);
+  checker_ = std::make_unique<motion::CollisionChecker>(world_.mesh, config_.sim.collision);
+  fleet_ = std::make_unique<RobotFleet>(*checker_, config_.sim, world_.bounds_W, config_.common.team.robots);
+  for (int r = 1; r <= config_.common.team.robots; ++r) {
+    const Eigen::Vector3d p = fleet_->body(static_cast<std::uint16_t>(r)).state().position_W;
+    log_->info("robot {} starts at ({:.2f}, {:.2f}, {:.2f})", r, p.x(), p.y(), p.z());
+  }
+  depth_buffer_.resize(camera_.pixelCount());
 }
 
 double WorldSimApp::wallNow() const {
@@ -43,6 +55,11 @@ double WorldSimApp::wallNow() const {
 }
 
 void WorldSimApp::handleAck(const AckEvent& event, double now_s) {
+  if (event.kind == AckEvent::Kind::kAck || event.kind == AckEvent::Kind::kFrameMissing) {
+    std::uint32_t& seq = announced_cmd_seq_[event.robot];
+    seq = std::max(seq, event.cmd_seq);
+  }
+  if (event.kind == AckEvent::Kind::kHello) announced_cmd_seq_[event.robot] = 0;  // a new incarnation numbers anew
   switch (event.kind) {
     case AckEvent::Kind::kHello: coordinator_.onHello(event.robot, event.incarnation); break;
     case AckEvent::Kind::kBye: coordinator_.onBye(event.robot, event.incarnation); break;
@@ -84,7 +101,10 @@ void WorldSimApp::runTick(std::uint32_t tick, std::uint32_t total) {
   coordinator_.beginTick(tick, tick_wall_start);
   logEvents();
   const auto stamp_ns = static_cast<std::uint64_t>(tick * clock.tick_period_s * 1e9 + 0.5);
-  const bool camera = (tick % static_cast<std::uint32_t>(clock.camera_every_ticks)) == 0;
+  const bool camera = (tick % static_cast<std::uint32_t>(config_.ticksPerFrame())) == 0;
+  const std::vector<std::uint16_t> live = coordinator_.liveRobots();
+  moveRobots(static_cast<double>(stamp_ns) * 1e-9, live);
+  if (camera) renderFrames(tick, stamp_ns, live);
   if (!bus_.publishClock(tick, stamp_ns, camera, tick == total, coordinator_.liveRobots())) ++clock_failures_;
 
   const bool lockstep = clock.mode == config::ClockMode::kLockstep;
@@ -102,6 +122,49 @@ void WorldSimApp::runTick(std::uint32_t tick, std::uint32_t total) {
   }
   // Drain what arrived meanwhile so that hellos are seen before the next tick starts.
   while (auto ack = bus_.nextAck(0)) handleAck(*ack, wallNow());
+  if (lockstep) awaitAnnouncedCommands();
+}
+
+void WorldSimApp::moveRobots(double t_s, const std::vector<std::uint16_t>& live) {
+  for (CommandEvent& cmd : bus_.drainCommands()) fleet_->command(cmd.robot, cmd.seq, std::move(cmd.trajectory));
+  if (bus_.rejectedCommands() > 0 && bus_.lastRejection() != last_rejection_logged_) {
+    log_->warn("rejected a trajectory command ({} so far): {}", bus_.rejectedCommands(), bus_.lastRejection());
+    last_rejection_logged_ = bus_.lastRejection();
+  }
+  for (const CollisionEvent& c : fleet_->step(live, t_s)) {
+    log_->warn("robot {} collided at t = {:.2f} s; stopped at ({:.2f}, {:.2f}, {:.2f})", c.robot, c.time_s, c.stopped_at_W.x(),
+               c.stopped_at_W.y(), c.stopped_at_W.z());
+    events_.push_back({{"event", "collision"}, {"robot", c.robot}, {"time_s", c.time_s},
+                       {"position", {c.stopped_at_W.x(), c.stopped_at_W.y(), c.stopped_at_W.z()}}});
+  }
+}
+
+void WorldSimApp::renderFrames(std::uint32_t tick, std::uint64_t stamp_ns, const std::vector<std::uint16_t>& live) {
+  for (std::uint16_t robot : live) {
+    const Eigen::Isometry3d T_W_B = fleet_->body(robot).T_W_B();
+    const Eigen::Isometry3d T_W_C = T_W_B * camera_.T_B_C;
+    const double start = wallNow();
+    const std::uint64_t seed = config_.sensor.noise_seed ^ (std::uint64_t{robot} << 40) ^ tick;
+    renderer_->render(camera_, T_W_C, depth_buffer_, seed);
+    render_wall_s_ += wallNow() - start;
+    FrameOut frame{robot, tick, stamp_ns, T_W_B, T_W_C, camera_.fx, camera_.fy, camera_.cx, camera_.cy, camera_.max_range_m,
+                   camera_.width, camera_.height, depth_buffer_};
+    if (bus_.publishFrame(frame)) ++frames_published_;
+  }
+}
+
+void WorldSimApp::awaitAnnouncedCommands() {
+  // An ack names the last command its robot sent; commands travel on their own topic and
+  // may trail the ack, so wait (bounded) until they are in before the next tick moves robots.
+  const double deadline = wallNow() + config_.sim.command_wait_s;
+  for (;;) {
+    bool missing = false;
+    for (const auto& [robot, seq] : announced_cmd_seq_)
+      if (seq > fleet_->lastCommandSeq(robot) && fleet_->contains(robot)) missing = true;
+    if (!missing || wallNow() > deadline || util::Shutdown::requested()) return;
+    for (CommandEvent& cmd : bus_.drainCommands()) fleet_->command(cmd.robot, cmd.seq, std::move(cmd.trajectory));
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
 }
 
 RunOutcome WorldSimApp::run() {
@@ -138,7 +201,10 @@ nlohmann::json WorldSimApp::summary() const {
   const double sim_s = ticks_done_ * config_.common.clock.tick_period_s;
   nlohmann::json robots = nlohmann::json::array();
   for (const auto& [id, r] : coordinator_.records()) {
+    const Eigen::Vector3d p = fleet_->contains(id) ? fleet_->body(id).state().position_W : Eigen::Vector3d::Zero();
     robots.push_back({{"robot", id},
+                      {"collisions", fleet_->contains(id) ? fleet_->collisions(id) : 0},
+                      {"final_position", {p.x(), p.y(), p.z()}},
                       {"state", stateName(r.state)},
                       {"incarnation", r.incarnation},
                       {"joined_tick", r.joined_tick},
@@ -157,6 +223,13 @@ nlohmann::json WorldSimApp::summary() const {
           {"wall_s", wall_run_s_},
           {"real_time_factor", wall_run_s_ > 0 ? sim_s / wall_run_s_ : 0.0},
           {"clock_publish_failures", clock_failures_},
+          {"collisions", fleet_->totalCollisions()},
+          {"frames_published", frames_published_},
+          {"render_ms_per_frame", frames_published_ ? 1000.0 * render_wall_s_ / frames_published_ : 0.0},
+          {"rejected_commands", bus_.rejectedCommands()},
+          {"world", {{"triangles", world_.mesh.triangleCount()}, {"models", world_.models.size()},
+                     {"bounds_min", {world_.bounds_W.min().x(), world_.bounds_W.min().y(), world_.bounds_W.min().z()}},
+                     {"bounds_max", {world_.bounds_W.max().x(), world_.bounds_W.max().y(), world_.bounds_W.max().z()}}}},
           {"robots", robots},
           {"events", events_}};
 }
