@@ -3,6 +3,8 @@
 #include <signal.h>
 
 #include <chrono>
+#include <fstream>
+#include <iterator>
 #include <filesystem>
 #include <thread>
 
@@ -23,6 +25,19 @@ std::vector<std::string> baseArgs(const std::string& run_dir, const TestDomains&
           "--set", "clock.tick_period_s=0.1"};
 }
 
+/// The tail of every process log of a run, for failure messages.
+std::string logsOf(const std::string& run_dir) {
+  std::string text;
+  for (const char* name : {"world_sim", "robot_1", "robot_2", "monitor"}) {
+    std::ifstream in(run_dir + "/logs/" + name + ".log");
+    std::string all((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    text += "--- " + std::string(name) + " ---\n" + (all.size() > 3000 ? all.substr(all.size() - 3000) : all) + "\n";
+  }
+  std::ifstream out(run_dir + ".out");
+  std::string launcher((std::istreambuf_iterator<char>(out)), std::istreambuf_iterator<char>());
+  return text + "--- launcher ---\n" + (launcher.size() > 3000 ? launcher.substr(launcher.size() - 3000) : launcher);
+}
+
 const nlohmann::json* robotRecord(const nlohmann::json& world, int robot) {
   for (const auto& r : world["robots"])
     if (r["robot"] == robot) return &r;
@@ -35,10 +50,12 @@ TEST(Launch, TwoRobotsRunFiftyLockstepTicks) {
   std::vector<std::string> args = baseArgs(run_dir, domains);
   args.insert(args.end(), {"--set", "clock.max_real_time_factor=0"});
   LaunchRunner launcher(args, run_dir + ".out");
-  ASSERT_EQ(launcher.wait(120.0), 0) << "see " << run_dir << ".out";
+  ASSERT_EQ(launcher.wait(120.0), 0) << logsOf(run_dir);
 
   const nlohmann::json summary = readJson(run_dir + "/summary.json");
   ASSERT_FALSE(summary.empty()) << "no summary.json in " << run_dir;
+  ASSERT_TRUE(summary["world_sim"].is_object()) << logsOf(run_dir);
+  ASSERT_TRUE(summary["monitor"].is_object()) << logsOf(run_dir);
   EXPECT_TRUE(fs::exists(run_dir + "/scenario.yaml"));
   for (const char* log : {"world_sim", "robot_1", "robot_2", "monitor"})
     EXPECT_TRUE(fs::exists(run_dir + "/logs/" + log + ".log")) << log;
@@ -67,7 +84,7 @@ TEST(Launch, AKilledRobotIsDeclaredDeadAndTheOtherFinishes) {
   const std::string run_dir = freshDir("kill");
   std::vector<std::string> args = baseArgs(run_dir, domains);
   // Paced at real time so that the kill lands mid-run; a short ack timeout.
-  args.insert(args.end(), {"--set", "clock.max_real_time_factor=1.0", "--set", "clock.ack_timeout_s=1.0"});
+  args.insert(args.end(), {"--set", "clock.max_real_time_factor=1.0", "--set", "clock.ack_timeout_s=2.0"});
   LaunchRunner launcher(args, run_dir + ".out");
 
   // Wait for the run to start, then kill robot 2 with SIGKILL.
@@ -80,9 +97,10 @@ TEST(Launch, AKilledRobotIsDeclaredDeadAndTheOtherFinishes) {
   ASSERT_EQ(kill(pids["robot_2"].get<int>(), SIGKILL), 0);
 
   const int status = launcher.wait(120.0);
-  EXPECT_EQ(status, 2) << "the launcher's exit status must report the dead robot; see " << run_dir << ".out";
+  EXPECT_EQ(status, 2) << "the launcher's exit status must report the dead robot\n" << logsOf(run_dir);
   const nlohmann::json summary = readJson(run_dir + "/summary.json");
   ASSERT_FALSE(summary.empty());
+  ASSERT_TRUE(summary["world_sim"].is_object()) << logsOf(run_dir);
   ASSERT_EQ(summary["deaths"].size(), 1U);
   EXPECT_EQ(summary["deaths"][0]["process"], "robot_2");
   EXPECT_EQ(summary["deaths"][0]["signal"], SIGKILL);

@@ -4,13 +4,14 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/support/shared_data.h"
 #include "world_sim/scene/world_config.h"
 
 namespace murmur::scene {
 namespace {
 
 // The Gazebo warehouse lives beside the repo, in ../shared/data (not part of the project).
-const std::string kWorlds = MURMUR_SOURCE_DIR "/../shared/data/worlds/aws_small_warehouse/worlds/";
+const std::string kWorlds = testing::sharedDataDir() + "/worlds/aws_small_warehouse/worlds/";
 constexpr double kBoundsTolM = 0.1;  // "about 14.0 x 20.9 x 10.2 m"
 
 bool haveData(const std::string& path) {
