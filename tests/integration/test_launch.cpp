@@ -4,7 +4,7 @@
 
 #include <chrono>
 #include <fstream>
-#include <iterator>
+#include <sstream>
 #include <filesystem>
 #include <thread>
 
@@ -25,16 +25,21 @@ std::vector<std::string> baseArgs(const std::string& run_dir, const TestDomains&
           "--set", "clock.tick_period_s=0.1"};
 }
 
+std::string readText(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  if (in) text << in.rdbuf();
+  return text.str();
+}
+
 /// The tail of every process log of a run, for failure messages.
 std::string logsOf(const std::string& run_dir) {
   std::string text;
   for (const char* name : {"world_sim", "robot_1", "robot_2", "monitor"}) {
-    std::ifstream in(run_dir + "/logs/" + name + ".log");
-    std::string all((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const std::string all = readText(run_dir + "/logs/" + name + ".log");
     text += "--- " + std::string(name) + " ---\n" + (all.size() > 3000 ? all.substr(all.size() - 3000) : all) + "\n";
   }
-  std::ifstream out(run_dir + ".out");
-  std::string launcher((std::istreambuf_iterator<char>(out)), std::istreambuf_iterator<char>());
+  const std::string launcher = readText(run_dir + ".out");
   return text + "--- launcher ---\n" + (launcher.size() > 3000 ? launcher.substr(launcher.size() - 3000) : launcher);
 }
 
