@@ -1,6 +1,7 @@
 #include "robot_agent/mapping/em/gmm_fitter.h"
 
 #include <cmath>
+#include <limits>
 #include <random>
 #include <vector>
 
@@ -148,6 +149,48 @@ TEST(GmmFitter, PixelTileInitialisationAlsoMatchesDenseEm) {
   const testing::DenseEmResult dense = testing::denseEm(cloud.points_W, initial, s.iterations, config.covariance_floor_m2);
   EXPECT_NEAR(meanLogLikelihood(cloud.points_W, fast), meanLogLikelihood(cloud.points_W, dense.components),
               kLogLikelihoodTolNats);
+}
+
+TEST(GmmFitter, ReusedFitterGivesTheSameResult) {
+  // Buffers are reused between calls: a fit must not depend on what the fitter did before.
+  const testing::TestFrame a = testing::warehouseTestFrame(64, 48, 9.0F);
+  const testing::TestFrame b = testing::renderSyntheticFrame(
+      testing::SyntheticScene{}, 80, 60, 70.0, 25.0F,
+      testing::cameraLookingAlong(Eigen::Vector3d(15.0, 3.0, 2.5), 2.6), 0.005, 3);
+  PointCloud cloud_a;
+  PointCloud cloud_b;
+  DepthToPoints().convert(a.view(), a.T_W_C, cloud_a);
+  DepthToPoints().convert(b.view(), b.T_W_C, cloud_b);
+  GmmFitter reused;
+  std::vector<GaussianComponent> first;
+  std::vector<GaussianComponent> other;
+  std::vector<GaussianComponent> again;
+  reused.fit(cloud_a, first);
+  reused.fit(cloud_b, other);
+  reused.fit(cloud_a, again);
+  ASSERT_EQ(first.size(), again.size());
+  for (std::size_t j = 0; j < first.size(); ++j) {
+    EXPECT_EQ(first[j].mean_W, again[j].mean_W);
+    EXPECT_EQ(first[j].covariance, again[j].covariance);
+    EXPECT_EQ(first[j].support, again[j].support);
+    EXPECT_EQ(first[j].in_range, again[j].in_range);
+  }
+}
+
+TEST(GmmFitter, FrameWithNanPointsFitsTheRest) {
+  const testing::TestFrame frame = testing::warehouseTestFrame(64, 48, 9.0F);
+  PointCloud cloud;
+  DepthToPoints().convert(frame.view(), frame.T_W_C, cloud);
+  PointCloud dirty = cloud;
+  const std::size_t in_range_before = cloud.countInRange();
+  for (std::size_t i = 0; i < dirty.size(); i += 97) dirty.points_W[i].x() = std::numeric_limits<float>::quiet_NaN();
+  GmmFitter fitter;
+  std::vector<GaussianComponent> out;
+  const GmmFitter::FrameStats stats = fitter.fit(dirty, out);
+  EXPECT_GT(stats.in_range.skipped_non_finite + stats.out_of_range.skipped_non_finite, 0U);
+  EXPECT_EQ(stats.in_range.points + stats.in_range.skipped_non_finite, in_range_before);
+  EXPECT_EQ(stats.out_of_range.points + stats.out_of_range.skipped_non_finite, cloud.size() - in_range_before);
+  for (const GaussianComponent& c : out) EXPECT_TRUE(c.mean_W.allFinite() && c.covariance.allFinite());
 }
 
 TEST(GmmFitter, ConfigValidation) {
