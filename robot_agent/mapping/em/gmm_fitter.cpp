@@ -15,6 +15,9 @@ namespace {
 constexpr double kDeadSupport = 1e-6;
 // Grid cell edge as a multiple of the median component's k-sigma half-extent (docs/mapping_em.md).
 constexpr float kCellPerHalfExtent = 0.5F;
+// Coordinates beyond this are treated like NaN: squared offsets of such points would overflow
+// float covariances, and no map is 1000 km across.
+constexpr float kMaxAbsCoordinateM = 1e6F;
 
 }  // namespace
 
@@ -27,7 +30,7 @@ std::size_t GmmFitter::gather(std::span<const Eigen::Vector3f> points_W, std::sp
   std::size_t skipped = 0;
   for (std::size_t i = 0; i < points_W.size(); ++i) {
     if (flags != nullptr && flags[i] != wanted) continue;
-    if (!points_W[i].allFinite()) {
+    if (!(points_W[i].cwiseAbs().maxCoeff() <= kMaxAbsCoordinateM)) {  // also catches NaN
       ++skipped;
       continue;
     }

@@ -67,7 +67,7 @@ class GmmFitter {
   /// What one fit did.
   struct Stats {
     std::size_t points = 0;              ///< finite points fitted
-    std::size_t skipped_non_finite = 0;  ///< points dropped as NaN or infinite
+    std::size_t skipped_non_finite = 0;  ///< points dropped as NaN, infinite or beyond 1e6 m
     int initial_components = 0;          ///< J
     int components = 0;                  ///< components returned
     int iterations = 0;                  ///< EM iterations run (E-step + M-step)

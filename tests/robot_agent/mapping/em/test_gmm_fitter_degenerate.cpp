@@ -123,6 +123,19 @@ TEST(GmmFitterDegenerate, AllNonFinitePointsGiveNoComponent) {
   EXPECT_EQ(s.skipped_non_finite, 200U);
 }
 
+TEST(GmmFitterDegenerate, AbsurdCoordinatesAreSkippedLikeNan) {
+  std::vector<Eigen::Vector3f> points;
+  for (int i = 0; i < 400; ++i) points.emplace_back(0.01F * static_cast<float>(i % 20), 0.01F * static_cast<float>(i / 20), 3.0F);
+  points.emplace_back(1e30F, 0.0F, 0.0F);
+  points.emplace_back(0.0F, -2e7F, 0.0F);
+  GmmFitter fitter;
+  std::vector<GaussianComponent> out;
+  const GmmFitter::Stats s = fitter.fitPoints(points, {}, Eigen::Vector3f::Zero(), true, out);
+  EXPECT_EQ(s.skipped_non_finite, 2U);
+  EXPECT_EQ(out.size(), 2U);  // J = 400 / 160
+  expectWellFormed(out);
+}
+
 TEST(GmmFitterDegenerate, TwoFarClustersAndAnOutlierStayFinite) {
   // Far-apart clusters put most grid cells out of every k-sigma box; the outlier is in none.
   std::vector<Eigen::Vector3f> points;
