@@ -28,7 +28,10 @@ scene::WorldConfig worldFrom(const std::string& world, const std::vector<std::st
 
 int runSimulation(const cli::ProcessOptions& options) {
   world_sim::WorldSimConfig config;
-  cli::loadScenario(options).read(config);
+  const config::ScenarioDocument scenario = cli::loadScenario(options);
+  scenario.read(config);
+  config.world.path = scenario.resolvePath(config.world.path);
+  for (std::string& dir : config.world.model_paths) dir = scenario.resolvePath(dir);
   if (options.check_only) {
     std::cout << config::ScenarioDocument::effective(config) << "\n";
     return 0;

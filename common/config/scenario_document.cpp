@@ -1,13 +1,14 @@
 #include "common/config/scenario_document.h"
 
 #include <algorithm>
+#include <filesystem>
 
 namespace murmur::config {
 
 const std::set<std::string>& knownSections() {
   static const std::set<std::string> sections = {
       "name",  "description", "duration_s", "team",    "dds",     "clock",      "world",   "sensor",
-      "robot", "mapping",     "planning",   "monitor", "network", "experiment", "security", "launch", "sim"};
+      "robot", "mapping",     "planning",   "monitor", "network", "experiment", "security", "launch", "sim", "base_dir"};
   return sections;
 }
 
@@ -39,9 +40,24 @@ ScenarioDocument ScenarioDocument::loadFile(const std::string& path, const std::
   }
   if (root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
   if (!root.IsMap()) throw ConfigError(path + ": a scenario must be a mapping of sections");
+  if (!root["base_dir"]) {
+    std::error_code ec;
+    const std::filesystem::path dir = std::filesystem::absolute(std::filesystem::path(path), ec).parent_path();
+    root["base_dir"] = dir.string();
+  }
   ScenarioDocument doc(root, path);
   for (const std::string& o : overrides) doc.applyOverride(o);
   return doc;
+}
+
+std::string ScenarioDocument::baseDir() const {
+  const YAML::Node base = root_["base_dir"];
+  return base && base.IsScalar() ? base.Scalar() : "";
+}
+
+std::string ScenarioDocument::resolvePath(const std::string& path) const {
+  if (path.empty() || std::filesystem::path(path).is_absolute() || baseDir().empty()) return path;
+  return (std::filesystem::path(baseDir()) / path).lexically_normal().string();
 }
 
 ScenarioDocument ScenarioDocument::parse(const std::string& yaml_text, const std::vector<std::string>& overrides) {

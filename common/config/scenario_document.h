@@ -52,6 +52,12 @@ class ScenarioDocument {
     return out.c_str();
   }
 
+  /// Resolves a path written in the scenario: absolute paths stay, relative ones are taken
+  /// from the folder of the scenario file the user gave (kept as `base_dir` in run copies).
+  std::string resolvePath(const std::string& path) const;
+  /// Folder relative paths are resolved against ("" = the working directory).
+  std::string baseDir() const;
+
   const YAML::Node& root() const { return root_; }
   const std::string& source() const { return source_; }
   /// The document with overrides applied, as YAML text (copied into run folders).

@@ -1,5 +1,7 @@
 #include "world_sim/app/world_sim_app.h"
 
+#include <sys/resource.h>
+
 #include <chrono>
 #include <thread>
 
@@ -16,6 +18,14 @@ const char* eventName(RobotEventKind kind) {
     case RobotEventKind::kDeclaredDead: return "declared_dead";
   }
   return "unknown";
+}
+
+/// CPU seconds this process used so far (user + system, all threads).
+double processCpuSeconds() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return static_cast<double>(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) +
+         1e-6 * static_cast<double>(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
 }
 
 const char* stateName(RobotRecord::State state) {
@@ -175,6 +185,7 @@ RunOutcome WorldSimApp::run() {
   }
   const std::uint32_t total = config_.common.ticks();
   const double run_start = wallNow();
+  const double cpu_start = processCpuSeconds();
   double last_progress = run_start;
   log_->info("starting {} ticks of {:.3f} s ({} mode)", total, config_.common.clock.tick_period_s,
              config_.common.clock.mode == config::ClockMode::kLockstep ? "lockstep" : "free-running");
@@ -194,6 +205,7 @@ RunOutcome WorldSimApp::run() {
     }
   }
   wall_run_s_ = wallNow() - run_start;
+  cpu_run_s_ = processCpuSeconds() - cpu_start;
   return outcome_;
 }
 
@@ -222,6 +234,9 @@ nlohmann::json WorldSimApp::summary() const {
           {"simulated_s", sim_s},
           {"wall_s", wall_run_s_},
           {"real_time_factor", wall_run_s_ > 0 ? sim_s / wall_run_s_ : 0.0},
+          {"cpu_s", cpu_run_s_},
+          {"cpu_ms_per_tick", ticks_done_ ? 1000.0 * cpu_run_s_ / ticks_done_ : 0.0},
+          {"cpu_share_at_real_time", sim_s > 0 ? cpu_run_s_ / sim_s : 0.0},
           {"clock_publish_failures", clock_failures_},
           {"collisions", fleet_->totalCollisions()},
           {"frames_published", frames_published_},

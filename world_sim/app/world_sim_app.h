@@ -60,6 +60,7 @@ class WorldSimApp {
   std::map<std::uint16_t, std::uint32_t> announced_cmd_seq_;
   double wall_start_s_ = 0.0;
   double wall_run_s_ = 0.0;
+  double cpu_run_s_ = 0.0;
   double render_wall_s_ = 0.0;
   std::uint64_t frames_published_ = 0;
   std::uint32_t ticks_done_ = 0;
