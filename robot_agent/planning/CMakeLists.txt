@@ -11,4 +11,12 @@ murmur_add_library(murmur_planning ALIAS murmur::planning
     distance_field.cpp
     mcts.cpp
     exploration_problem.cpp
+    view_library.cpp
+    exploration_planner.cpp
   PUBLIC_LINK murmur::motion Eigen3::Eigen)
+
+# Adapter from the mapping's sliding grid to the planner's GridSnapshot (kept out of
+# murmur::planning so that the planner does not depend on the mapping code).
+murmur_add_library(murmur_planning_grid_adapter ALIAS murmur::planning_grid_adapter
+  SOURCES grid_snapshot_builder.cpp
+  PUBLIC_LINK murmur::planning murmur::mapping_grid)

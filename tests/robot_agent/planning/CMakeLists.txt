@@ -6,3 +6,6 @@ murmur_add_test(test_planning_distance_field SOURCES test_distance_field.cpp LIN
 murmur_add_test(test_planning_mcts SOURCES test_mcts.cpp LINK murmur::planning)
 murmur_add_test(test_planning_exploration_problem SOURCES test_exploration_problem.cpp LINK murmur::planning)
 murmur_add_test(test_planning_configs SOURCES test_planning_configs.cpp LINK murmur::planning)
+murmur_add_test(test_planning_grid_snapshot_builder SOURCES test_grid_snapshot_builder.cpp LINK murmur::planning_grid_adapter)
+murmur_add_test(test_planning_view_library SOURCES test_view_library.cpp LINK murmur::planning)
+murmur_add_test(test_planning_exploration_planner SOURCES test_exploration_planner.cpp LINK murmur::planning)

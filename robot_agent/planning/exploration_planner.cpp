@@ -1,0 +1,157 @@
+#include "robot_agent/planning/exploration_planner.h"
+
+#include <cassert>
+#include <cmath>
+#include <limits>
+#include <random>
+
+namespace murmur::planning {
+namespace {
+
+constexpr std::uint64_t kLibrarySeedSalt = 0x9E3779B97F4A7C15ULL;  // library RNG stream != MCTS's
+
+PlannerStatus fromMcts(PlanStatus s) {
+  switch (s) {
+    case PlanStatus::kPlanned: return PlannerStatus::kPlanned;
+    case PlanStatus::kNoSafePlan: return PlannerStatus::kNoSafePlan;
+    case PlanStatus::kNoPlanInBudget: return PlannerStatus::kNoPlanInBudget;
+  }
+  return PlannerStatus::kNoPlanInBudget;
+}
+
+}  // namespace
+
+const char* toString(PlannerStatus status) {
+  switch (status) {
+    case PlannerStatus::kPlanned: return "planned";
+    case PlannerStatus::kNothingToGain: return "nothing_to_gain";
+    case PlannerStatus::kNoSafePlan: return "no_safe_plan";
+    case PlannerStatus::kNoPlanInBudget: return "no_plan_in_budget";
+  }
+  return "unknown";
+}
+
+InformationReward::Config ExplorationPlanner::Config::defaultInformation() {
+  // The default mapping grid clamps log-odds to [-2, 3.5] (robot_agent/mapping/grid): p 0.11920
+  // and 0.97069. A cell at a clamp cannot become more certain (docs/planning.md), so it is
+  // known. clampThresholds() in grid_snapshot_builder.h derives these from any grid config.
+  InformationReward::Config c;
+  c.known_free_below = 0.11920292 + 1e-4;
+  c.known_occupied_above = 0.97068777 - 1e-4;
+  return c;
+}
+
+void ExplorationPlanner::Config::validate(config::Issues& issues) const {
+  issues.nested("primitives", primitives);
+  issues.nested("safe_set", safe_set);
+  issues.nested("information", information);
+  issues.nested("distance", distance);
+  issues.nested("mcts", mcts);
+  issues.nested("problem", problem);
+  issues.nested("view_library", view_library);
+  issues.check(boundary_views >= 0, "boundary_views", "must be >= 0");
+  issues.check(frontier_unknown_band >= 0.0 && frontier_unknown_band < 0.5, "frontier_unknown_band",
+               "must be in [0, 0.5)");
+  issues.check(nothing_to_gain_nats >= 0.0, "nothing_to_gain_nats", "must be >= 0");
+}
+
+ExplorationPlanner::ExplorationPlanner(Config config)
+    : config_(std::move(config)),
+      primitives_(config_.primitives),
+      safe_(config_.safe_set),
+      information_(config_.information),
+      distance_(config_.distance),
+      frontier_free_(config_.distance),
+      mcts_(config_.mcts) {
+  [[maybe_unused]] config::Issues issues;
+  config_.validate(issues);
+  assert(issues.empty() && "invalid ExplorationPlanner::Config");
+}
+
+DistanceField::Stats ExplorationPlanner::computeViewDistances(const GridSnapshot& grid, const ViewLibrary& library) {
+  const Eigen::Vector3d lo = grid.origin_W;
+  const Eigen::Vector3d hi = grid.origin_W + grid.dims.cast<double>() * grid.resolution_m;
+  std::vector<Eigen::Vector3d> sources_W;
+  for (const LibraryView& v : library.viewsInBox(lo, hi)) sources_W.push_back(v.pose.position_W);
+  // Only the views nearest the box set the boundary values: the seeding costs boundary cells x
+  // outside views, and far views rarely win at any face.
+  for (const LibraryView& v : library.nearestOutsideBox(lo, hi, static_cast<std::size_t>(config_.boundary_views)))
+    sources_W.push_back(v.pose.position_W);
+  return distance_.compute(grid, safe_.safeMask(), sources_W);
+}
+
+std::int64_t ExplorationPlanner::computeFrontierDistances(const GridSnapshot& grid, DistanceField::Stats& stats) {
+  // Frontier cells (free next to unknown) are never safe: they lie within the collision radius
+  // of unknown space. Pass 1 marches from them over all free cells; pass 2 marches over the
+  // safe set from the safe cells that pass 1 reached within about a collision radius, each
+  // starting at its pass-1 distance. So d(x) = safe travel to a frontier's approach point plus
+  // the short free-space leg to the frontier.
+  std::vector<std::uint8_t> free_mask(static_cast<std::size_t>(grid.size()));
+  for (std::size_t i = 0; i < free_mask.size(); ++i)
+    free_mask[i] = grid.occupancy[i] <= config_.safe_set.free_max_probability ? 1 : 0;
+  const std::vector<std::int64_t> frontier = frontierCells(grid, free_mask, config_.frontier_unknown_band);
+  std::vector<DistanceField::Seed> seeds;
+  for (const std::int64_t i : frontier) seeds.push_back({i, 0.0});
+  frontier_free_.solve(grid, free_mask, seeds);
+  seeds.clear();
+  const double reach_m = config_.safe_set.collision_radius_m + 2.0 * grid.resolution_m;
+  const std::vector<std::uint8_t> safe_mask = safe_.safeMask();
+  for (std::int64_t i = 0; i < grid.size(); ++i) {
+    const double d = frontier_free_.distanceAt(i);
+    if (safe_mask[static_cast<std::size_t>(i)] && d <= reach_m) seeds.push_back({i, d});
+  }
+  stats = DistanceField::Stats{};
+  stats.interior_sources = static_cast<int>(seeds.size());
+  stats.accepted_cells = distance_.solve(grid, safe_mask, seeds);
+  return static_cast<std::int64_t>(frontier.size());
+}
+
+PlanResult ExplorationPlanner::plan(const GridSnapshot& grid, const motion::FlatState& start, double now_s,
+                                    ViewLibrary& library, std::uint64_t seed, const std::function<bool()>& stop_early) {
+  PlanResult result;
+  safe_.update(grid);
+
+  bool has_target = false;  // somewhere for the distance reward to lead
+  const DistanceField* distance = nullptr;
+  switch (config_.distance_source) {
+    case DistanceSource::kViewLibrary: {
+      std::mt19937_64 rng(seed ^ kLibrarySeedSalt);
+      const auto stamp_ns = static_cast<std::uint64_t>(std::llround(std::max(now_s, 0.0) * 1e9));
+      result.view_delta = library.update(grid, safe_, information_, stamp_ns, rng, &result.view_stats);
+      result.distance_stats = computeViewDistances(grid, library);
+      has_target = library.size() > 0;
+      distance = &distance_;
+      break;
+    }
+    case DistanceSource::kFrontiers:
+      result.frontier_cells = computeFrontierDistances(grid, result.distance_stats);
+      has_target = result.frontier_cells > 0;
+      distance = &distance_;
+      break;
+    case DistanceSource::kNone:
+      break;
+  }
+
+  ExplorationProblem problem(config_.problem, grid, primitives_, safe_, information_, distance);
+  const auto mcts = mcts_.plan(problem, start, TerminationCondition(config_.mcts.iterationBudget(), stop_early), seed);
+  result.iterations = mcts.stats.iterations;
+  result.status = fromMcts(mcts.status);
+  if (mcts.status != PlanStatus::kPlanned) return result;
+
+  std::optional<motion::PolyTrajectory> trajectory = problem.trajectory(now_s, start, mcts.actions);
+  assert(trajectory && !trajectory->empty());  // every action was feasible during the search
+  result.trajectory = std::move(*trajectory);
+  result.execute_until_s = now_s + result.trajectory.segments().front().duration_s;
+  result.actions = mcts.actions;
+  result.states = mcts.states;
+  result.reward = mcts.reward;
+  std::vector<ViewPose> views;
+  for (std::size_t t = 1; t < mcts.states.size(); ++t) views.push_back({mcts.states[t].position_m, mcts.states[t].yaw_rad});
+  result.information_nats = information_.sequence(grid, views);
+  if (distance && config_.problem.alpha > 0.0)
+    result.distance_gain_m = distance->reward(mcts.states.front().position_m, mcts.states.back().position_m);
+  if (!has_target && result.reward < config_.nothing_to_gain_nats) result.status = PlannerStatus::kNothingToGain;
+  return result;
+}
+
+}  // namespace murmur::planning

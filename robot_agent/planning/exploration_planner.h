@@ -1,0 +1,133 @@
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <utility>
+#include <vector>
+
+#include "common/config/config_issues.h"
+#include "common/motion/poly_trajectory.h"
+#include "robot_agent/planning/distance_field.h"
+#include "robot_agent/planning/exploration_problem.h"
+#include "robot_agent/planning/grid_snapshot.h"
+#include "robot_agent/planning/information_reward.h"
+#include "robot_agent/planning/mcts.h"
+#include "robot_agent/planning/motion_primitives.h"
+#include "robot_agent/planning/safe_set.h"
+#include "robot_agent/planning/view_library.h"
+
+namespace murmur::planning {
+
+/// Sources of the distance reward R_dist (experiments E1/E2, E4, E3 of ARCHITECTURE.md Sec. 5).
+enum class DistanceSource {
+  kViewLibrary,  ///< views of the library (Sec. V-C)
+  kFrontiers,    ///< frontier cells of the local grid (baseline)
+  kNone,         ///< no distance reward (alpha = 0)
+};
+
+/// YAML spellings of DistanceSource.
+constexpr std::array<std::pair<DistanceSource, const char*>, 3> enumNames(DistanceSource) {
+  return {{{DistanceSource::kViewLibrary, "view_library"},
+           {DistanceSource::kFrontiers, "frontiers"},
+           {DistanceSource::kNone, "none"}}};
+}
+
+/// Outcome of one replan.
+enum class PlannerStatus {
+  kPlanned,         ///< a safe plan with something to gain
+  kNothingToGain,   ///< a safe plan, but no local information and no distance target remain (done)
+  kNoSafePlan,      ///< no safe sequence exists from the start: keep the previous plan
+  kNoPlanInBudget,  ///< the budget ended before a safe plan was found: keep the previous plan
+};
+
+/// YAML/log spelling of a PlannerStatus.
+const char* toString(PlannerStatus status);
+
+/// Result of ExplorationPlanner::plan.
+struct PlanResult {
+  PlannerStatus status = PlannerStatus::kNoPlanInBudget;
+  motion::PolyTrajectory trajectory;  ///< whole plan from now_s, ends at rest (empty without a plan)
+  double execute_until_s = 0.0;       ///< end of the first action: replan then (receding horizon)
+  std::vector<int> actions;           ///< primitive indices of the plan
+  std::vector<motion::FlatState> states;  ///< x_0 .. x_T
+  double reward = 0.0;                ///< R_inf + alpha R_dist
+  double information_nats = 0.0;      ///< R_inf of the plan's views
+  double distance_gain_m = 0.0;       ///< R_dist(x_T) (before alpha)
+  std::int64_t iterations = 0;        ///< MCTS iterations used
+  ViewLibraryDelta view_delta;        ///< library changes of this replan, to publish
+  ViewLibrary::UpdateStats view_stats;
+  DistanceField::Stats distance_stats;
+  std::int64_t frontier_cells = 0;    ///< frontier sources (kFrontiers only)
+};
+
+/// The planner of Sec. V for one robot: per replan, the safe set, Algorithm 1 on the view
+/// library, the distance field, and MCTS over motion primitives for R_inf + alpha R_dist.
+/// Owns its parts and reuses their buffers; not thread-safe.
+class ExplorationPlanner {
+ public:
+  struct Config {
+    MotionPrimitiveLibrary::Config primitives;
+    SafeSet::Config safe_set;
+    InformationReward::Config information = defaultInformation();
+    DistanceField::Config distance;
+    Mcts::Config mcts;                  ///< horizon, iterations, UCT constant
+    ExplorationProblem::Config problem; ///< alpha (nats per metre), view memo size
+    ViewLibrary::Config view_library;
+    DistanceSource distance_source = DistanceSource::kViewLibrary;
+    int boundary_views = 16;            ///< nearest outside views that set the boundary values
+    double frontier_unknown_band = 0.01;  ///< |p - 0.5| <= this is unknown for frontier detection
+    double nothing_to_gain_nats = 0.5;  ///< plan rewards below this count as nothing to gain
+
+    template <class V>
+    void visitFields(V& v) {
+      v("primitives", primitives);
+      v("safe_set", safe_set);
+      v("information", information);
+      v("distance", distance);
+      v("mcts", mcts);
+      v("problem", problem);
+      v("view_library", view_library);
+      v("distance_source", distance_source);
+      v("boundary_views", boundary_views);
+      v("frontier_unknown_band", frontier_unknown_band);
+      v("nothing_to_gain_nats", nothing_to_gain_nats);
+    }
+    void validate(config::Issues& issues) const;
+    /// The information reward with known thresholds at the default mapping grid's clamps
+    /// (p 0.1192 and 0.9707, widened by 1e-4), so explored cells carry no information.
+    static InformationReward::Config defaultInformation();
+  };
+
+  /// A planner with a valid Config.
+  explicit ExplorationPlanner(Config config);
+
+  /// The configuration in use.
+  const Config& config() const { return config_; }
+  /// One replan from `start` at simulated time now_s on the local grid; updates `library`
+  /// (Algorithm 1) and returns its delta in the result. `stop_early` (optional) may end MCTS
+  /// before its iteration budget. Deterministic for a given seed.
+  PlanResult plan(const GridSnapshot& grid, const motion::FlatState& start, double now_s, ViewLibrary& library,
+                  std::uint64_t seed, const std::function<bool()>& stop_early = {});
+
+  /// Safe set of the last replan.
+  const SafeSet& safeSet() const { return safe_; }
+  /// Distance field of the last replan (all +infinity with DistanceSource::kNone).
+  const DistanceField& distanceField() const { return distance_; }
+  /// The motion primitives.
+  const MotionPrimitiveLibrary& primitives() const { return primitives_; }
+
+ private:
+  DistanceField::Stats computeViewDistances(const GridSnapshot& grid, const ViewLibrary& library);
+  std::int64_t computeFrontierDistances(const GridSnapshot& grid, DistanceField::Stats& stats);
+
+  Config config_;
+  MotionPrimitiveLibrary primitives_;
+  SafeSet safe_;
+  InformationReward information_;
+  DistanceField distance_;
+  DistanceField frontier_free_;  // first pass of the frontier baseline, over free cells
+  Mcts mcts_;
+};
+
+}  // namespace murmur::planning

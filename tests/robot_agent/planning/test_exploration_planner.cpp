@@ -1,0 +1,149 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "robot_agent/planning/exploration_planner.h"
+
+namespace murmur::planning {
+namespace {
+
+constexpr float kFree = 0.1F;       // below the default known-free threshold
+constexpr float kOccupied = 0.98F;  // above the known-occupied threshold
+constexpr double kRestTol_mps = 1e-9;
+constexpr double kRewardRelTol = 1e-9;
+
+bool isWall(const GridSnapshot& g, const Eigen::Vector3i& c) {
+  return c.z() <= 1 || c.z() >= g.dims.z() - 2 || c.y() <= 1 || c.y() >= g.dims.y() - 2 || c.x() <= 1 ||
+         c.x() >= g.dims.x() - 2;
+}
+
+// 12 m x 4 m x 3 m corridor at 0.1 m, walled: explored free behind x = 6 m, unknown beyond.
+GridSnapshot corridor(bool all_explored = false) {
+  GridSnapshot g = GridSnapshot::filled(Eigen::Vector3d::Zero(), 0.1, {120, 40, 30}, kFree);
+  for (std::int64_t i = 0; i < g.size(); ++i) {
+    const Eigen::Vector3i c = g.unlinear(i);
+    float& o = g.occupancy[static_cast<std::size_t>(i)];
+    if (!all_explored && g.cellCenter_W(c).x() >= 6.0) o = 0.5F;
+    if (isWall(g, c)) o = kOccupied;
+  }
+  return g;
+}
+
+ExplorationPlanner::Config smallConfig() {
+  ExplorationPlanner::Config c;
+  c.mcts.iterations = 300;
+  c.view_library.n_budget = 32;
+  return c;
+}
+
+void expectSafeAndAtRest(const PlanResult& r, const GridSnapshot& grid, double now_s) {
+  ASSERT_FALSE(r.trajectory.empty());
+  SafeSet safe{SafeSet::Config{}};
+  safe.update(grid);
+  EXPECT_TRUE(safe.isSafe(r.trajectory));
+  EXPECT_DOUBLE_EQ(r.trajectory.startTime(), now_s);
+  EXPECT_NEAR(r.execute_until_s, now_s + r.trajectory.segments().front().duration_s, 1e-12);
+  const motion::FlatState end = *r.trajectory.evaluate(r.trajectory.endTime());
+  EXPECT_LT(end.velocity_mps.norm(), kRestTol_mps);
+  EXPECT_LT((end.position_m - r.states.back().position_m).norm(), 1e-9);
+}
+
+TEST(ExplorationPlanner, CorridorPlanMovesTowardsTheUnknownSafelyAndEndsAtRest) {
+  const GridSnapshot grid = corridor();
+  ExplorationPlanner planner(smallConfig());
+  ViewLibrary library(ViewLibrary::Config{}, 1, 0);
+  const motion::FlatState start = restState({3.0, 2.0, 1.5}, M_PI / 2);  // facing the side wall
+  const PlanResult r = planner.plan(grid, start, 12.0, library, 4);
+  ASSERT_EQ(r.status, PlannerStatus::kPlanned) << toString(r.status);
+  expectSafeAndAtRest(r, grid, 12.0);
+  EXPECT_GT(r.states.back().position_m.x(), start.position_m.x() + 0.3);
+  EXPECT_GT(r.information_nats, 0.0);
+  EXPECT_NEAR(r.reward, r.information_nats + planner.config().problem.alpha * r.distance_gain_m,
+              kRewardRelTol * r.reward + 1e-9);
+  EXPECT_EQ(r.actions.size(), static_cast<std::size_t>(planner.config().mcts.horizon));
+  EXPECT_EQ(r.iterations, planner.config().mcts.iterations);
+  // Algorithm 1 found views of the unknown end, and the delta carries them.
+  EXPECT_GT(library.size(), 0U);
+  EXPECT_EQ(r.view_delta.upsert.size(), library.size());
+  EXPECT_EQ(r.view_delta.stamp_ns, 12'000'000'000ULL);
+  EXPECT_GT(r.distance_stats.interior_sources, 0);
+}
+
+TEST(ExplorationPlanner, FrontierAndNoDistanceBaselinesAlsoHeadForTheUnknown) {
+  const GridSnapshot grid = corridor();
+  for (const DistanceSource source : {DistanceSource::kFrontiers, DistanceSource::kNone}) {
+    ExplorationPlanner::Config c = smallConfig();
+    c.distance_source = source;
+    ExplorationPlanner planner(c);
+    ViewLibrary library(ViewLibrary::Config{}, 1, 0);
+    const motion::FlatState start = restState({3.0, 2.0, 1.5}, 0.0);
+    const PlanResult r = planner.plan(grid, start, 0.0, library, 4);
+    ASSERT_EQ(r.status, PlannerStatus::kPlanned) << toString(r.status);
+    expectSafeAndAtRest(r, grid, 0.0);
+    EXPECT_EQ(library.size(), 0U);  // baselines keep no view library
+    EXPECT_TRUE(r.view_delta.empty());
+    if (source == DistanceSource::kFrontiers) {
+      EXPECT_GT(r.frontier_cells, 0);
+      // Frontier distances reach the start through the safe set and fall towards x = 6 m.
+      const double d_start = planner.distanceField().distance_m(start.position_m);
+      ASSERT_TRUE(std::isfinite(d_start));
+      EXPECT_LT(planner.distanceField().distance_m({5.0, 2.0, 1.5}), d_start);
+      EXPECT_GT(r.distance_gain_m, 0.0);
+    } else {
+      EXPECT_EQ(r.distance_gain_m, 0.0);
+    }
+    EXPECT_GT(r.states.back().position_m.x(), start.position_m.x());
+  }
+}
+
+TEST(ExplorationPlanner, NothingToGainWhenEverythingIsExploredAndNoViewRemains) {
+  const GridSnapshot grid = corridor(true);
+  ExplorationPlanner planner(smallConfig());
+  ViewLibrary library(ViewLibrary::Config{}, 1, 0);
+  const PlanResult r = planner.plan(grid, restState({3.0, 2.0, 1.5}, 0.0), 5.0, library, 2);
+  EXPECT_EQ(r.status, PlannerStatus::kNothingToGain) << toString(r.status);
+  EXPECT_LT(r.information_nats, 1e-9);
+  EXPECT_EQ(library.size(), 0U);
+  EXPECT_EQ(r.view_stats.accepted, 0);
+  expectSafeAndAtRest(r, grid, 5.0);  // still a safe hover plan
+}
+
+TEST(ExplorationPlanner, BoxedInStartHasNoSafePlan) {
+  GridSnapshot grid = corridor();
+  for (float& o : grid.occupancy) o = kOccupied;
+  ExplorationPlanner planner(smallConfig());
+  ViewLibrary library(ViewLibrary::Config{}, 1, 0);
+  const PlanResult r = planner.plan(grid, restState({3.0, 2.0, 1.5}, 0.0), 0.0, library, 2);
+  EXPECT_EQ(r.status, PlannerStatus::kNoSafePlan) << toString(r.status);
+  EXPECT_TRUE(r.trajectory.empty());
+}
+
+TEST(ExplorationPlanner, DeterministicForAFixedSeed) {
+  const GridSnapshot grid = corridor();
+  const motion::FlatState start = restState({3.0, 2.0, 1.5}, 0.4);
+  PlanResult results[2];
+  for (PlanResult& r : results) {
+    ExplorationPlanner planner(smallConfig());
+    ViewLibrary library(ViewLibrary::Config{}, 1, 0);
+    r = planner.plan(grid, start, 1.0, library, 99);
+  }
+  EXPECT_EQ(results[0].actions, results[1].actions);
+  EXPECT_EQ(results[0].reward, results[1].reward);
+  EXPECT_EQ(results[0].view_delta.upsert, results[1].view_delta.upsert);
+}
+
+TEST(ExplorationPlanner, ConfigDefaultsAreValidAndNestedKeysArePrefixed) {
+  config::Issues issues;
+  ExplorationPlanner::Config{}.validate(issues);
+  EXPECT_TRUE(issues.empty());
+  ExplorationPlanner::Config bad;
+  bad.view_library.n_budget = -3;
+  bad.boundary_views = -1;
+  bad.validate(issues);
+  ASSERT_EQ(issues.all().size(), 2U);
+  EXPECT_EQ(issues.all()[0].key, "view_library.n_budget");
+  EXPECT_EQ(issues.all()[1].key, "boundary_views");
+}
+
+}  // namespace
+}  // namespace murmur::planning
