@@ -1,0 +1,11 @@
+# evaluation: the independent evaluation grid (OctoMap) and exploration metrics. Pure, no DDS.
+find_package(octomap REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+
+murmur_add_library(murmur_monitor_evaluation ALIAS murmur::monitor_evaluation
+  SOURCES
+    evaluation_grid.cpp
+    exploration_metrics.cpp
+    grid_file.cpp
+  PUBLIC_LINK Eigen3::Eigen nlohmann_json::nlohmann_json ${OCTOMAP_LIBRARIES})
+target_include_directories(murmur_monitor_evaluation SYSTEM PUBLIC ${OCTOMAP_INCLUDE_DIRS})

@@ -1,0 +1,128 @@
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <string>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "common/config/config_issues.h"
+
+#include <octomap/OcTreeKey.h>
+
+namespace octomap {
+class OcTree;
+}
+
+namespace murmur::monitor {
+
+/// One depth image with its TRUE camera pose, conventions of idl/depth_frame.idl: the ray of
+/// pixel (u, v) in the optical frame C is ((u + 0.5 - cx) / fx, (v + 0.5 - cy) / fy, 1); depth
+/// is z in C in millimetres, 0 = no return within max_range_m. Non-owning view.
+struct DepthFrameView {
+  int width = 0;   ///< pixels
+  int height = 0;  ///< pixels
+  double fx = 0.0;  ///< focal length, pixels
+  double fy = 0.0;
+  double cx = 0.0;  ///< principal point, pixels
+  double cy = 0.0;
+  double max_range_m = 0.0;                                 ///< sensor max range on depth z
+  std::span<const std::uint16_t> depth_mm;                  ///< row-major, width * height entries
+  Eigen::Isometry3d T_W_C = Eigen::Isometry3d::Identity();  ///< true optical frame pose in W
+};
+
+/// What one integrate() call did (for telemetry; no logging in the core).
+struct FrameIntegrationStats {
+  std::size_t beams = 0;           ///< beams cast (after the pixel stride)
+  std::size_t hit_beams = 0;       ///< beams ending in an occupied cell inside the box
+  std::size_t free_beams = 0;      ///< other beams entering the box (no return, beyond range, leaving the box)
+  std::size_t outside_beams = 0;   ///< beams that never enter the box (or skipped no-returns)
+  std::size_t updated_cells = 0;   ///< distinct cells whose log-odds changed
+  double entropy_change_bits = 0.0;  ///< entropy after minus before (<= 0 when the map gains certainty)
+};
+
+/// Independent evaluation occupancy grid (paper Sec. VI): an OctoMap OcTree restricted to the
+/// world's bounding box, fed with depth frames and their true poses, never with the robots' maps.
+/// Keeps the Shannon entropy of every box cell as a running sum updated from the changed cells, so
+/// entropyBits() is O(1). Not thread-safe; one instance per monitor, called from one thread.
+class EvaluationGrid {
+ public:
+  struct Config {
+    double resolution_m = 0.1;       ///< cell edge
+    int pixel_stride = 2;            ///< use every n-th pixel in u and in v
+    double max_depth_m = 0.0;        ///< cap on the depth z used; <= 0: the frame's max_range_m
+    bool integrate_no_return = true;  ///< no-return beams clear free space up to the (capped) max range
+    double prob_hit = 0.97;          ///< occupancy probability of a hit update (true poses, noise-free: decisive)
+    double prob_miss = 0.12;         ///< occupancy probability of a pass-through (miss) update
+    double clamp_min = 0.12;         ///< lower clamping threshold of the occupancy probability
+    double clamp_max = 0.97;         ///< upper clamping threshold
+    bool clamped_cells_certain = true;  ///< cells at a clamping threshold count 0 bits (else their binary entropy)
+
+    template <class V>
+    void visitFields(V& v) {
+      v("resolution_m", resolution_m); v("pixel_stride", pixel_stride); v("max_depth_m", max_depth_m);
+      v("integrate_no_return", integrate_no_return); v("prob_hit", prob_hit); v("prob_miss", prob_miss);
+      v("clamp_min", clamp_min); v("clamp_max", clamp_max); v("clamped_cells_certain", clamped_cells_certain);
+    }
+    void validate(murmur::config::Issues& issues) const;
+  };
+
+  /// Empty (all unknown) grid over the cells of bounds_W at config.resolution_m. Aborts on an
+  /// invalid config or an empty box (callers validate first).
+  EvaluationGrid(const Eigen::AlignedBox3d& bounds_W, const Config& config);
+  ~EvaluationGrid();
+  EvaluationGrid(const EvaluationGrid&) = delete;
+  EvaluationGrid& operator=(const EvaluationGrid&) = delete;
+
+  /// Integrates one frame: beams clipped to the box, hits occupied, the cells before them free.
+  /// A frame with mismatched sizes or non-positive intrinsics is ignored (stats all zero).
+  FrameIntegrationStats integrate(const DepthFrameView& frame);
+
+  /// Number of cells in the box at the grid resolution (the cells whose entropy counts).
+  std::size_t cellCount() const { return cell_count_; }
+  /// Entropy of the all-unknown box: one bit per cell.
+  double initialEntropyBits() const { return static_cast<double>(cell_count_); }
+  /// Current entropy of the box (running sum), bits.
+  double entropyBits() const { return entropy_bits_; }
+  /// initialEntropyBits() - entropyBits().
+  double entropyReductionBits() const { return initialEntropyBits() - entropy_bits_; }
+  /// Entropy recomputed from scratch by walking the tree's leaves with their sizes (unknown
+  /// cells = box cells - known cells); the reference for the running sum, O(leaves).
+  double entropyBitsByLeafScan() const;
+  /// Entropy of one cell with occupancy log-odds l under this grid's counting rule, bits.
+  double cellEntropyBits(float log_odds) const;
+  /// Number of known (observed) cells in the box.
+  std::size_t knownCellCount() const;
+
+  /// Cell-aligned region actually covered: the box rounded outwards to whole cells, frame W.
+  const Eigen::AlignedBox3d& cellBounds_W() const { return cell_bounds_W_; }
+  /// The underlying OcTree (read-only; cells outside the box are never created).
+  const octomap::OcTree& tree() const { return *tree_; }
+  /// The grid in OctoMap's .bt format (maximum-likelihood binary tree, for octovis).
+  std::string toBinaryBt() const;
+  const Config& config() const { return config_; }
+
+ private:
+  struct Scratch;
+  void collectBeam(const Eigen::Vector3d& origin_W, const Eigen::Vector3d& end_W, bool hit,
+                   FrameIntegrationStats& stats);
+  bool keyInBox(const octomap::OcTreeKey& key) const;
+  bool applyUpdate(const octomap::OcTreeKey& key, bool occupied, FrameIntegrationStats& stats);
+
+  Config config_;
+  std::unique_ptr<octomap::OcTree> tree_;
+  Eigen::AlignedBox3d cell_bounds_W_;
+  octomap::OcTreeKey key_lo_;  // first and last cell key of the box, per axis
+  octomap::OcTreeKey key_hi_;
+  std::size_t cell_count_ = 0;
+  double entropy_bits_ = 0.0;
+  std::unique_ptr<Scratch> scratch_;  // per-frame key sets, kept to reuse their buckets
+};
+
+/// Binary entropy of probability p, bits (0 at p = 0 or 1).
+double binaryEntropyBits(double p);
+
+}  // namespace murmur::monitor
