@@ -1,5 +1,5 @@
 # robot_agent: one process per robot (mapping, view library, planner).
-foreach(part mapping planning)
+foreach(part mapping planning sharing)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
     add_subdirectory(${part})
   endif()

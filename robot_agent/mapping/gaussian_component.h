@@ -27,9 +27,9 @@ struct ComponentId {
 struct GaussianComponent {
   ComponentId id;
   float support = 0.0F;                 ///< points modelled (fractional after updates, Sec. IV-B3)
-  Eigen::Vector3f origin_W;             ///< sensor origin of the frame it was fitted from
-  Eigen::Vector3f mean_W;
-  Eigen::Matrix3f covariance;           ///< symmetric positive-definite, m^2
+  Eigen::Vector3f origin_W = Eigen::Vector3f::Zero();  ///< sensor origin of the frame it was fitted from
+  Eigen::Vector3f mean_W = Eigen::Vector3f::Zero();
+  Eigen::Matrix3f covariance = Eigen::Matrix3f::Identity();  ///< symmetric positive-definite, m^2
   bool in_range = true;                 ///< true: surface points; false: no-return (free-space) beams
 };
 

@@ -1,0 +1,4 @@
+# sharing: the team map (Sec. IV-C): merging teammates' deltas, support ledger, what waits to be sent.
+murmur_add_library(murmur_sharing ALIAS murmur::sharing
+  SOURCES support_ledger.cpp team_map_merger.cpp store_digest.cpp map_outbox.cpp
+  PUBLIC_LINK Eigen3::Eigen)

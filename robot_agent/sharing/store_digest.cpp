@@ -1,0 +1,47 @@
+#include "robot_agent/sharing/store_digest.h"
+
+#include <cstring>
+
+namespace murmur::sharing {
+namespace {
+
+std::uint64_t mix(std::uint64_t h, std::uint64_t v) {
+  // splitmix64 of the running value: cheap and well spread.
+  h ^= v + 0x9e3779b97f4a7c15ULL + (h << 6) + (h >> 2);
+  h ^= h >> 30;
+  h *= 0xbf58476d1ce4e5b9ULL;
+  h ^= h >> 27;
+  h *= 0x94d049bb133111ebULL;
+  h ^= h >> 31;
+  return h;
+}
+
+std::uint64_t bits(float f) {
+  std::uint32_t u = 0;
+  std::memcpy(&u, &f, sizeof u);
+  return u;
+}
+
+}  // namespace
+
+std::uint64_t StoreDigest::hashOf(const mapping::GaussianComponent& c) {
+  std::uint64_t h = mix(0, c.id.value);
+  h = mix(h, bits(c.support));
+  for (int i = 0; i < 3; ++i) h = mix(h, bits(c.mean_W[i]));
+  for (int i = 0; i < 3; ++i) h = mix(h, bits(c.origin_W[i]));
+  for (int r = 0; r < 3; ++r)
+    for (int col = r; col < 3; ++col) h = mix(h, bits(c.covariance(r, col)));
+  return mix(h, c.in_range ? 1 : 0);
+}
+
+void StoreDigest::add(const mapping::GaussianComponent& c) {
+  sum_ += hashOf(c);
+  ++count_;
+}
+
+void StoreDigest::remove(const mapping::GaussianComponent& c) {
+  sum_ -= hashOf(c);
+  --count_;
+}
+
+}  // namespace murmur::sharing

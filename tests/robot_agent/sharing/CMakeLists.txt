@@ -1,0 +1,2 @@
+murmur_add_test(test_team_map_merger SOURCES test_team_map_merger.cpp LINK murmur::sharing)
+murmur_add_test(test_map_outbox SOURCES test_map_outbox.cpp LINK murmur::sharing)
