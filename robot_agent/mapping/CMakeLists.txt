@@ -2,7 +2,7 @@
 #   frame/  depth image -> points         em/     fast 3D Gaussian-mixture EM
 #   grid/   sliding occupancy grid        gmm/    global GMM store, export, MC ray tracing
 #   update/ point novelty, component updates
-foreach(part frame em grid gmm update)
+foreach(part frame em grid gmm update pipeline)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
     add_subdirectory(${part})
   endif()
