@@ -1,1 +1,2 @@
 murmur_add_benchmark(bench_planning SOURCES bench_planning.cpp LINK murmur::planning)
+murmur_add_benchmark(bench_exploration_planner SOURCES bench_exploration_planner.cpp LINK murmur::planning_grid_adapter)
