@@ -45,11 +45,14 @@ std::optional<TeamDelta> MapOutbox::next(double now_s) {
   TeamDelta delta;
   double bytes = config_.overhead_bytes_per_delta;
   const double limit = std::min<double>(budget, unlimited ? 1e18 : config_.max_delta_bytes);
-  const std::size_t max_components = 8192;  // IDL bound
+  const std::size_t max_components = 8192;  // IDL bounds: 8192 components, 255 origins
+  int origins = 0;
   while (!components_.empty() && delta.added.size() < max_components) {
     const mapping::GaussianComponent& c = components_.front();
     // Components of one frame share its sensor origin: the delta lists each origin once.
     const bool new_origin = delta.added.empty() || delta.added.back().origin_W != c.origin_W;
+    if (new_origin && origins == 255) break;
+    origins += new_origin ? 1 : 0;
     const double cost = kComponentBytes + (new_origin ? kOriginBytes : 0.0);
     if (unlimited ? bytes + cost > config_.max_delta_bytes * 64.0 : bytes + cost > limit) break;
     bytes += cost;
@@ -58,9 +61,15 @@ std::optional<TeamDelta> MapOutbox::next(double now_s) {
     components_.pop_front();
     ++popped_components_;
   }
+  std::vector<std::uint32_t> owners;  // (robot, incarnation) groups: at most 64 per delta (IDL bound)
   while (!support_order_.empty() && delta.supports.size() < 65536) {
     if (unlimited ? bytes + kSupportBytes > config_.max_delta_bytes * 64.0 : bytes + kSupportBytes > limit) break;
     const mapping::ComponentId id = support_order_.front();
+    const std::uint32_t owner = static_cast<std::uint32_t>(id.value >> 32);
+    if (std::find(owners.begin(), owners.end(), owner) == owners.end()) {
+      if (owners.size() == 64) break;
+      owners.push_back(owner);
+    }
     support_order_.pop_front();
     delta.supports.push_back({id, supports_[id]});
     supports_.erase(id);

@@ -1,0 +1,1 @@
+murmur_add_test(test_map_delta_codec SOURCES test_map_delta_codec.cpp LINK murmur::robot_agent_dds)
