@@ -129,6 +129,32 @@ TEST(ViewLibrary, AlgorithmOnePlacesViewsThatFaceTheUnexploredRegion) {
   EXPECT_EQ(again.update(f.grid, f.safe, f.information, 1000, rng2).upsert, d.upsert);
 }
 
+TEST(ViewLibrary, UnchangedViewsAreNotRepublishedAndResolvedOnesAreRemoved) {
+  Fixture f(true);
+  ViewLibrary::Config c;
+  c.n_budget = 60;
+  ViewLibrary lib(c, 1, 0);
+  std::mt19937_64 rng(3);
+  lib.update(f.grid, f.safe, f.information, 1, rng);
+  const std::size_t n = lib.size();
+  ASSERT_GT(n, 0U);
+  // Same grid, budget spent on re-evaluations only: same values, nothing to send.
+  ViewLibrary::Config only_reevaluate = c;
+  only_reevaluate.n_budget = 0;
+  ViewLibrary same(only_reevaluate, 1, 0);
+  for (const LibraryView& v : lib.views()) same.merge(deltaFrom(1, 1, {v}));
+  ViewLibrary::UpdateStats stats;
+  const ViewLibraryDelta d = same.update(f.grid, f.safe, f.information, 2, rng, &stats);
+  EXPECT_EQ(stats.reevaluated, static_cast<int>(n));
+  EXPECT_TRUE(d.empty());
+  EXPECT_EQ(d.seq, 0U);
+  // The unknown end gets explored: every view loses its value and is removed.
+  const Fixture explored(false);
+  const ViewLibraryDelta gone = same.update(explored.grid, explored.safe, f.information, 3, rng);
+  EXPECT_EQ(gone.removed.size(), n);
+  EXPECT_EQ(same.size(), 0U);
+}
+
 TEST(ViewLibrary, MergeAddsUpdatesAndRemovesExactly) {
   ViewLibrary lib(ViewLibrary::Config{}, 1, 0);
   const ViewId a = ViewId::make(2, 0, 1), b = ViewId::make(2, 0, 2);
