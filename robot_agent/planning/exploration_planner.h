@@ -56,8 +56,8 @@ struct PlanResult {
   double distance_gain_m = 0.0;       ///< R_dist(x_T) (before alpha)
   std::int64_t iterations = 0;        ///< MCTS iterations used
   ViewLibraryDelta view_delta;        ///< library changes of this replan, to publish
-  ViewLibrary::UpdateStats view_stats;
-  DistanceField::Stats distance_stats;
+  ViewLibrary::UpdateStats view_stats;  ///< Algorithm 1 counters (kViewLibrary only)
+  DistanceField::Stats distance_stats;  ///< sources and marched cells
   std::int64_t frontier_cells = 0;    ///< frontier sources (kFrontiers only)
 };
 
@@ -67,14 +67,14 @@ struct PlanResult {
 class ExplorationPlanner {
  public:
   struct Config {
-    MotionPrimitiveLibrary::Config primitives;
-    SafeSet::Config safe_set;
-    InformationReward::Config information = defaultInformation();
-    DistanceField::Config distance;
+    MotionPrimitiveLibrary::Config primitives;  ///< actions and limits
+    SafeSet::Config safe_set;                   ///< collision radius, obstacle threshold
+    InformationReward::Config information = defaultInformation();  ///< camera beams, CSQMI, known thresholds
+    DistanceField::Config distance;             ///< boundary distance scale
     Mcts::Config mcts;                  ///< horizon, iterations, UCT constant
     ExplorationProblem::Config problem; ///< alpha (nats per metre), view memo size
-    ViewLibrary::Config view_library;
-    DistanceSource distance_source = DistanceSource::kViewLibrary;
+    ViewLibrary::Config view_library;   ///< Algorithm 1 parameters
+    DistanceSource distance_source = DistanceSource::kViewLibrary;  ///< E1/E2 views, E4 frontiers, E3 none
     int boundary_views = 16;            ///< nearest outside views that set the boundary values
     double frontier_unknown_band = 0.01;  ///< |p - 0.5| <= this is unknown for frontier detection
     double nothing_to_gain_nats = 0.5;  ///< plan rewards below this count as nothing to gain
@@ -93,6 +93,7 @@ class ExplorationPlanner {
       v("frontier_unknown_band", frontier_unknown_band);
       v("nothing_to_gain_nats", nothing_to_gain_nats);
     }
+    /// Reports out-of-range values, nested keys prefixed.
     void validate(config::Issues& issues) const;
     /// The information reward with known thresholds at the default mapping grid's clamps
     /// (p 0.1192 and 0.9707, widened by 1e-4), so explored cells carry no information.

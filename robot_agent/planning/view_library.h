@@ -20,22 +20,28 @@ namespace murmur::planning {
 /// Globally unique view id, laid out like mapping::ComponentId: robot (16 bits) |
 /// incarnation (16 bits) | counter (32 bits). Never reused.
 struct ViewId {
-  std::uint64_t value = 0;
+  std::uint64_t value = 0;  ///< the packed id
 
+  /// Packs the three fields.
   static constexpr ViewId make(std::uint16_t robot, std::uint16_t incarnation, std::uint32_t counter) {
     return ViewId{(std::uint64_t{robot} << 48) | (std::uint64_t{incarnation} << 32) | counter};
   }
+  /// Robot that created the view.
   constexpr std::uint16_t robot() const { return static_cast<std::uint16_t>(value >> 48); }
+  /// Its incarnation (a restarted robot takes a new one).
   constexpr std::uint16_t incarnation() const { return static_cast<std::uint16_t>(value >> 32); }
+  /// Per-incarnation counter.
   constexpr std::uint32_t counter() const { return static_cast<std::uint32_t>(value); }
+  /// Equality and order of the packed values.
   friend constexpr bool operator==(ViewId a, ViewId b) { return a.value == b.value; }
+  /// See operator==.
   friend constexpr bool operator<(ViewId a, ViewId b) { return a.value < b.value; }
 };
 
 /// One informative view of the library (Sec. V-D): pose in W and its R_inf when last evaluated.
 struct LibraryView {
-  ViewId id;
-  ViewPose pose;
+  ViewId id;      ///< unique id (creator robot, incarnation, counter)
+  ViewPose pose;  ///< camera position and yaw, frame W
   double gain_nats = 0.0;  ///< CSQMI in nats (the DDS adapter converts to idl's gain_bits)
   /// Exact equality of id, pose and gain.
   friend bool operator==(const LibraryView& a, const LibraryView& b) {
@@ -83,6 +89,7 @@ class ViewLibrary {
       v("max_novelty_views", max_novelty_views);
       v("min_relative_change", min_relative_change);
     }
+    /// Reports out-of-range values.
     void validate(config::Issues& issues) const;
   };
 
@@ -99,10 +106,11 @@ class ViewLibrary {
 
   /// One record per id (live or tombstone), as merged.
   struct Record {
-    LibraryView view;
-    std::uint64_t stamp_ns = 0;
-    std::uint16_t writer = 0;
-    bool removed = false;
+    LibraryView view;            ///< the view (only the id for a tombstone)
+    std::uint64_t stamp_ns = 0;  ///< stamp of the write that set it
+    std::uint16_t writer = 0;    ///< robot of that write
+    bool removed = false;        ///< tombstone
+    /// Exact equality of every field.
     friend bool operator==(const Record&, const Record&) = default;
   };
 
@@ -110,8 +118,8 @@ class ViewLibrary {
   struct CandidateCheck {
     double gain_nats = 0.0;     ///< R_inf of the candidate alone
     double novelty_nats = 0.0;  ///< R_inf(nearby + candidate) - R_inf(nearby)
-    int nearby_views = 0;
-    bool accepted = false;
+    int nearby_views = 0;       ///< views the novelty was measured against
+    bool accepted = false;      ///< gain >= eps_view and novelty >= eps_novelty
   };
 
   /// An empty library of the robot `robot`, incarnation `incarnation` (ids it creates).
