@@ -1,6 +1,9 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <string>
+#include <vector>
 
 #include "robot_agent/planning/exploration_planner.h"
 
@@ -143,6 +146,37 @@ TEST(ExplorationPlanner, ConfigDefaultsAreValidAndNestedKeysArePrefixed) {
   ASSERT_EQ(issues.all().size(), 2U);
   EXPECT_EQ(issues.all()[0].key, "view_library.n_budget");
   EXPECT_EQ(issues.all()[1].key, "boundary_views");
+}
+
+// Collects the YAML keys of a Config through visitFields, recursing into nested structs.
+struct KeyCollector {
+  std::vector<std::string> keys;
+  std::string prefix;
+  template <class T>
+  void operator()(const char* key, T& value) {
+    if constexpr (requires { value.visitFields(*this); }) {
+      const std::string saved = prefix;
+      prefix += std::string(key) + ".";
+      value.visitFields(*this);
+      prefix = saved;
+    } else {
+      keys.push_back(prefix + key);
+    }
+  }
+};
+
+TEST(ExplorationPlanner, EveryConfigFieldHasAKey) {
+  KeyCollector library;
+  ViewLibrary::Config{}.visitFields(library);
+  EXPECT_EQ(library.keys.size(), 7U);
+  KeyCollector all;
+  ExplorationPlanner::Config{}.visitFields(all);
+  // primitives 9, safe_set 5, information 10, distance 1, mcts 4, problem 2, view_library 7, own 4
+  EXPECT_EQ(all.keys.size(), 42U);
+  for (const char* key : {"problem.alpha", "mcts.horizon", "information.camera.beam_stride_px",
+                          "view_library.eps_novelty_nats", "distance_source", "nothing_to_gain_nats"})
+    EXPECT_NE(std::find(all.keys.begin(), all.keys.end(), key), all.keys.end()) << key;
+  EXPECT_STREQ(enumNames(DistanceSource{})[1].second, "frontiers");
 }
 
 }  // namespace
