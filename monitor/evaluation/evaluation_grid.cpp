@@ -1,5 +1,6 @@
 #include "monitor/evaluation/evaluation_grid.h"
 
+#include <algorithm>
 #include <cassert>
 #include <cmath>
 #include <cstdlib>
@@ -8,13 +9,13 @@
 #include <octomap/OcTree.h>
 
 #include "monitor/evaluation/box_clip.h"
+#include "monitor/evaluation/cell_ray.h"
 
 namespace murmur::monitor {
 
 struct EvaluationGrid::Scratch {
-  octomap::KeySet free_cells;      // cells crossed by some beam of the current frame
-  octomap::KeySet occupied_cells;  // beam end cells of the current frame (they win over free)
-  octomap::KeyRay ray;
+  std::vector<std::size_t> free_cells;      // cell indices crossed by a beam this frame
+  std::vector<std::size_t> occupied_cells;  // cell indices ending a beam this frame
 };
 
 double binaryEntropyBits(double p) {
@@ -59,20 +60,45 @@ EvaluationGrid::EvaluationGrid(const Eigen::AlignedBox3d& bounds_W, const Config
   const double half = 0.5 * config.resolution_m;
   cell_count_ = 1;
   for (unsigned i = 0; i < 3; ++i) {
-    cell_count_ *= static_cast<std::size_t>(key_hi_[i] - key_lo_[i] + 1);
+    dims_[i] = key_hi_[i] - key_lo_[i] + 1;
+    cell_count_ *= static_cast<std::size_t>(dims_[i]);
     cell_bounds_W_.min()[i] = tree_->keyToCoord(key_lo_[i]) - half;
     cell_bounds_W_.max()[i] = tree_->keyToCoord(key_hi_[i]) + half;
   }
   entropy_bits_ = static_cast<double>(cell_count_);
+  clamp_min_log_ = tree_->getClampingThresMinLog();
+  clamp_max_log_ = tree_->getClampingThresMaxLog();
+  log_odds_.assign(cell_count_, 0.0F);
+  clamp_state_.assign(cell_count_, kNotClamped);
+  frame_mark_.assign(cell_count_, 0);
 }
 
 EvaluationGrid::~EvaluationGrid() = default;
 
-bool EvaluationGrid::keyInBox(const octomap::OcTreeKey& key) const {
-  for (unsigned i = 0; i < 3; ++i) {
-    if (key[i] < key_lo_[i] || key[i] > key_hi_[i]) return false;
-  }
-  return true;
+octomap::OcTreeKey EvaluationGrid::keyOf(std::size_t index) const {
+  const auto nx = static_cast<std::size_t>(dims_[0]);
+  const auto ny = static_cast<std::size_t>(dims_[1]);
+  return octomap::OcTreeKey(static_cast<octomap::key_type>(key_lo_[0] + index % nx),
+                            static_cast<octomap::key_type>(key_lo_[1] + (index / nx) % ny),
+                            static_cast<octomap::key_type>(key_lo_[2] + index / (nx * ny)));
+}
+
+void EvaluationGrid::markFree(std::size_t index) {
+  // A free-clamped cell stays as it is under a miss (OctoMap's own early exit): skip it first, it
+  // is most cells of most beams, and the one-byte state keeps the walk in cache.
+  if (clamp_state_[index] == kAtMin) return;
+  std::uint16_t& mark = frame_mark_[index];
+  if (mark == free_tag_ || mark == free_tag_ + 1) return;  // already listed this frame
+  mark = free_tag_;
+  scratch_->free_cells.push_back(index);
+}
+
+void EvaluationGrid::markOccupied(std::size_t index) {
+  std::uint16_t& mark = frame_mark_[index];
+  if (mark == free_tag_ + 1) return;
+  mark = static_cast<std::uint16_t>(free_tag_ + 1);  // wins over a free listing of the same frame
+  if (clamp_state_[index] == kAtMax) return;
+  scratch_->occupied_cells.push_back(index);
 }
 
 double EvaluationGrid::cellEntropyBits(float log_odds) const {
@@ -86,53 +112,39 @@ double EvaluationGrid::cellEntropyBits(float log_odds) const {
 void EvaluationGrid::collectBeam(const Eigen::Vector3d& origin_W, const Eigen::Vector3d& end_W, bool hit,
                                  FrameIntegrationStats& stats) {
   // Clip to the cell-aligned box, shrunk by a hair so that clipped end points fall into box cells.
-  const double eps = 1e-3 * config_.resolution_m;  // well above float rounding of the coordinates
+  const double eps = 1e-3 * config_.resolution_m;
   const Eigen::AlignedBox3d inner(cell_bounds_W_.min().array() + eps, cell_bounds_W_.max().array() - eps);
   const auto span = clipSegmentToBox(origin_W, end_W, inner);
   if (!span) {
     ++stats.outside_beams;
     return;
   }
-  const Eigen::Vector3d a = origin_W + span->first * (end_W - origin_W);
-  const Eigen::Vector3d b = origin_W + span->second * (end_W - origin_W);
+  const double to_cells = 1.0 / config_.resolution_m;
+  const Eigen::Vector3d a = (origin_W + span->first * (end_W - origin_W) - cell_bounds_W_.min()) * to_cells;
+  const Eigen::Vector3d b = (origin_W + span->second * (end_W - origin_W) - cell_bounds_W_.min()) * to_cells;
   const bool clipped_end = span->second < 1.0;
-  const octomap::point3d pa(static_cast<float>(a.x()), static_cast<float>(a.y()), static_cast<float>(a.z()));
-  const octomap::point3d pb(static_cast<float>(b.x()), static_cast<float>(b.y()), static_cast<float>(b.z()));
-  if (tree_->computeRayKeys(pa, pb, scratch_->ray)) {
-    for (const octomap::OcTreeKey& key : scratch_->ray) {
-      if (keyInBox(key)) scratch_->free_cells.insert(key);
-    }
-  }
-  octomap::OcTreeKey end_key;
-  const bool end_ok = tree_->coordToKeyChecked(pb, end_key) && keyInBox(end_key);
+  // Our own DDA over the box's cells (the same cells as OctoMap's computeRayKeys, tested against it)
+  // writes straight into the dense tags: the ray walk is most of the cost of a frame.
+  const std::size_t end_index = traverseCells(a, b, dims_, [this](std::size_t index) { markFree(index); });
   if (hit && !clipped_end) {
     ++stats.hit_beams;
-    if (end_ok) scratch_->occupied_cells.insert(end_key);
+    markOccupied(end_index);
   } else {
     ++stats.free_beams;
-    // computeRayKeys leaves out the end cell; a beam leaving the box did cross its last box cell.
-    if (clipped_end && end_ok) scratch_->free_cells.insert(end_key);
+    // The end cell is left out of the walk; a beam leaving the box did cross its last box cell.
+    if (clipped_end) markFree(end_index);
   }
 }
 
-bool EvaluationGrid::applyUpdate(const octomap::OcTreeKey& key, bool occupied, FrameIntegrationStats& stats) {
-  const octomap::OcTreeNode* node = tree_->search(key);
-  float before_log_odds = 0.0F;
-  if (node != nullptr) {
-    before_log_odds = node->getLogOdds();
-    // Already at the threshold in the update's direction: nothing changes (OctoMap's own early exit).
-    if (occupied ? before_log_odds >= tree_->getClampingThresMaxLog()
-                 : before_log_odds <= tree_->getClampingThresMinLog()) {
-      return false;
-    }
-  }
-  const double before_bits = node != nullptr ? cellEntropyBits(before_log_odds) : 1.0;
-  const octomap::OcTreeNode* updated = tree_->updateNode(key, occupied);
-  const double change_bits = cellEntropyBits(updated->getLogOdds()) - before_bits;
+void EvaluationGrid::applyUpdate(std::size_t index, bool occupied, FrameIntegrationStats& stats) {
+  float& log_odds = log_odds_[index];
+  const double before_bits = cellEntropyBits(log_odds);  // unknown: log-odds 0, one bit
+  log_odds = tree_->updateNode(keyOf(index), occupied)->getLogOdds();
+  clamp_state_[index] = log_odds <= clamp_min_log_ ? kAtMin : (log_odds >= clamp_max_log_ ? kAtMax : kNotClamped);
+  const double change_bits = cellEntropyBits(log_odds) - before_bits;
   entropy_bits_ += change_bits;
   stats.entropy_change_bits += change_bits;
   ++stats.updated_cells;
-  return true;
 }
 
 FrameIntegrationStats EvaluationGrid::integrate(const DepthFrameView& frame) {
@@ -146,6 +158,11 @@ FrameIntegrationStats EvaluationGrid::integrate(const DepthFrameView& frame) {
   const double hit_cap_m = config_.max_depth_m > 0.0 ? config_.max_depth_m : frame.max_range_m;
   scratch_->free_cells.clear();
   scratch_->occupied_cells.clear();
+  if (free_tag_ >= 0xFFFD) {  // tags about to wrap: forget old tags once every 32767 frames
+    std::fill(frame_mark_.begin(), frame_mark_.end(), std::uint16_t{0});
+    free_tag_ = 0;
+  }
+  free_tag_ = static_cast<std::uint16_t>(free_tag_ + 2);
   const Eigen::Vector3d origin_W = frame.T_W_C.translation();
   const Eigen::Matrix3d R_W_C = frame.T_W_C.linear();
   const int stride = config_.pixel_stride;
@@ -174,9 +191,10 @@ FrameIntegrationStats EvaluationGrid::integrate(const DepthFrameView& frame) {
   }
   // As in OctoMap's insertPointCloud: a cell that ends some beam of the frame is occupied even if
   // another beam of the same frame passes through it.
-  for (const octomap::OcTreeKey& key : scratch_->occupied_cells) scratch_->free_cells.erase(key);
-  for (const octomap::OcTreeKey& key : scratch_->free_cells) applyUpdate(key, false, stats);
-  for (const octomap::OcTreeKey& key : scratch_->occupied_cells) applyUpdate(key, true, stats);
+  for (const std::size_t index : scratch_->free_cells) {
+    if (frame_mark_[index] == free_tag_) applyUpdate(index, false, stats);  // else occupied this frame
+  }
+  for (const std::size_t index : scratch_->occupied_cells) applyUpdate(index, true, stats);
   return stats;
 }
 

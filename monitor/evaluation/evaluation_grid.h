@@ -1,10 +1,12 @@
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <span>
 #include <string>
+#include <vector>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -47,7 +49,8 @@ struct FrameIntegrationStats {
 /// Independent evaluation occupancy grid (paper Sec. VI): an OctoMap OcTree restricted to the
 /// world's bounding box, fed with depth frames and their true poses, never with the robots' maps.
 /// Keeps the Shannon entropy of every box cell as a running sum updated from the changed cells, so
-/// entropyBits() is O(1). Not thread-safe; one instance per monitor, called from one thread.
+/// entropyBits() is O(1). Memory: the tree plus 7 bytes per box cell (a dense mirror of the
+/// log-odds and a per-frame tag; 50 MB for 100 x 60 x 12 m at 0.1 m). Not thread-safe; one instance per monitor, called from one thread.
 class EvaluationGrid {
  public:
   struct Config {
@@ -109,17 +112,31 @@ class EvaluationGrid {
   struct Scratch;
   void collectBeam(const Eigen::Vector3d& origin_W, const Eigen::Vector3d& end_W, bool hit,
                    FrameIntegrationStats& stats);
-  bool keyInBox(const octomap::OcTreeKey& key) const;
-  bool applyUpdate(const octomap::OcTreeKey& key, bool occupied, FrameIntegrationStats& stats);
+  octomap::OcTreeKey keyOf(std::size_t index) const;
+  void markFree(std::size_t index);
+  void markOccupied(std::size_t index);
+  void applyUpdate(std::size_t index, bool occupied, FrameIntegrationStats& stats);
 
   Config config_;
   std::unique_ptr<octomap::OcTree> tree_;
   Eigen::AlignedBox3d cell_bounds_W_;
   octomap::OcTreeKey key_lo_;  // first and last cell key of the box, per axis
   octomap::OcTreeKey key_hi_;
+  std::array<long, 3> dims_{};  // cells per axis
+  float clamp_min_log_ = 0.0F;   // the tree's clamping thresholds, log-odds
+  float clamp_max_log_ = 0.0F;
   std::size_t cell_count_ = 0;
   double entropy_bits_ = 0.0;
-  std::unique_ptr<Scratch> scratch_;  // per-frame key sets, kept to reuse their buckets
+  // Dense mirror of the tree's log-odds per box cell (0 = unknown), x fastest. It lets a frame skip,
+  // without a tree descent, the many updates that cannot change a cell (already clamped in the
+  // update's direction), and gives the entropy before an update. 5 bytes per cell.
+  enum ClampState : std::uint8_t { kNotClamped = 0, kAtMin = 1, kAtMax = 2 };
+  std::vector<float> log_odds_;
+  std::vector<std::uint8_t> clamp_state_;  // log_odds_ at a clamping threshold, checked first
+  // Per-cell tag of the frame that last listed it (dedup within a frame without hashing). 2 bytes per cell.
+  std::vector<std::uint16_t> frame_mark_;
+  std::uint16_t free_tag_ = 0;  // this frame's tags: free_tag_ listed as free, free_tag_ + 1 as occupied
+  std::unique_ptr<Scratch> scratch_;  // per-frame lists, kept to reuse their storage
 };
 
 /// Binary entropy of probability p, bits (0 at p = 0 or 1).

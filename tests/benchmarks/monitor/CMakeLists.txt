@@ -1,0 +1,3 @@
+murmur_add_benchmark(bench_monitor_evaluation
+  SOURCES bench_evaluation_grid.cpp
+  LINK murmur::monitor_evaluation murmur::world_render murmur::world_scene)
