@@ -165,14 +165,22 @@ void BM_MapSizeTour(benchmark::State& state) {
     return;
   }
   for (auto _ : state) {
-    FrameMapper mapper(FrameMapper::Config{}, 1, 1);
+    FrameMapper mapper(FrameMapper::Config{}, 1, 1, threadCpuSeconds);
     octomap::OcTree tree(kOctomapResolutionM);
+    FrameTimings sum;
+    double mc_samples = 0.0;
     double gmm_cpu_s = 0.0;
     double octomap_cpu_s = 0.0;
     for (const Frame& f : s.tour) {
       const double t0 = threadCpuSeconds();
-      mapper.process(s.view(f), f.T_W_C, f.body_W, kSeed);
+      const FrameResult r = mapper.process(s.view(f), f.T_W_C, f.body_W, kSeed);
       const double t1 = threadCpuSeconds();
+      sum.slide_s += r.stats.timings.slide_s;
+      sum.novelty_s += r.stats.timings.novelty_s;
+      sum.integrate_s += r.stats.timings.integrate_s;
+      sum.update_s += r.stats.timings.update_s;
+      sum.em_s += r.stats.timings.em_s;
+      mc_samples += static_cast<double>(r.stats.mc_samples);
       const PointCloud& c = mapper.lastCloud();
       octomap::Pointcloud returns;
       octomap::Pointcloud no_returns;
@@ -213,6 +221,13 @@ void BM_MapSizeTour(benchmark::State& state) {
     state.counters["ratio_octobin_gmmwire"] = octo_binary_bytes / gmm_wire_bytes;
     state.counters["ratio_octomem_gmmfile"] = octo_memory_bytes / gmm_file_bytes;
     state.counters["gmm_ms_per_frame"] = 1e3 * gmm_cpu_s / static_cast<double>(s.tour.size());
+    const double frames = static_cast<double>(s.tour.size());
+    state.counters["gmm_slide_mc_ms_mean"] = 1e3 * sum.slide_s / frames;
+    state.counters["gmm_novelty_ms_mean"] = 1e3 * sum.novelty_s / frames;
+    state.counters["gmm_integrate_ms_mean"] = 1e3 * sum.integrate_s / frames;
+    state.counters["gmm_update_ms_mean"] = 1e3 * sum.update_s / frames;
+    state.counters["gmm_em_ms_mean"] = 1e3 * sum.em_s / frames;
+    state.counters["mc_samples_per_frame"] = mc_samples / frames;
     state.counters["octomap_ms_per_frame"] = 1e3 * octomap_cpu_s / static_cast<double>(s.tour.size());
   }
 }
