@@ -59,37 +59,49 @@ struct Scene {
   }
 };
 
+Scene makeScene(double max_range_m, bool with_tour) {
+  Scene out;
+  const std::string path = testing::sharedDataDir() + "/worlds/aws_small_warehouse/worlds/small_warehouse.world";
+  if (!std::filesystem::exists(path)) return out;
+  scene::WorldConfig wc;
+  wc.kind = scene::WorldKind::kSdf;
+  wc.path = path;
+  const scene::World world = scene::loadWorld(wc);
+  const render::DepthRenderer renderer(world.mesh, render::DepthRenderer::Config{});
+  render::CameraModel::Config camera;
+  camera.max_range_m = max_range_m;
+  out.camera = render::CameraModel::fromConfig(camera);
+  const auto render = [&](const Eigen::Vector3d& p, double yaw) {
+    Frame f;
+    f.body_W = p;
+    f.T_W_C = render::bodyPose(p, yaw) * out.camera.T_B_C;
+    f.depth_mm.assign(out.camera.pixelCount(), 0);
+    renderer.render(out.camera, f.T_W_C, f.depth_mm);
+    return f;
+  };
+  // Free aisles found with CollisionChecker clearance: x = 0.75 and x = -3.5, y -8 .. 7, z 1.2.
+  const double step_m = kSpeedMps / kRateHz;
+  for (double y = -8.0; y <= 7.0 + 1e-9; y += step_m) out.aisle.push_back(render({0.75, y, 1.2}, 0.5 * kPi));
+  const double tour_step_m = 0.2;
+  for (const double x : {0.75, -3.5}) {
+    if (!with_tour) break;
+    for (double y = -8.0; y <= 7.0 + 1e-9; y += tour_step_m) out.tour.push_back(render({x, y, 1.2}, 0.5 * kPi));
+    for (double y = 7.0; y >= -8.0 - 1e-9; y -= tour_step_m) out.tour.push_back(render({x, y, 1.2}, -0.5 * kPi));
+  }
+  for (int k = 0; k < 16 && with_tour; ++k) out.tour.push_back(render({-1.0, -2.0, 1.2}, 2.0 * kPi * k / 16.0));
+  out.ok = true;
+  return out;
+}
+
+// The default scenario's camera (10 m), with the tour.
 const Scene& scene() {
-  static const Scene s = [] {
-    Scene out;
-    const std::string path = testing::sharedDataDir() + "/worlds/aws_small_warehouse/worlds/small_warehouse.world";
-    if (!std::filesystem::exists(path)) return out;
-    scene::WorldConfig wc;
-    wc.kind = scene::WorldKind::kSdf;
-    wc.path = path;
-    const scene::World world = scene::loadWorld(wc);
-    const render::DepthRenderer renderer(world.mesh, render::DepthRenderer::Config{});
-    out.camera = render::CameraModel::fromConfig(render::CameraModel::Config{});
-    const auto render = [&](const Eigen::Vector3d& p, double yaw) {
-      Frame f;
-      f.body_W = p;
-      f.T_W_C = render::bodyPose(p, yaw) * out.camera.T_B_C;
-      f.depth_mm.assign(out.camera.pixelCount(), 0);
-      renderer.render(out.camera, f.T_W_C, f.depth_mm);
-      return f;
-    };
-    // Free aisles found with CollisionChecker clearance: x = 0.75 and x = -3.5, y -8 .. 7, z 1.2.
-    const double step_m = kSpeedMps / kRateHz;
-    for (double y = -8.0; y <= 7.0 + 1e-9; y += step_m) out.aisle.push_back(render({0.75, y, 1.2}, 0.5 * kPi));
-    const double tour_step_m = 0.2;
-    for (const double x : {0.75, -3.5}) {
-      for (double y = -8.0; y <= 7.0 + 1e-9; y += tour_step_m) out.tour.push_back(render({x, y, 1.2}, 0.5 * kPi));
-      for (double y = 7.0; y >= -8.0 - 1e-9; y -= tour_step_m) out.tour.push_back(render({x, y, 1.2}, -0.5 * kPi));
-    }
-    for (int k = 0; k < 16; ++k) out.tour.push_back(render({-1.0, -2.0, 1.2}, 2.0 * kPi * k / 16.0));
-    out.ok = true;
-    return out;
-  }();
+  static const Scene s = makeScene(10.0, true);
+  return s;
+}
+
+// The same aisle seen by a 5 m sensor (the range docs/mapping.md sizes the grid for).
+const Scene& shortRangeScene() {
+  static const Scene s = makeScene(5.0, false);
   return s;
 }
 
@@ -108,7 +120,7 @@ double mean(const std::vector<double>& v) {
 // One iteration maps the whole aisle (151 frames) with a fresh mapper; counters are per-frame
 // medians and p90 of thread CPU time, total and per step.
 void BM_MappingStepAisle(benchmark::State& state) {
-  const Scene& s = scene();
+  const Scene& s = state.range(0) == 10 ? scene() : shortRangeScene();
   if (!s.ok) {
     state.SkipWithError("AWS warehouse not found under the shared data dir");
     return;
@@ -154,7 +166,7 @@ void BM_MappingStepAisle(benchmark::State& state) {
   state.counters["new_per_frame"] = added / n;
   state.counters["mc_samples_per_frame"] = mc / n;
 }
-BENCHMARK(BM_MappingStepAisle)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_MappingStepAisle)->ArgName("range_m")->Arg(10)->Arg(5)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 // Map size after the tour: GMM (binary file of gmm_codec, and 28 B per component on the wire)
 // versus an OctoMap of the same frames at 0.1 m (memoryUsage and writeBinary).

@@ -1,5 +1,6 @@
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <numbers>
 #include <set>
 #include <vector>
@@ -30,12 +31,12 @@ FrameMapper::Config roomConfig() {
 class FrameMapperRoom : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    mesh_ = new scene::TriangleMesh(test::boxRoom());
-    source_ = new test::FrameSource(*mesh_, 160, 120, 6.0);
+    mesh_ = std::make_unique<scene::TriangleMesh>(test::boxRoom());
+    source_ = std::make_unique<test::FrameSource>(*mesh_, 160, 120, 6.0);
   }
   static void TearDownTestSuite() {
-    delete source_;
-    delete mesh_;
+    source_.reset();
+    mesh_.reset();
   }
   static test::RenderedFrame frame(const Eigen::Vector3d& body_W, double yaw_rad) {
     return source_->at(body_W, yaw_rad);
@@ -43,11 +44,11 @@ class FrameMapperRoom : public ::testing::Test {
   static FrameResult process(FrameMapper& m, const test::RenderedFrame& f) {
     return m.process(f.view(), f.T_W_C, f.body_W, kSeed);
   }
-  static scene::TriangleMesh* mesh_;
-  static test::FrameSource* source_;
+  static std::unique_ptr<scene::TriangleMesh> mesh_;
+  static std::unique_ptr<test::FrameSource> source_;
 };
-scene::TriangleMesh* FrameMapperRoom::mesh_ = nullptr;
-test::FrameSource* FrameMapperRoom::source_ = nullptr;
+std::unique_ptr<scene::TriangleMesh> FrameMapperRoom::mesh_;
+std::unique_ptr<test::FrameSource> FrameMapperRoom::source_;
 
 TEST_F(FrameMapperRoom, FirstFrameComponentsLieOnTheSurfaces) {
   // A component fitted to one plane has its mean on it; one spanning an edge of the room (wall
