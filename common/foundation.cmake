@@ -1,6 +1,6 @@
 # Included from common/CMakeLists.txt: config, logging, utilities and the DDS layer.
 murmur_add_library(murmur_util ALIAS murmur::util
-  SOURCES util/shutdown.cpp
+  SOURCES util/shutdown.cpp util/dump_request.cpp
   PUBLIC_LINK Threads::Threads)
 
 murmur_add_library(murmur_config ALIAS murmur::config

@@ -33,7 +33,7 @@ int main(int argc, char** argv) {
     if (state_dir.empty()) state_dir = options.run_dir.empty() ? "murmur_state" : options.run_dir + "/state";
     const std::uint16_t incarnation = robot_agent::IncarnationStore(state_dir, robot).next();
     log->info("effective configuration:\n{}", config::ScenarioDocument::effective(config));
-    robot_agent::RobotAgentApp agent(config, static_cast<std::uint16_t>(robot), incarnation, log);
+    robot_agent::RobotAgentApp agent(config, static_cast<std::uint16_t>(robot), incarnation, options.run_dir, log);
     agent.run();
     return 0;
   } catch (const std::exception& e) {

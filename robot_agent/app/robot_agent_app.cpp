@@ -2,8 +2,12 @@
 
 #include <chrono>
 #include <cmath>
+#include <filesystem>
+#include <thread>
 
+#include "common/util/dump_request.h"
 #include "common/util/shutdown.h"
+#include "robot_agent/mapping/gmm/gmm_file.h"
 
 namespace murmur::robot_agent {
 namespace {
@@ -12,13 +16,19 @@ double wallNow() { return std::chrono::duration<double>(std::chrono::steady_cloc
 
 }  // namespace
 
-RobotAgentApp::RobotAgentApp(RobotAgentConfig config, std::uint16_t robot, std::uint16_t incarnation,
+RobotAgentApp::RobotAgentApp(RobotAgentConfig config, std::uint16_t robot, std::uint16_t incarnation, std::string run_dir,
                              std::shared_ptr<spdlog::logger> log)
     : config_(std::move(config)),
       robot_(robot),
       incarnation_(incarnation),
+      run_dir_(std::move(run_dir)),
       log_(std::move(log)),
-      bus_(config_.dds, robot, incarnation) {}
+      bus_(config_.dds, robot, incarnation),
+      mapping_(config_.mapping, config_.network.merge, config_.network.outbox,
+               static_cast<double>(config_.dds.team.bandwidth_bytes_per_s), robot, incarnation, config_.common.team.robots,
+               wallNow) {
+  util::DumpRequest::install();
+}
 
 AgentOutcome RobotAgentApp::run() {
   bool joined = false;
@@ -48,9 +58,16 @@ AgentOutcome RobotAgentApp::run() {
     const bool frame_ok = processTick(*tick);
     if (frame_ok) bus_.sendAck(tick->tick);
     else bus_.sendFrameMissing(tick->tick);
+    if (util::DumpRequest::take()) dumpMap("request");
     if (tick->final_tick) {
+      // Last chance to send what waits (bounded by the link's budget).
+      for (int i = 0; i < 50 && mapping_.outbox().pendingComponents() + mapping_.outbox().pendingSupports() > 0; ++i) {
+        exchangeMaps();
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      }
       publishTelemetry(*tick, msg::STATE_STOPPING);
       bus_.flush(2000);
+      dumpMap("final");
       log_->info("final tick {} processed ({} ticks, {} frames, {} frames missing)", tick->tick, ticks_processed_, frames_,
                  frames_missing_);
       return AgentOutcome::kFinished;
@@ -58,6 +75,7 @@ AgentOutcome RobotAgentApp::run() {
   }
   bus_.sendBye(last_tick_);
   bus_.flush(1000);
+  dumpMap("final");
   log_->info("stopping on request after tick {}", last_tick_);
   return AgentOutcome::kInterrupted;
 }
@@ -76,6 +94,7 @@ bool RobotAgentApp::processTick(const TickEvent& tick) {
       log_->warn("no depth frame for camera tick {} within {:.1f} s", tick.tick, config_.robot.frame_wait_s);
     }
   }
+  exchangeMaps();
   const double sim_s = static_cast<double>(tick.stamp_ns) * 1e-9;
   if (sim_s - last_telemetry_s_ >= config_.robot.telemetry_period_s) publishTelemetry(tick, msg::STATE_EXPLORING);
   return frame_ok;
@@ -83,9 +102,47 @@ bool RobotAgentApp::processTick(const TickEvent& tick) {
 
 void RobotAgentApp::processFrame(const SensorFrame& frame) {
   ++frames_;
-  raw_depth_bytes_ += frame.depth_mm.size() * sizeof(std::uint16_t);
   position_W_ = frame.T_W_B.translation();
   yaw_rad_ = std::atan2(frame.T_W_B.linear()(1, 0), frame.T_W_B.linear()(0, 0));
+  mapping::DepthFrameView view;
+  view.width = frame.width;
+  view.height = frame.height;
+  view.fx = frame.fx;
+  view.fy = frame.fy;
+  view.cx = frame.cx;
+  view.cy = frame.cy;
+  view.max_range_m = frame.max_range_m;
+  view.depth_mm = frame.depth_mm;
+  const mapping::FrameStats stats = mapping_.onFrame(view, frame.T_W_C, position_W_, frame.stamp_ns);
+  log_->debug("frame {}: {} points, {} novel, {} matched, {} new components, {:.1f} ms", frame.tick, stats.points_in,
+              stats.novel, stats.matched, stats.new_components, 1000.0 * stats.timings.total_s);
+}
+
+void RobotAgentApp::exchangeMaps() {
+  if (!config_.network.share_map) return;
+  for (const DecodedDelta& decoded : bus_.drainMapDeltas()) {
+    const sharing::MergeResult merged = mapping_.onRemote(decoded.delta, decoded.undecodable);
+    const std::string problem = !decoded.first_problem.empty() ? decoded.first_problem : merged.first_reason;
+    // Rejects are counted in telemetry; the log says so at most once a minute.
+    if (!problem.empty() && wallNow() - last_reject_log_s_ > 60.0) {
+      log_->warn("rejected data from robot {} ({} total so far): {}", decoded.delta.sender, mapping_.totals().rejected, problem);
+      last_reject_log_s_ = wallNow();
+    }
+  }
+  while (std::optional<sharing::TeamDelta> delta = mapping_.nextOutgoing(wallNow())) {
+    if (!bus_.publishMapDelta(*delta)) log_->error("could not publish map delta {} ({} components)", delta->seq, delta->added.size());
+  }
+}
+
+void RobotAgentApp::dumpMap(const std::string& tag) {
+  if (run_dir_.empty()) return;
+  std::error_code ec;
+  std::filesystem::create_directories(run_dir_ + "/maps", ec);
+  const std::string base = run_dir_ + "/maps/robot_" + std::to_string(robot_) + (tag == "final" ? "" : "_" + tag);
+  const mapping::GmmFile::Result bin = mapping::GmmFile::save(base + ".gmm", mapping_.mapper().store());
+  const mapping::GmmFile::Result ply = mapping::GmmFile::writePly(base + ".ply", mapping_.mapper().store());
+  if (bin.ok && ply.ok) log_->info("map written: {}.gmm and .ply ({} components)", base, bin.components);
+  else log_->error("map dump failed: {} {}", bin.message, ply.message);
 }
 
 void RobotAgentApp::publishTelemetry(const TickEvent& tick, msg::RobotState state) {
@@ -100,8 +157,25 @@ void RobotAgentApp::publishTelemetry(const TickEvent& tick, msg::RobotState stat
   t.y_m(static_cast<float>(position_W_.y()));
   t.z_m(static_cast<float>(position_W_.z()));
   t.yaw_rad(static_cast<float>(yaw_rad_));
+  const MappingTotals& m = mapping_.totals();
+  const auto [count, digest] = mapping_.digest();
+  t.components(static_cast<std::uint32_t>(count));
+  t.own_components(static_cast<std::uint32_t>(mapping_.ownComponents()));
+  t.map_bytes(static_cast<std::uint32_t>(mapping_.mapper().store().memoryBytes()));
+  t.map_digest(digest);
+  t.local_entropy_bits(static_cast<float>(mapping_.mapper().grid().totalEntropyBits()));
+  t.mapping_ms(static_cast<float>(m.last_mapping_ms));
   t.frames(frames_);
-  t.raw_depth_bytes(raw_depth_bytes_);
+  t.points_in(m.points_in);
+  t.points_novel(m.points_novel);
+  t.points_matched(m.points_matched);
+  t.components_created(m.components_created);
+  const dds::WriterStats map_stats = bus_.mapDeltaStats();
+  t.map_delta_samples(map_stats.samples);
+  t.map_delta_bytes(map_stats.payload_bytes);
+  t.novel_points_bytes(m.novel_points_bytes);
+  t.raw_depth_bytes(m.raw_depth_bytes);
+  t.rejected_messages(static_cast<std::uint32_t>(m.rejected));
   bus_.publishTelemetry(t);
 }
 

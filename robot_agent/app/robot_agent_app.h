@@ -5,6 +5,7 @@
 
 #include <spdlog/logger.h>
 
+#include "robot_agent/app/mapping_node.h"
 #include "robot_agent/app/robot_agent_config.h"
 #include "robot_agent/dds/robot_bus.h"
 
@@ -17,7 +18,9 @@ enum class AgentOutcome { kFinished, kInterrupted };
 /// (Mapping and planning plug into `processTick`.)
 class RobotAgentApp {
  public:
-  RobotAgentApp(RobotAgentConfig config, std::uint16_t robot, std::uint16_t incarnation, std::shared_ptr<spdlog::logger> log);
+  /// `run_dir` receives map dumps ("" = none).
+  RobotAgentApp(RobotAgentConfig config, std::uint16_t robot, std::uint16_t incarnation, std::string run_dir,
+                std::shared_ptr<spdlog::logger> log);
 
   /// Runs until the final tick or a stop request.
   AgentOutcome run();
@@ -26,19 +29,23 @@ class RobotAgentApp {
   /// Processes one tick; false if its depth frame never arrived.
   bool processTick(const TickEvent& tick);
   void processFrame(const SensorFrame& frame);
+  void exchangeMaps();
+  void dumpMap(const std::string& tag);
   void publishTelemetry(const TickEvent& tick, msg::RobotState state);
 
   RobotAgentConfig config_;
   std::uint16_t robot_;
   std::uint16_t incarnation_;
+  std::string run_dir_;
   std::shared_ptr<spdlog::logger> log_;
   RobotBus bus_;
+  MappingNode mapping_;
+  double last_reject_log_s_ = -1e9;
   std::uint32_t last_tick_ = 0;
   std::uint64_t ticks_processed_ = 0;
   double last_telemetry_s_ = -1e9;
   std::uint64_t frames_ = 0;
   std::uint64_t frames_missing_ = 0;
-  std::uint64_t raw_depth_bytes_ = 0;
   Eigen::Vector3d position_W_ = Eigen::Vector3d::Zero();
   double yaw_rad_ = 0.0;
 };

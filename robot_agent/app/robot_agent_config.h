@@ -4,6 +4,9 @@
 
 #include "common/config/scenario_common.h"
 #include "common/dds/dds_config.h"
+#include "robot_agent/mapping/pipeline/frame_mapper.h"
+#include "robot_agent/sharing/map_outbox.h"
+#include "robot_agent/sharing/team_map_merger.h"
 
 namespace murmur::robot_agent {
 
@@ -28,17 +31,36 @@ struct RobotProcessConfig {
   }
 };
 
+/// The `network` section: how a robot shares its map with the team.
+struct NetworkSection {
+  bool share_map = true;                  ///< publish and merge map deltas
+  sharing::TeamMapMerger::Config merge;   ///< validation bounds and held updates
+  sharing::MapOutbox::Config outbox;      ///< coalescing and the link budget
+
+  template <class V>
+  void visitFields(V& v) {
+    v("share_map", share_map);
+    v("merge", merge);
+    v("outbox", outbox);
+  }
+  void validate(config::Issues&) const {}
+};
+
 /// The scenario sections robot_agent reads.
 struct RobotAgentConfig {
   config::ScenarioCommon common;
   dds::DdsConfig dds;
   RobotProcessConfig robot;
+  mapping::FrameMapper::Config mapping;
+  NetworkSection network;
 
   template <class V>
   void visitFields(V& v) {
     common.visitFields(v);
     v("dds", dds);
     v("robot", robot);
+    v("mapping", mapping);
+    v("network", network);
   }
   void validate(config::Issues& issues) const { common.validate(issues); }
 };

@@ -16,7 +16,23 @@ RobotBus::RobotBus(const dds::DdsConfig& config, std::uint16_t robot, std::uint1
       clock_reader_(sim_, dds::Topic::kClock, 16),
       ack_writer_(sim_, dds::Topic::kAck),
       frame_reader_(sim_, dds::Topic::kDepthFrame, 4, robot),
-      telemetry_writer_(team_, dds::Topic::kTelemetry) {}
+      telemetry_writer_(team_, dds::Topic::kTelemetry),
+      map_writer_(team_, dds::Topic::kMapDelta),
+      map_reader_(team_, dds::Topic::kMapDelta, 4096) {}
+
+bool RobotBus::publishMapDelta(const sharing::TeamDelta& delta) {
+  const std::optional<msg::MapDelta> message = MapDeltaCodec::encode(delta);
+  return message && map_writer_.write(*message);
+}
+
+std::vector<DecodedDelta> RobotBus::drainMapDeltas() {
+  std::vector<DecodedDelta> out;
+  for (auto& received : map_reader_.queue().drain()) {
+    if (received.message.robot() == robot_) continue;  // our own samples come back on the shared topic
+    out.push_back(MapDeltaCodec::decode(received.message));
+  }
+  return out;
+}
 
 std::optional<TickEvent> RobotBus::nextTick(int timeout_ms) {
   auto received = clock_reader_.queue().popFor(std::chrono::milliseconds(timeout_ms));
@@ -104,6 +120,7 @@ namespace murmur::robot_agent {
 
 void RobotBus::flush(int timeout_ms) {
   ack_writer_.waitForAcknowledgments(timeout_ms);
+  map_writer_.waitForAcknowledgments(timeout_ms);
   // Telemetry is best effort and published asynchronously: give its thread a moment.
   telemetry_writer_.waitForAcknowledgments(timeout_ms);
   std::this_thread::sleep_for(std::chrono::milliseconds(100));

@@ -11,6 +11,8 @@
 
 #include "idl/clockPubSubTypes.h"
 #include "idl/depth_framePubSubTypes.h"
+#include "idl/map_deltaPubSubTypes.h"
+#include "robot_agent/dds/map_delta_codec.h"
 #include "idl/telemetryPubSubTypes.h"
 
 namespace murmur::robot_agent {
@@ -53,6 +55,13 @@ class RobotBus {
   /// Publishes telemetry (best effort); the byte counters of this bus's writers are filled in.
   void publishTelemetry(msg::Telemetry telemetry);
 
+  /// Encodes and publishes a map delta on TEAM; false if it could not be encoded or sent.
+  bool publishMapDelta(const sharing::TeamDelta& delta);
+  /// Map deltas received from teammates since the last call, decoded.
+  std::vector<DecodedDelta> drainMapDeltas();
+  /// Traffic of the map delta writer so far.
+  dds::WriterStats mapDeltaStats() const { return map_writer_.stats(); }
+
   /// Waits (bounded) until what was written has left: call before the process exits.
   void flush(int timeout_ms);
 
@@ -71,6 +80,8 @@ class RobotBus {
   dds::TypedReader<msg::DepthFramePubSubType> frame_reader_;
   std::optional<SensorFrame> early_frame_;  ///< a frame of a later tick that arrived first
   dds::TypedWriter<msg::TelemetryPubSubType> telemetry_writer_;
+  dds::TypedWriter<msg::MapDeltaPubSubType> map_writer_;
+  dds::TypedReader<msg::MapDeltaPubSubType> map_reader_;
 };
 
 }  // namespace murmur::robot_agent
