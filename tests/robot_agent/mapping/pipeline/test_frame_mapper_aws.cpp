@@ -15,6 +15,7 @@
 #include "robot_agent/mapping/pipeline/component_quantizer.h"
 #include "robot_agent/mapping/pipeline/frame_mapper.h"
 #include "tests/robot_agent/mapping/pipeline/rendered_frames.h"
+#include "world_sim/motion/collision_checker.h"
 
 namespace murmur::mapping {
 namespace {
@@ -145,6 +146,38 @@ TEST(FrameMapperAws, FastEmMatchesTextbookEmOnARenderedFrame) {
   }
   EXPECT_EQ(snapped.size(), fast.size());
   EXPECT_NEAR(meanLogLikelihood(points, snapped), ll_fast, kSnapLossTolNats);
+}
+
+// The first frame in the warehouse: in-range component means on the shelves, boxes and walls
+// (distance to the nearest triangle). Clutter puts more components across edges than in the
+// room, and a few span a gap (two shelf levels, a box and the shelf behind it): measured 91 %
+// within 5 cm, the worst 0.68 m off any surface.
+TEST(FrameMapperAws, FirstFrameComponentsLieOnTheSurfaces) {
+  constexpr double kOnSurfaceM = 0.05;
+  constexpr double kMinFractionOnSurface = 0.85;
+  constexpr double kMaxOffSurfaceM = 1.0;
+  if (!test::haveAwsWarehouse()) GTEST_SKIP() << "AWS warehouse not found: " << test::awsWarehousePath();
+  FrameMapper mapper(FrameMapper::Config{}, 3, 1);
+  const test::RenderedFrame f = awsLongRangeSource().at(test::awsAislePoint(-7.0), 0.5 * kPi);
+  const FrameResult r = mapper.process(f.view(), f.T_W_C, f.body_W, kSeed);
+  ASSERT_EQ(r.status, FrameResult::Status::kOk);
+  const motion::CollisionChecker surfaces(test::awsWarehouseMesh(), motion::CollisionChecker::Config{});
+  std::size_t in_range = 0;
+  std::size_t on_surface = 0;
+  double worst = 0.0;
+  for (const GaussianComponent& c : r.added) {
+    if (!c.in_range) continue;
+    ++in_range;
+    const double d = surfaces.clearance(c.mean_W.cast<double>(), 1.0);
+    on_surface += d <= kOnSurfaceM;
+    worst = std::max(worst, d);
+  }
+  ASSERT_GE(in_range, 40U);
+  const double fraction = static_cast<double>(on_surface) / static_cast<double>(in_range);
+  RecordProperty("fraction_on_surface", std::to_string(fraction));
+  RecordProperty("worst_m", std::to_string(worst));
+  EXPECT_GE(fraction, kMinFractionOnSurface) << on_surface << " of " << in_range;
+  EXPECT_LE(worst, kMaxOffSurfaceM);
 }
 
 // Down an aisle and back at 1 m/s (0.25 m per frame here): cells that left the box behind
