@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cassert>
 
+#include "robot_agent/mapping/gmm/gmm_codec.h"
 #include "robot_agent/mapping/grid/beam_batch.h"
 #include "robot_agent/mapping/pipeline/component_quantizer.h"
 
@@ -131,6 +132,8 @@ FrameResult FrameMapper::process(const DepthFrameView& frame, const Eigen::Isome
   }
   stats.new_components = result.added.size();
   stats.store_components = store_.size();
+  stats.map_file_bytes = gmm_codec::encodedBytes(store_.size());
+  stats.map_wire_bytes = kBytesPerWireComponent * store_.size();
   stats.delta_bytes =
       kBytesPerWireComponent * stats.new_components + kBytesPerSupportUpdate * stats.support_updates;
   lap(t.insert_s);

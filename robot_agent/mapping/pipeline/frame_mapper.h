@@ -50,6 +50,8 @@ struct FrameStats {
   std::size_t mc_samples = 0;              ///< MC beams cast into the exposed slabs
   int em_iterations = 0;                   ///< in-range plus no-return EM iterations
   std::size_t store_components = 0;        ///< components in the global GMM after the frame
+  std::size_t map_file_bytes = 0;          ///< the map's size in gmm_codec's binary format (61 B per component + header)
+  std::size_t map_wire_bytes = 0;          ///< the map's size on the wire (28 B per component)
   std::size_t novel_points_bytes = 0;      ///< counterfactual: 12 B per novel point + 12 B sensor origin
   std::size_t raw_depth_bytes = 0;         ///< counterfactual: the raw uint16 depth image
   std::size_t delta_bytes = 0;             ///< MapDelta payload estimate: 28 B per new component, 8 B per support update

@@ -144,6 +144,8 @@ TEST_F(FrameMapperRoom, StatsAndInjectedTimeSource) {
   EXPECT_EQ(s.new_components + s.dropped_unrepresentable, static_cast<std::size_t>(r.added.size() + s.dropped_unrepresentable));
   EXPECT_EQ(s.delta_bytes, 28U * s.new_components + 8U * s.support_updates);
   EXPECT_EQ(s.store_components, mapper.store().size());
+  EXPECT_EQ(s.map_file_bytes, 24U + 61U * s.store_components);
+  EXPECT_EQ(s.map_wire_bytes, 28U * s.store_components);
   // The fake clock ticks 1 s per reading: every step took exactly one tick.
   for (const double step : {s.timings.points_s, s.timings.slide_s, s.timings.novelty_s, s.timings.integrate_s,
                             s.timings.update_s, s.timings.em_s, s.timings.insert_s}) {
