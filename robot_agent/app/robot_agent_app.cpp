@@ -26,7 +26,8 @@ RobotAgentApp::RobotAgentApp(RobotAgentConfig config, std::uint16_t robot, std::
       bus_(config_.dds, robot, incarnation),
       mapping_(config_.mapping, config_.network.merge, config_.network.outbox,
                static_cast<double>(config_.dds.team.bandwidth_bytes_per_s), robot, incarnation, config_.common.team.robots,
-               wallNow) {
+               wallNow),
+      planning_(config_.planning, config_.mapping.grid, robot, incarnation, 0x9e3779b97f4a7c15ULL ^ robot) {
   util::DumpRequest::install();
 }
 
@@ -88,6 +89,7 @@ bool RobotAgentApp::processTick(const TickEvent& tick) {
     const int wait_ms = static_cast<int>(config_.robot.frame_wait_s * 1000.0);
     if (std::optional<SensorFrame> frame = bus_.frameFor(tick.tick, wait_ms)) {
       processFrame(*frame);
+      if (config_.planning.enabled) plan(tick.tick, static_cast<double>(tick.stamp_ns) * 1e-9);
     } else {
       ++frames_missing_;
       frame_ok = false;
@@ -96,7 +98,8 @@ bool RobotAgentApp::processTick(const TickEvent& tick) {
   }
   exchangeMaps();
   const double sim_s = static_cast<double>(tick.stamp_ns) * 1e-9;
-  if (sim_s - last_telemetry_s_ >= config_.robot.telemetry_period_s) publishTelemetry(tick, msg::STATE_EXPLORING);
+  if (sim_s - last_telemetry_s_ >= config_.robot.telemetry_period_s)
+    publishTelemetry(tick, state_ == msg::STATE_STARTING ? msg::STATE_EXPLORING : state_);
   return frame_ok;
 }
 
@@ -118,8 +121,32 @@ void RobotAgentApp::processFrame(const SensorFrame& frame) {
               stats.novel, stats.matched, stats.new_components, 1000.0 * stats.timings.total_s);
 }
 
+void RobotAgentApp::plan(std::uint32_t tick, double now_s) {
+  if (!planning_.dueAt(now_s)) return;
+  const double start = wallNow();
+  const ReplanOutcome outcome = planning_.replan(mapping_.mapper().grid(), position_W_, yaw_rad_, now_s);
+  last_planning_ms_ = 1000.0 * (wallNow() - start);
+  if (outcome.command) {
+    if (bus_.publishTrajectory(*outcome.command, tick) == 0) log_->error("could not send the trajectory of tick {}", tick);
+    state_ = msg::STATE_EXPLORING;
+  } else if (outcome.status == planning::PlannerStatus::kNothingToGain) {
+    if (state_ != msg::STATE_DONE) log_->info("nothing left worth exploring within reach at t = {:.1f} s", now_s);
+    state_ = msg::STATE_DONE;
+  } else {
+    ++plans_failed_;
+    log_->debug("replan at t = {:.1f} s: {}; keeping the last safe plan", now_s, planning::toString(outcome.status));
+  }
+  if (!outcome.view_delta.upsert.empty() || !outcome.view_delta.removed.empty()) {
+    planning::ViewLibraryDelta delta = outcome.view_delta;
+    delta.robot = robot_;
+    delta.incarnation = incarnation_;
+    if (config_.network.share_map) bus_.publishViewDelta(delta);
+  }
+}
+
 void RobotAgentApp::exchangeMaps() {
   if (!config_.network.share_map) return;
+  for (const planning::ViewLibraryDelta& views : bus_.drainViewDeltas(view_rejects_)) planning_.mergeViews(views);
   for (const DecodedDelta& decoded : bus_.drainMapDeltas()) {
     const sharing::MergeResult merged = mapping_.onRemote(decoded.delta, decoded.undecodable);
     const std::string problem = !decoded.first_problem.empty() ? decoded.first_problem : merged.first_reason;
@@ -165,6 +192,11 @@ void RobotAgentApp::publishTelemetry(const TickEvent& tick, msg::RobotState stat
   t.map_digest(digest);
   t.local_entropy_bits(static_cast<float>(mapping_.mapper().grid().totalEntropyBits()));
   t.mapping_ms(static_cast<float>(m.last_mapping_ms));
+  t.planning_ms(static_cast<float>(last_planning_ms_));
+  t.views(static_cast<std::uint32_t>(planning_.views()));
+  const dds::WriterStats view_stats = bus_.viewDeltaStats();
+  t.view_delta_samples(view_stats.samples);
+  t.view_delta_bytes(view_stats.payload_bytes);
   t.frames(frames_);
   t.points_in(m.points_in);
   t.points_novel(m.points_novel);
@@ -175,7 +207,7 @@ void RobotAgentApp::publishTelemetry(const TickEvent& tick, msg::RobotState stat
   t.map_delta_bytes(map_stats.payload_bytes);
   t.novel_points_bytes(m.novel_points_bytes);
   t.raw_depth_bytes(m.raw_depth_bytes);
-  t.rejected_messages(static_cast<std::uint32_t>(m.rejected));
+  t.rejected_messages(static_cast<std::uint32_t>(m.rejected + view_rejects_));
   bus_.publishTelemetry(t);
 }
 

@@ -6,6 +6,7 @@
 #include <spdlog/logger.h>
 
 #include "robot_agent/app/mapping_node.h"
+#include "robot_agent/app/planning_node.h"
 #include "robot_agent/app/robot_agent_config.h"
 #include "robot_agent/dds/robot_bus.h"
 
@@ -30,6 +31,7 @@ class RobotAgentApp {
   bool processTick(const TickEvent& tick);
   void processFrame(const SensorFrame& frame);
   void exchangeMaps();
+  void plan(std::uint32_t tick, double now_s);
   void dumpMap(const std::string& tag);
   void publishTelemetry(const TickEvent& tick, msg::RobotState state);
 
@@ -40,6 +42,11 @@ class RobotAgentApp {
   std::shared_ptr<spdlog::logger> log_;
   RobotBus bus_;
   MappingNode mapping_;
+  PlanningNode planning_;
+  msg::RobotState state_ = msg::STATE_STARTING;
+  double last_planning_ms_ = 0.0;
+  std::uint32_t view_rejects_ = 0;
+  std::uint64_t plans_failed_ = 0;
   double last_reject_log_s_ = -1e9;
   std::uint32_t last_tick_ = 0;
   std::uint64_t ticks_processed_ = 0;

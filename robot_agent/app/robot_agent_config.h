@@ -4,6 +4,7 @@
 
 #include "common/config/scenario_common.h"
 #include "common/dds/dds_config.h"
+#include "robot_agent/app/planning_node.h"
 #include "robot_agent/mapping/pipeline/frame_mapper.h"
 #include "robot_agent/sharing/map_outbox.h"
 #include "robot_agent/sharing/team_map_merger.h"
@@ -52,6 +53,7 @@ struct RobotAgentConfig {
   dds::DdsConfig dds;
   RobotProcessConfig robot;
   mapping::FrameMapper::Config mapping;
+  PlanningSection planning;
   NetworkSection network;
 
   template <class V>
@@ -60,6 +62,7 @@ struct RobotAgentConfig {
     v("dds", dds);
     v("robot", robot);
     v("mapping", mapping);
+    v("planning", planning);
     v("network", network);
   }
   void validate(config::Issues& issues) const { common.validate(issues); }

@@ -1,6 +1,7 @@
 #include "robot_agent/dds/robot_bus.h"
 
 #include <algorithm>
+#include <cmath>
 #include <chrono>
 #include <thread>
 #include <string>
@@ -18,7 +19,45 @@ RobotBus::RobotBus(const dds::DdsConfig& config, std::uint16_t robot, std::uint1
       frame_reader_(sim_, dds::Topic::kDepthFrame, 4, robot),
       telemetry_writer_(team_, dds::Topic::kTelemetry),
       map_writer_(team_, dds::Topic::kMapDelta),
-      map_reader_(team_, dds::Topic::kMapDelta, 4096) {}
+      map_reader_(team_, dds::Topic::kMapDelta, 4096),
+      cmd_writer_(sim_, dds::Topic::kTrajectoryCmd, robot),
+      view_writer_(team_, dds::Topic::kViewDelta),
+      view_reader_(team_, dds::Topic::kViewDelta, 1024) {}
+
+std::uint32_t RobotBus::publishTrajectory(const motion::PolyTrajectory& trajectory, std::uint32_t tick) {
+  msg::TrajectoryCmd cmd;
+  cmd.robot(robot_);
+  cmd.seq(cmd_seq_ + 1);
+  cmd.tick(tick);
+  cmd.start_stamp_ns(static_cast<std::uint64_t>(std::llround(trajectory.startTime() * 1e9)));
+  for (const motion::PolySegment& seg : trajectory.segments()) {
+    if (cmd.segments().size() == 64) break;  // IDL bound; plans have a handful of segments
+    msg::PolySegment s;
+    s.duration_s(static_cast<float>(seg.duration_s));
+    for (std::size_t k = 0; k < 6; ++k) {
+      s.cx()[k] = static_cast<float>(seg.coeffs[0][k]);
+      s.cy()[k] = static_cast<float>(seg.coeffs[1][k]);
+      s.cz()[k] = static_cast<float>(seg.coeffs[2][k]);
+      s.cyaw()[k] = static_cast<float>(seg.coeffs[3][k]);
+    }
+    cmd.segments().push_back(s);
+  }
+  if (!cmd_writer_.write(cmd)) return 0;
+  return ++cmd_seq_;
+}
+
+bool RobotBus::publishViewDelta(const planning::ViewLibraryDelta& delta) {
+  return view_writer_.write(ViewDeltaCodec::encode(delta));
+}
+
+std::vector<planning::ViewLibraryDelta> RobotBus::drainViewDeltas(std::uint32_t& rejected) {
+  std::vector<planning::ViewLibraryDelta> out;
+  for (auto& received : view_reader_.queue().drain()) {
+    if (received.message.robot() == robot_) continue;
+    out.push_back(ViewDeltaCodec::decode(received.message, rejected));
+  }
+  return out;
+}
 
 bool RobotBus::publishMapDelta(const sharing::TeamDelta& delta) {
   const std::optional<msg::MapDelta> message = MapDeltaCodec::encode(delta);
@@ -97,7 +136,7 @@ void RobotBus::sendAckStatus(std::uint32_t tick, msg::AckStatus status) {
   ack.robot(robot_);
   ack.incarnation(incarnation_);
   ack.tick(tick);
-  ack.cmd_seq(0);
+  ack.cmd_seq(cmd_seq_);
   ack.status(status);
   ack_writer_.write(ack);
 }
@@ -121,6 +160,7 @@ namespace murmur::robot_agent {
 void RobotBus::flush(int timeout_ms) {
   ack_writer_.waitForAcknowledgments(timeout_ms);
   map_writer_.waitForAcknowledgments(timeout_ms);
+  view_writer_.waitForAcknowledgments(timeout_ms);
   // Telemetry is best effort and published asynchronously: give its thread a moment.
   telemetry_writer_.waitForAcknowledgments(timeout_ms);
   std::this_thread::sleep_for(std::chrono::milliseconds(100));

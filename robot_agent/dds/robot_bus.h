@@ -12,6 +12,10 @@
 #include "idl/clockPubSubTypes.h"
 #include "idl/depth_framePubSubTypes.h"
 #include "idl/map_deltaPubSubTypes.h"
+#include "idl/trajectory_cmdPubSubTypes.h"
+#include "idl/view_deltaPubSubTypes.h"
+#include "common/motion/poly_trajectory.h"
+#include "robot_agent/dds/view_delta_codec.h"
 #include "robot_agent/dds/map_delta_codec.h"
 #include "idl/telemetryPubSubTypes.h"
 
@@ -59,6 +63,16 @@ class RobotBus {
   bool publishMapDelta(const sharing::TeamDelta& delta);
   /// Map deltas received from teammates since the last call, decoded.
   std::vector<DecodedDelta> drainMapDeltas();
+  /// Publishes a trajectory to world_sim; returns its seq (0 if it could not be sent).
+  std::uint32_t publishTrajectory(const motion::PolyTrajectory& trajectory, std::uint32_t tick);
+  /// Seq of the last trajectory sent (0 = none), announced in every ack.
+  std::uint32_t lastCommandSeq() const { return cmd_seq_; }
+  /// Publishes a view library delta on TEAM.
+  bool publishViewDelta(const planning::ViewLibraryDelta& delta);
+  /// Teammates' view deltas since the last call; malformed views counted in `rejected`.
+  std::vector<planning::ViewLibraryDelta> drainViewDeltas(std::uint32_t& rejected);
+  dds::WriterStats viewDeltaStats() const { return view_writer_.stats(); }
+
   /// Traffic of the map delta writer so far.
   dds::WriterStats mapDeltaStats() const { return map_writer_.stats(); }
 
@@ -82,6 +96,10 @@ class RobotBus {
   dds::TypedWriter<msg::TelemetryPubSubType> telemetry_writer_;
   dds::TypedWriter<msg::MapDeltaPubSubType> map_writer_;
   dds::TypedReader<msg::MapDeltaPubSubType> map_reader_;
+  dds::TypedWriter<msg::TrajectoryCmdPubSubType> cmd_writer_;
+  dds::TypedWriter<msg::ViewDeltaPubSubType> view_writer_;
+  dds::TypedReader<msg::ViewDeltaPubSubType> view_reader_;
+  std::uint32_t cmd_seq_ = 0;
 };
 
 }  // namespace murmur::robot_agent

@@ -22,7 +22,9 @@ std::vector<std::string> baseArgs(const std::string& run_dir, const TestDomains&
           "--domain-base", std::to_string(domains.sim()),
           "--set", "team.robots=2",
           "--set", "duration_s=5.0",
-          "--set", "clock.tick_period_s=0.1"};
+          "--set", "clock.tick_period_s=0.1",
+          // These tests are about the lockstep and the launcher: robots map but do not fly.
+          "--set", "planning.enabled=false"};
 }
 
 std::string readText(const std::string& path) {
@@ -92,13 +94,18 @@ TEST(Launch, AKilledRobotIsDeclaredDeadAndTheOtherFinishes) {
   args.insert(args.end(), {"--set", "clock.max_real_time_factor=1.0", "--set", "clock.ack_timeout_s=2.0"});
   LaunchRunner launcher(args, run_dir + ".out");
 
-  // Wait for the run to start, then kill robot 2 with SIGKILL.
+  // Wait until world_sim has robot 2 in its lockstep (the machine may be slow to start the
+  // processes), let a second of ticks pass, then kill robot 2 with SIGKILL.
   nlohmann::json pids;
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-  while ((pids = readJson(run_dir + "/processes.json")).empty() && std::chrono::steady_clock::now() < deadline)
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(90);
+  while (std::chrono::steady_clock::now() < deadline &&
+         readText(run_dir + "/logs/world_sim.log").find("robot 2 (incarnation 1) joined") == std::string::npos)
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  ASSERT_TRUE(pids.contains("robot_2")) << "the launcher never started the robots";
-  std::this_thread::sleep_for(std::chrono::milliseconds(2000));
+  pids = readJson(run_dir + "/processes.json");
+  ASSERT_TRUE(pids.contains("robot_2")) << "the launcher never started the robots\n" << logsOf(run_dir);
+  ASSERT_NE(readText(run_dir + "/logs/world_sim.log").find("robot 2 (incarnation 1) joined"), std::string::npos)
+      << "robot 2 never joined\n" << logsOf(run_dir);
+  std::this_thread::sleep_for(std::chrono::milliseconds(1000));
   ASSERT_EQ(kill(pids["robot_2"].get<int>(), SIGKILL), 0);
 
   const int status = launcher.wait(120.0);
