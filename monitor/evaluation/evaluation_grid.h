@@ -50,7 +50,8 @@ struct FrameIntegrationStats {
 /// world's bounding box, fed with depth frames and their true poses, never with the robots' maps.
 /// Keeps the Shannon entropy of every box cell as a running sum updated from the changed cells, so
 /// entropyBits() is O(1). Memory: the tree plus 7 bytes per box cell (a dense mirror of the
-/// log-odds and a per-frame tag; 50 MB for 100 x 60 x 12 m at 0.1 m). Not thread-safe; one instance per monitor, called from one thread.
+/// log-odds and a per-frame tag; 50 MB for 100 x 60 x 12 m at 0.1 m). Not thread-safe: one
+/// instance per monitor, called from one thread.
 class EvaluationGrid {
  public:
   struct Config {
@@ -95,7 +96,7 @@ class EvaluationGrid {
   /// Entropy recomputed from scratch by walking the tree's leaves with their sizes (unknown
   /// cells = box cells - known cells); the reference for the running sum, O(leaves).
   double entropyBitsByLeafScan() const;
-  /// Entropy of one cell with occupancy log-odds l under this grid's counting rule, bits.
+  /// Entropy of one cell with occupancy log_odds under this grid's counting rule, bits.
   double cellEntropyBits(float log_odds) const;
   /// Number of known (observed) cells in the box.
   std::size_t knownCellCount() const;
@@ -106,6 +107,7 @@ class EvaluationGrid {
   const octomap::OcTree& tree() const { return *tree_; }
   /// The grid in OctoMap's .bt format (maximum-likelihood binary tree, for octovis).
   std::string toBinaryBt() const;
+  /// The config the grid was made with.
   const Config& config() const { return config_; }
 
  private:

@@ -103,6 +103,52 @@ void ingest(benchmark::State& state, int stride) {
       benchmark::Counter(static_cast<double>(cells) / static_cast<double>(state.iterations()));
 }
 
+/// Baseline: plain OctoMap insertPointCloud of the same frames' hit points (its own per-frame key
+/// sets and ray casting; no box clipping, no-returns dropped, so it does less than ingest()).
+void octomapBaseline(benchmark::State& state, int stride) {
+  const Frames* frames = awsFrames();
+  if (frames == nullptr) {
+    state.SkipWithError("AWS warehouse data not found");
+    return;
+  }
+  const EvaluationGrid::Config config;
+  auto make = [&] {
+    auto tree = std::make_unique<octomap::OcTree>(config.resolution_m);
+    tree->setProbHit(config.prob_hit);
+    tree->setProbMiss(config.prob_miss);
+    tree->setClampingThresMin(config.clamp_min);
+    tree->setClampingThresMax(config.clamp_max);
+    return tree;
+  };
+  auto tree = make();
+  const CameraModel& cam = frames->camera;
+  std::size_t i = 0;
+  octomap::Pointcloud cloud;
+  for (auto _ : state) {
+    if (i == frames->poses_W_C.size()) {
+      state.PauseTiming();
+      tree = make();
+      i = 0;
+      state.ResumeTiming();
+    }
+    const Eigen::Isometry3d& T_W_C = frames->poses_W_C[i];
+    const std::vector<std::uint16_t>& depth = frames->depth_mm[i++];
+    cloud.clear();
+    for (int v = 0; v < cam.height; v += stride) {
+      for (int u = 0; u < cam.width; u += stride) {
+        const std::uint16_t d = depth[static_cast<std::size_t>(v * cam.width + u)];
+        if (d == 0) continue;
+        const Eigen::Vector3d p_W = T_W_C * (1e-3 * d * cam.ray_C(u, v));
+        cloud.push_back(static_cast<float>(p_W.x()), static_cast<float>(p_W.y()), static_cast<float>(p_W.z()));
+      }
+    }
+    const Eigen::Vector3d o = T_W_C.translation();
+    tree->insertPointCloud(cloud, octomap::point3d(static_cast<float>(o.x()), static_cast<float>(o.y()),
+                                                   static_cast<float>(o.z())));
+  }
+  state.counters["frames_per_s"] = benchmark::Counter(1.0, benchmark::Counter::kIsIterationInvariantRate);
+}
+
 /// Entropy query after a full pass: the O(1) running sum and the O(leaves) scan it replaces.
 void entropyQuery(benchmark::State& state, bool scan) {
   const Frames* frames = awsFrames();
@@ -130,6 +176,12 @@ int main(int argc, char** argv) {
   const auto flight = static_cast<benchmark::IterationCount>(frames != nullptr ? frames->poses_W_C.size() : 1);
   for (const int stride : {1, 2, 4, 8}) {
     benchmark::RegisterBenchmark(("Ingest/aws/160x120/stride:" + std::to_string(stride)).c_str(), ingest, stride)
+        ->Iterations(flight)
+        ->Unit(benchmark::kMillisecond);
+  }
+  for (const int stride : {2, 4}) {
+    benchmark::RegisterBenchmark(("OctomapInsertPointCloud/aws/160x120/stride:" + std::to_string(stride)).c_str(),
+                                 octomapBaseline, stride)
         ->Iterations(flight)
         ->Unit(benchmark::kMillisecond);
   }
