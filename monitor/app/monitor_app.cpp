@@ -27,7 +27,26 @@ MonitorApp::MonitorApp(MonitorConfig config, std::string run_dir, std::shared_pt
 void MonitorApp::poll(double now_s) {
   for (const TeamSample& s : bus_.drainTeam()) meter_.record(s.robot, dds::topicLabel(s.topic), s.bytes, now_s);
   for (const msg::Telemetry& t : bus_.drainTelemetry())
-    last_telemetry_[t.robot()] = {{"tick", t.tick()}, {"incarnation", t.incarnation()}, {"stamp_ns", t.stamp_ns()}};
+    last_telemetry_[t.robot()] = {{"tick", t.tick()},
+                                  {"incarnation", t.incarnation()},
+                                  {"stamp_ns", t.stamp_ns()},
+                                  {"position", {t.x_m(), t.y_m(), t.z_m()}},
+                                  {"components", t.components()},
+                                  {"own_components", t.own_components()},
+                                  {"views", t.views()},
+                                  {"map_digest", t.map_digest()},
+                                  {"frames", t.frames()},
+                                  {"points_in", t.points_in()},
+                                  {"points_novel", t.points_novel()},
+                                  {"components_created", t.components_created()},
+                                  {"map_delta_bytes", t.map_delta_bytes()},
+                                  {"view_delta_bytes", t.view_delta_bytes()},
+                                  {"novel_points_bytes", t.novel_points_bytes()},
+                                  {"raw_depth_bytes", t.raw_depth_bytes()},
+                                  {"rejected_messages", t.rejected_messages()},
+                                  {"mapping_ms", t.mapping_ms()},
+                                  {"planning_ms", t.planning_ms()},
+                                  {"local_entropy_bits", t.local_entropy_bits()}};
   if (auto clock = bus_.latestClock()) {
     last_tick_ = clock->tick;
     sim_s_ = static_cast<double>(clock->stamp_ns) * 1e-9;

@@ -50,6 +50,7 @@ mapping::FrameStats MappingNode::onFrame(const mapping::DepthFrameView& frame, c
   totals_.novel_points_bytes += s.novel_points_bytes;
   totals_.raw_depth_bytes += s.raw_depth_bytes;
   totals_.last_mapping_ms = 1000.0 * s.timings.total_s;
+  totals_.last_timings = s.timings;
   return s;
 }
 

@@ -25,6 +25,7 @@ struct MappingTotals {
   std::uint64_t remote_components = 0;   ///< teammates' components merged
   std::uint64_t rejected = 0;            ///< teammates' records refused (all reasons)
   double last_mapping_ms = 0.0;
+  mapping::FrameTimings last_timings;   ///< per-step durations of the last frame
 };
 
 /// One robot's map: runs the per-frame pipeline, keeps supports as the team's grow-only

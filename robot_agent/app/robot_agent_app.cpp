@@ -193,6 +193,12 @@ void RobotAgentApp::publishTelemetry(const TickEvent& tick, msg::RobotState stat
   t.local_entropy_bits(static_cast<float>(mapping_.mapper().grid().totalEntropyBits()));
   t.mapping_ms(static_cast<float>(m.last_mapping_ms));
   t.planning_ms(static_cast<float>(last_planning_ms_));
+  t.points_ms(static_cast<float>(1000.0 * m.last_timings.points_s));
+  t.slide_ms(static_cast<float>(1000.0 * m.last_timings.slide_s));
+  t.novelty_ms(static_cast<float>(1000.0 * m.last_timings.novelty_s));
+  t.integrate_ms(static_cast<float>(1000.0 * m.last_timings.integrate_s));
+  t.update_ms(static_cast<float>(1000.0 * m.last_timings.update_s));
+  t.em_ms(static_cast<float>(1000.0 * m.last_timings.em_s));
   t.views(static_cast<std::uint32_t>(planning_.views()));
   const dds::WriterStats view_stats = bus_.viewDeltaStats();
   t.view_delta_samples(view_stats.samples);
