@@ -17,7 +17,7 @@ namespace murmur::robot_agent {
 struct PlanningSection {
   bool enabled = true;                    ///< plan and fly (false: hover and only map)
   planning::ExplorationPlanner::Config planner;
-  double start_free_radius_m = 1.0;       ///< the launch site is clear: free space around the first position
+  double start_free_radius_m = 0.6;       ///< the launch site is clear (start sampler keeps 0.65 m): free around the first position
   double trail_free_radius_m = 0.35;      ///< the robot's body swept along its trail is free space
   int trail_length = 600;                 ///< past positions kept free in the planner's view
   double replan_margin_s = 0.0;           ///< replan this long before the first action ends
