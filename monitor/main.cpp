@@ -15,7 +15,10 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   try {
     monitor::MonitorConfig config;
-    cli::loadScenario(options).read(config);
+    const config::ScenarioDocument scenario = cli::loadScenario(options);
+    scenario.read(config);
+    config.world.path = scenario.resolvePath(config.world.path);
+    for (std::string& dir : config.world.model_paths) dir = scenario.resolvePath(dir);
     if (options.check_only) {
       std::cout << config::ScenarioDocument::effective(config) << "\n";
       return 0;

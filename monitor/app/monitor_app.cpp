@@ -2,11 +2,14 @@
 
 #include <chrono>
 #include <cstdio>
+#include <algorithm>
 #include <iostream>
 
 #include "common/cli/process_options.h"
 #include "common/dds/topics.h"
 #include "common/util/shutdown.h"
+#include "monitor/evaluation/grid_file.h"
+#include "world_sim/scene/world_config.h"
 
 namespace murmur::monitor {
 namespace {
@@ -19,12 +22,42 @@ MonitorApp::MonitorApp(MonitorConfig config, std::string run_dir, std::shared_pt
     : config_(std::move(config)),
       run_dir_(std::move(run_dir)),
       log_(std::move(log)),
-      bus_(config_.dds),
-      meter_(TrafficMeter::Config{config_.monitor.window_s}) {
+      bus_(config_.dds, config_.monitor.evaluate ? config_.common.team.robots : 0),
+      meter_(TrafficMeter::Config{config_.monitor.window_s}),
+      metrics_(config_.monitor.metrics) {
   csv_ = "wall_s,sim_s,robot,topic,samples,payload_bytes,samples_per_s,payload_bytes_per_s\n";
+  if (config_.monitor.evaluate) {
+    const scene::World world = scene::loadWorld(config_.world);
+    grid_ = std::make_unique<EvaluationGrid>(world.bounds_W, config_.monitor.evaluation);
+    log_->info("evaluation grid over the world's {:.1f} x {:.1f} x {:.1f} m box at {:.2f} m: {} cells",
+               world.bounds_W.sizes().x(), world.bounds_W.sizes().y(), world.bounds_W.sizes().z(),
+               config_.monitor.evaluation.resolution_m, static_cast<long long>(grid_->initialEntropyBits()));
+  }
+}
+
+void MonitorApp::evaluate(std::vector<FrameSample> frames) {
+  if (!grid_ || frames.empty()) return;
+  double latest_s = 0.0;
+  for (const FrameSample& f : frames) {
+    DepthFrameView view;
+    view.width = f.width;
+    view.height = f.height;
+    view.fx = f.fx;
+    view.fy = f.fy;
+    view.cx = f.cx;
+    view.cy = f.cy;
+    view.max_range_m = f.max_range_m;
+    view.depth_mm = f.depth_mm;
+    view.T_W_C = f.T_W_C;
+    grid_->integrate(view);
+    ++frames_evaluated_;
+    latest_s = std::max(latest_s, static_cast<double>(f.stamp_ns) * 1e-9);
+  }
+  metrics_.add(latest_s, grid_->entropyBits(), grid_->entropyReductionBits());
 }
 
 void MonitorApp::poll(double now_s) {
+  evaluate(bus_.drainFrames());
   for (const TeamSample& s : bus_.drainTeam()) meter_.record(s.robot, dds::topicLabel(s.topic), s.bytes, now_s);
   for (const msg::Telemetry& t : bus_.drainTelemetry())
     last_telemetry_[t.robot()] = {{"tick", t.tick()},
@@ -56,7 +89,16 @@ void MonitorApp::poll(double now_s) {
 
 void MonitorApp::report(double now_s) {
   const std::vector<TrafficRow> rows = meter_.rows(now_s);
-  std::cout << formatTrafficTable(rows, sim_s_) << std::flush;
+  std::cout << formatTrafficTable(rows, sim_s_);
+  if (grid_) {
+    char line[160];
+    std::snprintf(line, sizeof line, "%14s | entropy reduction %.0f bits of %.0f (%.2f %%), %llu frames evaluated\n", "",
+                  grid_->entropyReductionBits(), grid_->initialEntropyBits(),
+                  100.0 * grid_->entropyReductionBits() / std::max(1.0, grid_->initialEntropyBits()),
+                  static_cast<unsigned long long>(frames_evaluated_));
+    std::cout << line;
+  }
+  std::cout << std::flush;
   char line[200];
   for (const TrafficRow& r : rows) {
     std::snprintf(line, sizeof line, "%.3f,%.3f,%d,%s,%llu,%llu,%.3f,%.1f\n", now_s - start_s_, sim_s_, r.robot, r.topic.c_str(),
@@ -85,10 +127,16 @@ void MonitorApp::run() {
   const double now = wallNow();
   poll(now);
   if (now - last_report > 0.2 * config_.monitor.print_period_s) report(now);
-  if (!run_dir_.empty()) writeCsv();
+  if (!run_dir_.empty()) writeOutputs();
 }
 
-void MonitorApp::writeCsv() const { cli::writeFileAtomically(run_dir_ + "/traffic.csv", csv_); }
+void MonitorApp::writeOutputs() const {
+  cli::writeFileAtomically(run_dir_ + "/traffic.csv", csv_);
+  if (!grid_) return;
+  cli::writeFileAtomically(run_dir_ + "/entropy.csv", metrics_.csv());
+  if (writeGridBt(*grid_, run_dir_ + "/evaluation_grid.bt") != GridFileStatus::kOk)
+    log_->error("could not write {}/evaluation_grid.bt", run_dir_);
+}
 
 nlohmann::json MonitorApp::summary() {
   nlohmann::json robots = nlohmann::json::object();
@@ -99,8 +147,14 @@ nlohmann::json MonitorApp::summary() {
   nlohmann::json topics = nlohmann::json::object();
   for (const TrafficRow& r : meter_.totalsByTopic(wallNow()))
     topics[r.topic] = {{"samples", r.totals.samples}, {"payload_bytes", r.totals.bytes}};
-  return {{"last_tick", last_tick_}, {"final_tick_seen", final_seen_}, {"simulated_s", sim_s_},
-          {"wall_s", wallNow() - start_s_}, {"robots", robots}, {"topics", topics}};
+  nlohmann::json out = {{"last_tick", last_tick_}, {"final_tick_seen", final_seen_}, {"simulated_s", sim_s_},
+                        {"wall_s", wallNow() - start_s_}, {"robots", robots}, {"topics", topics}};
+  if (grid_) {
+    out["exploration"] = metrics_.summary();
+    out["exploration"]["frames_evaluated"] = frames_evaluated_;
+    out["exploration"]["box_cells"] = grid_->initialEntropyBits();
+  }
+  return out;
 }
 
 }  // namespace murmur::monitor

@@ -9,6 +9,8 @@
 
 #include "monitor/app/monitor_config.h"
 #include "monitor/dds/monitor_bus.h"
+#include "monitor/evaluation/evaluation_grid.h"
+#include "monitor/evaluation/exploration_metrics.h"
 #include "monitor/traffic/traffic_meter.h"
 
 namespace murmur::monitor {
@@ -27,7 +29,8 @@ class MonitorApp {
  private:
   void poll(double now_s);
   void report(double now_s);
-  void writeCsv() const;
+  void writeOutputs() const;
+  void evaluate(std::vector<FrameSample> frames);
 
   MonitorConfig config_;
   std::string run_dir_;
@@ -40,6 +43,9 @@ class MonitorApp {
   bool final_seen_ = false;
   std::string csv_;
   std::map<int, nlohmann::json> last_telemetry_;
+  std::unique_ptr<EvaluationGrid> grid_;   ///< null when evaluation is off
+  ExplorationMetrics metrics_;
+  std::uint64_t frames_evaluated_ = 0;
 };
 
 }  // namespace murmur::monitor

@@ -2,14 +2,45 @@
 
 namespace murmur::monitor {
 
-MonitorBus::MonitorBus(const dds::DdsConfig& config)
+MonitorBus::MonitorBus(const dds::DdsConfig& config, int frames_of_robots)
     : sim_(dds::Domain::kSim, config, "monitor_sim"),
       team_(dds::Domain::kTeam, config, "monitor"),
       clock_reader_(sim_, dds::Topic::kClock, 64),
       telemetry_reader_(team_, dds::Topic::kTelemetry, 4096),
       map_reader_(team_, dds::Topic::kMapDelta, 4096),
       view_reader_(team_, dds::Topic::kViewDelta, 4096),
-      point_reader_(team_, dds::Topic::kPointDelta, 4096) {}
+      point_reader_(team_, dds::Topic::kPointDelta, 4096) {
+  for (int r = 1; r <= frames_of_robots; ++r)
+    frame_readers_[static_cast<std::uint16_t>(r)] =
+        std::make_unique<dds::TypedReader<msg::DepthFramePubSubType>>(sim_, dds::Topic::kDepthFrame, 16, r);
+}
+
+std::vector<FrameSample> MonitorBus::drainFrames() {
+  std::vector<FrameSample> out;
+  for (auto& [robot, reader] : frame_readers_) {
+    for (auto& received : reader->queue().drain()) {
+      msg::DepthFrame& m = received.message;
+      FrameSample f;
+      f.robot = robot;
+      f.stamp_ns = m.stamp_ns();
+      const msg::Pose& p = m.T_W_C();
+      Eigen::Quaterniond q(p.qw(), p.qx(), p.qy(), p.qz());
+      if (q.norm() < 1e-6) continue;  // malformed pose: skip the frame
+      f.T_W_C.linear() = q.normalized().toRotationMatrix();
+      f.T_W_C.translation() = Eigen::Vector3d(p.position_m().x(), p.position_m().y(), p.position_m().z());
+      f.fx = m.fx();
+      f.fy = m.fy();
+      f.cx = m.cx();
+      f.cy = m.cy();
+      f.max_range_m = m.max_range_m();
+      f.width = m.width();
+      f.height = m.height();
+      f.depth_mm = std::move(m.depth_mm());
+      out.push_back(std::move(f));
+    }
+  }
+  return out;
+}
 
 template <class Reader>
 void MonitorBus::drainCounts(Reader& reader, dds::Topic topic, std::vector<TeamSample>& out) {

@@ -6,7 +6,13 @@
 
 #include "common/dds/dds_node.h"
 #include "common/dds/typed_reader.h"
+#include <map>
+#include <memory>
+
+#include <Eigen/Geometry>
+
 #include "idl/clockPubSubTypes.h"
+#include "idl/depth_framePubSubTypes.h"
 #include "idl/map_deltaPubSubTypes.h"
 #include "idl/point_deltaPubSubTypes.h"
 #include "idl/telemetryPubSubTypes.h"
@@ -28,16 +34,29 @@ struct ClockSample {
   bool final_tick;
 };
 
+/// A robot's depth frame with its true camera pose (for the evaluation grid).
+struct FrameSample {
+  std::uint16_t robot = 0;
+  std::uint64_t stamp_ns = 0;
+  Eigen::Isometry3d T_W_C = Eigen::Isometry3d::Identity();
+  float fx = 0.0F, fy = 0.0F, cx = 0.0F, cy = 0.0F, max_range_m = 0.0F;
+  int width = 0, height = 0;
+  std::vector<std::uint16_t> depth_mm;
+};
+
 /// The monitor's passive endpoints: readers only, never a writer of map data.
 class MonitorBus {
  public:
   /// Creates both participants and the readers. Throws dds::DdsError.
-  explicit MonitorBus(const dds::DdsConfig& config);
+  /// `frames_of_robots` > 0 also subscribes to robots 1..n's depth frames on SIM.
+  MonitorBus(const dds::DdsConfig& config, int frames_of_robots);
 
   /// Everything received on TEAM since the last call.
   std::vector<TeamSample> drainTeam();
   /// Telemetry samples received since the last call (also counted in drainTeam()).
   std::vector<msg::Telemetry> drainTelemetry();
+  /// Depth frames received since the last call.
+  std::vector<FrameSample> drainFrames();
   /// The newest clock tick received since the last call, if any.
   std::optional<ClockSample> latestClock();
 
@@ -53,6 +72,7 @@ class MonitorBus {
   dds::TypedReader<msg::ViewDeltaPubSubType> view_reader_;
   dds::TypedReader<msg::PointDeltaPubSubType> point_reader_;
   std::vector<msg::Telemetry> telemetry_;
+  std::map<std::uint16_t, std::unique_ptr<dds::TypedReader<msg::DepthFramePubSubType>>> frame_readers_;
 };
 
 }  // namespace murmur::monitor
