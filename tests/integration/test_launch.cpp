@@ -67,6 +67,10 @@ TEST(Launch, TwoRobotsRunFiftyLockstepTicks) {
   for (const char* log : {"world_sim", "robot_1", "robot_2", "monitor"})
     EXPECT_TRUE(fs::exists(run_dir + "/logs/" + log + ".log")) << log;
   EXPECT_TRUE(fs::exists(run_dir + "/traffic.csv"));
+  EXPECT_TRUE(fs::exists(run_dir + "/entropy.csv"));
+  EXPECT_TRUE(fs::exists(run_dir + "/evaluation_grid.bt"));
+  // The independent evaluation saw the robots' frames.
+  EXPECT_GT(summary["monitor"]["exploration"]["final_reduction_bits"].get<double>(), 0.0) << logsOf(run_dir);
 
   const nlohmann::json& world = summary["world_sim"];
   EXPECT_EQ(world["outcome"], "completed");
@@ -83,6 +87,12 @@ TEST(Launch, TwoRobotsRunFiftyLockstepTicks) {
     // loopback may drop one.
     EXPECT_GE(telemetry["samples"].get<int>(), 4) << "robot " << robot;
     EXPECT_GT(telemetry["payload_bytes"].get<int>(), 0);
+    // Each robot mapped its frames, shared its components and dumped its map at exit.
+    const nlohmann::json& last = summary["monitor"]["robots"][std::to_string(robot)]["last_telemetry"];
+    EXPECT_GT(last["own_components"].get<int>(), 0) << "robot " << robot;
+    EXPECT_GT(last["components"].get<int>(), last["own_components"].get<int>()) << "robot " << robot << " has teammates' components";
+    EXPECT_TRUE(fs::exists(run_dir + "/maps/robot_" + std::to_string(robot) + ".gmm"));
+    EXPECT_TRUE(fs::exists(run_dir + "/maps/robot_" + std::to_string(robot) + ".ply"));
   }
 }
 
