@@ -188,7 +188,8 @@ RunStatus Launcher::run() {
             << (config_.launch.monitor ? " and the monitor" : "") << "\n" << std::flush;
   const RunStatus status = supervise();
   writeSummary(status, wallNow() - start);
-  std::cout << "[launch] run " << (status == RunStatus::kOk ? "completed" : "FAILED") << " (status " << static_cast<int>(status)
+  const char* verdict = status == RunStatus::kOk ? "completed" : status == RunStatus::kInterrupted ? "interrupted" : "FAILED";
+  std::cout << "[launch] run " << verdict << " (status " << static_cast<int>(status)
             << "); summary in " << run_dir_ << "/summary.json\n" << std::flush;
   return status;
 }
