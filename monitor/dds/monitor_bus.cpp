@@ -1,5 +1,7 @@
 #include "monitor/dds/monitor_bus.h"
 
+#include "common/dds/pose_conversion.h"
+
 namespace murmur::monitor {
 
 MonitorBus::MonitorBus(const dds::DdsConfig& config, int frames_of_robots)
@@ -23,11 +25,9 @@ std::vector<FrameSample> MonitorBus::drainFrames() {
       FrameSample f;
       f.robot = robot;
       f.stamp_ns = m.stamp_ns();
-      const msg::Pose& p = m.T_W_C();
-      Eigen::Quaterniond q(p.qw(), p.qx(), p.qy(), p.qz());
-      if (q.norm() < 1e-6) continue;  // malformed pose: skip the frame
-      f.T_W_C.linear() = q.normalized().toRotationMatrix();
-      f.T_W_C.translation() = Eigen::Vector3d(p.position_m().x(), p.position_m().y(), p.position_m().z());
+      const std::optional<Eigen::Isometry3d> T_W_C = dds::fromPose(m.T_W_C());
+      if (!T_W_C) continue;  // malformed pose: skip the frame
+      f.T_W_C = *T_W_C;
       f.fx = m.fx();
       f.fy = m.fy();
       f.cx = m.cx();

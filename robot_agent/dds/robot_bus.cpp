@@ -1,5 +1,7 @@
 #include "robot_agent/dds/robot_bus.h"
 
+#include "common/dds/pose_conversion.h"
+
 #include <algorithm>
 #include <cmath>
 #include <chrono>
@@ -89,20 +91,15 @@ std::optional<TickEvent> RobotBus::nextTick(int timeout_ms) {
 
 namespace {
 
-Eigen::Isometry3d fromPose(const msg::Pose& p) {
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  Eigen::Quaterniond q(p.qw(), p.qx(), p.qy(), p.qz());
-  if (q.norm() > 1e-6) T.linear() = q.normalized().toRotationMatrix();
-  T.translation() = Eigen::Vector3d(p.position_m().x(), p.position_m().y(), p.position_m().z());
-  return T;
-}
-
-SensorFrame toFrame(msg::DepthFrame&& m) {
+std::optional<SensorFrame> toFrame(msg::DepthFrame&& m) {
   SensorFrame f;
   f.tick = m.tick();
   f.stamp_ns = m.stamp_ns();
-  f.T_W_B = fromPose(m.T_W_B());
-  f.T_W_C = fromPose(m.T_W_C());
+  const std::optional<Eigen::Isometry3d> T_W_B = dds::fromPose(m.T_W_B());
+  const std::optional<Eigen::Isometry3d> T_W_C = dds::fromPose(m.T_W_C());
+  if (!T_W_B || !T_W_C) return std::nullopt;  // malformed poses: as if the frame never came
+  f.T_W_B = *T_W_B;
+  f.T_W_C = *T_W_C;
   f.fx = m.fx();
   f.fy = m.fy();
   f.cx = m.cx();

@@ -1,5 +1,7 @@
 #include "world_sim/dds/sim_bus.h"
 
+#include "common/dds/pose_conversion.h"
+
 #include <chrono>
 #include <cmath>
 
@@ -7,19 +9,6 @@ namespace murmur::world_sim {
 namespace {
 
 constexpr double kMaxSegmentDuration_s = 60.0;
-
-msg::Pose toPose(const Eigen::Isometry3d& T) {
-  msg::Pose p;
-  p.position_m().x(static_cast<float>(T.translation().x()));
-  p.position_m().y(static_cast<float>(T.translation().y()));
-  p.position_m().z(static_cast<float>(T.translation().z()));
-  const Eigen::Quaterniond q(T.linear());
-  p.qw(static_cast<float>(q.w()));
-  p.qx(static_cast<float>(q.x()));
-  p.qy(static_cast<float>(q.y()));
-  p.qz(static_cast<float>(q.z()));
-  return p;
-}
 
 template <std::size_t N>
 bool finite(const std::array<float, N>& values) {
@@ -60,8 +49,8 @@ bool SimBus::publishFrame(const FrameOut& frame) {
   m.camera(0);
   m.tick(frame.tick);
   m.stamp_ns(frame.stamp_ns);
-  m.T_W_B(toPose(frame.T_W_B));
-  m.T_W_C(toPose(frame.T_W_C));
+  m.T_W_B(dds::toPose(frame.T_W_B));
+  m.T_W_C(dds::toPose(frame.T_W_C));
   m.fx(static_cast<float>(frame.fx));
   m.fy(static_cast<float>(frame.fy));
   m.cx(static_cast<float>(frame.cx));
