@@ -17,8 +17,7 @@ int main(int argc, char** argv) {
     monitor::MonitorConfig config;
     const config::ScenarioDocument scenario = cli::loadScenario(options);
     scenario.read(config);
-    config.world.path = scenario.resolvePath(config.world.path);
-    for (std::string& dir : config.world.model_paths) dir = scenario.resolvePath(dir);
+    config.world = config.world.resolved([&](const std::string& p) { return scenario.resolvePath(p); });
     if (options.check_only) {
       std::cout << config::ScenarioDocument::effective(config) << "\n";
       return 0;

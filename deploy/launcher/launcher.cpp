@@ -13,12 +13,12 @@
 #include "common/cli/process_options.h"
 #include "common/config/scenario_document.h"
 #include "common/util/shutdown.h"
+#include "common/util/steady_clock.h"
 
 namespace murmur::launch {
 namespace fs = std::filesystem;
 namespace {
 
-double wallNow() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
 
 std::string timestamp() {
   const std::time_t t = std::time(nullptr);
@@ -106,7 +106,7 @@ RunStatus Launcher::supervise() {
     const bool stopping = interrupted || term_sent > 0.0;
     if (c.spec.role == "world_sim") {
       world_done = true;
-      world_end = wallNow();
+      world_end = util::steadySeconds();
       world_failed = !e.success() && !stopping;
       std::cout << "[launch] world_sim " << e.describe() << (world_failed ? ": stopping the run" : "") << "\n";
     } else if (!e.success() && !stopping) {
@@ -122,7 +122,7 @@ RunStatus Launcher::supervise() {
   };
   while (supervisor_.anyRunning()) {
     supervisor_.pump(100, on_exit);
-    const double now = wallNow();
+    const double now = util::steadySeconds();
     if (util::Shutdown::requested() && !interrupted) {
       interrupted = true;
       std::cout << "[launch] stop requested: forwarding SIGTERM to every process\n" << std::flush;
@@ -165,7 +165,7 @@ void Launcher::writeSummary(RunStatus status, double wall_s) {
 }
 
 RunStatus Launcher::run() {
-  const double start = wallNow();
+  const double start = util::steadySeconds();
   try {
     prepare();
   } catch (const std::exception& e) {
@@ -187,7 +187,7 @@ RunStatus Launcher::run() {
   std::cout << "[launch] started world_sim, " << config_.common.team.robots << " robots"
             << (config_.launch.monitor ? " and the monitor" : "") << "\n" << std::flush;
   const RunStatus status = supervise();
-  writeSummary(status, wallNow() - start);
+  writeSummary(status, util::steadySeconds() - start);
   const char* verdict = status == RunStatus::kOk ? "completed" : status == RunStatus::kInterrupted ? "interrupted" : "FAILED";
   std::cout << "[launch] run " << verdict << " (status " << static_cast<int>(status)
             << "); summary in " << run_dir_ << "/summary.json\n" << std::flush;

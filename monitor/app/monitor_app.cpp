@@ -8,16 +8,11 @@
 #include "common/cli/process_options.h"
 #include "common/dds/topics.h"
 #include "common/util/shutdown.h"
+#include "common/util/steady_clock.h"
 #include "monitor/evaluation/grid_file.h"
 #include "world_sim/scene/world_config.h"
 
 namespace murmur::monitor {
-namespace {
-
-double wallNow() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
-
-}  // namespace
-
 MonitorApp::MonitorApp(MonitorConfig config, std::string run_dir, std::shared_ptr<spdlog::logger> log)
     : config_(std::move(config)),
       run_dir_(std::move(run_dir)),
@@ -109,13 +104,13 @@ void MonitorApp::report(double now_s) {
 }
 
 void MonitorApp::run() {
-  start_s_ = wallNow();
+  start_s_ = util::steadySeconds();
   double last_report = start_s_;
   double final_at = 0.0;
   log_->info("listening on SIM domain {} and TEAM domain {}", config_.dds.sim_domain, config_.dds.team_domain);
   while (!util::Shutdown::requested()) {
     util::Shutdown::sleepFor(std::chrono::milliseconds(50));
-    const double now = wallNow();
+    const double now = util::steadySeconds();
     poll(now);
     if (final_seen_ && final_at == 0.0) final_at = now;
     if (now - last_report >= config_.monitor.print_period_s) {
@@ -124,7 +119,7 @@ void MonitorApp::run() {
     }
     if (final_at > 0.0 && now - final_at >= config_.monitor.drain_after_final_s) break;
   }
-  const double now = wallNow();
+  const double now = util::steadySeconds();
   poll(now);
   if (now - last_report > 0.2 * config_.monitor.print_period_s) report(now);
   if (!run_dir_.empty()) writeOutputs();
@@ -140,15 +135,15 @@ void MonitorApp::writeOutputs() const {
 
 nlohmann::json MonitorApp::summary() {
   nlohmann::json robots = nlohmann::json::object();
-  for (const TrafficRow& r : meter_.rows(wallNow())) {
+  for (const TrafficRow& r : meter_.rows(util::steadySeconds())) {
     robots[std::to_string(r.robot)]["topics"][r.topic] = {{"samples", r.totals.samples}, {"payload_bytes", r.totals.bytes}};
   }
   for (const auto& [robot, t] : last_telemetry_) robots[std::to_string(robot)]["last_telemetry"] = t;
   nlohmann::json topics = nlohmann::json::object();
-  for (const TrafficRow& r : meter_.totalsByTopic(wallNow()))
+  for (const TrafficRow& r : meter_.totalsByTopic(util::steadySeconds()))
     topics[r.topic] = {{"samples", r.totals.samples}, {"payload_bytes", r.totals.bytes}};
   nlohmann::json out = {{"last_tick", last_tick_}, {"final_tick_seen", final_seen_}, {"simulated_s", sim_s_},
-                        {"wall_s", wallNow() - start_s_}, {"robots", robots}, {"topics", topics}};
+                        {"wall_s", util::steadySeconds() - start_s_}, {"robots", robots}, {"topics", topics}};
   if (grid_) {
     out["exploration"] = metrics_.summary();
     out["exploration"]["frames_evaluated"] = frames_evaluated_;

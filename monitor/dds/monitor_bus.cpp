@@ -1,6 +1,5 @@
 #include "monitor/dds/monitor_bus.h"
 
-#include "common/dds/pose_conversion.h"
 
 namespace murmur::monitor {
 
@@ -21,22 +20,9 @@ std::vector<FrameSample> MonitorBus::drainFrames() {
   std::vector<FrameSample> out;
   for (auto& [robot, reader] : frame_readers_) {
     for (auto& received : reader->queue().drain()) {
-      msg::DepthFrame& m = received.message;
-      FrameSample f;
-      f.robot = robot;
-      f.stamp_ns = m.stamp_ns();
-      const std::optional<Eigen::Isometry3d> T_W_C = dds::fromPose(m.T_W_C());
-      if (!T_W_C) continue;  // malformed pose: skip the frame
-      f.T_W_C = *T_W_C;
-      f.fx = m.fx();
-      f.fy = m.fy();
-      f.cx = m.cx();
-      f.cy = m.cy();
-      f.max_range_m = m.max_range_m();
-      f.width = m.width();
-      f.height = m.height();
-      f.depth_mm = std::move(m.depth_mm());
-      out.push_back(std::move(f));
+      std::optional<FrameSample> f = dds::toSensorFrame(std::move(received.message));
+      if (!f || f->robot != robot) continue;  // malformed pose, or a frame on another robot's topic
+      out.push_back(std::move(*f));
     }
   }
   return out;

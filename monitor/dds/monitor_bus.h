@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "common/dds/dds_node.h"
+#include "common/dds/depth_frame_conversion.h"
 #include "common/dds/typed_reader.h"
 #include <map>
 #include <memory>
@@ -35,14 +36,7 @@ struct ClockSample {
 };
 
 /// A robot's depth frame with its true camera pose (for the evaluation grid).
-struct FrameSample {
-  std::uint16_t robot = 0;
-  std::uint64_t stamp_ns = 0;
-  Eigen::Isometry3d T_W_C = Eigen::Isometry3d::Identity();
-  float fx = 0.0F, fy = 0.0F, cx = 0.0F, cy = 0.0F, max_range_m = 0.0F;
-  int width = 0, height = 0;
-  std::vector<std::uint16_t> depth_mm;
-};
+using FrameSample = dds::SensorFrame;
 
 /// The monitor's passive endpoints: readers only, never a writer of map data.
 class MonitorBus {

@@ -7,15 +7,10 @@
 
 #include "common/util/dump_request.h"
 #include "common/util/shutdown.h"
+#include "common/util/steady_clock.h"
 #include "robot_agent/mapping/gmm/gmm_file.h"
 
 namespace murmur::robot_agent {
-namespace {
-
-double wallNow() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
-
-}  // namespace
-
 RobotAgentApp::RobotAgentApp(RobotAgentConfig config, std::uint16_t robot, std::uint16_t incarnation, std::string run_dir,
                              std::shared_ptr<spdlog::logger> log)
     : config_(std::move(config)),
@@ -26,7 +21,7 @@ RobotAgentApp::RobotAgentApp(RobotAgentConfig config, std::uint16_t robot, std::
       bus_(config_.dds, robot, incarnation),
       mapping_(config_.mapping, config_.network.merge, config_.network.outbox,
                static_cast<double>(config_.dds.team.bandwidth_bytes_per_s), robot, incarnation, config_.common.team.robots,
-               wallNow),
+               util::steadySeconds),
       planning_(config_.planning, config_.mapping.grid, robot, incarnation, 0x9e3779b97f4a7c15ULL ^ robot) {
   util::DumpRequest::install();
 }
@@ -38,9 +33,9 @@ AgentOutcome RobotAgentApp::run() {
   while (!util::Shutdown::requested()) {
     const std::optional<TickEvent> tick = bus_.nextTick(20);
     if (!tick) {
-      if (!joined && wallNow() - last_hello >= config_.robot.hello_period_s) {
+      if (!joined && util::steadySeconds() - last_hello >= config_.robot.hello_period_s) {
         bus_.sendHello();
-        last_hello = wallNow();
+        last_hello = util::steadySeconds();
       }
       continue;
     }
@@ -48,9 +43,9 @@ AgentOutcome RobotAgentApp::run() {
       // Not (or no longer) waited for: announce ourselves until world_sim lists us.
       if (joined) log_->warn("world_sim no longer lists robot {} at tick {}; saying hello again", robot_, tick->tick);
       joined = false;
-      if (wallNow() - last_hello >= config_.robot.hello_period_s) {
+      if (util::steadySeconds() - last_hello >= config_.robot.hello_period_s) {
         bus_.sendHello();
-        last_hello = wallNow();
+        last_hello = util::steadySeconds();
       }
       continue;
     }
@@ -123,9 +118,9 @@ void RobotAgentApp::processFrame(const SensorFrame& frame) {
 
 void RobotAgentApp::plan(std::uint32_t tick, double now_s) {
   if (!planning_.dueAt(now_s)) return;
-  const double start = wallNow();
+  const double start = util::steadySeconds();
   const ReplanOutcome outcome = planning_.replan(mapping_.mapper().grid(), position_W_, yaw_rad_, now_s);
-  last_planning_ms_ = 1000.0 * (wallNow() - start);
+  last_planning_ms_ = 1000.0 * (util::steadySeconds() - start);
   if (outcome.command) {
     if (bus_.publishTrajectory(*outcome.command, tick) == 0) log_->error("could not send the trajectory of tick {}", tick);
     state_ = msg::STATE_EXPLORING;
@@ -151,12 +146,12 @@ void RobotAgentApp::exchangeMaps() {
     const sharing::MergeResult merged = mapping_.onRemote(decoded.delta, decoded.undecodable);
     const std::string problem = !decoded.first_problem.empty() ? decoded.first_problem : merged.first_reason;
     // Rejects are counted in telemetry; the log says so at most once a minute.
-    if (!problem.empty() && wallNow() - last_reject_log_s_ > 60.0) {
+    if (!problem.empty() && util::steadySeconds() - last_reject_log_s_ > 60.0) {
       log_->warn("rejected data from robot {} ({} total so far): {}", decoded.delta.sender, mapping_.totals().rejected, problem);
-      last_reject_log_s_ = wallNow();
+      last_reject_log_s_ = util::steadySeconds();
     }
   }
-  while (std::optional<sharing::TeamDelta> delta = mapping_.nextOutgoing(wallNow())) {
+  while (std::optional<sharing::TeamDelta> delta = mapping_.nextOutgoing(util::steadySeconds())) {
     if (!bus_.publishMapDelta(*delta)) log_->error("could not publish map delta {} ({} components)", delta->seq, delta->added.size());
   }
 }

@@ -1,6 +1,5 @@
 #include "robot_agent/dds/robot_bus.h"
 
-#include "common/dds/pose_conversion.h"
 
 #include <algorithm>
 #include <cmath>
@@ -91,25 +90,6 @@ std::optional<TickEvent> RobotBus::nextTick(int timeout_ms) {
 
 namespace {
 
-std::optional<SensorFrame> toFrame(msg::DepthFrame&& m) {
-  SensorFrame f;
-  f.tick = m.tick();
-  f.stamp_ns = m.stamp_ns();
-  const std::optional<Eigen::Isometry3d> T_W_B = dds::fromPose(m.T_W_B());
-  const std::optional<Eigen::Isometry3d> T_W_C = dds::fromPose(m.T_W_C());
-  if (!T_W_B || !T_W_C) return std::nullopt;  // malformed poses: as if the frame never came
-  f.T_W_B = *T_W_B;
-  f.T_W_C = *T_W_C;
-  f.fx = m.fx();
-  f.fy = m.fy();
-  f.cx = m.cx();
-  f.cy = m.cy();
-  f.max_range_m = m.max_range_m();
-  f.width = m.width();
-  f.height = m.height();
-  f.depth_mm = std::move(m.depth_mm());
-  return f;
-}
 
 }  // namespace
 
@@ -119,9 +99,9 @@ std::optional<SensorFrame> RobotBus::frameFor(std::uint32_t tick, int timeout_ms
   while (std::chrono::steady_clock::now() < deadline) {
     auto received = frame_reader_.queue().popFor(std::chrono::milliseconds(5));
     if (!received) continue;
-    if (received->message.tick() == tick) return toFrame(std::move(received->message));
+    if (received->message.tick() == tick) return dds::toSensorFrame(std::move(received->message));
     if (received->message.tick() > tick) {
-      early_frame_ = toFrame(std::move(received->message));
+      early_frame_ = dds::toSensorFrame(std::move(received->message));
       return std::nullopt;
     }
   }

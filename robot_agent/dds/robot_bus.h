@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "common/dds/dds_node.h"
+#include "common/dds/depth_frame_conversion.h"
 #include "common/dds/typed_reader.h"
 #include "common/dds/typed_writer.h"
 #include <Eigen/Geometry>
@@ -30,16 +31,8 @@ struct TickEvent {
   bool includes_me = false;  ///< world_sim waits for this robot at this tick
 };
 
-/// One depth image from the robot's camera with its true poses (idl/depth_frame.idl).
-struct SensorFrame {
-  std::uint32_t tick = 0;
-  std::uint64_t stamp_ns = 0;
-  Eigen::Isometry3d T_W_B = Eigen::Isometry3d::Identity();
-  Eigen::Isometry3d T_W_C = Eigen::Isometry3d::Identity();
-  float fx = 0.0F, fy = 0.0F, cx = 0.0F, cy = 0.0F, max_range_m = 0.0F;
-  int width = 0, height = 0;
-  std::vector<std::uint16_t> depth_mm;
-};
+/// One depth image from the robot's camera with its true poses.
+using SensorFrame = dds::SensorFrame;
 
 /// A robot's two DDS participants (SIM: its sensors and motors; TEAM: its radio) and their
 /// endpoints. Thin adapter: converts between messages and plain values.

@@ -6,6 +6,7 @@
 #include <thread>
 
 #include "common/util/shutdown.h"
+#include "common/util/steady_clock.h"
 
 namespace murmur::world_sim {
 namespace {
@@ -60,10 +61,6 @@ WorldSimApp::WorldSimApp(WorldSimConfig config, std::shared_ptr<spdlog::logger> 
   depth_buffer_.resize(camera_.pixelCount());
 }
 
-double WorldSimApp::wallNow() const {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
-
 void WorldSimApp::handleAck(const AckEvent& event, double now_s) {
   if (event.kind == AckEvent::Kind::kAck || event.kind == AckEvent::Kind::kFrameMissing) {
     std::uint32_t& seq = announced_cmd_seq_[event.robot];
@@ -92,11 +89,11 @@ void WorldSimApp::logEvents() {
 
 bool WorldSimApp::waitForTeam() {
   const int expected = config_.common.team.robots;
-  const double deadline = wallNow() + config_.common.clock.startup_timeout_s;
+  const double deadline = util::steadySeconds() + config_.common.clock.startup_timeout_s;
   log_->info("waiting up to {:.0f} s for {} robots to say hello", config_.common.clock.startup_timeout_s, expected);
-  while (!util::Shutdown::requested() && wallNow() < deadline &&
+  while (!util::Shutdown::requested() && util::steadySeconds() < deadline &&
          coordinator_.presentCount() < static_cast<std::size_t>(expected)) {
-    if (auto ack = bus_.nextAck(50)) handleAck(*ack, wallNow());
+    if (auto ack = bus_.nextAck(50)) handleAck(*ack, util::steadySeconds());
   }
   if (util::Shutdown::requested()) return false;
   if (coordinator_.presentCount() < static_cast<std::size_t>(expected))
@@ -107,7 +104,7 @@ bool WorldSimApp::waitForTeam() {
 
 void WorldSimApp::runTick(std::uint32_t tick, std::uint32_t total) {
   const config::ClockConfig& clock = config_.common.clock;
-  const double tick_wall_start = wallNow();
+  const double tick_wall_start = util::steadySeconds();
   coordinator_.beginTick(tick, tick_wall_start);
   logEvents();
   const auto stamp_ns = static_cast<std::uint64_t>(tick * clock.tick_period_s * 1e9 + 0.5);
@@ -122,16 +119,16 @@ void WorldSimApp::runTick(std::uint32_t tick, std::uint32_t total) {
                                    : clock.tick_period_s / clock.real_time_factor;
   // Lockstep: wait for every live robot (or its timeout). Free-running: only the pace.
   while (!util::Shutdown::requested()) {
-    const double now = wallNow();
+    const double now = util::steadySeconds();
     const bool acked = coordinator_.tickComplete(now);
     logEvents();
     const bool paced = now - tick_wall_start >= min_wall;
     if (paced && (acked || !lockstep)) break;
     const double wait_s = acked ? min_wall - (now - tick_wall_start) : 0.005;
-    if (auto ack = bus_.nextAck(std::max(1, static_cast<int>(wait_s * 1000.0)))) handleAck(*ack, wallNow());
+    if (auto ack = bus_.nextAck(std::max(1, static_cast<int>(wait_s * 1000.0)))) handleAck(*ack, util::steadySeconds());
   }
   // Drain what arrived meanwhile so that hellos are seen before the next tick starts.
-  while (auto ack = bus_.nextAck(0)) handleAck(*ack, wallNow());
+  while (auto ack = bus_.nextAck(0)) handleAck(*ack, util::steadySeconds());
   if (lockstep) awaitAnnouncedCommands();
 }
 
@@ -153,10 +150,10 @@ void WorldSimApp::renderFrames(std::uint32_t tick, std::uint64_t stamp_ns, const
   for (std::uint16_t robot : live) {
     const Eigen::Isometry3d T_W_B = fleet_->body(robot).T_W_B();
     const Eigen::Isometry3d T_W_C = T_W_B * camera_.T_B_C;
-    const double start = wallNow();
+    const double start = util::steadySeconds();
     const std::uint64_t seed = config_.sensor.noise_seed ^ (std::uint64_t{robot} << 40) ^ tick;
     renderer_->render(camera_, T_W_C, depth_buffer_, seed);
-    render_wall_s_ += wallNow() - start;
+    render_wall_s_ += util::steadySeconds() - start;
     FrameOut frame{robot, tick, stamp_ns, T_W_B, T_W_C, camera_.fx, camera_.fy, camera_.cx, camera_.cy, camera_.max_range_m,
                    camera_.width, camera_.height, depth_buffer_};
     if (bus_.publishFrame(frame)) ++frames_published_;
@@ -166,12 +163,12 @@ void WorldSimApp::renderFrames(std::uint32_t tick, std::uint64_t stamp_ns, const
 void WorldSimApp::awaitAnnouncedCommands() {
   // An ack names the last command its robot sent; commands travel on their own topic and
   // may trail the ack, so wait (bounded) until they are in before the next tick moves robots.
-  const double deadline = wallNow() + config_.sim.command_wait_s;
+  const double deadline = util::steadySeconds() + config_.sim.command_wait_s;
   for (;;) {
     bool missing = false;
     for (const auto& [robot, seq] : announced_cmd_seq_)
       if (seq > fleet_->lastCommandSeq(robot) && fleet_->contains(robot)) missing = true;
-    if (!missing || wallNow() > deadline || util::Shutdown::requested()) return;
+    if (!missing || util::steadySeconds() > deadline || util::Shutdown::requested()) return;
     for (CommandEvent& cmd : bus_.drainCommands()) fleet_->command(cmd.robot, cmd.seq, std::move(cmd.trajectory));
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }
@@ -184,7 +181,7 @@ RunOutcome WorldSimApp::run() {
     return outcome_;
   }
   const std::uint32_t total = config_.common.ticks();
-  const double run_start = wallNow();
+  const double run_start = util::steadySeconds();
   const double cpu_start = processCpuSeconds();
   double last_progress = run_start;
   log_->info("starting {} ticks of {:.3f} s ({} mode)", total, config_.common.clock.tick_period_s,
@@ -196,7 +193,7 @@ RunOutcome WorldSimApp::run() {
     }
     runTick(tick, total);
     ticks_done_ = tick;
-    const double now = wallNow();
+    const double now = util::steadySeconds();
     if (now - last_progress >= 2.0 || tick == total) {
       const double sim_s = tick * config_.common.clock.tick_period_s;
       log_->info("tick {}/{} sim {:.1f} s, {} live robots, real-time factor {:.2f}", tick, total, sim_s,
@@ -204,7 +201,7 @@ RunOutcome WorldSimApp::run() {
       last_progress = now;
     }
   }
-  wall_run_s_ = wallNow() - run_start;
+  wall_run_s_ = util::steadySeconds() - run_start;
   cpu_run_s_ = processCpuSeconds() - cpu_start;
   return outcome_;
 }

@@ -45,7 +45,6 @@ class WorldSimApp {
   void awaitAnnouncedCommands();
   void handleAck(const AckEvent& event, double now_s);
   void logEvents();
-  double wallNow() const;
 
   WorldSimConfig config_;
   std::shared_ptr<spdlog::logger> log_;

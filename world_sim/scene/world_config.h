@@ -34,6 +34,15 @@ struct WorldConfig {
     v("procedural", procedural);
   }
   void validate(murmur::config::Issues& issues) const;
+  /// The same config with `path` and every model path passed through `resolve` (e.g. the
+  /// scenario's "relative to the scenario file" rule).
+  template <class Resolve>
+  WorldConfig resolved(const Resolve& resolve) const {
+    WorldConfig out = *this;
+    out.path = resolve(path);
+    for (std::string& dir : out.model_paths) dir = resolve(dir);
+    return out;
+  }
 };
 
 /// Loads the configured world. Throws WorldLoadError (message names the file and the model).
