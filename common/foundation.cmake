@@ -12,7 +12,7 @@ murmur_add_library(murmur_logging ALIAS murmur::logging
   PUBLIC_LINK spdlog::spdlog)
 
 murmur_add_library(murmur_dds ALIAS murmur::dds
-  SOURCES dds/dds_config.cpp dds/qos_presets.cpp dds/participant_qos.cpp dds/dds_node.cpp
+  SOURCES dds/dds_config.cpp dds/qos_presets.cpp dds/participant_qos.cpp dds/dds_node.cpp dds/security_qos.cpp
   PUBLIC_LINK murmur::msgs murmur::config murmur::util fastrtps fastcdr)
 
 find_package(nlohmann_json 3 REQUIRED)

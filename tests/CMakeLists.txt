@@ -5,7 +5,7 @@ set(MURMUR_TEST_DIRS
   world_sim/app world_sim/scene world_sim/render world_sim/motion world_sim/tools
   robot_agent/app robot_agent/dds robot_agent/mapping robot_agent/planning robot_agent/sharing
   monitor/traffic monitor/evaluation monitor/dashboard
-  deploy integration network)
+  deploy integration network security fuzz)
 foreach(dir ${MURMUR_TEST_DIRS})
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
