@@ -18,14 +18,22 @@ bool isPeer(const std::string& text) {
   return isIpv4(text.substr(0, colon)) && std::stoi(port) > 0 && std::stoi(port) < 65536;
 }
 
-}  // namespace
-
-void TeamTransportConfig::validate(config::Issues& issues) const {
+void checkAddresses(config::Issues& issues, const std::vector<std::string>& interfaces, const std::vector<std::string>& peers) {
   for (std::size_t i = 0; i < interfaces.size(); ++i)
     issues.check(isIpv4(interfaces[i]), "interfaces[" + std::to_string(i) + "]", "not an IPv4 address: '" + interfaces[i] + "'");
-  for (std::size_t i = 0; i < initial_peers.size(); ++i)
-    issues.check(isPeer(initial_peers[i]), "initial_peers[" + std::to_string(i) + "]",
-                 "expected a.b.c.d or a.b.c.d:port, got '" + initial_peers[i] + "'");
+  for (std::size_t i = 0; i < peers.size(); ++i)
+    issues.check(isPeer(peers[i]), "initial_peers[" + std::to_string(i) + "]", "expected a.b.c.d or a.b.c.d:port, got '" + peers[i] + "'");
+}
+
+}  // namespace
+
+void SimTransportConfig::validate(config::Issues& issues) const {
+  checkAddresses(issues, interfaces, initial_peers);
+  issues.check(!interfaces.empty(), "interfaces", "must list at least one address (discovery needs one)");
+}
+
+void TeamTransportConfig::validate(config::Issues& issues) const {
+  checkAddresses(issues, interfaces, initial_peers);
   issues.check(bandwidth_bytes_per_s >= 0, "bandwidth_bytes_per_s", "must be >= 0 (0 = unlimited)");
   issues.check(bandwidth_bytes_per_s == 0 || bandwidth_bytes_per_s * flow_period_ms / 1000 >= max_message_size_bytes,
                "bandwidth_bytes_per_s", "must allow at least one datagram (max_message_size_bytes) per flow period");

@@ -8,6 +8,22 @@
 
 namespace murmur::dds {
 
+/// SIM domain transport: shared memory for data, UDP for discovery on these addresses.
+struct SimTransportConfig {
+  /// Local IPv4 addresses SIM discovery may use: loopback on one host, the SIM bridge address
+  /// in a network namespace (deploy/netns).
+  std::vector<std::string> interfaces{"127.0.0.1"};
+  /// Unicast discovery peers ("a.b.c.d" or "a.b.c.d:port"): every SIM participant's address.
+  std::vector<std::string> initial_peers{"127.0.0.1"};
+
+  template <class V>
+  void visitFields(V& v) {
+    v("interfaces", interfaces);
+    v("initial_peers", initial_peers);
+  }
+  void validate(config::Issues& issues) const;
+};
+
 /// TEAM domain transport: the (bandwidth-limited) radio network between robots.
 struct TeamTransportConfig {
   /// Local IPv4 addresses DDS may use; the default keeps all traffic on loopback.
@@ -45,6 +61,7 @@ struct DdsConfig {
   std::string profiles_file;     ///< optional Fast DDS XML profiles overriding the presets
   std::int64_t sim_shm_segment_bytes = 8 * 1024 * 1024;  ///< shared-memory segment per SIM participant
   int max_participants_per_host = 40;  ///< unicast discovery probes this many participant ids per peer
+  SimTransportConfig sim;
   TeamTransportConfig team;
 
   template <class V>
@@ -54,6 +71,7 @@ struct DdsConfig {
     v("profiles_file", profiles_file);
     v("sim_shm_segment_bytes", sim_shm_segment_bytes);
     v("max_participants_per_host", max_participants_per_host);
+    v("sim", sim);
     v("team", team);
   }
   void validate(config::Issues& issues) const;

@@ -64,14 +64,15 @@ fdds::DomainParticipantQos participantQos(Domain domain, const DdsConfig& config
   auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
   udp->maxInitialPeersRange = static_cast<std::uint32_t>(config.max_participants_per_host);
   if (domain == Domain::kSim) {
-    // The on-board bus: shared memory for data, UDP on loopback only for discovery.
+    // The on-board bus: shared memory for data (/dev/shm is shared across network
+    // namespaces), UDP only on the configured addresses for discovery.
     auto shm = std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>();
     shm->segment_size(static_cast<std::uint32_t>(config.sim_shm_segment_bytes));
     shm->max_message_size(static_cast<std::uint32_t>(config.sim_shm_segment_bytes / 2));
-    udp->interfaceWhiteList.push_back("127.0.0.1");
+    for (const std::string& address : config.sim.interfaces) udp->interfaceWhiteList.push_back(address);
     qos.transport().user_transports.push_back(shm);
     qos.transport().user_transports.push_back(udp);
-    addPeers(qos, {"127.0.0.1"});
+    addPeers(qos, config.sim.initial_peers);
     setLease(qos, 2.0);
   } else {
     udp->maxMessageSize = static_cast<std::uint32_t>(config.team.max_message_size_bytes);

@@ -1,7 +1,13 @@
+# The namespace test hosts are the launcher's dependency (deploy/CMakeLists.txt lists only the launcher).
+if(NOT TARGET murmur::netns)
+  add_subdirectory(${PROJECT_SOURCE_DIR}/deploy/netns ${PROJECT_BINARY_DIR}/deploy/netns)
+endif()
+
 murmur_add_library(murmur_launch_lib ALIAS murmur::launch
-  SOURCES process_supervisor.cpp launcher.cpp
-  PUBLIC_LINK murmur::config murmur::dds murmur::util murmur::cli)
+  SOURCES process_supervisor.cpp launcher.cpp netns_session.cpp
+  PUBLIC_LINK murmur::config murmur::dds murmur::util murmur::cli murmur::netns)
 
 add_executable(murmur_launch main.cpp)
 target_link_libraries(murmur_launch PRIVATE murmur::launch murmur::warnings)
 set_target_properties(murmur_launch PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+add_dependencies(murmur_launch murmur_link_delayer murmur_netns)

@@ -123,6 +123,7 @@ RunStatus Launcher::supervise() {
   while (supervisor_.anyRunning()) {
     supervisor_.pump(100, on_exit);
     const double now = util::steadySeconds();
+    if (netns_) netns_->update(now - processes_start_);
     if (util::Shutdown::requested() && !interrupted) {
       interrupted = true;
       std::cout << "[launch] stop requested: forwarding SIGTERM to every process\n" << std::flush;
@@ -160,8 +161,34 @@ void Launcher::writeSummary(RunStatus status, double wall_s) {
                             {"processes", processes},
                             {"deaths", deaths_},
                             {"world_sim", readJsonOrNull(run_dir_ + "/world_sim.json")},
-                            {"monitor", readJsonOrNull(run_dir_ + "/monitor.json")}};
+                            {"monitor", readJsonOrNull(run_dir_ + "/monitor.json")},
+                            {"network", readJsonOrNull(run_dir_ + "/network.json")}};
   cli::writeJson(run_dir_ + "/summary.json", summary);
+}
+
+RunStatus Launcher::startAndSupervise() {
+  std::vector<ProcessSpec> specs = plan();
+  const netns::EmulationConfig& network = config_.launch.network;
+  if (network.mode == netns::NetworkMode::kNetns) {
+    const std::string prefix = network.prefix.empty() ? "murmur" + std::to_string(getpid() % 100000) : network.prefix;
+    netns_ = std::make_unique<NetnsSession>(network, config_.common.team.robots, prefix, options_.bin_dir);
+    netns_->up();
+    netns_->openControl(run_dir_ + "/netns.ctl");
+    // plan() order: world_sim, robots 1..N, then the monitor.
+    for (std::size_t i = 0; i < specs.size(); ++i)
+      netns_->place(specs[i], specs[i].role == "robot" ? static_cast<int>(i) : 0);
+  }
+  nlohmann::json pids = nlohmann::json::object();
+  processes_start_ = util::steadySeconds();
+  for (const ProcessSpec& spec : specs) {
+    const std::size_t index = supervisor_.start(spec);
+    pids[spec.name] = supervisor_.children()[index].pid;
+  }
+  cli::writeJson(run_dir_ + "/processes.json", pids);
+  std::cout << "[launch] started world_sim, " << config_.common.team.robots << " robots"
+            << (config_.launch.monitor ? " and the monitor" : "") << (netns_ ? " in their network namespaces" : "") << "\n"
+            << std::flush;
+  return supervise();
 }
 
 RunStatus Launcher::run() {
@@ -178,15 +205,22 @@ RunStatus Launcher::run() {
     return RunStatus::kBadScenario;
   }
   util::Shutdown::installSignalHandlers();
-  nlohmann::json pids = nlohmann::json::object();
-  for (const ProcessSpec& spec : plan()) {
-    const std::size_t index = supervisor_.start(spec);
-    pids[spec.name] = supervisor_.children()[index].pid;
+  RunStatus status = RunStatus::kOk;
+  try {
+    status = startAndSupervise();
+  } catch (const std::exception& e) {
+    // Set-up failures (namespaces, fork): the destructors below stop what was started.
+    std::cerr << "murmur_launch: " << e.what() << "\n";
+    status = RunStatus::kNetworkFailed;
+    supervisor_.signalAll(SIGKILL);
+    while (supervisor_.anyRunning()) supervisor_.pump(100, [](const ProcessSupervisor::Child&) {});
   }
-  cli::writeJson(run_dir_ + "/processes.json", pids);
-  std::cout << "[launch] started world_sim, " << config_.common.team.robots << " robots"
-            << (config_.launch.monitor ? " and the monitor" : "") << "\n" << std::flush;
-  const RunStatus status = supervise();
+  if (netns_) {
+    cli::writeJson(run_dir_ + "/network.json", netns_->report(util::steadySeconds() - processes_start_));
+    netns_->down();
+    std::cout << "[launch] network namespaces " << netns_->prefix() << "-* removed\n" << std::flush;
+    netns_.reset();
+  }
   writeSummary(status, util::steadySeconds() - start);
   const char* verdict = status == RunStatus::kOk ? "completed" : status == RunStatus::kInterrupted ? "interrupted" : "FAILED";
   std::cout << "[launch] run " << verdict << " (status " << static_cast<int>(status)

@@ -1,11 +1,13 @@
 #pragma once
 
+#include <memory>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "deploy/launcher/launch_config.h"
+#include "deploy/launcher/netns_session.h"
 #include "deploy/launcher/process_supervisor.h"
 
 namespace murmur::launch {
@@ -22,7 +24,7 @@ struct LauncherOptions {
 };
 
 /// Exit codes of a run.
-enum class RunStatus : int { kOk = 0, kWorldSimFailed = 1, kRobotDied = 2, kMonitorFailed = 3, kBadScenario = 4, kInterrupted = 130 };
+enum class RunStatus : int { kOk = 0, kWorldSimFailed = 1, kRobotDied = 2, kMonitorFailed = 3, kBadScenario = 4, kNetworkFailed = 5, kInterrupted = 130 };
 
 /// Starts world_sim, the robots and the monitor of one scenario, supervises them and writes
 /// the run folder (scenario copy, one log per process, summary.json).
@@ -38,6 +40,7 @@ class Launcher {
   bool checkScenario();
   std::vector<ProcessSpec> plan() const;
   RunStatus supervise();
+  RunStatus startAndSupervise();
   void writeSummary(RunStatus status, double wall_s);
   std::vector<std::string> commonArgs() const;
 
@@ -47,6 +50,8 @@ class Launcher {
   std::string scenario_copy_;
   ProcessSupervisor supervisor_;
   nlohmann::json deaths_ = nlohmann::json::array();
+  std::unique_ptr<NetnsSession> netns_;  ///< set in netns mode
+  double processes_start_ = 0.0;
 };
 
 }  // namespace murmur::launch

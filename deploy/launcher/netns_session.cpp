@@ -1,0 +1,151 @@
+#include "deploy/launcher/netns_session.h"
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <iostream>
+#include <sstream>
+
+#include "deploy/netns/command_runner.h"
+
+namespace murmur::launch {
+namespace {
+
+std::string yamlList(const std::vector<std::string>& items) {
+  std::string text = "[";
+  for (const std::string& item : items) text += (text.size() > 1 ? "," : "") + item;
+  return text + "]";
+}
+
+}  // namespace
+
+NetnsSession::NetnsSession(const netns::EmulationConfig& emulation, int robots, const std::string& prefix, const std::string& bin_dir)
+    : emulation_(emulation),
+      host_(netns::Topology(prefix, robots), emulation, bin_dir + "/murmur_link_delayer"),
+      cut_(static_cast<std::size_t>(robots), false),
+      window_done_(emulation.partitions.size(), false),
+      window_started_(emulation.partitions.size(), false) {}
+
+NetnsSession::~NetnsSession() {
+  if (control_fd_ >= 0) {
+    close(control_fd_);
+    unlink(control_path_.c_str());
+  }
+}
+
+void NetnsSession::openControl(const std::string& path) {
+  unlink(path.c_str());
+  if (mkfifo(path.c_str(), 0600) != 0) return;
+  // Read-write: the FIFO never reports end-of-file between writers.
+  control_fd_ = open(path.c_str(), O_RDWR | O_NONBLOCK | O_CLOEXEC);
+  control_path_ = path;
+}
+
+void NetnsSession::pollControl(double elapsed_s) {
+  if (control_fd_ < 0) return;
+  char buffer[512];
+  for (ssize_t n; (n = read(control_fd_, buffer, sizeof buffer)) > 0;) control_pending_.append(buffer, static_cast<std::size_t>(n));
+  if (control_pending_.size() > 4096) control_pending_.clear();  // not ours: someone wrote junk without newlines
+  for (std::size_t nl; (nl = control_pending_.find('\n')) != std::string::npos;) {
+    std::istringstream line(control_pending_.substr(0, nl));
+    control_pending_.erase(0, nl + 1);
+    std::string verb;
+    int robot = 0;
+    line >> verb >> robot;
+    if ((verb == "partition" || verb == "heal") && partition(robot, verb == "partition", elapsed_s)) continue;
+    std::cout << "[launch] control: ignored '" << line.str() << "' (expected: partition N | heal N, N a robot id)\n" << std::flush;
+  }
+}
+
+void NetnsSession::up() {
+  host_.up();
+  const netns::Topology& t = host_.topology();
+  std::cout << "[launch] network namespaces " << t.prefix() << "-*: " << t.robots() << " robots on TEAM 10.77.2.0/24, SIM 10.77.1.0/24; delay by "
+            << host_.delayMechanism() << "; cut a link with: murmur_netns partition --prefix " << t.prefix() << " --robot N\n"
+            << std::flush;
+}
+
+void NetnsSession::place(ProcessSpec& spec, int robot) const {
+  const netns::Topology& t = host_.topology();
+  const std::string ns = robot == 0 ? t.hostNamespace() : t.robotNamespace(robot);
+  const std::string sim_address = robot == 0 ? netns::Topology::hostSimAddress() : netns::Topology::robotSimAddress(robot);
+  const std::string team_address = robot == 0 ? netns::Topology::hostTeamAddress() : netns::Topology::robotTeamAddress(robot);
+  // A robot talks to world_sim on SIM; world_sim and the monitor to every robot.
+  const std::vector<std::string> sim_peers = robot == 0 ? t.simAddresses() : std::vector<std::string>{netns::Topology::hostSimAddress()};
+  std::vector<std::string> argv = netns::Topology::inNamespace(ns, spec.argv);
+  argv[0] = netns::findExecutable("ip");  // the supervisor execs without a PATH search
+  for (const std::string& o : {"dds.sim.interfaces=[" + sim_address + "]", "dds.sim.initial_peers=" + yamlList(sim_peers),
+                               "dds.team.interfaces=[" + team_address + "]", "dds.team.initial_peers=" + yamlList(t.teamAddresses())}) {
+    argv.push_back("--set");
+    argv.push_back(o);
+  }
+  spec.argv = std::move(argv);
+}
+
+bool NetnsSession::partition(int robot, bool cut, double elapsed_s) {
+  if (robot < 1 || robot > host_.topology().robots()) return false;
+  try {
+    host_.partition(robot, cut);
+  } catch (const netns::NetnsError& e) {
+    std::cout << "[launch] " << (cut ? "partition" : "heal") << " of robot " << robot << " failed: " << e.what() << "\n" << std::flush;
+    return false;
+  }
+  cut_[static_cast<std::size_t>(robot - 1)] = cut;
+  events_.push_back({{"elapsed_s", elapsed_s}, {"robot", robot}, {"event", cut ? "partition" : "heal"}});
+  std::cout << "[launch] robot " << robot << "'s TEAM link " << (cut ? "cut" : "healed") << " at " << elapsed_s << " s\n" << std::flush;
+  return true;
+}
+
+void NetnsSession::update(double elapsed_s) {
+  pollControl(elapsed_s);
+  for (std::size_t i = 0; i < emulation_.partitions.size(); ++i) {
+    const netns::PartitionWindow& w = emulation_.partitions[i];
+    if (!window_started_[i] && elapsed_s >= w.start_s) {
+      window_started_[i] = true;
+      partition(w.robot, true, elapsed_s);
+    }
+    if (window_started_[i] && !window_done_[i] && elapsed_s >= w.start_s + w.duration_s) {
+      window_done_[i] = true;
+      partition(w.robot, false, elapsed_s);
+    }
+  }
+  if (!samples_.empty() && elapsed_s - samples_.back().elapsed_s < 1.0) return;
+  Sample sample{elapsed_s, {}};
+  for (int id = 1; id <= host_.topology().robots(); ++id) sample.team.push_back(host_.teamCounters(id).value_or(netns::InterfaceCounters{}));
+  samples_.push_back(std::move(sample));
+}
+
+nlohmann::json NetnsSession::report(double elapsed_s) const {
+  nlohmann::json robots = nlohmann::json::array();
+  for (int id = 1; id <= host_.topology().robots(); ++id) {
+    const std::size_t i = static_cast<std::size_t>(id - 1);
+    const netns::InterfaceCounters now = host_.teamCounters(id).value_or(netns::InterfaceCounters{});
+    // The largest average over any 5 s window of the 1 s samples: what a cap must bound.
+    double peak_5s = 0.0;
+    for (std::size_t a = 0; a < samples_.size(); ++a)
+      for (std::size_t b = a + 1; b < samples_.size(); ++b)
+        if (samples_[b].elapsed_s - samples_[a].elapsed_s >= 5.0) {
+          peak_5s = std::max(peak_5s, static_cast<double>(samples_[b].team[i].tx_bytes - samples_[a].team[i].tx_bytes) /
+                                          (samples_[b].elapsed_s - samples_[a].elapsed_s));
+          break;
+        }
+    const netns::LinkConfig& link = emulation_.linkOf(id);
+    robots.push_back({{"robot", id},
+                      {"namespace", host_.topology().robotNamespace(id)},
+                      {"team_tx_bytes", now.tx_bytes},
+                      {"team_tx_packets", now.tx_packets},
+                      {"team_rx_bytes", now.rx_bytes},
+                      {"team_rx_packets", now.rx_packets},
+                      {"team_tx_bytes_per_s", elapsed_s > 0.0 ? static_cast<double>(now.tx_bytes) / elapsed_s : 0.0},
+                      {"team_tx_peak_5s_bytes_per_s", peak_5s},
+                      {"loss_drops", host_.lossDrops(id).value_or(0)},
+                      {"link", {{"loss_percent", link.loss_percent}, {"delay_ms", link.delay_ms}, {"jitter_ms", link.jitter_ms},
+                                {"rate_bytes_per_s", link.rate_bytes_per_s}}}});
+  }
+  return {{"mode", "netns"}, {"prefix", prefix()}, {"delay_mechanism", host_.delayMechanism()}, {"elapsed_s", elapsed_s},
+          {"robots", robots}, {"partitions", events_}};
+}
+
+}  // namespace murmur::launch

@@ -1,0 +1,29 @@
+# Three robots in network namespaces with a 20 kB/s radio each: the DDS flow controller
+# keeps every robot's TEAM writers at 20 kB/s and a tc token bucket caps the link at 24 kB/s
+# (the cap plus the headers and the discovery/heartbeat traffic the controller does not
+# pace). network.json in the run folder gives the measured bytes per robot. Needs root:
+#   build/bin/murmur_launch --scenario deploy/scenarios/netns_capped.yaml
+name: netns_capped
+description: Three robots in network namespaces, 20 kB/s per robot on TEAM
+duration_s: 30.0
+team:
+  robots: 3
+clock:
+  mode: lockstep
+  tick_period_s: 0.1
+  max_real_time_factor: 4.0
+  ack_timeout_s: 10.0
+dds:
+  sim_domain: 10
+  team_domain: 11
+  team:
+    bandwidth_bytes_per_s: 20000
+robot:
+  telemetry_period_s: 1.0
+monitor:
+  print_period_s: 1.0
+launch:
+  network:
+    mode: netns
+    link:
+      rate_bytes_per_s: 24000
