@@ -1,3 +1,3 @@
 murmur_add_library(murmur_robot_agent_app ALIAS murmur::robot_agent_app
-  SOURCES robot_agent_app.cpp incarnation_store.cpp mapping_node.cpp planning_node.cpp
+  SOURCES robot_agent_app.cpp incarnation_store.cpp checkpoint_file.cpp mapping_node.cpp planning_node.cpp
   PUBLIC_LINK murmur::robot_agent_dds murmur::mapping_pipeline murmur::mapping_gmm murmur::sharing murmur::planning murmur::planning_grid_adapter murmur::config murmur::logging murmur::util murmur::cli)

@@ -19,11 +19,63 @@ RobotAgentApp::RobotAgentApp(RobotAgentConfig config, std::uint16_t robot, std::
       run_dir_(std::move(run_dir)),
       log_(std::move(log)),
       bus_(config_.dds, robot, incarnation),
-      mapping_(config_.mapping, config_.network.merge, config_.network.outbox,
+      mapping_(config_.mapping, config_.network.merge, config_.network.outbox, config_.network.sync,
                static_cast<double>(config_.dds.team.bandwidth_bytes_per_s), robot, incarnation, config_.common.team.robots,
                util::steadySeconds),
+      checkpoint_file_(stateDirOf(config_.robot, run_dir_), robot),
       planning_(config_.planning, config_.mapping.grid, robot, incarnation, 0x9e3779b97f4a7c15ULL ^ robot) {
   util::DumpRequest::install();
+  recover();
+}
+
+void RobotAgentApp::recover() {
+  const CheckpointFile::Loaded loaded = checkpoint_file_.load();
+  if (loaded.status == CheckpointFile::Loaded::Status::kNone) return;
+  if (loaded.status == CheckpointFile::Loaded::Status::kUnusable) {
+    log_->error("ignoring checkpoint: {}; starting with an empty map", loaded.message);
+    return;
+  }
+  if (!mapping_.restore(loaded.checkpoint)) {
+    log_->error("ignoring checkpoint {}: written by incarnation {}, this is incarnation {}", checkpoint_file_.path(),
+                loaded.checkpoint.incarnation, incarnation_);
+    return;
+  }
+  log_->info("recovered {} components ({} own) and {} contributions from {} (incarnation {})",
+             loaded.checkpoint.components.size(), mapping_.ownComponents(), loaded.checkpoint.contributions.size(),
+             checkpoint_file_.path(), loaded.checkpoint.incarnation);
+}
+
+void RobotAgentApp::saveCheckpoint() {
+  if (!config_.network.share_map) return;
+  if (const std::optional<std::string> error = checkpoint_file_.save(mapping_.checkpoint())) {
+    log_->error("checkpoint not written: {}", *error);
+    return;
+  }
+  ++checkpoints_;
+}
+
+bool RobotAgentApp::teamAgrees(double window_s) const {
+  const auto [count, digest] = mapping_.digest();
+  const double now = util::steadySeconds();
+  for (const auto& [robot, peer] : peer_digests_)
+    if (now - peer.heard_s <= window_s && (peer.count != count || peer.digest != digest)) return false;
+  return true;
+}
+
+void RobotAgentApp::drain(const TickEvent& last) {
+  const double start = util::steadySeconds();
+  double last_telemetry = -1e9;
+  while (!util::Shutdown::requested() && util::steadySeconds() - start < config_.robot.drain_timeout_s) {
+    exchangeMaps();
+    const double now = util::steadySeconds();
+    if (now - last_telemetry >= 0.25) {  // teammates compare digests from these
+      publishTelemetry(last, msg::STATE_STOPPING);
+      last_telemetry = now;
+    }
+    // Give teammates half a second of reports before trusting an agreement.
+    if (mapping_.outbox().empty() && now - start >= 0.5 && teamAgrees(0.6)) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
 }
 
 AgentOutcome RobotAgentApp::run() {
@@ -56,13 +108,11 @@ AgentOutcome RobotAgentApp::run() {
     else bus_.sendFrameMissing(tick->tick);
     if (util::DumpRequest::take()) dumpMap("request");
     if (tick->final_tick) {
-      // Last chance to send what waits (bounded by the link's budget).
-      for (int i = 0; i < 50 && mapping_.outbox().pendingComponents() + mapping_.outbox().pendingSupports() > 0; ++i) {
-        exchangeMaps();
-        std::this_thread::sleep_for(std::chrono::milliseconds(20));
-      }
+      // Quiescence: deliver what waits and let teammates catch up (bounded by the timeout).
+      if (config_.network.share_map) drain(*tick);
       publishTelemetry(*tick, msg::STATE_STOPPING);
       bus_.flush(2000);
+      saveCheckpoint();
       dumpMap("final");
       log_->info("final tick {} processed ({} ticks, {} frames, {} frames missing)", tick->tick, ticks_processed_, frames_,
                  frames_missing_);
@@ -71,6 +121,7 @@ AgentOutcome RobotAgentApp::run() {
   }
   bus_.sendBye(last_tick_);
   bus_.flush(1000);
+  saveCheckpoint();
   dumpMap("final");
   log_->info("stopping on request after tick {}", last_tick_);
   return AgentOutcome::kInterrupted;
@@ -93,6 +144,10 @@ bool RobotAgentApp::processTick(const TickEvent& tick) {
   }
   exchangeMaps();
   const double sim_s = static_cast<double>(tick.stamp_ns) * 1e-9;
+  if (config_.robot.checkpoint_period_s > 0.0 && sim_s - last_checkpoint_s_ >= config_.robot.checkpoint_period_s) {
+    saveCheckpoint();
+    last_checkpoint_s_ = sim_s;
+  }
   if (sim_s - last_telemetry_s_ >= config_.robot.telemetry_period_s)
     publishTelemetry(tick, state_ == msg::STATE_STARTING ? msg::STATE_EXPLORING : state_);
   return frame_ok;
@@ -142,8 +197,14 @@ void RobotAgentApp::plan(std::uint32_t tick, double now_s) {
 void RobotAgentApp::exchangeMaps() {
   if (!config_.network.share_map) return;
   for (const planning::ViewLibraryDelta& views : bus_.drainViewDeltas(view_rejects_)) planning_.mergeViews(views);
+  const double now = util::steadySeconds();
+  for (const sharing::PeerReport& report : bus_.drainPeerReports()) {
+    if (report.robot == 0 || report.robot > config_.common.team.robots) continue;
+    peer_digests_[report.robot] = {report.store_count, report.store_digest, now};
+    mapping_.onPeerReport(report, now);
+  }
   for (const DecodedDelta& decoded : bus_.drainMapDeltas()) {
-    const sharing::MergeResult merged = mapping_.onRemote(decoded.delta, decoded.undecodable);
+    const sharing::MergeResult merged = mapping_.onRemote(decoded.delta, decoded.undecodable, now);
     const std::string problem = !decoded.first_problem.empty() ? decoded.first_problem : merged.first_reason;
     // Rejects are counted in telemetry; the log says so at most once a minute.
     if (!problem.empty() && util::steadySeconds() - last_reject_log_s_ > 60.0) {
@@ -151,6 +212,7 @@ void RobotAgentApp::exchangeMaps() {
       last_reject_log_s_ = util::steadySeconds();
     }
   }
+  mapping_.syncTeam(now);
   while (std::optional<sharing::TeamDelta> delta = mapping_.nextOutgoing(util::steadySeconds())) {
     if (!bus_.publishMapDelta(*delta)) log_->error("could not publish map delta {} ({} components)", delta->seq, delta->added.size());
   }
@@ -209,6 +271,29 @@ void RobotAgentApp::publishTelemetry(const TickEvent& tick, msg::RobotState stat
   t.novel_points_bytes(m.novel_points_bytes);
   t.raw_depth_bytes(m.raw_depth_bytes);
   t.rejected_messages(static_cast<std::uint32_t>(m.rejected + view_rejects_));
+  for (const auto& [sender, counts] : mapping_.rejectsBySender()) {
+    for (std::size_t reason = 0; reason < counts.size(); ++reason) {
+      if (counts[reason] == 0 || t.rejects().size() == 256) continue;
+      msg::RejectCount r;
+      r.sender(sender);
+      r.reason(static_cast<std::uint8_t>(reason));
+      r.count(counts[reason]);
+      t.rejects().push_back(r);
+    }
+  }
+  if (m.undecodable > 0 && t.rejects().size() < 256) {
+    msg::RejectCount r;  // the codec does not know a sender's intent: reason 6, sender 0
+    r.reason(static_cast<std::uint8_t>(sharing::RejectReason::kCount));
+    r.count(static_cast<std::uint32_t>(m.undecodable));
+    t.rejects().push_back(r);
+  }
+  RobotBus::setTeamView(t, mapping_.ownerViews());
+  t.recovered_components(static_cast<std::uint32_t>(m.recovered_components));
+  t.returned_components(static_cast<std::uint32_t>(m.returned_components));
+  t.resends(static_cast<std::uint32_t>(m.resends));
+  t.returns(static_cast<std::uint32_t>(m.returns));
+  t.checkpoints(checkpoints_);
+  t.pending_bytes(static_cast<std::uint32_t>(mapping_.outbox().pendingBytes()));
   bus_.publishTelemetry(t);
 }
 

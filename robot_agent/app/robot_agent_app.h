@@ -1,10 +1,12 @@
 #pragma once
 
 #include <cstdint>
+#include <map>
 #include <memory>
 
 #include <spdlog/logger.h>
 
+#include "robot_agent/app/checkpoint_file.h"
 #include "robot_agent/app/mapping_node.h"
 #include "robot_agent/app/planning_node.h"
 #include "robot_agent/app/robot_agent_config.h"
@@ -34,6 +36,14 @@ class RobotAgentApp {
   void plan(std::uint32_t tick, double now_s);
   void dumpMap(const std::string& tag);
   void publishTelemetry(const TickEvent& tick, msg::RobotState state);
+  /// Restores the last checkpoint of this robot id, if one is usable.
+  void recover();
+  void saveCheckpoint();
+  /// After the final tick: keeps exchanging until nothing waits and every teammate heard
+  /// recently reports this robot's store digest, or the drain timeout.
+  void drain(const TickEvent& last);
+  /// Every teammate heard within the last `window_s` wall seconds reports our digest.
+  bool teamAgrees(double window_s) const;
 
   RobotAgentConfig config_;
   std::uint16_t robot_;
@@ -42,6 +52,15 @@ class RobotAgentApp {
   std::shared_ptr<spdlog::logger> log_;
   RobotBus bus_;
   MappingNode mapping_;
+  CheckpointFile checkpoint_file_;
+  std::uint32_t checkpoints_ = 0;
+  double last_checkpoint_s_ = 0.0;
+  struct PeerDigest {
+    std::uint64_t count = 0;
+    std::uint64_t digest = 0;
+    double heard_s = -1e9;
+  };
+  std::map<std::uint16_t, PeerDigest> peer_digests_;
   PlanningNode planning_;
   msg::RobotState state_ = msg::STATE_STARTING;
   double last_planning_ms_ = 0.0;

@@ -15,6 +15,9 @@ std::optional<msg::MapDelta> MapDeltaCodec::encode(const sharing::TeamDelta& del
   m.incarnation(delta.incarnation);
   m.seq(delta.seq);
   m.stamp_ns(delta.stamp_ns);
+  m.owner_robot(delta.owner);
+  m.owner_incarnation(delta.owner_incarnation);
+  m.contributor(delta.contributor);
   std::vector<Eigen::Vector3f> origins;
   for (const mapping::GaussianComponent& c : delta.added) {
     if (origins.empty() || origins.back() != c.origin_W) {
@@ -62,6 +65,9 @@ DecodedDelta MapDeltaCodec::decode(const msg::MapDelta& m) {
   out.delta.incarnation = m.incarnation();
   out.delta.seq = m.seq();
   out.delta.stamp_ns = m.stamp_ns();
+  out.delta.owner = m.owner_robot();
+  out.delta.owner_incarnation = m.owner_incarnation();
+  out.delta.contributor = m.contributor();
   std::vector<Eigen::Vector3f> origins;
   for (const msg::Vec3f& o : m.origins()) origins.emplace_back(o.x(), o.y(), o.z());
   for (const msg::GmmComponent& w : m.added()) {
@@ -76,7 +82,7 @@ DecodedDelta MapDeltaCodec::decode(const msg::MapDelta& m) {
     wire.mean_mm = w.mean_mm();
     wire.chol_f16 = w.chol_f16();
     wire.in_range = (w.flags() & 1U) != 0;
-    const auto id = mapping::ComponentId::make(m.robot(), m.incarnation(), w.counter());
+    const auto id = mapping::ComponentId::make(out.delta.ownerRobot(), out.delta.ownerIncarnation(), w.counter());
     std::optional<mapping::GaussianComponent> c = cq::fromWire(wire, origins[w.origin()], id);
     if (!c) {
       if (out.first_problem.empty()) out.first_problem = "component " + std::to_string(w.counter()) + " is not finite or singular";

@@ -19,6 +19,7 @@ RobotBus::RobotBus(const dds::DdsConfig& config, std::uint16_t robot, std::uint1
       ack_writer_(sim_, dds::Topic::kAck),
       frame_reader_(sim_, dds::Topic::kDepthFrame, 4, robot),
       telemetry_writer_(team_, dds::Topic::kTelemetry),
+      telemetry_reader_(team_, dds::Topic::kTelemetry, 256),
       map_writer_(team_, dds::Topic::kMapDelta),
       map_reader_(team_, dds::Topic::kMapDelta, 4096),
       cmd_writer_(sim_, dds::Topic::kTrajectoryCmd, robot),
@@ -72,6 +73,46 @@ std::vector<DecodedDelta> RobotBus::drainMapDeltas() {
     out.push_back(MapDeltaCodec::decode(received.message));
   }
   return out;
+}
+
+std::vector<sharing::PeerReport> RobotBus::drainPeerReports() {
+  std::vector<sharing::PeerReport> out;
+  for (auto& received : telemetry_reader_.queue().drain()) {
+    const msg::Telemetry& t = received.message;
+    if (t.robot() == robot_) continue;
+    sharing::PeerReport report;
+    report.robot = t.robot();
+    report.incarnation = t.incarnation();
+    report.store_count = t.components();
+    report.store_digest = t.map_digest();
+    for (const msg::OwnerView& v : t.team_view()) {
+      sharing::OwnerView view;
+      view.robot = v.robot();
+      view.incarnation = v.incarnation();
+      view.last_seq = v.last_seq();
+      view.components = sharing::StoreDigest::fromParts(v.components(), v.components_hash());
+      view.contributions = sharing::StoreDigest::fromParts(v.contributions(), v.contributions_hash());
+      report.views.push_back(view);
+    }
+    out.push_back(std::move(report));
+  }
+  return out;
+}
+
+void RobotBus::setTeamView(msg::Telemetry& telemetry, const std::vector<sharing::OwnerView>& views) {
+  telemetry.team_view().clear();
+  for (const sharing::OwnerView& v : views) {
+    if (telemetry.team_view().size() == 64) break;  // IDL bound
+    msg::OwnerView w;
+    w.robot(v.robot);
+    w.incarnation(v.incarnation);
+    w.last_seq(v.last_seq);
+    w.components(static_cast<std::uint32_t>(v.components.count()));
+    w.components_hash(v.components.value());
+    w.contributions(static_cast<std::uint32_t>(v.contributions.count()));
+    w.contributions_hash(v.contributions.value());
+    telemetry.team_view().push_back(w);
+  }
 }
 
 std::optional<TickEvent> RobotBus::nextTick(int timeout_ms) {

@@ -19,6 +19,7 @@
 #include "robot_agent/dds/view_delta_codec.h"
 #include "robot_agent/dds/map_delta_codec.h"
 #include "idl/telemetryPubSubTypes.h"
+#include "robot_agent/sharing/team_sync.h"
 
 namespace murmur::robot_agent {
 
@@ -66,6 +67,11 @@ class RobotBus {
   std::vector<planning::ViewLibraryDelta> drainViewDeltas(std::uint32_t& rejected);
   dds::WriterStats viewDeltaStats() const { return view_writer_.stats(); }
 
+  /// Teammates' telemetry since the last call, as catch-up reports (own samples skipped).
+  std::vector<sharing::PeerReport> drainPeerReports();
+  /// Fills telemetry's team view from plain views.
+  static void setTeamView(msg::Telemetry& telemetry, const std::vector<sharing::OwnerView>& views);
+
   /// Traffic of the map delta writer so far.
   dds::WriterStats mapDeltaStats() const { return map_writer_.stats(); }
 
@@ -87,6 +93,7 @@ class RobotBus {
   dds::TypedReader<msg::DepthFramePubSubType> frame_reader_;
   std::optional<SensorFrame> early_frame_;  ///< a frame of a later tick that arrived first
   dds::TypedWriter<msg::TelemetryPubSubType> telemetry_writer_;
+  dds::TypedReader<msg::TelemetryPubSubType> telemetry_reader_;
   dds::TypedWriter<msg::MapDeltaPubSubType> map_writer_;
   dds::TypedReader<msg::MapDeltaPubSubType> map_reader_;
   dds::TypedWriter<msg::TrajectoryCmdPubSubType> cmd_writer_;

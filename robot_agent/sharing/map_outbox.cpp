@@ -1,8 +1,16 @@
 #include "robot_agent/sharing/map_outbox.h"
 
 #include <algorithm>
+#include <map>
 
 namespace murmur::sharing {
+
+namespace {
+constexpr std::size_t kMaxComponents = 8192;  // IDL bounds: 8192 components, 255 origins,
+constexpr int kMaxOrigins = 255;              // 64 support batches of at most 16384 updates
+constexpr std::size_t kMaxOwners = 64;
+constexpr std::size_t kMaxSupports = 65536;
+}  // namespace
 
 MapOutbox::MapOutbox(Config config, double link_bytes_per_s)
     : config_(config), rate_bytes_per_s_(link_bytes_per_s * config.budget_fraction), tokens_(config.max_delta_bytes) {}
@@ -25,36 +33,125 @@ void MapOutbox::setOwnSupport(mapping::ComponentId id, float own_total) {
   else it->second = own_total;
 }
 
+void MapOutbox::addBulk(std::uint32_t tag, const std::vector<mapping::GaussianComponent>& components,
+                        const std::vector<SupportChange>& contributions, std::uint16_t contributor) {
+  // One resend per tag: a newer request replaces what still waits (it is a superset).
+  for (auto it = bulk_.begin(); it != bulk_.end();) {
+    if (it->tag == tag) {
+      bulk_bytes_ -= static_cast<std::size_t>(it->bytes);
+      it = bulk_.erase(it);
+    } else {
+      ++it;
+    }
+  }
+  const int limit = std::min(config_.bulk_chunk_bytes, config_.max_delta_bytes);
+  auto push = [&](Chunk chunk) {
+    bulk_bytes_ += static_cast<std::size_t>(chunk.bytes);
+    bulk_.push_back(std::move(chunk));
+  };
+  // Components grouped by owner (robot, incarnation): a delta's ids share one owner.
+  std::map<std::uint32_t, std::vector<const mapping::GaussianComponent*>> by_owner;
+  for (const mapping::GaussianComponent& c : components) by_owner[static_cast<std::uint32_t>(c.id.value >> 32)].push_back(&c);
+  for (const auto& [owner, list] : by_owner) {
+    Chunk chunk{tag, config_.overhead_bytes_per_delta, {}};
+    auto start = [&] {
+      chunk = Chunk{tag, config_.overhead_bytes_per_delta, {}};
+      chunk.delta.owner = static_cast<std::uint16_t>(owner >> 16);
+      chunk.delta.owner_incarnation = static_cast<std::uint16_t>(owner & 0xffffU);
+    };
+    start();
+    int origins = 0;
+    for (const mapping::GaussianComponent* c : list) {
+      bool new_origin = chunk.delta.added.empty() || chunk.delta.added.back().origin_W != c->origin_W;
+      int cost = kComponentBytes + (new_origin ? kOriginBytes : 0);
+      if (!chunk.delta.added.empty() && (chunk.bytes + cost > limit || (new_origin && origins == kMaxOrigins) ||
+                                         chunk.delta.added.size() == kMaxComponents)) {
+        push(std::move(chunk));
+        start();
+        origins = 0;
+        new_origin = true;
+        cost = kComponentBytes + kOriginBytes;
+      }
+      origins += new_origin ? 1 : 0;
+      chunk.bytes += cost;
+      chunk.delta.added.push_back(*c);
+    }
+    if (!chunk.delta.added.empty()) push(std::move(chunk));
+  }
+  // Contributions, in chunks of at most 64 owners.
+  Chunk chunk{tag, config_.overhead_bytes_per_delta, {}};
+  chunk.delta.contributor = contributor;
+  std::vector<std::uint32_t> owners;
+  for (const SupportChange& s : contributions) {
+    const auto owner = static_cast<std::uint32_t>(s.id.value >> 32);
+    const bool new_owner = std::find(owners.begin(), owners.end(), owner) == owners.end();
+    if (!chunk.delta.supports.empty() &&
+        (chunk.bytes + kSupportBytes + kBatchHeaderBytes > limit || (new_owner && owners.size() == kMaxOwners))) {
+      push(std::move(chunk));
+      chunk = Chunk{tag, config_.overhead_bytes_per_delta, {}};
+      chunk.delta.contributor = contributor;
+      owners.clear();
+    }
+    if (std::find(owners.begin(), owners.end(), owner) == owners.end()) {
+      owners.push_back(owner);
+      chunk.bytes += kBatchHeaderBytes;
+    }
+    chunk.bytes += kSupportBytes;
+    chunk.delta.supports.push_back(s);
+  }
+  if (!chunk.delta.supports.empty()) push(std::move(chunk));
+}
+
 std::size_t MapOutbox::pendingBytes() const {
-  return components_.size() * kComponentBytes + support_order_.size() * kSupportBytes;
+  return components_.size() * kComponentBytes + support_order_.size() * kSupportBytes + bulk_bytes_;
 }
 
 std::optional<TeamDelta> MapOutbox::next(double now_s) {
-  if (components_.empty() && support_order_.empty()) return std::nullopt;
+  const bool fresh_waits = !components_.empty() || !support_order_.empty();
+  if (!fresh_waits && bulk_.empty()) return std::nullopt;
   const bool unlimited = rate_bytes_per_s_ <= 0.0;
   if (!unlimited) {
     if (last_s_ >= 0.0) tokens_ = std::min<double>(config_.max_delta_bytes, tokens_ + (now_s - last_s_) * rate_bytes_per_s_);
     last_s_ = now_s;
   }
   const double budget = unlimited ? 1e18 : tokens_;
+  if (!bulk_.empty() && (bulk_turn_ || !fresh_waits)) {
+    // The bulk lane's turn: wait for its chunk to fit (fresh data waits at most one chunk).
+    if (!unlimited && budget < bulk_.front().bytes) return std::nullopt;
+    Chunk chunk = std::move(bulk_.front());
+    bulk_.pop_front();
+    bulk_bytes_ -= static_cast<std::size_t>(chunk.bytes);
+    if (!unlimited) tokens_ -= chunk.bytes;
+    bulk_turn_ = false;
+    return std::move(chunk.delta);
+  }
+  double bytes = 0.0;
+  std::optional<TeamDelta> delta = nextFresh(budget, unlimited, bytes);
+  if (delta) {
+    if (!unlimited) tokens_ -= bytes;
+    bulk_turn_ = true;
+  }
+  return delta;
+}
+
+std::optional<TeamDelta> MapOutbox::nextFresh(double budget, bool unlimited, double& bytes) {
   // Release only deltas worth their headers: wait until a minimum batch fits, unless the
   // link is unlimited.
   const double minimum = config_.overhead_bytes_per_delta + kComponentBytes + kOriginBytes;
   if (!unlimited && budget < minimum) return std::nullopt;
 
   TeamDelta delta;
-  double bytes = config_.overhead_bytes_per_delta;
-  const double limit = std::min<double>(budget, unlimited ? 1e18 : config_.max_delta_bytes);
-  const std::size_t max_components = 8192;  // IDL bounds: 8192 components, 255 origins
+  bytes = config_.overhead_bytes_per_delta;
+  const double limit = unlimited ? config_.max_delta_bytes * 64.0 : std::min<double>(budget, config_.max_delta_bytes);
   int origins = 0;
-  while (!components_.empty() && delta.added.size() < max_components) {
+  while (!components_.empty() && delta.added.size() < kMaxComponents) {
     const mapping::GaussianComponent& c = components_.front();
     // Components of one frame share its sensor origin: the delta lists each origin once.
     const bool new_origin = delta.added.empty() || delta.added.back().origin_W != c.origin_W;
-    if (new_origin && origins == 255) break;
-    origins += new_origin ? 1 : 0;
+    if (new_origin && origins == kMaxOrigins) break;
     const double cost = kComponentBytes + (new_origin ? kOriginBytes : 0.0);
-    if (unlimited ? bytes + cost > config_.max_delta_bytes * 64.0 : bytes + cost > limit) break;
+    if (bytes + cost > limit) break;
+    origins += new_origin ? 1 : 0;
     bytes += cost;
     delta.added.push_back(c);
     component_index_.erase(c.id);
@@ -62,12 +159,12 @@ std::optional<TeamDelta> MapOutbox::next(double now_s) {
     ++popped_components_;
   }
   std::vector<std::uint32_t> owners;  // (robot, incarnation) groups: at most 64 per delta (IDL bound)
-  while (!support_order_.empty() && delta.supports.size() < 65536) {
-    if (unlimited ? bytes + kSupportBytes > config_.max_delta_bytes * 64.0 : bytes + kSupportBytes > limit) break;
+  while (!support_order_.empty() && delta.supports.size() < kMaxSupports) {
+    if (bytes + kSupportBytes > limit) break;
     const mapping::ComponentId id = support_order_.front();
-    const std::uint32_t owner = static_cast<std::uint32_t>(id.value >> 32);
+    const auto owner = static_cast<std::uint32_t>(id.value >> 32);
     if (std::find(owners.begin(), owners.end(), owner) == owners.end()) {
-      if (owners.size() == 64) break;
+      if (owners.size() == kMaxOwners) break;
       owners.push_back(owner);
     }
     support_order_.pop_front();
@@ -76,7 +173,6 @@ std::optional<TeamDelta> MapOutbox::next(double now_s) {
     bytes += kSupportBytes;
   }
   if (delta.added.empty() && delta.supports.empty()) return std::nullopt;
-  if (!unlimited) tokens_ -= bytes;
   return delta;
 }
 

@@ -15,24 +15,31 @@ namespace murmur::sharing {
 /// coalesced per component (only the newest absolute value matters), so what waits is bounded
 /// by the map's size, not by time. A token bucket releases deltas no faster than the radio
 /// carries them, so DDS never holds more than it can send (its KEEP_LAST history would
-/// otherwise drop unsent samples). Pure: time is passed in.
+/// otherwise drop unsent samples). A second lane carries bulk resends (catch-up of a late or
+/// restarted teammate, returns to a restarted owner) in ready-made chunks; when both lanes
+/// wait they take turns, so a catch-up neither starves fresh data nor is starved by it.
+/// Pure: time is passed in.
 class MapOutbox {
  public:
   struct Config {
     double budget_fraction = 0.8;        ///< share of the link's bytes/s for map deltas (views, telemetry use the rest)
     int max_delta_bytes = 16000;         ///< largest delta released at once (also the bucket's burst)
     int overhead_bytes_per_delta = 120;  ///< RTPS/UDP headers and the delta header, estimated
+    int bulk_chunk_bytes = 4000;         ///< largest bulk (catch-up) delta
 
     template <class V>
     void visitFields(V& v) {
       v("budget_fraction", budget_fraction);
       v("max_delta_bytes", max_delta_bytes);
       v("overhead_bytes_per_delta", overhead_bytes_per_delta);
+      v("bulk_chunk_bytes", bulk_chunk_bytes);
     }
     void validate(config::Issues& issues) const {
       issues.check(budget_fraction > 0.0 && budget_fraction <= 1.0, "budget_fraction", "must be in (0, 1]");
       issues.check(max_delta_bytes >= 256, "max_delta_bytes", "must be >= 256");
       issues.check(overhead_bytes_per_delta >= 0, "overhead_bytes_per_delta", "must be >= 0");
+      issues.check(bulk_chunk_bytes >= 256 && bulk_chunk_bytes <= max_delta_bytes, "bulk_chunk_bytes",
+                   "must be in [256, max_delta_bytes]");
     }
   };
 
@@ -49,11 +56,21 @@ class MapOutbox {
   void addComponents(const std::vector<mapping::GaussianComponent>& components);
   /// Queues the robot's absolute contribution to a component's support (replaces an older one).
   void setOwnSupport(mapping::ComponentId id, float own_total);
+  /// Queues a bulk resend under `tag` (callers use it to keep one resend per purpose):
+  /// `components` (any owners; their `support` must be `contributor`'s contribution) go out
+  /// grouped by owner incarnation, then `contributions` of `contributor` (0 = the sender).
+  /// Replaces what still waits under the same tag, so the lane stays bounded by the map.
+  void addBulk(std::uint32_t tag, const std::vector<mapping::GaussianComponent>& components,
+               const std::vector<SupportChange>& contributions, std::uint16_t contributor);
   /// The next delta to publish at `now_s`, or nothing if nothing waits or the budget is spent.
   std::optional<TeamDelta> next(double now_s);
 
   std::size_t pendingComponents() const { return components_.size(); }
   std::size_t pendingSupports() const { return support_order_.size(); }
+  /// Bulk chunks waiting (all tags).
+  std::size_t pendingBulk() const { return bulk_.size(); }
+  /// True when nothing at all waits.
+  bool empty() const { return components_.empty() && support_order_.empty() && bulk_.empty(); }
   /// Estimated wire bytes of everything pending.
   std::size_t pendingBytes() const;
 
@@ -67,6 +84,15 @@ class MapOutbox {
   std::size_t popped_components_ = 0;
   std::unordered_map<mapping::ComponentId, float> supports_;
   std::deque<mapping::ComponentId> support_order_;
+  struct Chunk {
+    std::uint32_t tag;
+    int bytes;
+    TeamDelta delta;
+  };
+  std::optional<TeamDelta> nextFresh(double budget, bool unlimited, double& bytes);
+  std::deque<Chunk> bulk_;
+  std::size_t bulk_bytes_ = 0;
+  bool bulk_turn_ = false;  ///< when both lanes wait, whose turn it is
 };
 
 }  // namespace murmur::sharing

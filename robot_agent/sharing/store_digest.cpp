@@ -22,11 +22,7 @@ std::uint64_t bits(float f) {
   return u;
 }
 
-}  // namespace
-
-std::uint64_t StoreDigest::hashOf(const mapping::GaussianComponent& c) {
-  std::uint64_t h = mix(0, c.id.value);
-  h = mix(h, bits(c.support));
+std::uint64_t shape(std::uint64_t h, const mapping::GaussianComponent& c) {
   for (int i = 0; i < 3; ++i) h = mix(h, bits(c.mean_W[i]));
   for (int i = 0; i < 3; ++i) h = mix(h, bits(c.origin_W[i]));
   for (int r = 0; r < 3; ++r)
@@ -34,14 +30,18 @@ std::uint64_t StoreDigest::hashOf(const mapping::GaussianComponent& c) {
   return mix(h, c.in_range ? 1 : 0);
 }
 
-void StoreDigest::add(const mapping::GaussianComponent& c) {
-  sum_ += hashOf(c);
-  ++count_;
+}  // namespace
+
+std::uint64_t StoreDigest::hashOf(const mapping::GaussianComponent& c) {
+  return shape(mix(mix(0, c.id.value), bits(c.support)), c);
 }
 
-void StoreDigest::remove(const mapping::GaussianComponent& c) {
-  sum_ -= hashOf(c);
-  --count_;
+std::uint64_t StoreDigest::shapeHashOf(const mapping::GaussianComponent& c) {
+  return shape(mix(0x5eed, c.id.value), c);
+}
+
+std::uint64_t StoreDigest::contributionHash(mapping::ComponentId id, std::uint16_t robot, float value) {
+  return mix(mix(mix(0xc0de, id.value), robot), bits(value));
 }
 
 }  // namespace murmur::sharing

@@ -1,5 +1,6 @@
 #include "robot_agent/sharing/team_map_merger.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <Eigen/Cholesky>
@@ -19,8 +20,17 @@ const char* rejectName(RejectReason reason) {
   return "unknown";
 }
 
-TeamMapMerger::TeamMapMerger(Config config, std::uint16_t self, int team_size)
-    : config_(config), self_(self), team_size_(team_size) {}
+TeamMapMerger::TeamMapMerger(Config config, std::uint16_t self, int team_size, std::uint16_t self_incarnation)
+    : config_(config), self_(self), team_size_(team_size), self_incarnation_(self_incarnation) {}
+
+std::vector<SupportChange> TeamMapMerger::contributionsOf(std::uint16_t robot) const {
+  std::vector<SupportChange> out;
+  ledger_.forEach([&](mapping::ComponentId id, std::uint16_t r, float value) {
+    if (r == robot) out.push_back({id, value});
+  });
+  std::sort(out.begin(), out.end(), [](const SupportChange& a, const SupportChange& b) { return a.id < b.id; });
+  return out;
+}
 
 std::vector<SupportChange> TeamMapMerger::recordOwnComponents(const std::vector<mapping::GaussianComponent>& components) {
   std::vector<SupportChange> totals;
@@ -101,13 +111,24 @@ MergeResult TeamMapMerger::merge(const TeamDelta& delta, const std::function<boo
     result.rejected_whole = true;
     return result;
   }
+  // Someone else's data is accepted only as a return of this robot's own older incarnations.
+  const std::uint16_t owner = delta.ownerRobot();
+  const std::uint16_t contributor = delta.contributorRobot();
+  const bool owner_ok = owner == delta.sender ||
+                        (owner == self_ && delta.ownerIncarnation() >= 1 && delta.ownerIncarnation() < self_incarnation_);
+  const bool contributor_ok = contributor == delta.sender || (contributor == self_ && self_incarnation_ > 1);
   std::unordered_map<mapping::ComponentId, bool> arriving;  // new in this delta
   for (const mapping::GaussianComponent& c : delta.added) {
-    if (auto bad = check(c, delta.sender, delta.incarnation)) {
+    if (!owner_ok) {
+      reject(RejectReason::kForeignId, "component " + std::to_string(c.id.value) + " of robot " + std::to_string(owner) +
+                                           " sent by robot " + std::to_string(delta.sender));
+      continue;
+    }
+    if (auto bad = check(c, owner, delta.ownerIncarnation())) {
       reject(*bad, "component " + std::to_string(c.id.value));
       continue;
     }
-    ledger_.setContribution(c.id, delta.sender, c.support);
+    ledger_.setContribution(c.id, owner, c.support);
     if (known(c.id) || arriving.count(c.id)) {
       ++result.duplicates;
       result.support_totals.push_back({c.id, ledger_.total(c.id)});
@@ -126,6 +147,11 @@ MergeResult TeamMapMerger::merge(const TeamDelta& delta, const std::function<boo
     result.new_components.push_back(accepted);
   }
   for (const SupportChange& s : delta.supports) {
+    if (!contributor_ok) {
+      reject(RejectReason::kForeignId, "support of robot " + std::to_string(contributor) + " sent by robot " +
+                                           std::to_string(delta.sender));
+      continue;
+    }
     if (!std::isfinite(s.support) || s.support < 0.0F || s.support > config_.max_support) {
       reject(RejectReason::kBadSupport, "support " + std::to_string(s.support) + " for " + std::to_string(s.id.value));
       continue;
@@ -135,11 +161,11 @@ MergeResult TeamMapMerger::merge(const TeamDelta& delta, const std::function<boo
       continue;
     }
     if (!known(s.id) && !arriving.count(s.id)) {
-      hold(s.id, delta.sender, s.support);
+      hold(s.id, contributor, s.support);
       ++result.held;
       continue;
     }
-    if (ledger_.setContribution(s.id, delta.sender, s.support)) result.support_totals.push_back({s.id, ledger_.total(s.id)});
+    if (ledger_.setContribution(s.id, contributor, s.support)) result.support_totals.push_back({s.id, ledger_.total(s.id)});
   }
   // New components carry their final totals (a support in the same delta may have raised them).
   for (mapping::GaussianComponent& c : result.new_components) c.support = ledger_.total(c.id);

@@ -68,8 +68,9 @@ class TeamMapMerger {
     }
   };
 
-  /// `self` is this robot; teammates are 1..team_size.
-  TeamMapMerger(Config config, std::uint16_t self, int team_size);
+  /// `self` is this robot in its incarnation `self_incarnation` (0 = unknown: returns of
+  /// older incarnations' data are then refused); teammates are 1..team_size.
+  TeamMapMerger(Config config, std::uint16_t self, int team_size, std::uint16_t self_incarnation = 0);
 
   /// Records the local robot's new components (their support is its own contribution).
   /// Returns the totals to keep in the store (equal to the supports unless teammates
@@ -80,7 +81,16 @@ class TeamMapMerger {
   /// The local robot's absolute contribution to `id` (what it sends in a SupportUpdate).
   float ownContribution(mapping::ComponentId id) const { return ledger_.contribution(id, self_); }
 
-  /// Merges a teammate's delta. `known(id)` tells whether the store already has `id`.
+  /// Restores a contribution read from a checkpoint (merged by max, like any other).
+  void restoreContribution(mapping::ComponentId id, std::uint16_t robot, float value) {
+    ledger_.setContribution(id, robot, value);
+  }
+  /// Every contribution `robot` made, ascending id (for a catch-up or a return).
+  std::vector<SupportChange> contributionsOf(std::uint16_t robot) const;
+
+  /// Merges a teammate's delta. `known(id)` tells whether the store already has `id`. Data
+  /// owned by or contributed by someone other than the sender is accepted only when it is
+  /// this robot's own from an older incarnation, returned after a restart.
   MergeResult merge(const TeamDelta& delta, const std::function<bool(mapping::ComponentId)>& known);
 
   /// Checks one component a teammate sent (reason if bad).
@@ -102,6 +112,7 @@ class TeamMapMerger {
   Config config_;
   std::uint16_t self_;
   int team_size_;
+  std::uint16_t self_incarnation_;
   SupportLedger ledger_;
   std::unordered_map<mapping::ComponentId, std::vector<Held>> held_;
   std::deque<mapping::ComponentId> held_order_;  ///< arrival order, for dropping the oldest

@@ -49,14 +49,14 @@ std::vector<TeamDelta> history() {
   std::vector<TeamDelta> deltas;
   std::uint32_t seq = 0;
   for (std::uint16_t robot : {1, 2}) {
-    TeamDelta d{robot, 1, ++seq, 0, {}, {}};
+    TeamDelta d{robot, 1, ++seq, 0, {}, {}, 0, 0, 0};
     for (std::uint32_t i = 1; i <= 20; ++i) d.added.push_back(component(robot, i, 160.0F + static_cast<float>(i)));
     deltas.push_back(d);
   }
   // Growing absolute contributions (each later one supersedes the earlier).
   for (int round = 1; round <= 3; ++round) {
     for (std::uint16_t robot : {1, 2}) {
-      TeamDelta d{robot, 1, ++seq, 0, {}, {}};
+      TeamDelta d{robot, 1, ++seq, 0, {}, {}, 0, 0, 0};
       for (std::uint32_t i = 1; i <= 20; i += 3) {
         d.supports.push_back({ComponentId::make(1, 1, i), 161.0F + 10.0F * static_cast<float>(round) + 0.1F * static_cast<float>(robot)});
         d.supports.push_back({ComponentId::make(2, 1, i), 170.0F + 7.5F * static_cast<float>(round)});
@@ -108,7 +108,7 @@ TEST(TeamMapMerger, HeldUpdatesAreBounded) {
   TeamMapMerger::Config config;
   config.max_held_updates = 10;
   TeamMapMerger merger(config, 3, kTeam);
-  TeamDelta d{2, 1, 1, 0, {}, {}};
+  TeamDelta d{2, 1, 1, 0, {}, {}, 0, 0, 0};
   for (std::uint32_t i = 1; i <= 25; ++i) d.supports.push_back({ComponentId::make(1, 1, i), 5.0F});
   merger.merge(d, [](ComponentId) { return false; });
   EXPECT_EQ(merger.heldUpdates(), 10U);
@@ -143,7 +143,7 @@ TEST(TeamMapMerger, BadMessagesAreRejectedCountedAndChangeNothing) {
   const MergeResult stranger = merge({9, 1, 1, 0, {component(9, 1, 10.0F)}, {}});
   EXPECT_TRUE(stranger.rejected_whole);
   EXPECT_EQ(stranger.rejected[static_cast<int>(RejectReason::kUnknownSender)], 1U);
-  TeamDelta huge{1, 1, 8, 0, {}, {}};
+  TeamDelta huge{1, 1, 8, 0, {}, {}, 0, 0, 0};
   huge.added.assign(9000, component(1, 100, 1.0F));
   EXPECT_TRUE(merge(huge).rejected_whole);
   EXPECT_EQ(r.digest().value(), before.value()) << "no bad value reached the store";

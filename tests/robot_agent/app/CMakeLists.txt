@@ -1,0 +1,1 @@
+murmur_add_test(test_mapping_node_team SOURCES test_mapping_node_team.cpp LINK murmur::robot_agent_app)
