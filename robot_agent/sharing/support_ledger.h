@@ -1,5 +1,6 @@
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <unordered_map>
 #include <utility>
@@ -36,16 +37,33 @@ class SupportLedger {
   template <class F>
   void forEach(F&& f) const {
     for (const auto& [id, list] : contributions_)
-      for (const auto& [robot, value] : list) f(id, robot, value);
+      for (const Entry& e : list) f(id, e.first, e.second);
   }
 
  private:
-  /// (robot, value) pairs sorted by robot: teams are small, a flat vector beats a map.
-  using Contributions = std::vector<std::pair<std::uint16_t, float>>;
+  using Entry = std::pair<std::uint16_t, float>;
+  /// (robot, value) pairs sorted by robot. Most components have one to three contributors:
+  /// those live inline (no allocation per component, which dominated ingest), more spill
+  /// to the heap.
+  class Contributions {
+   public:
+    const Entry* begin() const { return heap_.empty() ? inline_.data() : heap_.data(); }
+    const Entry* end() const { return begin() + size(); }
+    std::size_t size() const { return heap_.empty() ? n_ : heap_.size(); }
+    std::size_t heapBytes() const { return heap_.capacity() * sizeof(Entry); }
+    /// The entry of `robot`, inserted with value 0 if missing (`inserted` says so).
+    Entry& slot(std::uint16_t robot, bool& inserted);
+
+   private:
+    std::array<Entry, 3> inline_{};
+    std::uint8_t n_ = 0;
+    std::vector<Entry> heap_;
+  };
   void changed(mapping::ComponentId id, std::uint16_t robot, float old_value, float new_value);
+  StoreDigest& digestSlot(std::uint16_t robot);
 
   std::unordered_map<mapping::ComponentId, Contributions> contributions_;
-  std::unordered_map<std::uint16_t, StoreDigest> digests_;  ///< per contributor, kept incrementally
+  std::vector<std::pair<std::uint16_t, StoreDigest>> digests_;  ///< per contributor, kept incrementally
 };
 
 }  // namespace murmur::sharing

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include <Eigen/Cholesky>
 
 namespace murmur::sharing {
 
@@ -57,12 +56,21 @@ std::optional<RejectReason> TeamMapMerger::check(const mapping::GaussianComponen
   if (c.id.robot() != sender || c.id.incarnation() != incarnation) return RejectReason::kForeignId;
   if (!c.mean_W.allFinite() || !c.origin_W.allFinite() || !c.covariance.allFinite()) return RejectReason::kNonFinite;
   if (!std::isfinite(c.support) || c.support < 0.0F || c.support > config_.max_support) return RejectReason::kBadSupport;
+  // Symmetric within float rounding, then a closed-form 3x3 Cholesky: every pivot > 0.
   const Eigen::Matrix3f& S = c.covariance;
   const float scale = S.cwiseAbs().maxCoeff();
-  if (!((S - S.transpose()).cwiseAbs().maxCoeff() <= 1e-5F * std::max(scale, 1e-12F))) return RejectReason::kNotPositiveDefinite;
-  const Eigen::LLT<Eigen::Matrix3f> llt(S);
-  if (llt.info() != Eigen::Success || !(llt.matrixL().toDenseMatrix().diagonal().minCoeff() > 0.0F))
+  const float tol = 1e-5F * std::max(scale, 1e-12F);
+  if (!(std::abs(S(0, 1) - S(1, 0)) <= tol && std::abs(S(0, 2) - S(2, 0)) <= tol && std::abs(S(1, 2) - S(2, 1)) <= tol))
     return RejectReason::kNotPositiveDefinite;
+  const float d0 = S(0, 0);
+  if (!(d0 > 0.0F)) return RejectReason::kNotPositiveDefinite;
+  const float l10 = S(1, 0) / std::sqrt(d0);
+  const float l20 = S(2, 0) / std::sqrt(d0);
+  const float d1 = S(1, 1) - l10 * l10;
+  if (!(d1 > 0.0F)) return RejectReason::kNotPositiveDefinite;
+  const float l21 = (S(2, 1) - l20 * l10) / std::sqrt(d1);
+  const float d2 = S(2, 2) - l20 * l20 - l21 * l21;
+  if (!(d2 > 0.0F)) return RejectReason::kNotPositiveDefinite;
   return std::nullopt;
 }
 
@@ -117,7 +125,19 @@ MergeResult TeamMapMerger::merge(const TeamDelta& delta, const std::function<boo
   const bool owner_ok = owner == delta.sender ||
                         (owner == self_ && delta.ownerIncarnation() >= 1 && delta.ownerIncarnation() < self_incarnation_);
   const bool contributor_ok = contributor == delta.sender || (contributor == self_ && self_incarnation_ > 1);
-  std::unordered_map<mapping::ComponentId, bool> arriving;  // new in this delta
+  // Ids new in this delta, ascending (a fresh delta's ids already are): a sorted vector
+  // instead of a hash set, which cost an allocation per component.
+  result.new_components.reserve(delta.added.size());
+  std::vector<std::uint64_t>& arriving = arriving_;
+  arriving.clear();
+  auto isArriving = [&](mapping::ComponentId id) {
+    if (!arriving.empty() && arriving.back() == id.value) return true;
+    return std::binary_search(arriving.begin(), arriving.end(), id.value);
+  };
+  auto addArriving = [&](mapping::ComponentId id) {
+    if (arriving.empty() || arriving.back() < id.value) arriving.push_back(id.value);
+    else arriving.insert(std::lower_bound(arriving.begin(), arriving.end(), id.value), id.value);
+  };
   for (const mapping::GaussianComponent& c : delta.added) {
     if (!owner_ok) {
       reject(RejectReason::kForeignId, "component " + std::to_string(c.id.value) + " of robot " + std::to_string(owner) +
@@ -129,14 +149,14 @@ MergeResult TeamMapMerger::merge(const TeamDelta& delta, const std::function<boo
       continue;
     }
     ledger_.setContribution(c.id, owner, c.support);
-    if (known(c.id) || arriving.count(c.id)) {
+    if (isArriving(c.id) || known(c.id)) {
       ++result.duplicates;
       result.support_totals.push_back({c.id, ledger_.total(c.id)});
       continue;
     }
-    arriving[c.id] = true;
+    addArriving(c.id);
     // Updates that arrived before their component apply now.
-    if (auto it = held_.find(c.id); it != held_.end()) {
+    if (auto it = held_.empty() ? held_.end() : held_.find(c.id); it != held_.end()) {
       for (const Held& h : it->second) ledger_.setContribution(c.id, h.robot, h.support);
       result.released += static_cast<std::uint32_t>(it->second.size());
       held_count_ -= it->second.size();
@@ -160,7 +180,7 @@ MergeResult TeamMapMerger::merge(const TeamDelta& delta, const std::function<boo
       reject(RejectReason::kForeignId, "support for a component of robot " + std::to_string(s.id.robot()));
       continue;
     }
-    if (!known(s.id) && !arriving.count(s.id)) {
+    if (!known(s.id) && !isArriving(s.id)) {
       hold(s.id, contributor, s.support);
       ++result.held;
       continue;

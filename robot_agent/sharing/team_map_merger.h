@@ -118,6 +118,7 @@ class TeamMapMerger {
   std::deque<mapping::ComponentId> held_order_;  ///< arrival order, for dropping the oldest
   std::size_t held_count_ = 0;
   std::uint64_t dropped_held_ = 0;
+  std::vector<std::uint64_t> arriving_;  ///< scratch of merge(): ids new in the delta, ascending
 };
 
 }  // namespace murmur::sharing

@@ -1,0 +1,1 @@
+murmur_add_benchmark(bench_merge_throughput SOURCES bench_merge_throughput.cpp LINK murmur::robot_agent_app)
