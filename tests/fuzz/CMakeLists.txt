@@ -1,0 +1,37 @@
+# Fuzzing (docs/security.md): the entry points are shared by the libFuzzer harnesses (built only
+# with -DMURMUR_FUZZ=ON and clang, see deploy/security/fuzz-all) and by the regression test that
+# replays the seed corpus and every input that once crashed, in the normal build.
+option(MURMUR_FUZZ "Build the libFuzzer harnesses of tests/fuzz (clang only)" OFF)
+
+set(MURMUR_FUZZ_ENTRIES
+  cdr_clock cdr_ack cdr_depth_frame cdr_trajectory_cmd cdr_map_delta cdr_view_delta cdr_point_delta
+  cdr_telemetry scenario_yaml sdf_world mesh_file store_checkpoint)
+
+add_library(murmur_fuzz_entries STATIC fuzz_entries.cpp)
+target_include_directories(murmur_fuzz_entries PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(murmur_fuzz_entries
+  PUBLIC murmur::robot_agent_dds murmur::sharing murmur::world_scene murmur::config murmur::dds murmur::msgs
+  PRIVATE murmur::warnings)
+
+if(MURMUR_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "MURMUR_FUZZ needs clang (configure with -DCMAKE_CXX_COMPILER=clang++)")
+  endif()
+  foreach(entry ${MURMUR_FUZZ_ENTRIES})
+    add_executable(fuzz_${entry} fuzz_main.cpp)
+    target_compile_definitions(fuzz_${entry} PRIVATE MURMUR_FUZZ_ENTRY="${entry}")
+    target_link_libraries(fuzz_${entry} PRIVATE murmur_fuzz_entries murmur::warnings)
+    target_link_options(fuzz_${entry} PRIVATE -fsanitize=fuzzer)
+  endforeach()
+  add_custom_target(murmur_fuzzers)
+  foreach(entry ${MURMUR_FUZZ_ENTRIES})
+    add_dependencies(murmur_fuzzers fuzz_${entry})
+  endforeach()
+endif()
+
+add_executable(fuzz_make_seeds make_seeds.cpp)
+target_link_libraries(fuzz_make_seeds PRIVATE murmur::msgs murmur::sharing murmur::warnings)
+target_include_directories(fuzz_make_seeds PRIVATE ${PROJECT_SOURCE_DIR})
+set_target_properties(fuzz_make_seeds PROPERTIES EXCLUDE_FROM_ALL TRUE)
+
+murmur_add_test(test_fuzz_regressions SOURCES test_fuzz_regressions.cpp LINK murmur_fuzz_entries)
