@@ -1,9 +1,10 @@
 #include "monitor/app/monitor_app.h"
 
+#include <unistd.h>
+
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
-#include <algorithm>
-#include <iostream>
 
 #include "common/cli/process_options.h"
 #include "common/dds/topics.h"
@@ -13,16 +14,50 @@
 #include "world_sim/scene/world_config.h"
 
 namespace murmur::monitor {
-MonitorApp::MonitorApp(MonitorConfig config, std::string run_dir, std::shared_ptr<spdlog::logger> log)
+
+namespace {
+
+nlohmann::json telemetryJson(const msg::Telemetry& t) {
+  return {{"tick", t.tick()},
+          {"incarnation", t.incarnation()},
+          {"stamp_ns", t.stamp_ns()},
+          {"position", {t.x_m(), t.y_m(), t.z_m()}},
+          {"components", t.components()},
+          {"own_components", t.own_components()},
+          {"views", t.views()},
+          {"map_digest", t.map_digest()},
+          {"frames", t.frames()},
+          {"points_in", t.points_in()},
+          {"points_novel", t.points_novel()},
+          {"components_created", t.components_created()},
+          {"map_delta_bytes", t.map_delta_bytes()},
+          {"view_delta_bytes", t.view_delta_bytes()},
+          {"novel_points_bytes", t.novel_points_bytes()},
+          {"raw_depth_bytes", t.raw_depth_bytes()},
+          {"rejected_messages", t.rejected_messages()},
+          {"mapping_ms", t.mapping_ms()},
+          {"planning_ms", t.planning_ms()},
+          {"local_entropy_bits", t.local_entropy_bits()}};
+}
+
+}  // namespace
+
+MonitorApp::MonitorApp(MonitorConfig config, std::string run_dir, std::string scenario_stem, std::shared_ptr<spdlog::logger> log)
     : config_(std::move(config)),
       run_dir_(std::move(run_dir)),
+      scenario_stem_(std::move(scenario_stem)),
       log_(std::move(log)),
-      bus_(config_.dds, config_.monitor.evaluate ? config_.common.team.robots : 0),
+      bus_(config_.dds, config_.monitor.evaluate ? config_.common.team.robots : 0,
+           static_cast<std::size_t>(config_.monitor.frame_queue_depth), config_.monitor.wire_statistics),
       meter_(TrafficMeter::Config{config_.monitor.window_s}),
+      wire_(WireMeter::Config{config_.monitor.window_s}),
+      terminal_(STDOUT_FILENO, config_.monitor.terminal),
+      dashboard_(config_.monitor.dashboard),
       metrics_(config_.monitor.metrics) {
   csv_ = "wall_s,sim_s,robot,topic,samples,payload_bytes,samples_per_s,payload_bytes_per_s\n";
+  const scene::World world = scene::loadWorld(config_.world);
+  bounds_W_ = world.bounds_W;
   if (config_.monitor.evaluate) {
-    const scene::World world = scene::loadWorld(config_.world);
     grid_ = std::make_unique<EvaluationGrid>(world.bounds_W, config_.monitor.evaluation);
     log_->info("evaluation grid over the world's {:.1f} x {:.1f} x {:.1f} m box at {:.2f} m: {} cells",
                world.bounds_W.sizes().x(), world.bounds_W.sizes().y(), world.bounds_W.sizes().z(),
@@ -30,10 +65,13 @@ MonitorApp::MonitorApp(MonitorConfig config, std::string run_dir, std::shared_pt
   }
 }
 
-void MonitorApp::evaluate(std::vector<FrameSample> frames) {
-  if (!grid_ || frames.empty()) return;
+void MonitorApp::evaluatePending(double budget_s) {
+  if (!grid_ || pending_.empty()) return;
+  const double until = util::steadySeconds() + budget_s;
   double latest_s = 0.0;
-  for (const FrameSample& f : frames) {
+  bool any = false;
+  while (!pending_.empty() && util::steadySeconds() < until) {
+    const FrameSample& f = pending_.front();
     DepthFrameView view;
     view.width = f.width;
     view.height = f.height;
@@ -47,55 +85,54 @@ void MonitorApp::evaluate(std::vector<FrameSample> frames) {
     grid_->integrate(view);
     ++frames_evaluated_;
     latest_s = std::max(latest_s, static_cast<double>(f.stamp_ns) * 1e-9);
+    any = true;
+    pending_.pop_front();
   }
-  metrics_.add(latest_s, grid_->entropyBits(), grid_->entropyReductionBits());
+  if (any) metrics_.add(latest_s, grid_->entropyBits(), grid_->entropyReductionBits());
 }
 
-void MonitorApp::poll(double now_s) {
-  evaluate(bus_.drainFrames());
-  for (const TeamSample& s : bus_.drainTeam()) meter_.record(s.robot, dds::topicLabel(s.topic), s.bytes, now_s);
-  for (const msg::Telemetry& t : bus_.drainTelemetry())
-    last_telemetry_[t.robot()] = {{"tick", t.tick()},
-                                  {"incarnation", t.incarnation()},
-                                  {"stamp_ns", t.stamp_ns()},
-                                  {"position", {t.x_m(), t.y_m(), t.z_m()}},
-                                  {"components", t.components()},
-                                  {"own_components", t.own_components()},
-                                  {"views", t.views()},
-                                  {"map_digest", t.map_digest()},
-                                  {"frames", t.frames()},
-                                  {"points_in", t.points_in()},
-                                  {"points_novel", t.points_novel()},
-                                  {"components_created", t.components_created()},
-                                  {"map_delta_bytes", t.map_delta_bytes()},
-                                  {"view_delta_bytes", t.view_delta_bytes()},
-                                  {"novel_points_bytes", t.novel_points_bytes()},
-                                  {"raw_depth_bytes", t.raw_depth_bytes()},
-                                  {"rejected_messages", t.rejected_messages()},
-                                  {"mapping_ms", t.mapping_ms()},
-                                  {"planning_ms", t.planning_ms()},
-                                  {"local_entropy_bits", t.local_entropy_bits()}};
+void MonitorApp::poll() {
   if (auto clock = bus_.latestClock()) {
     last_tick_ = clock->tick;
     sim_s_ = static_cast<double>(clock->stamp_ns) * 1e-9;
     final_seen_ = final_seen_ || clock->final_tick;
   }
+  const std::size_t max_pending = static_cast<std::size_t>(config_.monitor.frame_queue_depth) *
+                                  static_cast<std::size_t>(std::max(1, config_.common.team.robots));
+  for (FrameSample& f : bus_.drainFrames()) {
+    pending_.push_back(std::move(f));
+    if (pending_.size() > max_pending) {
+      pending_.pop_front();
+      ++frames_dropped_;
+    }
+  }
+  // Rates are per simulated second (the robots' time), as in the paper's Fig. 7.
+  for (const TeamSample& s : bus_.drainTeam()) {
+    meter_.record(s.robot, dds::topicLabel(s.topic), s.bytes, sim_s_);
+    wire_.learnParticipant(s.participant, s.robot);
+  }
+  for (const WireSample& w : bus_.drainWire()) {
+    wire_.record(w, sim_s_);
+    wire_seen_ = true;
+  }
+  for (const MapEllipse& e : bus_.drainEllipses()) {
+    ++components_overheard_;
+    team_map_.addComponent(e);
+  }
+  for (const ViewChanges& changes : bus_.drainViewChanges()) {
+    for (const ViewMarker& v : changes.upsert) team_map_.upsertView(v);
+    for (std::uint64_t id : changes.removed) team_map_.removeView(id);
+  }
+  for (const msg::Telemetry& t : bus_.drainTelemetry()) {
+    last_telemetry_[t.robot()] = telemetryJson(t);
+    robots_.update(statusOf(t));
+  }
 }
 
 void MonitorApp::report(double now_s) {
-  const std::vector<TrafficRow> rows = meter_.rows(now_s);
-  std::cout << formatTrafficTable(rows, sim_s_);
-  if (grid_) {
-    char line[160];
-    std::snprintf(line, sizeof line, "%14s | entropy reduction %.0f bits of %.0f (%.2f %%), %llu frames evaluated\n", "",
-                  grid_->entropyReductionBits(), grid_->initialEntropyBits(),
-                  100.0 * grid_->entropyReductionBits() / std::max(1.0, grid_->initialEntropyBits()),
-                  static_cast<unsigned long long>(frames_evaluated_));
-    std::cout << line;
-  }
-  std::cout << std::flush;
+  terminal_.show(liveView());
   char line[200];
-  for (const TrafficRow& r : rows) {
+  for (const TrafficRow& r : meter_.rows(sim_s_)) {
     std::snprintf(line, sizeof line, "%.3f,%.3f,%d,%s,%llu,%llu,%.3f,%.1f\n", now_s - start_s_, sim_s_, r.robot, r.topic.c_str(),
                   static_cast<unsigned long long>(r.totals.samples), static_cast<unsigned long long>(r.totals.bytes),
                   r.rates.samples_per_s, r.rates.bytes_per_s);
@@ -103,44 +140,85 @@ void MonitorApp::report(double now_s) {
   }
 }
 
+void MonitorApp::publishDashboard(double now_s) {
+  if (dashboard_.url().empty()) return;
+  const nlohmann::json chunk = team_map_.ellipsesJson(ellipses_published_, team_map_.ellipseCount());
+  dashboard_.appendEllipses(chunk["ellipses"]);
+  ellipses_published_ = chunk["next"].get<std::size_t>();
+  dashboard_.setState(dashboardState(now_s));
+}
+
 void MonitorApp::run() {
   start_s_ = util::steadySeconds();
-  double last_report = start_s_;
-  double final_at = 0.0;
-  log_->info("listening on SIM domain {} and TEAM domain {}", config_.dds.sim_domain, config_.dds.team_domain);
+  if (config_.monitor.dashboard.port != 0) {
+    std::string error;
+    if (dashboard_.start(error)) {
+      log_->info("dashboard: {}", dashboard_.url());
+      if (!dashboard_.chartJsAvailable())
+        log_->warn("Chart.js not found under {} (apt-get install libjs-chart.js): the dashboard shows no charts",
+                   config_.monitor.dashboard.scripts_dir);
+    } else {
+      log_->warn("dashboard off: {}", error);
+    }
+  }
+  log_->info("listening on SIM domain {} and TEAM domain {}; live view as {}", config_.dds.sim_domain,
+             config_.dds.team_domain, terminal_.redraws() ? "a table redrawn in place" : "plain lines");
+  double last_report = start_s_, last_dashboard = start_s_;
+  double final_at = 0.0, idle_since = 0.0;
   while (!util::Shutdown::requested()) {
-    util::Shutdown::sleepFor(std::chrono::milliseconds(50));
+    if (pending_.empty()) util::Shutdown::sleepFor(std::chrono::milliseconds(50));
+    poll();
+    evaluatePending(config_.monitor.evaluation_budget_s);
     const double now = util::steadySeconds();
-    poll(now);
     if (final_seen_ && final_at == 0.0) final_at = now;
     if (now - last_report >= config_.monitor.print_period_s) {
       report(now);
       last_report = now;
     }
-    if (final_at > 0.0 && now - final_at >= config_.monitor.drain_after_final_s) break;
+    if (now - last_dashboard >= config_.monitor.dashboard.update_period_s) {
+      publishDashboard(now);
+      last_dashboard = now;
+    }
+    if (final_at == 0.0) continue;
+    // After the final tick: evaluate the backlog, then drain a little longer.
+    if (!pending_.empty()) idle_since = 0.0;
+    else if (idle_since == 0.0) idle_since = now;
+    if (idle_since > 0.0 && now - idle_since >= config_.monitor.drain_after_final_s) break;
+    if (now - final_at >= config_.monitor.max_backlog_drain_s + config_.monitor.drain_after_final_s) {
+      log_->warn("{} frames still unevaluated {:.0f} s after the final tick: dropped", pending_.size(), now - final_at);
+      break;
+    }
   }
+  poll();
+  frames_dropped_ += pending_.size();
+  pending_.clear();
   const double now = util::steadySeconds();
-  poll(now);
-  if (now - last_report > 0.2 * config_.monitor.print_period_s) report(now);
+  report(now);
+  publishDashboard(now);
   if (!run_dir_.empty()) writeOutputs();
+  dashboard_.stop();
 }
 
-void MonitorApp::writeOutputs() const {
+void MonitorApp::writeOutputs() {
   cli::writeFileAtomically(run_dir_ + "/traffic.csv", csv_);
-  if (!grid_) return;
-  cli::writeFileAtomically(run_dir_ + "/entropy.csv", metrics_.csv());
-  if (writeGridBt(*grid_, run_dir_ + "/evaluation_grid.bt") != GridFileStatus::kOk)
-    log_->error("could not write {}/evaluation_grid.bt", run_dir_);
+  cli::writeFileAtomically(run_dir_ + "/robots.csv", robots_.csv().empty() ? std::string(RobotTracker::kCsvHeader) : robots_.csv());
+  if (grid_) {
+    cli::writeFileAtomically(run_dir_ + "/entropy.csv", metrics_.csv());
+    if (writeGridBt(*grid_, run_dir_ + "/evaluation_grid.bt") != GridFileStatus::kOk)
+      log_->error("could not write {}/evaluation_grid.bt", run_dir_);
+  }
+  if (config_.monitor.plots) runPlots();
+  if (config_.monitor.dashboard.screenshot && !dashboard_.url().empty()) takeScreenshot();
 }
 
 nlohmann::json MonitorApp::summary() {
   nlohmann::json robots = nlohmann::json::object();
-  for (const TrafficRow& r : meter_.rows(util::steadySeconds())) {
+  for (const TrafficRow& r : meter_.rows(sim_s_)) {
     robots[std::to_string(r.robot)]["topics"][r.topic] = {{"samples", r.totals.samples}, {"payload_bytes", r.totals.bytes}};
   }
   for (const auto& [robot, t] : last_telemetry_) robots[std::to_string(robot)]["last_telemetry"] = t;
   nlohmann::json topics = nlohmann::json::object();
-  for (const TrafficRow& r : meter_.totalsByTopic(util::steadySeconds()))
+  for (const TrafficRow& r : meter_.totalsByTopic(sim_s_))
     topics[r.topic] = {{"samples", r.totals.samples}, {"payload_bytes", r.totals.bytes}};
   nlohmann::json out = {{"last_tick", last_tick_}, {"final_tick_seen", final_seen_}, {"simulated_s", sim_s_},
                         {"wall_s", util::steadySeconds() - start_s_}, {"robots", robots}, {"topics", topics}};
@@ -149,6 +227,7 @@ nlohmann::json MonitorApp::summary() {
     out["exploration"]["frames_evaluated"] = frames_evaluated_;
     out["exploration"]["box_cells"] = grid_->initialEntropyBits();
   }
+  out["summary"] = runSummary();
   return out;
 }
 

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <deque>
 #include <map>
 #include <memory>
 #include <string>
@@ -7,45 +8,75 @@
 #include <nlohmann/json.hpp>
 #include <spdlog/logger.h>
 
+#include "monitor/app/live_history.h"
 #include "monitor/app/monitor_config.h"
+#include "monitor/dashboard/dashboard_server.h"
 #include "monitor/dds/monitor_bus.h"
 #include "monitor/evaluation/evaluation_grid.h"
 #include "monitor/evaluation/exploration_metrics.h"
+#include "monitor/team/robot_tracker.h"
+#include "monitor/team/team_map_view.h"
+#include "monitor/terminal/terminal_view.h"
 #include "monitor/traffic/traffic_meter.h"
+#include "monitor/traffic/wire_meter.h"
 
 namespace murmur::monitor {
 
-/// The ground station: listens to the team, prints a live traffic table once a second and
-/// writes traffic.csv and monitor.json into the run folder. Never publishes.
+/// The ground station: listens to the team, shows the live view (terminal and dashboard),
+/// evaluates every depth frame in the independent grid and writes the run outputs
+/// (traffic.csv, entropy.csv, robots.csv, plots, evaluation_grid.bt; monitor.json by main).
+/// Never publishes.
 class MonitorApp {
  public:
-  MonitorApp(MonitorConfig config, std::string run_dir, std::shared_ptr<spdlog::logger> log);
+  /// `scenario_stem` names the scenario in the summary (the scenario file's stem).
+  MonitorApp(MonitorConfig config, std::string run_dir, std::string scenario_stem, std::shared_ptr<spdlog::logger> log);
 
-  /// Runs until the final tick has been seen (plus a short drain) or a stop request.
+  /// Runs until the final tick has been seen and the frame backlog evaluated (plus a short
+  /// drain) or a stop request.
   void run();
-  /// Totals per robot and topic, and the last telemetry of each robot.
+  /// monitor.json: totals per robot and topic, the last telemetry of each robot, the
+  /// exploration summary and the run "summary" (docs/monitor.md).
   nlohmann::json summary();
 
  private:
-  void poll(double now_s);
+  void poll();
+  void evaluatePending(double budget_s);
   void report(double now_s);
-  void writeOutputs() const;
-  void evaluate(std::vector<FrameSample> frames);
+  void publishDashboard(double now_s);
+  void writeOutputs();
+  void runPlots();
+  void takeScreenshot();
+  LiveView liveView();
+  nlohmann::json dashboardState(double now_s);
+  nlohmann::json runSummary();
 
   MonitorConfig config_;
   std::string run_dir_;
+  std::string scenario_stem_;
   std::shared_ptr<spdlog::logger> log_;
   MonitorBus bus_;
   TrafficMeter meter_;
+  WireMeter wire_;
+  RobotTracker robots_;
+  TeamMapView team_map_;
+  TerminalView terminal_;
+  DashboardServer dashboard_;
+  LiveHistory history_;
   double start_s_ = 0.0;
   double sim_s_ = 0.0;
   std::uint32_t last_tick_ = 0;
   bool final_seen_ = false;
+  bool wire_seen_ = false;
   std::string csv_;
   std::map<int, nlohmann::json> last_telemetry_;
   std::unique_ptr<EvaluationGrid> grid_;   ///< null when evaluation is off
+  Eigen::AlignedBox3d bounds_W_;
   ExplorationMetrics metrics_;
+  std::deque<FrameSample> pending_;        ///< frames received, not yet evaluated
   std::uint64_t frames_evaluated_ = 0;
+  std::uint64_t frames_dropped_ = 0;       ///< dropped from pending_ (the bus's drops are added)
+  std::size_t components_overheard_ = 0;
+  std::size_t ellipses_published_ = 0;
 };
 
 }  // namespace murmur::monitor

@@ -1,19 +1,30 @@
 #pragma once
 
+#include <cstddef>
+
 #include "common/config/scenario_common.h"
 #include "common/dds/dds_config.h"
+#include "monitor/dashboard/dashboard_server.h"
 #include "monitor/evaluation/evaluation_grid.h"
 #include "monitor/evaluation/exploration_metrics.h"
+#include "monitor/terminal/terminal_view.h"
 #include "world_sim/scene/world_config.h"
 
 namespace murmur::monitor {
 
 /// The `monitor` section.
 struct MonitorSection {
-  double print_period_s = 1.0;   ///< wall seconds between table prints and CSV rows
-  double window_s = 5.0;         ///< sliding window of the rates
-  double drain_after_final_s = 1.5;  ///< keep listening this long after the final tick
+  double print_period_s = 1.0;   ///< wall seconds between live-view redraws and CSV rows
+  double window_s = 5.0;         ///< sliding window of the rates, simulated seconds
+  double drain_after_final_s = 1.5;  ///< keep listening this long after the final tick (and the frame backlog)
   bool evaluate = true;              ///< build the independent evaluation grid from every depth frame
+  int frame_queue_depth = 256;       ///< depth frames held per robot while the evaluation catches up
+  double evaluation_budget_s = 0.25; ///< wall seconds of evaluation per loop turn, so the views stay live
+  double max_backlog_drain_s = 60.0; ///< after the final tick, evaluate the backlog at most this long
+  bool wire_statistics = true;       ///< read Fast DDS RTPS_SENT statistics (on-the-wire bytes)
+  bool plots = true;                 ///< write traffic.png / entropy.png at the end (python3 + matplotlib)
+  TerminalView::Config terminal;
+  DashboardServer::Config dashboard;
   EvaluationGrid::Config evaluation;
   ExplorationMetrics::Config metrics;
 
@@ -23,6 +34,13 @@ struct MonitorSection {
     v("window_s", window_s);
     v("drain_after_final_s", drain_after_final_s);
     v("evaluate", evaluate);
+    v("frame_queue_depth", frame_queue_depth);
+    v("evaluation_budget_s", evaluation_budget_s);
+    v("max_backlog_drain_s", max_backlog_drain_s);
+    v("wire_statistics", wire_statistics);
+    v("plots", plots);
+    v("terminal", terminal);
+    v("dashboard", dashboard);
     v("evaluation", evaluation);
     v("metrics", metrics);
   }
@@ -30,6 +48,9 @@ struct MonitorSection {
     issues.check(print_period_s > 0.0, "print_period_s", "must be > 0");
     issues.check(window_s > 0.0, "window_s", "must be > 0");
     issues.check(drain_after_final_s >= 0.0, "drain_after_final_s", "must be >= 0");
+    issues.check(frame_queue_depth >= 1 && frame_queue_depth <= 4096, "frame_queue_depth", "must be in 1..4096");
+    issues.check(evaluation_budget_s > 0.0, "evaluation_budget_s", "must be > 0");
+    issues.check(max_backlog_drain_s >= 0.0, "max_backlog_drain_s", "must be >= 0");
   }
 };
 

@@ -1,9 +1,20 @@
 #include "monitor/dds/monitor_bus.h"
 
+#include <type_traits>
 
 namespace murmur::monitor {
 
-MonitorBus::MonitorBus(const dds::DdsConfig& config, int frames_of_robots)
+namespace {
+
+ParticipantPrefix prefixOf(const std::array<std::uint8_t, 16>& guid) {
+  ParticipantPrefix p{};
+  for (std::size_t i = 0; i < p.size(); ++i) p[i] = guid[i];
+  return p;
+}
+
+}  // namespace
+
+MonitorBus::MonitorBus(const dds::DdsConfig& config, int frames_of_robots, std::size_t frame_queue_depth, bool wire_statistics)
     : sim_(dds::Domain::kSim, config, "monitor_sim"),
       team_(dds::Domain::kTeam, config, "monitor"),
       clock_reader_(sim_, dds::Topic::kClock, 64),
@@ -13,7 +24,8 @@ MonitorBus::MonitorBus(const dds::DdsConfig& config, int frames_of_robots)
       point_reader_(team_, dds::Topic::kPointDelta, 4096) {
   for (int r = 1; r <= frames_of_robots; ++r)
     frame_readers_[static_cast<std::uint16_t>(r)] =
-        std::make_unique<dds::TypedReader<msg::DepthFramePubSubType>>(sim_, dds::Topic::kDepthFrame, 16, r);
+        std::make_unique<dds::TypedReader<msg::DepthFramePubSubType>>(sim_, dds::Topic::kDepthFrame, frame_queue_depth, r);
+  if (wire_statistics) wire_reader_ = std::make_unique<RtpsSentReader>(team_, 4096);
 }
 
 std::vector<FrameSample> MonitorBus::drainFrames() {
@@ -30,13 +42,20 @@ std::vector<FrameSample> MonitorBus::drainFrames() {
 
 template <class Reader>
 void MonitorBus::drainCounts(Reader& reader, dds::Topic topic, std::vector<TeamSample>& out) {
-  for (auto& received : reader.queue().drain()) out.push_back({topic, received.message.robot(), received.serialized_bytes});
+  for (auto& received : reader.queue().drain()) {
+    out.push_back({topic, received.message.robot(), received.serialized_bytes, prefixOf(received.writer_guid)});
+    if constexpr (std::is_same_v<Reader, dds::TypedReader<msg::MapDeltaPubSubType>>) {
+      for (MapEllipse& e : ellipsesOf(received.message)) ellipses_.push_back(e);
+    } else if constexpr (std::is_same_v<Reader, dds::TypedReader<msg::ViewDeltaPubSubType>>) {
+      view_changes_.push_back(viewChangesOf(received.message));
+    }
+  }
 }
 
 std::vector<TeamSample> MonitorBus::drainTeam() {
   std::vector<TeamSample> out;
   for (auto& received : telemetry_reader_.queue().drain()) {
-    out.push_back({dds::Topic::kTelemetry, received.message.robot(), received.serialized_bytes});
+    out.push_back({dds::Topic::kTelemetry, received.message.robot(), received.serialized_bytes, prefixOf(received.writer_guid)});
     telemetry_.push_back(std::move(received.message));
   }
   drainCounts(map_reader_, dds::Topic::kMapDelta, out);
@@ -49,6 +68,28 @@ std::vector<msg::Telemetry> MonitorBus::drainTelemetry() {
   std::vector<msg::Telemetry> out;
   out.swap(telemetry_);
   return out;
+}
+
+std::vector<MapEllipse> MonitorBus::drainEllipses() {
+  std::vector<MapEllipse> out;
+  out.swap(ellipses_);
+  return out;
+}
+
+std::vector<ViewChanges> MonitorBus::drainViewChanges() {
+  std::vector<ViewChanges> out;
+  out.swap(view_changes_);
+  return out;
+}
+
+std::vector<WireSample> MonitorBus::drainWire() { return wire_reader_ ? wire_reader_->drain() : std::vector<WireSample>{}; }
+
+int MonitorBus::wireWritersMatched() const { return wire_reader_ ? wire_reader_->matchedWriters() : 0; }
+
+std::uint64_t MonitorBus::framesDropped() const {
+  std::uint64_t sum = 0;
+  for (const auto& [robot, reader] : frame_readers_) sum += reader->queue().dropped();
+  return sum;
 }
 
 std::optional<ClockSample> MonitorBus::latestClock() {

@@ -4,13 +4,16 @@
 #include <optional>
 #include <vector>
 
-#include "common/dds/dds_node.h"
-#include "common/dds/depth_frame_conversion.h"
-#include "common/dds/typed_reader.h"
 #include <map>
 #include <memory>
 
 #include <Eigen/Geometry>
+
+#include "common/dds/dds_node.h"
+#include "common/dds/depth_frame_conversion.h"
+#include "common/dds/typed_reader.h"
+#include "monitor/dds/rtps_sent_reader.h"
+#include "monitor/dds/team_decoding.h"
 
 #include "idl/clockPubSubTypes.h"
 #include "idl/depth_framePubSubTypes.h"
@@ -26,6 +29,7 @@ struct TeamSample {
   dds::Topic topic;
   int robot;
   std::uint32_t bytes;  ///< CDR payload size
+  ParticipantPrefix participant{};  ///< the writer's participant (attributes wire statistics to robots)
 };
 
 /// The latest tick seen on the SIM domain.
@@ -42,8 +46,10 @@ using FrameSample = dds::SensorFrame;
 class MonitorBus {
  public:
   /// Creates both participants and the readers. Throws dds::DdsError.
-  /// `frames_of_robots` > 0 also subscribes to robots 1..n's depth frames on SIM.
-  MonitorBus(const dds::DdsConfig& config, int frames_of_robots);
+  /// `frames_of_robots` > 0 also subscribes to robots 1..n's depth frames on SIM, each with a
+  /// queue of `frame_queue_depth` frames (the oldest is dropped and counted when it is full).
+  /// `wire_statistics` also reads Fast DDS's RTPS_SENT statistics topic on TEAM.
+  MonitorBus(const dds::DdsConfig& config, int frames_of_robots, std::size_t frame_queue_depth = 16, bool wire_statistics = true);
 
   /// Everything received on TEAM since the last call.
   std::vector<TeamSample> drainTeam();
@@ -53,6 +59,16 @@ class MonitorBus {
   std::vector<FrameSample> drainFrames();
   /// The newest clock tick received since the last call, if any.
   std::optional<ClockSample> latestClock();
+  /// Components of the MapDeltas drained by drainTeam() since the last call.
+  std::vector<MapEllipse> drainEllipses();
+  /// View changes of the ViewDeltas drained by drainTeam() since the last call.
+  std::vector<ViewChanges> drainViewChanges();
+  /// RTPS_SENT statistics reports since the last call (empty when statistics are off).
+  std::vector<WireSample> drainWire();
+  /// Statistics writers matched on TEAM (0: no robot has statistics enabled, or they are off).
+  int wireWritersMatched() const;
+  /// Depth frames dropped from full queues so far.
+  std::uint64_t framesDropped() const;
 
  private:
   template <class Reader>
@@ -66,6 +82,9 @@ class MonitorBus {
   dds::TypedReader<msg::ViewDeltaPubSubType> view_reader_;
   dds::TypedReader<msg::PointDeltaPubSubType> point_reader_;
   std::vector<msg::Telemetry> telemetry_;
+  std::vector<MapEllipse> ellipses_;
+  std::vector<ViewChanges> view_changes_;
+  std::unique_ptr<RtpsSentReader> wire_reader_;
   std::map<std::uint16_t, std::unique_ptr<dds::TypedReader<msg::DepthFramePubSubType>>> frame_readers_;
 };
 

@@ -1,0 +1,191 @@
+// MonitorApp's views of its state: the live table, the dashboard document, the run summary,
+// and the end-of-run plots and screenshot.
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+
+#include "common/util/steady_clock.h"
+#include "monitor/app/monitor_app.h"
+#include "monitor/app/run_summary.h"
+#include "monitor/dashboard/headless_browser.h"
+
+namespace murmur::monitor {
+
+namespace {
+
+constexpr const char* kKinds[] = {"map_delta", "view_delta", "telemetry", "point_delta"};
+
+std::string shellQuote(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+std::string plotScript() {
+  std::error_code ec;
+  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (!ec && std::filesystem::exists(exe.parent_path() / "plot_run.py")) return (exe.parent_path() / "plot_run.py").string();
+  if (std::filesystem::exists(MURMUR_MONITOR_PLOT_SCRIPT)) return MURMUR_MONITOR_PLOT_SCRIPT;
+  return "";
+}
+
+}  // namespace
+
+LiveView MonitorApp::liveView() {
+  LiveView v;
+  v.sim_s = sim_s_;
+  v.duration_s = config_.common.duration_s;
+  if (grid_) v.explored_fraction = grid_->entropyReductionBits() / std::max(1.0, grid_->initialEntropyBits());
+  v.frames_evaluated = frames_evaluated_;
+  v.frames_dropped = frames_dropped_ + bus_.framesDropped();
+  std::map<int, LiveRobotRow> rows;
+  for (int r = 1; r <= config_.common.team.robots; ++r) rows[r] = LiveRobotRow{r, "?", 0, 0, 0, 0, -1.0, 0, 0};
+  for (const TrafficRow& t : meter_.rows(sim_s_)) {
+    LiveRobotRow& row = rows[t.robot];
+    row.robot = t.robot;
+    const double kBps = t.rates.bytes_per_s / 1000.0;
+    if (t.topic == "map_delta") row.map_kBps = kBps;
+    else if (t.topic == "view_delta") row.view_kBps = kBps;
+    else if (t.topic == "telemetry") row.telemetry_kBps = kBps;
+    else if (t.topic == "point_delta") row.points_kBps = kBps;
+  }
+  if (wire_seen_)
+    for (const auto& [robot, w] : wire_.perRobot(sim_s_)) rows[robot].wire_kBps = w.bytes_per_s / 1000.0;
+  for (const auto& [robot, s] : robots_.latest()) {
+    LiveRobotRow& row = rows[robot];
+    row.robot = robot;
+    row.state = s.state;
+    row.components = s.components;
+    row.views = s.views;
+  }
+  for (auto& [robot, row] : rows) v.robots.push_back(row);
+  return v;
+}
+
+nlohmann::json MonitorApp::dashboardState(double now_s) {
+  std::map<int, WireTotals> wire = wire_seen_ ? wire_.perRobot(sim_s_) : std::map<int, WireTotals>{};
+  LivePoint point;
+  point.sim_s = sim_s_;
+  point.wire_bytes = wire_seen_ ? 0.0 : -1.0;
+  for (const auto& [robot, w] : wire) point.wire_bytes += static_cast<double>(w.bytes);
+  std::map<int, nlohmann::json> robots;
+  for (int r = 1; r <= config_.common.team.robots; ++r) {
+    nlohmann::json rates = nlohmann::json::object(), bytes = nlohmann::json::object();
+    for (const char* kind : kKinds) rates[kind] = 0.0, bytes[kind] = 0;
+    robots[r] = {{"robot", r}, {"state", "?"}, {"p_W", nullptr}, {"yaw_rad", 0.0}, {"components", 0}, {"views", 0},
+                 {"trail", nlohmann::json::array()}, {"payload_bytes_per_s", rates}, {"payload_bytes", bytes},
+                 {"wire_bytes_per_s", nullptr}, {"wire_bytes", nullptr}, {"novel_points_bytes", 0}, {"raw_depth_bytes", 0}};
+  }
+  for (const TrafficRow& t : meter_.rows(sim_s_)) {
+    if (!robots.count(t.robot)) continue;  // a robot id outside the team: counted in the CSV only
+    robots[t.robot]["payload_bytes_per_s"][t.topic] = t.rates.bytes_per_s;
+    robots[t.robot]["payload_bytes"][t.topic] = t.totals.bytes;
+    point.payload_bytes_per_s[t.robot][t.topic] = t.rates.bytes_per_s;
+    point.payload_bytes += static_cast<double>(t.totals.bytes);
+  }
+  for (const auto& [robot, w] : wire) {
+    if (!robots.count(robot)) continue;
+    robots[robot]["wire_bytes_per_s"] = w.bytes_per_s;
+    robots[robot]["wire_bytes"] = w.bytes;
+  }
+  for (const auto& [robot, s] : robots_.latest()) {
+    if (!robots.count(robot)) continue;
+    nlohmann::json& j = robots[robot];
+    j["state"] = s.state;
+    j["p_W"] = {s.p_W.x(), s.p_W.y(), s.p_W.z()};
+    j["yaw_rad"] = s.yaw_rad;
+    j["components"] = s.components;
+    j["views"] = s.views;
+    j["novel_points_bytes"] = s.novel_points_bytes;
+    j["raw_depth_bytes"] = s.raw_depth_bytes;
+    nlohmann::json trail = nlohmann::json::array();
+    for (const Eigen::Vector3d& p : robots_.trail(robot)) trail.push_back({p.x(), p.y()});
+    j["trail"] = trail;
+    point.novel_points_bytes += static_cast<double>(s.novel_points_bytes);
+    point.raw_depth_bytes += static_cast<double>(s.raw_depth_bytes);
+  }
+  history_.add(point);
+  nlohmann::json robot_list = nlohmann::json::array();
+  for (auto& [r, j] : robots) robot_list.push_back(j);
+  nlohmann::json entropy = nullptr;
+  if (grid_) {
+    nlohmann::json series = nlohmann::json::array();
+    for (const EntropySample& e : metrics_.samples()) series.push_back({e.sim_s, e.entropy_reduction_bits});
+    entropy = {{"box_bits", grid_->initialEntropyBits()},
+               {"reduction_bits", grid_->entropyReductionBits()},
+               {"fraction_of_box", grid_->entropyReductionBits() / std::max(1.0, grid_->initialEntropyBits())},
+               {"series", series}};
+  }
+  return {{"schema_version", 1},
+          {"scenario", scenario_stem_},
+          {"config_name", config_.common.name},
+          {"wall_s", now_s - start_s_},
+          {"sim_s", sim_s_},
+          {"duration_s", config_.common.duration_s},
+          {"final", final_seen_},
+          {"world_box", {{"min_W", {bounds_W_.min().x(), bounds_W_.min().y(), bounds_W_.min().z()}},
+                         {"max_W", {bounds_W_.max().x(), bounds_W_.max().y(), bounds_W_.max().z()}}}},
+          {"entropy", entropy},
+          {"robots", robot_list},
+          {"history", history_.json()},
+          {"views", team_map_.viewsJson()},
+          {"components_total", components_overheard_},
+          {"ellipses_total", team_map_.ellipseCount()},
+          {"wire_measured", wire_seen_},
+          {"frames_evaluated", frames_evaluated_},
+          {"frames_dropped", frames_dropped_ + bus_.framesDropped()}};
+}
+
+nlohmann::json MonitorApp::runSummary() {
+  RunSummaryInputs in;
+  in.scenario = scenario_stem_;
+  in.config_name = config_.common.name;
+  in.robots = config_.common.team.robots;
+  in.simulated_s = sim_s_;
+  in.wall_s = util::steadySeconds() - start_s_;
+  if (grid_) {
+    in.exploration = metrics_.summary();
+    in.box_bits = grid_->initialEntropyBits();
+  }
+  for (const TrafficRow& r : meter_.rows(sim_s_)) in.payload[r.robot][r.topic] = r.totals;
+  in.wire_measured = wire_seen_;
+  in.wire = wire_.perRobot(sim_s_);
+  in.last_status = robots_.latest();
+  in.components_overheard = components_overheard_;
+  in.views_known = team_map_.viewCount();
+  in.frames_evaluated = frames_evaluated_;
+  in.frames_dropped = frames_dropped_ + bus_.framesDropped();
+  return buildRunSummary(in);
+}
+
+void MonitorApp::runPlots() {
+  const std::string script = plotScript();
+  if (script.empty() || ::access("/usr/bin/python3", X_OK) != 0) {
+    log_->info("plots skipped: {}", script.empty() ? "plot_run.py not found" : "/usr/bin/python3 not installed");
+    return;
+  }
+  const std::string command = "timeout 120 /usr/bin/python3 " + shellQuote(script) + " " + shellQuote(run_dir_);
+  const int status = std::system(command.c_str());
+  const int code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  if (code == 0) log_->info("plots written: {}/traffic.png, entropy.png", run_dir_);
+  else if (code == 3) log_->info("plots skipped: python3-matplotlib is not installed");
+  else log_->warn("plot script failed (exit {}): {}", code, command);
+}
+
+void MonitorApp::takeScreenshot() {
+  const std::optional<std::string> browser = HeadlessBrowser::find();
+  if (!browser) {
+    log_->info("dashboard screenshot skipped: chromium is not installed");
+    return;
+  }
+  const HeadlessBrowser chromium(*browser, run_dir_ + "/logs/chromium_profile");
+  const BrowserRun shot = chromium.screenshot(dashboard_.url(), run_dir_ + "/dashboard.png", 3000, 60.0);
+  std::error_code ec;
+  std::filesystem::remove_all(run_dir_ + "/logs/chromium_profile", ec);
+  if (std::filesystem::exists(run_dir_ + "/dashboard.png")) log_->info("dashboard screenshot: {}/dashboard.png", run_dir_);
+  else log_->warn("dashboard screenshot failed (chromium exit {}{})", shot.exit_code, shot.timed_out ? ", timed out" : "");
+}
+
+}  // namespace murmur::monitor

@@ -1,0 +1,31 @@
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "idl/map_delta.h"
+#include "idl/telemetry.h"
+#include "idl/view_delta.h"
+#include "monitor/team/robot_tracker.h"
+#include "monitor/team/team_map_view.h"
+
+namespace murmur::monitor {
+
+/// The views a ViewDelta adds or re-evaluates and the ids it removes.
+struct ViewChanges {
+  std::vector<ViewMarker> upsert;
+  std::vector<std::uint64_t> removed;
+};
+
+/// IEEE 754 half-precision bits to float (the covariance factors of idl/map_delta.idl).
+float halfToFloat(std::uint16_t bits);
+/// The components of an overheard MapDelta, decoded straight from the wire fields (mean from
+/// its sensor origin, covariance L L^T); records with a bad origin index or non-finite values
+/// are skipped. Never throws.
+std::vector<MapEllipse> ellipsesOf(const msg::MapDelta& delta);
+/// The view changes of an overheard ViewDelta (non-finite views skipped). Never throws.
+ViewChanges viewChangesOf(const msg::ViewDelta& delta);
+/// A telemetry sample as plain values.
+RobotStatus statusOf(const msg::Telemetry& telemetry);
+
+}  // namespace murmur::monitor

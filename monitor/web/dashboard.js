@@ -1,0 +1,147 @@
+// murmur monitor dashboard: polls /api/state (and /api/components incrementally) once a second.
+'use strict';
+const KINDS = ['map_delta', 'view_delta', 'telemetry', 'point_delta'];
+const haveChart = typeof Chart !== 'undefined';
+const charts = {};
+const ellipses = [];
+let nextEllipse = 0;
+let drawCount = 0;
+
+function robotColor(robot, alpha) { return 'hsla(' + ((robot * 137) % 360) + ', 70%, 45%, ' + alpha + ')'; }
+function kindShade(k) { return [1.0, 0.7, 0.45, 0.25][k]; }
+
+function makeCharts() {
+  if (!haveChart) { document.getElementById('nochart').style.display = 'block'; return; }
+  const common = { animation: false, responsive: true, maintainAspectRatio: false, parsing: false, normalized: true,
+                   elements: { point: { radius: 0 } }, plugins: { legend: { labels: { boxWidth: 10, font: { size: 10 } } } } };
+  charts.traffic = new Chart(document.getElementById('traffic'), { type: 'line', data: { datasets: [] },
+    options: Object.assign({}, common, { scales: { x: { type: 'linear', title: { display: true, text: 'simulated s' } },
+                                                    y: { stacked: true, beginAtZero: true, title: { display: true, text: 'kB/s' } } } }) });
+  charts.cumulative = new Chart(document.getElementById('cumulative'), { type: 'line', data: { datasets: [] },
+    options: Object.assign({}, common, { scales: { x: { type: 'linear', title: { display: true, text: 'simulated s' } },
+                                                    y: { type: 'logarithmic', title: { display: true, text: 'bytes' } } } }) });
+  charts.entropy = new Chart(document.getElementById('entropy'), { type: 'line', data: { datasets: [] },
+    options: Object.assign({}, common, { scales: { x: { type: 'linear', title: { display: true, text: 'simulated s' } },
+                                                    y: { beginAtZero: true, title: { display: true, text: 'bits' } } } }) });
+}
+
+function series(xs, ys, scale) {
+  const out = [];
+  for (let i = 0; i < xs.length && i < ys.length; ++i) if (ys[i] !== null) out.push({ x: xs[i], y: ys[i] * scale });
+  return out;
+}
+
+function drawCharts(s) {
+  if (!haveChart) return 0;
+  const h = s.history;
+  const traffic = [];
+  for (const robot of Object.keys(h.payload_bytes_per_s)) {
+    KINDS.forEach((kind, k) => {
+      const ys = h.payload_bytes_per_s[robot][kind];
+      if (!ys) return;
+      traffic.push({ label: 'r' + robot + ' ' + kind, data: series(h.sim_s, ys, 0.001), fill: true,
+                     borderColor: robotColor(+robot, 1), backgroundColor: robotColor(+robot, kindShade(k)), borderWidth: 1 });
+    });
+  }
+  charts.traffic.data.datasets = traffic;
+  const c = h.cumulative;
+  const cum = [['team payload', c.payload_bytes, '#1f77b4'], ['team wire (RTPS)', c.wire_bytes, '#ff7f0e'],
+               ['counterfactual: novel points', c.novel_points_bytes, '#2ca02c'], ['counterfactual: raw depth', c.raw_depth_bytes, '#d62728']];
+  charts.cumulative.data.datasets = cum.filter(d => d[1] && d[1].some(v => v !== null && v > 0)).map(d => (
+    { label: d[0], data: series(h.sim_s, d[1], 1).filter(p => p.y > 0), borderColor: d[2], backgroundColor: d[2], borderWidth: 2 }));
+  const ent = s.entropy ? s.entropy.series.map(p => ({ x: p[0], y: p[1] })) : [];
+  charts.entropy.data.datasets = [{ label: 'entropy reduction', data: ent, borderColor: '#9467bd', backgroundColor: '#9467bd', borderWidth: 2 }];
+  charts.traffic.update(); charts.cumulative.update(); charts.entropy.update();
+  return traffic.reduce((n, d) => n + d.data.length, 0);
+}
+
+function drawMap(s) {
+  const canvas = document.getElementById('map');
+  const ctx = canvas.getContext('2d');
+  ctx.clearRect(0, 0, canvas.width, canvas.height);
+  const lo = s.world_box.min_W, hi = s.world_box.max_W;
+  const pad = 10;
+  const scale = Math.min((canvas.width - 2 * pad) / (hi[0] - lo[0]), (canvas.height - 2 * pad) / (hi[1] - lo[1]));
+  const X = x => pad + (x - lo[0]) * scale;
+  const Y = y => canvas.height - pad - (y - lo[1]) * scale;  // +y (north) up
+  ctx.strokeStyle = '#000'; ctx.lineWidth = 2;
+  ctx.strokeRect(X(lo[0]), Y(hi[1]), (hi[0] - lo[0]) * scale, (hi[1] - lo[1]) * scale);
+  for (const e of ellipses) {
+    ctx.beginPath();
+    ctx.ellipse(X(e[1]), Y(e[2]), Math.max(0.5, e[3] * scale), Math.max(0.5, e[4] * scale), -e[5], 0, 2 * Math.PI);
+    ctx.fillStyle = robotColor(e[0], 0.25); ctx.fill();
+  }
+  for (const v of s.views) {
+    ctx.save(); ctx.translate(X(v[1]), Y(v[2])); ctx.rotate(-v[3]);
+    ctx.beginPath(); ctx.moveTo(6, 0); ctx.lineTo(-3, 3); ctx.lineTo(-3, -3); ctx.closePath();
+    ctx.strokeStyle = robotColor(v[0], 0.9); ctx.lineWidth = 1; ctx.stroke(); ctx.restore();
+  }
+  let markers = 0;
+  for (const r of s.robots) {
+    ctx.strokeStyle = robotColor(r.robot, 0.8); ctx.lineWidth = 1.5; ctx.beginPath();
+    r.trail.forEach((p, i) => { if (i === 0) ctx.moveTo(X(p[0]), Y(p[1])); else ctx.lineTo(X(p[0]), Y(p[1])); });
+    ctx.stroke();
+    if (!r.p_W) continue;
+    ctx.beginPath(); ctx.arc(X(r.p_W[0]), Y(r.p_W[1]), 6, 0, 2 * Math.PI);
+    ctx.fillStyle = robotColor(r.robot, 1); ctx.fill();
+    ctx.fillStyle = '#000'; ctx.font = '12px sans-serif'; ctx.fillText('r' + r.robot, X(r.p_W[0]) + 8, Y(r.p_W[1]) - 8);
+    ++markers;
+  }
+  return markers;
+}
+
+function drawTable(s) {
+  const kB = v => (v === null || v === undefined) ? 'n/a' : (v / 1000).toFixed(2);
+  let html = '<tr><th>robot</th><th>state</th><th>map kB/s</th><th>view kB/s</th><th>tel kB/s</th><th>pts kB/s</th>' +
+             '<th>wire kB/s</th><th>components</th><th>views</th></tr>';
+  for (const r of s.robots) {
+    const p = r.payload_bytes_per_s;
+    html += '<tr class="robot-row"><td>' + r.robot + '</td><td>' + r.state + '</td><td>' + kB(p.map_delta) + '</td><td>' + kB(p.view_delta) +
+            '</td><td>' + kB(p.telemetry) + '</td><td>' + kB(p.point_delta) + '</td><td>' + kB(r.wire_bytes_per_s) +
+            '</td><td>' + r.components + '</td><td>' + r.views + '</td></tr>';
+  }
+  document.getElementById('robots').innerHTML = html;
+}
+
+async function fetchEllipses() {
+  for (let i = 0; i < 20; ++i) {
+    const res = await fetch('/api/components?since=' + nextEllipse, { cache: 'no-store' });
+    const page = await res.json();
+    for (const e of page.ellipses) ellipses.push(e);
+    nextEllipse = page.next;
+    if (nextEllipse >= page.total || page.ellipses.length === 0) break;
+  }
+}
+
+async function tick() {
+  try {
+    const res = await fetch('/api/state', { cache: 'no-store' });
+    const s = await res.json();
+    if (s.world_box) {
+      await fetchEllipses();
+      document.getElementById('scenario').textContent = '- ' + s.scenario + ' (' + s.config_name + ')';
+      const explored = s.entropy ? (100 * s.entropy.fraction_of_box).toFixed(2) + ' % of the box explored' : 'no evaluation';
+      document.getElementById('status').textContent = 'sim ' + s.sim_s.toFixed(1) + ' / ' + s.duration_s.toFixed(1) + ' s, ' + explored +
+        ', ' + s.robots.length + ' robots, ' + ellipses.length + ' components drawn, ' + s.views.length + ' views' + (s.final ? ' (run finished)' : '');
+      const points = drawCharts(s);
+      const markers = drawMap(s);
+      drawTable(s);
+      ++drawCount;
+      const marker = document.getElementById('drawn');
+      marker.setAttribute('data-draws', String(drawCount));
+      marker.setAttribute('data-robot-markers', String(markers));
+      marker.setAttribute('data-traffic-points', String(points));
+      marker.setAttribute('data-entropy-points', String(s.entropy ? s.entropy.series.length : 0));
+      marker.setAttribute('data-ellipses', String(ellipses.length));
+      marker.setAttribute('data-charts', haveChart ? 'yes' : 'no');
+      marker.setAttribute('data-sim-s', String(s.sim_s));
+      marker.textContent = 'drawn';
+    }
+  } catch (err) {
+    document.getElementById('status').textContent = 'monitor unreachable: ' + err;
+  }
+  setTimeout(tick, 1000);
+}
+
+makeCharts();
+tick();

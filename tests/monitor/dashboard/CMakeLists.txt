@@ -1,0 +1,14 @@
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CPP_HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+murmur_add_test(test_monitor_dashboard SOURCES test_dashboard_server.cpp
+  LINK murmur::monitor_dashboard murmur::monitor_app PkgConfig::CPP_HTTPLIB)
+murmur_add_test(test_monitor_dashboard_browser SOURCES test_dashboard_browser.cpp
+  LINK murmur::monitor_dashboard murmur::monitor_app TIMEOUT 240)
+
+# tests/CMakeLists.txt lists monitor/traffic, monitor/evaluation and monitor/dashboard; the
+# other monitor test folders are added from here until that list names them.
+foreach(dir team terminal dds app)
+  if(NOT "monitor/${dir}" IN_LIST MURMUR_TEST_DIRS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/../${dir}/CMakeLists.txt)
+    add_subdirectory(${CMAKE_CURRENT_SOURCE_DIR}/../${dir} ${CMAKE_CURRENT_BINARY_DIR}/../${dir})
+  endif()
+endforeach()

@@ -1,0 +1,63 @@
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <regex>
+
+#include "monitor/dashboard/dashboard_server.h"
+#include "monitor/dashboard/headless_browser.h"
+#include "tests/monitor/dashboard/synthetic_state.h"
+
+namespace murmur::monitor {
+namespace {
+
+constexpr int kEllipses = 600;
+constexpr int kScriptTimeMs = 4000;   // virtual time: the page polls once a second
+constexpr double kBrowserTimeoutS = 90.0;
+
+std::string attribute(const std::string& dom, const std::string& name) {
+  std::smatch m;
+  if (std::regex_search(dom, m, std::regex(name + "=\"([^\"]*)\""))) return m[1];
+  return "";
+}
+
+TEST(DashboardBrowser, HeadlessChromiumDrawsTheChartsAndTheMap) {
+  const std::optional<std::string> chromium = HeadlessBrowser::find();
+  if (!chromium) GTEST_SKIP() << "chromium is not installed (apt-get install chromium): browser test skipped";
+  DashboardServer server(DashboardServer::Config{});
+  if (!server.chartJsAvailable()) GTEST_SKIP() << "libjs-chart.js is not installed: browser test skipped";
+  std::string error;
+  const std::optional<int> port = server.start(error, 0);
+  ASSERT_TRUE(port) << error;
+  const TeamMapView map = testing::syntheticMap(kEllipses);
+  server.setState(testing::syntheticState(map));
+  server.appendEllipses(map.ellipsesJson(0, kEllipses)["ellipses"]);
+
+  const std::string dir = std::string(MURMUR_BINARY_DIR) + "/test_dashboard_browser";
+  std::filesystem::create_directories(dir);
+  const HeadlessBrowser browser(*chromium, dir + "/profile");
+  const BrowserRun run = browser.dumpDom(server.url(), kScriptTimeMs, kBrowserTimeoutS);
+  ASSERT_TRUE(run.started);
+  ASSERT_FALSE(run.timed_out) << "chromium did not finish in " << kBrowserTimeoutS << " s";
+  const std::string& dom = run.output;
+  ASSERT_NE(dom.find("id=\"drawn\""), std::string::npos) << dom.substr(0, 2000);
+  EXPECT_GE(std::atoi(attribute(dom, "data-draws").c_str()), 1) << "the page never drew a state";
+  EXPECT_EQ(attribute(dom, "data-charts"), "yes") << "Chart.js did not load";
+  EXPECT_EQ(attribute(dom, "data-robot-markers"), "2");
+  EXPECT_EQ(attribute(dom, "data-ellipses"), std::to_string(kEllipses));
+  EXPECT_EQ(attribute(dom, "data-entropy-points"), "11");
+  EXPECT_EQ(attribute(dom, "data-traffic-points"), "33");  // 3 streams x 11 points
+  EXPECT_NE(dom.find("class=\"robot-row\""), std::string::npos) << "robot table missing";
+  EXPECT_EQ(dom.find("monitor unreachable"), std::string::npos);
+
+  const std::string png = dir + "/dashboard.png";
+  std::filesystem::remove(png);
+  const BrowserRun shot = browser.screenshot(server.url(), png, kScriptTimeMs, kBrowserTimeoutS);
+  EXPECT_FALSE(shot.timed_out);
+  ASSERT_TRUE(std::filesystem::exists(png)) << "no screenshot";
+  EXPECT_GT(std::filesystem::file_size(png), 20000U) << "screenshot looks empty";
+  RecordProperty("screenshot", png);
+  std::printf("dashboard screenshot: %s\n", png.c_str());
+}
+
+}  // namespace
+}  // namespace murmur::monitor

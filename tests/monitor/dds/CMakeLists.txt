@@ -1,0 +1,2 @@
+murmur_add_test(test_monitor_team_decoding SOURCES test_team_decoding.cpp LINK murmur::monitor_dds)
+murmur_add_test(test_monitor_wire_statistics SOURCES test_wire_statistics.cpp LINK murmur::monitor_dds murmur::test_support TIMEOUT 90)

@@ -1,0 +1,98 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+
+#include "monitor/dds/team_decoding.h"
+
+namespace murmur::monitor {
+namespace {
+
+constexpr double kHalfRelTol = 1e-3;  // half precision: 11-bit significand
+
+std::uint16_t floatToHalf(float f) {
+  // Oracle for normal numbers only (the test values): round to nearest on the 10-bit mantissa.
+  std::uint32_t bits;
+  std::memcpy(&bits, &f, 4);
+  const std::uint32_t sign = (bits >> 16) & 0x8000U;
+  const int exponent = static_cast<int>((bits >> 23) & 0xFFU) - 127 + 15;
+  const std::uint32_t mantissa = (bits & 0x7FFFFFU) + 0x1000U;
+  return static_cast<std::uint16_t>(sign | (static_cast<std::uint32_t>(exponent) << 10) | (mantissa >> 13));
+}
+
+TEST(TeamDecoding, HalfFloatsRoundTrip) {
+  for (float v : {0.5F, 0.1F, -0.25F, 0.0123F, 1.75F}) EXPECT_NEAR(halfToFloat(floatToHalf(v)), v, std::abs(v) * kHalfRelTol);
+  EXPECT_EQ(halfToFloat(0), 0.0F);
+  EXPECT_TRUE(std::isinf(halfToFloat(0x7C00)));
+}
+
+TEST(TeamDecoding, ComponentMeanAndCovarianceFromTheWireFields) {
+  msg::MapDelta d;
+  d.robot(2);
+  d.incarnation(3);
+  msg::Vec3f origin;
+  origin.x(10.0F);
+  origin.y(-5.0F);
+  origin.z(1.0F);
+  d.origins().push_back(origin);
+  msg::GmmComponent c;
+  c.counter(7);
+  c.mean_mm({1000, -2000, 500});
+  // L = diag(0.5, 0.1, 0.25) with L10 = 0.1: Sigma_xy = [[0.25, 0.05], [0.05, 0.02]].
+  c.chol_f16({floatToHalf(0.5F), floatToHalf(0.1F), floatToHalf(0.1F), 0, 0, floatToHalf(0.25F)});
+  c.origin(0);
+  c.flags(1);
+  d.added().push_back(c);
+  msg::GmmComponent bad = c;
+  bad.origin(5);  // no such origin: skipped
+  d.added().push_back(bad);
+
+  const std::vector<MapEllipse> e = ellipsesOf(d);
+  ASSERT_EQ(e.size(), 1U);
+  EXPECT_EQ(e[0].id, (2ULL << 48) | (3ULL << 32) | 7ULL);
+  EXPECT_EQ(e[0].robot, 2);
+  EXPECT_TRUE(e[0].in_range);
+  EXPECT_NEAR(e[0].mean_W.x(), 11.0, 1e-6);
+  EXPECT_NEAR(e[0].mean_W.y(), -7.0, 1e-6);
+  EXPECT_NEAR(e[0].mean_W.z(), 1.5, 1e-6);
+  EXPECT_NEAR(e[0].cov_W(0, 0), 0.25, 0.25 * 2 * kHalfRelTol);
+  EXPECT_NEAR(e[0].cov_W(0, 1), 0.05, 0.05 * 2 * kHalfRelTol);
+  EXPECT_NEAR(e[0].cov_W(1, 1), 0.02, 0.02 * 2 * kHalfRelTol);
+  EXPECT_NEAR(e[0].cov_W(2, 2), 0.0625, 0.0625 * 2 * kHalfRelTol);
+}
+
+TEST(TeamDecoding, ViewsAndTelemetry) {
+  msg::ViewDelta d;
+  d.robot(4);
+  msg::View v;
+  v.id(99);
+  v.x_m(1.0F);
+  v.y_m(2.0F);
+  v.z_m(3.0F);
+  v.yaw_rad(0.5F);
+  v.gain_bits(12.0F);
+  d.upsert().push_back(v);
+  v.x_m(NAN);
+  d.upsert().push_back(v);
+  d.removed().push_back(42);
+  const ViewChanges changes = viewChangesOf(d);
+  ASSERT_EQ(changes.upsert.size(), 1U);
+  EXPECT_EQ(changes.upsert[0].robot, 4);
+  EXPECT_EQ(changes.removed, std::vector<std::uint64_t>{42});
+
+  msg::Telemetry t;
+  t.robot(3);
+  t.stamp_ns(2500000000ULL);
+  t.state(msg::STATE_EXPLORING);
+  t.components(120);
+  t.novel_points_bytes(9000);
+  const RobotStatus s = statusOf(t);
+  EXPECT_EQ(s.robot, 3);
+  EXPECT_DOUBLE_EQ(s.stamp_s, 2.5);
+  EXPECT_EQ(s.state, "exploring");
+  EXPECT_EQ(s.components, 120U);
+  EXPECT_EQ(s.novel_points_bytes, 9000U);
+}
+
+}  // namespace
+}  // namespace murmur::monitor

@@ -1,0 +1,71 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include <Eigen/Geometry>
+
+#include "monitor/team/team_map_view.h"
+
+namespace murmur::monitor {
+namespace {
+
+constexpr double kTol = 1e-3;  // the JSON rounds to millimetres
+
+MapEllipse rotated(std::uint64_t id, double angle_rad, double sx_m, double sy_m) {
+  // Oracle: Sigma = R diag(sx^2, sy^2) R^T, the x-y block of a 3D covariance.
+  const Eigen::Matrix2d R = Eigen::Rotation2Dd(angle_rad).toRotationMatrix();
+  const Eigen::Matrix2d S = R * Eigen::Vector2d(sx_m * sx_m, sy_m * sy_m).asDiagonal() * R.transpose();
+  MapEllipse e;
+  e.id = id;
+  e.robot = 1;
+  e.mean_W = Eigen::Vector3d(3.0, 4.0, 1.0);
+  e.cov_W = Eigen::Matrix3d::Identity() * 0.01;
+  e.cov_W.topLeftCorner<2, 2>() = S;
+  return e;
+}
+
+TEST(TeamMapView, EllipseAxesAndAngleFromTheCovariance) {
+  TeamMapView view;  // 2 sigma
+  ASSERT_TRUE(view.addComponent(rotated(1, 0.5, 0.4, 0.1)));
+  const nlohmann::json j = view.ellipsesJson(0, 10);
+  const auto& e = j["ellipses"][0];
+  EXPECT_NEAR(e[1].get<double>(), 3.0, kTol);
+  EXPECT_NEAR(e[3].get<double>(), 0.8, kTol);
+  EXPECT_NEAR(e[4].get<double>(), 0.2, kTol);
+  // The major axis is defined up to its sign.
+  const double angle = e[5].get<double>();
+  EXPECT_NEAR(std::sin(2 * angle), std::sin(1.0), 2 * kTol);
+  EXPECT_NEAR(std::cos(2 * angle), std::cos(1.0), 2 * kTol);
+}
+
+TEST(TeamMapView, DuplicatesAndFreeSpaceComponentsAreNotDrawn) {
+  TeamMapView view;
+  EXPECT_TRUE(view.addComponent(rotated(1, 0.0, 0.2, 0.1)));
+  EXPECT_FALSE(view.addComponent(rotated(1, 0.0, 0.2, 0.1)));
+  MapEllipse free_space = rotated(2, 0.0, 0.2, 0.1);
+  free_space.in_range = false;
+  EXPECT_FALSE(view.addComponent(free_space));
+  EXPECT_EQ(view.ellipseCount(), 1U);
+}
+
+TEST(TeamMapView, IncrementalFetchAndViews) {
+  TeamMapView view;
+  for (std::uint64_t i = 0; i < 25; ++i) view.addComponent(rotated(i, 0.0, 0.2, 0.1));
+  const nlohmann::json first = view.ellipsesJson(0, 10);
+  EXPECT_EQ(first["next"], 10);
+  EXPECT_EQ(first["total"], 25);
+  const nlohmann::json rest = view.ellipsesJson(first["next"].get<std::size_t>(), 100);
+  EXPECT_EQ(rest["ellipses"].size(), 15U);
+  EXPECT_EQ(view.ellipsesJson(99, 10)["ellipses"].size(), 0U);
+
+  view.upsertView({7, 2, Eigen::Vector3d(1, 2, 3), 0.5, 10.0});
+  view.upsertView({7, 2, Eigen::Vector3d(1, 2, 3), 0.5, 4.0});  // re-evaluated
+  view.upsertView({8, 2, Eigen::Vector3d(0, 0, 1), 0.0, 1.0});
+  view.removeView(8);
+  view.removeView(1234);
+  ASSERT_EQ(view.viewCount(), 1U);
+  EXPECT_DOUBLE_EQ(view.viewsJson()[0][4].get<double>(), 4.0);
+}
+
+}  // namespace
+}  // namespace murmur::monitor

@@ -1,0 +1,1 @@
+murmur_add_test(test_monitor_terminal SOURCES test_terminal_view.cpp LINK murmur::monitor_terminal)
