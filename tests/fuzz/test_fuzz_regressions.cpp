@@ -1,6 +1,9 @@
 // Every seed (tests/fuzz/corpus/<entry>/) and every input a fuzzer once crashed on
 // (tests/fuzz/regressions/<entry>/) runs through the same entry point as the fuzzer, in the
-// normal build: a regression crashes or throws here again.
+// normal build: a regression crashes or throws here again. Findings in code owned elsewhere
+// that are not fixed yet live in tests/fuzz/open/<entry>/ and are replayed by the disabled
+// test below (run it with --gtest_also_run_disabled_tests); move a file to regressions/ with
+// its fix.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -55,6 +58,15 @@ TEST_P(FuzzInputs, SeedsAndRegressionsRunCleanly) {
   const std::uint8_t one = 0;
   EXPECT_NO_THROW(entry.run(&one, 0));
   EXPECT_NO_THROW(entry.run(&one, 1));
+}
+
+TEST_P(FuzzInputs, DISABLED_OpenFindingsRunCleanly) {
+  const Entry entry = GetParam();
+  for (const auto& path : filesIn(kFuzzDir / "open" / entry.name)) {
+    SCOPED_TRACE(path.string());
+    const auto bytes = readBytes(path);
+    EXPECT_NO_THROW(entry.run(bytes.data(), bytes.size()));
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(AllEntries, FuzzInputs, ::testing::ValuesIn(entries()),
