@@ -132,7 +132,7 @@ void MappingNode::syncTeam(double now_s) {
   const sharing::TeamSync::Actions actions =
       sync_.due(now_s, [&](std::uint16_t robot) { return shapes_.count(robot) > 0 && shapes_.at(robot).count() > 0; });
   if (actions.resend_own) {
-    outbox_.addBulk(kOwnResendTag, componentsOf(robot_), merger_.contributionsOf(robot_), 0);
+    outbox_.addBulk(kOwnResendTag, componentsOf(robot_), merger_.contributionsOf(robot_), robot_);
     ++totals_.resends;
   }
   for (const std::uint16_t robot : actions.return_to) {
@@ -148,6 +148,9 @@ std::optional<sharing::TeamDelta> MappingNode::nextOutgoing(double now_s) {
   delta->incarnation = incarnation_;
   delta->seq = ++seq_;
   delta->stamp_ns = last_stamp_ns_;
+  const bool bulk = delta->owner != 0 || delta->contributor != 0;
+  (bulk ? totals_.resent_components : totals_.components_sent) += delta->added.size();
+  (bulk ? totals_.resent_supports : totals_.supports_sent) += delta->supports.size();
   // Once nothing else waits, a teammate that merged this seq holds exactly this.
   if (outbox_.empty()) {
     const sharing::OwnerView own = ownerView(robot_);
@@ -207,7 +210,7 @@ bool MappingNode::restore(const sharing::Checkpoint& cp) {
   totals_.recovered_components += r.inserted;
   for (const mapping::GaussianComponent& c : cp.components) keepTotal(c.id, merger_.ledger().total(c.id));
   // Re-announce: teammates may have missed some of them, and a late joiner has none.
-  outbox_.addBulk(kOwnResendTag, componentsOf(robot_), merger_.contributionsOf(robot_), 0);
+  outbox_.addBulk(kOwnResendTag, componentsOf(robot_), merger_.contributionsOf(robot_), robot_);
   ++totals_.resends;
   return true;
 }

@@ -35,6 +35,10 @@ struct MappingTotals {
   std::uint64_t returned_components = 0;   ///< own components of older incarnations returned by teammates
   std::uint64_t resends = 0;             ///< own-map re-sends queued (catch-up)
   std::uint64_t returns = 0;             ///< returns queued to restarted teammates
+  std::uint64_t components_sent = 0;     ///< fresh components handed to the bus
+  std::uint64_t supports_sent = 0;       ///< fresh support updates handed to the bus
+  std::uint64_t resent_components = 0;   ///< components in re-sends and returns
+  std::uint64_t resent_supports = 0;     ///< support values in re-sends and returns
   double last_mapping_ms = 0.0;
   mapping::FrameTimings last_timings;   ///< per-step durations of the last frame
 };

@@ -294,6 +294,10 @@ void RobotAgentApp::publishTelemetry(const TickEvent& tick, msg::RobotState stat
   t.returns(static_cast<std::uint32_t>(m.returns));
   t.checkpoints(checkpoints_);
   t.pending_bytes(static_cast<std::uint32_t>(mapping_.outbox().pendingBytes()));
+  t.components_sent(m.components_sent);
+  t.supports_sent(m.supports_sent);
+  t.resent_components(m.resent_components);
+  t.resent_supports(m.resent_supports);
   bus_.publishTelemetry(t);
 }
 

@@ -119,12 +119,17 @@ MergeResult TeamMapMerger::merge(const TeamDelta& delta, const std::function<boo
     result.rejected_whole = true;
     return result;
   }
-  // Someone else's data is accepted only as a return of this robot's own older incarnations.
+  // Someone else's data is accepted only as a return of this robot's own older incarnations;
+  // a return addressed to a third robot is not ours to judge (it judges it) and is skipped.
   const std::uint16_t owner = delta.ownerRobot();
   const std::uint16_t contributor = delta.contributorRobot();
+  const bool components_for_other = owner != delta.sender && owner != self_;
+  const bool supports_for_other = contributor != delta.sender && contributor != self_;
   const bool owner_ok = owner == delta.sender ||
                         (owner == self_ && delta.ownerIncarnation() >= 1 && delta.ownerIncarnation() < self_incarnation_);
   const bool contributor_ok = contributor == delta.sender || (contributor == self_ && self_incarnation_ > 1);
+  if (components_for_other) result.not_addressed += static_cast<std::uint32_t>(delta.added.size());
+  if (supports_for_other) result.not_addressed += static_cast<std::uint32_t>(delta.supports.size());
   // Ids new in this delta, ascending (a fresh delta's ids already are): a sorted vector
   // instead of a hash set, which cost an allocation per component.
   result.new_components.reserve(delta.added.size());
@@ -139,6 +144,7 @@ MergeResult TeamMapMerger::merge(const TeamDelta& delta, const std::function<boo
     else arriving.insert(std::lower_bound(arriving.begin(), arriving.end(), id.value), id.value);
   };
   for (const mapping::GaussianComponent& c : delta.added) {
+    if (components_for_other) break;
     if (!owner_ok) {
       reject(RejectReason::kForeignId, "component " + std::to_string(c.id.value) + " of robot " + std::to_string(owner) +
                                            " sent by robot " + std::to_string(delta.sender));
@@ -167,6 +173,7 @@ MergeResult TeamMapMerger::merge(const TeamDelta& delta, const std::function<boo
     result.new_components.push_back(accepted);
   }
   for (const SupportChange& s : delta.supports) {
+    if (supports_for_other) break;
     if (!contributor_ok) {
       reject(RejectReason::kForeignId, "support of robot " + std::to_string(contributor) + " sent by robot " +
                                            std::to_string(delta.sender));

@@ -37,6 +37,7 @@ struct MergeResult {
   std::uint32_t duplicates = 0;       ///< components already known (retransmissions)
   std::uint32_t held = 0;             ///< support updates held until their component arrives
   std::uint32_t released = 0;         ///< held updates applied now that their component arrived
+  std::uint32_t not_addressed = 0;    ///< records of a return to another robot: skipped, not rejected
   bool rejected_whole = false;        ///< the delta was refused entirely
   std::string first_reason;           ///< words for the first rejection, for rate-limited logs
 };

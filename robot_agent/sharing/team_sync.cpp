@@ -46,7 +46,8 @@ TeamSync::Actions TeamSync::due(double now_s, const std::function<bool(std::uint
     if (p.join_at_s >= 0.0 && now_s >= p.join_at_s) {
       p.join_at_s = -1.0;
       actions.resend_own = true;
-      if (p.incarnation > 1 || holds_data_of(robot)) actions.return_to.push_back(robot);
+      // Only a restart has something to get back (a first incarnation owns nothing yet).
+      if (p.incarnation > 1 && holds_data_of(robot)) actions.return_to.push_back(robot);
     }
     if (p.mismatch_since_s >= 0.0 && now_s - p.mismatch_since_s >= config_.grace_s && now_s - p.last_resend_s >= p.interval_s) {
       actions.resend_own = true;

@@ -78,7 +78,7 @@ class TeamSync {
   /// A teammate's report.
   void onReport(const PeerReport& report, double now_s);
   /// What is due at `now_s`. `holds_data_of(robot)` tells whether this robot holds any of
-  /// that robot's components.
+  /// that robot's components (a restarted robot gets a return only then).
   Actions due(double now_s, const std::function<bool(std::uint16_t)>& holds_data_of);
 
   /// Re-sends decided so far (join and mismatch).

@@ -9,6 +9,7 @@
 
 #include <memory>
 #include <random>
+#include <unordered_map>
 #include <unordered_set>
 
 #include "robot_agent/app/mapping_node.h"
@@ -54,6 +55,19 @@ const std::vector<TeamDelta>& deltas() {
   }();
   return all;
 }
+
+/// Baseline: the least any ingest costs, one hash-map insert of each component by id.
+void BM_HashMapInsertBaseline(benchmark::State& state) {
+  const auto& input = deltas();
+  for (auto _ : state) {
+    std::unordered_map<std::uint64_t, GaussianComponent> map;
+    for (const TeamDelta& d : input)
+      for (const GaussianComponent& c : d.added) map.emplace(c.id.value, c);
+    benchmark::DoNotOptimize(map.size());
+  }
+  state.SetItemsProcessed(state.iterations() * kDeltas * kPerDelta);
+}
+BENCHMARK(BM_HashMapInsertBaseline)->Unit(benchmark::kMillisecond);
 
 void BM_MergerOnly(benchmark::State& state) {
   const auto& input = deltas();

@@ -93,13 +93,20 @@ TEST(MaliciousTeammate, EveryBadMessageIsRejectedCountedAndLeavesTheMapAlone) {
   }
   bad.push_back(encoded(2, 6, components(2, 101, 500)));                           // more than the bound
   bad.push_back(encoded(9, 1, components(9, 2)));                                  // not a team member
-  {  // robot 2 passing off robot 3's components as its own
-    msg::MapDelta m = encoded(2, 7, components(3, 2, 700));
-    m.owner_robot(3);
+  {  // robot 2 handing robot 1 (a first incarnation) components with robot 1's ids
+    msg::MapDelta m = encoded(2, 7, components(2, 2, 700));
+    m.owner_robot(1);
+    m.owner_incarnation(1);
     bad.push_back(m);
   }
-  {  // robot 2 forging robot 3's support contributions
+  {  // robot 2 forging robot 1's support contributions
     msg::MapDelta m = encoded(2, 8, {}, {{mapping::ComponentId::make(2, 1, 1), 99.0F}});
+    m.contributor(1);
+    bad.push_back(m);
+  }
+  {  // "returns" to robot 3: not for robot 1 (robot 3 judges them), skipped without effect
+    msg::MapDelta m = encoded(2, 11, components(2, 2, 800), {{mapping::ComponentId::make(2, 1, 1), 99.0F}});
+    m.owner_robot(3);
     m.contributor(3);
     bad.push_back(m);
   }
@@ -132,7 +139,7 @@ TEST(MaliciousTeammate, EveryBadMessageIsRejectedCountedAndLeavesTheMapAlone) {
   const RejectCounts& r2 = by_sender.at(2);
   EXPECT_EQ(r2[static_cast<int>(RejectReason::kBadSupport)], 1U) << "the negative support";
   EXPECT_EQ(r2[static_cast<int>(RejectReason::kTooLarge)], 1U);
-  EXPECT_EQ(r2[static_cast<int>(RejectReason::kForeignId)], 2U + 1U + 1U) << "two relayed, one forged, one outside";
+  EXPECT_EQ(r2[static_cast<int>(RejectReason::kForeignId)], 2U + 1U + 1U) << "two handed, one forged, one outside";
   ASSERT_EQ(by_sender.count(9), 1U);
   EXPECT_EQ(by_sender.at(9)[static_cast<int>(RejectReason::kUnknownSender)], 1U);
   // Components the codec could not decode: three behind the NaN origin, the singular one, the

@@ -48,26 +48,26 @@ TEST(CatchUpMerge, ARestartedRobotAcceptsItsOwnOlderDataBack) {
   EXPECT_EQ(robot2.ledger().contribution(ComponentId::make(3, 1, 1), 1), 0.0F) << "not credited to the sender";
 }
 
-TEST(CatchUpMerge, ReturnsOfAnyoneElsesDataAreRejected) {
+TEST(CatchUpMerge, ReturnsToOthersAreSkippedAndForgedOnesRejected) {
   TeamMapMerger robot2(TeamMapMerger::Config{}, 2, kTeam, 2);
-  // Robot 1 passing on robot 3's components, or claiming robot 3's contributions.
-  TeamDelta relay{1, 1, 1, 0, {component(3, 1, 1, 10.0F)}, {}, 3, 1, 0};
-  MergeResult r = robot2.merge(relay, nothingKnown);
-  EXPECT_EQ(r.rejected[static_cast<int>(RejectReason::kForeignId)], 1U);
+  // Robot 1 returning robot 3's data to robot 3: not for robot 2, skipped, nothing counted.
+  TeamDelta relay{1, 1, 1, 0, {component(3, 1, 1, 10.0F)}, {{ComponentId::make(1, 1, 1), 10.0F}}, 3, 1, 3};
+  MergeResult r = robot2.merge(relay, [](ComponentId) { return true; });
+  EXPECT_EQ(rejectedTotal(r), 0);
+  EXPECT_EQ(r.not_addressed, 2U);
   EXPECT_TRUE(r.new_components.empty());
-  TeamDelta forged{1, 1, 2, 0, {}, {{ComponentId::make(1, 1, 1), 10.0F}}, 0, 0, 3};
-  r = robot2.merge(forged, [](ComponentId) { return true; });
-  EXPECT_EQ(r.rejected[static_cast<int>(RejectReason::kForeignId)], 1U);
   EXPECT_EQ(robot2.ledger().contribution(ComponentId::make(1, 1, 1), 3), 0.0F);
   // Robot 2's *current* incarnation is its own to create, never to be handed.
   TeamDelta current{1, 1, 3, 0, {component(2, 2, 1, 10.0F)}, {}, 2, 2, 0};
   r = robot2.merge(current, nothingKnown);
   EXPECT_EQ(r.rejected[static_cast<int>(RejectReason::kForeignId)], 1U);
+  EXPECT_TRUE(r.new_components.empty());
   // A first incarnation has nothing to get back.
   TeamMapMerger fresh(TeamMapMerger::Config{}, 2, kTeam, 1);
-  TeamDelta back{1, 1, 4, 0, {}, {{ComponentId::make(1, 1, 1), 10.0F}}, 0, 0, 2};
+  TeamDelta back{1, 1, 4, 0, {component(2, 1, 1, 10.0F)}, {{ComponentId::make(1, 1, 1), 10.0F}}, 2, 1, 2};
   r = fresh.merge(back, [](ComponentId) { return true; });
-  EXPECT_EQ(r.rejected[static_cast<int>(RejectReason::kForeignId)], 1U);
+  EXPECT_EQ(r.rejected[static_cast<int>(RejectReason::kForeignId)], 2U);
+  EXPECT_EQ(fresh.ledger().contribution(ComponentId::make(1, 1, 1), 2), 0.0F);
 }
 
 TEST(CatchUpMerge, ASenderMayResendItsOlderIncarnations) {

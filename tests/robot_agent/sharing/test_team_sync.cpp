@@ -31,9 +31,9 @@ TEST(TeamSync, ANewTeammateGetsOneResendAfterTheJoinDelay) {
   sync.heard(2, 1, 10.0);
   sync.heard(3, 1, 10.2);
   EXPECT_FALSE(sync.due(10.5, holdsNothing).resend_own);
-  const TeamSync::Actions a = sync.due(11.3, holdsNothing);
+  const TeamSync::Actions a = sync.due(11.3, [](std::uint16_t) { return true; });
   EXPECT_TRUE(a.resend_own);  // both joiners served by one re-send
-  EXPECT_TRUE(a.return_to.empty()) << "first incarnations holding nothing get no return";
+  EXPECT_TRUE(a.return_to.empty()) << "a first incarnation has nothing to get back";
   EXPECT_FALSE(sync.due(12.0, holdsNothing).resend_own);
   sync.heard(2, 1, 13.0);  // the same incarnation again: nothing new
   EXPECT_FALSE(sync.due(20.0, holdsNothing).resend_own);

@@ -1,5 +1,7 @@
 #include <cmath>
 #include <limits>
+#include <map>
+#include <tuple>
 #include <random>
 #include <vector>
 
@@ -122,6 +124,56 @@ TEST(OccupancyGrid, CircularBufferMatchesCopyAndShiftOracle) {
     }
   }
   EXPECT_GT(grid.observedCellCount(), 100);
+}
+
+// A frame's returns take no misses from the same frame: a beam grazing a one-cell board the
+// other beams hit leaves it occupied. Oracle: per cell, the clamped sum of hits if any return of
+// the frame ends there, else of the misses of every beam crossing it.
+TEST(OccupancyGrid, FrameReturnsTakeNoMissesFromTheirFrame) {
+  const OccupancyGrid::Config c = smallConfig();
+  OccupancyGrid grid(c, Eigen::Vector3f::Zero());
+  const Eigen::Vector3f origin(0.03F, -0.02F, 0.01F);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> u(-1.0F, 1.0F);
+  std::vector<Eigen::Vector3f> ends;
+  std::vector<std::uint8_t> in_range;
+  // A board at z = 0.45 (one cell): half the beams end on it, the others graze past its cells.
+  for (int i = 0; i < 400; ++i) {
+    const Eigen::Vector3f on_board(u(rng), 0.5F * u(rng), 0.45F);
+    ends.push_back(i % 2 == 0 ? on_board : Eigen::Vector3f(origin + 1.6F * (on_board - origin)));
+    in_range.push_back(i % 3 == 0 ? 0 : 1);
+  }
+  grid.integrate(BeamBatch{origin, ends, in_range});
+
+  std::map<std::tuple<int, int, int>, int> hits, misses;
+  for (std::size_t i = 0; i < ends.size(); ++i) {
+    if (in_range[i] != 0) {
+      const Eigen::Vector3i e = grid.cellOf(ends[i]);
+      if (grid.box().contains(e)) ++hits[{e.x(), e.y(), e.z()}];
+    }
+  }
+  for (std::size_t i = 0; i < ends.size(); ++i) {
+    struct Collect {
+      std::map<std::tuple<int, int, int>, int>* misses;
+      bool in_range;
+      void operator()(int x, int y, int z, std::size_t, bool at_end) const {
+        int& n = (*misses)[{x, y, z}];  // every visited cell gets an entry
+        if (!(at_end && in_range)) ++n;
+      }
+    } collect{&misses, in_range[i] != 0};
+    traverseSegment(origin, ends[i], c.resolution_m, grid.box(), collect);
+  }
+  int checked_hit_cells = 0;
+  for (const auto& [cell, n] : misses) {
+    const Eigen::Vector3i g(std::get<0>(cell), std::get<1>(cell), std::get<2>(cell));
+    const auto h = hits.find(cell);
+    const int expected = h != hits.end() ? std::min(h->second * fixedPoint(c.hit_log_odds), fixedPoint(c.max_log_odds))
+                                         : std::max(n * fixedPoint(c.miss_log_odds), fixedPoint(c.min_log_odds));
+    EXPECT_EQ(grid.rawLogOdds(g), expected) << g.transpose();
+    if (h != hits.end()) ++checked_hit_cells;
+  }
+  EXPECT_GT(checked_hit_cells, 20);  // grazing beams did cross cells of the board
+  for (const auto& [cell, n] : hits) EXPECT_GT(grid.rawLogOdds({std::get<0>(cell), std::get<1>(cell), std::get<2>(cell)}), 0);
 }
 
 TEST(OccupancyGrid, BeamSemanticsAndClamping) {
