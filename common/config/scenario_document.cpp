@@ -105,7 +105,13 @@ void ScenarioDocument::reportUnknownSections(Issues& issues) const {
   std::string known;
   for (const std::string& s : knownSections()) known += (known.empty() ? "" : ", ") + s;
   for (const auto& entry : root_) {
-    const std::string key = entry.first.as<std::string>();
+    // A complex ("? [a, b]") or empty key is no section name (found by fuzzing: as<string> threw).
+    if (!entry.first.IsScalar()) {
+      issues.add("(root)", "section names must be plain words, got a " +
+                               std::string(entry.first.IsNull() ? "empty" : entry.first.IsMap() ? "mapping" : "sequence") + " key");
+      continue;
+    }
+    const std::string& key = entry.first.Scalar();
     if (!knownSections().count(key)) issues.add(key, "unknown section (known sections: " + known + ")");
   }
 }
@@ -114,7 +120,8 @@ YAML::Node ScenarioDocument::ownSections(const std::set<std::string>& own_keys) 
   // Sections owned by another process are theirs to check; unknown ones were reported.
   YAML::Node own(YAML::NodeType::Map);
   for (const auto& entry : root_) {
-    const std::string key = entry.first.as<std::string>();
+    if (!entry.first.IsScalar()) continue;  // reported by reportUnknownSections
+    const std::string& key = entry.first.Scalar();
     if (own_keys.count(key)) own[key] = entry.second;
   }
   return own;

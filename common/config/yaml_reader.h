@@ -75,7 +75,11 @@ class YamlReader {
     path_ = saved_path;
     visited_ = saved_visited;
     for (const auto& entry : node) {
-      const std::string key = entry.first.as<std::string>();
+      if (!entry.first.IsScalar()) {  // "? [a, b]: x" or "~: x" (found by fuzzing: as<string> threw)
+        add(path, "keys must be plain words, got a " + typeOf(entry.first) + " key");
+        continue;
+      }
+      const std::string& key = entry.first.Scalar();
       if (!visited.count(key)) add(join(path, key), "unknown key (known keys: " + knownKeys(visited) + ")");
     }
     if constexpr (detail::HasValidate<T, Issues>::value) {

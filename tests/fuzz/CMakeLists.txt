@@ -7,16 +7,21 @@ set(MURMUR_FUZZ_ENTRIES
   cdr_clock cdr_ack cdr_depth_frame cdr_trajectory_cmd cdr_map_delta cdr_view_delta cdr_point_delta
   cdr_telemetry scenario_yaml sdf_world mesh_file store_checkpoint)
 
-# The robot's wire decoders are compiled in directly: linking murmur::robot_agent_dds would pull
-# the whole mapping and planning stack into the (slow, instrumented) fuzz build for three files.
+# The robot's wire decoders and validators are compiled in directly: linking
+# murmur::robot_agent_dds would pull the whole mapping and planning stack into the (slow,
+# instrumented) fuzz build, and murmur::sharing's map_outbox.cpp does not compile with clang 14
+# (a lambda capturing a structured binding, C++20 P1091, clang >= 16).
+set(sharing ${PROJECT_SOURCE_DIR}/robot_agent/sharing)
 add_library(murmur_fuzz_entries STATIC
   fuzz_entries.cpp
   ${PROJECT_SOURCE_DIR}/robot_agent/dds/map_delta_codec.cpp
   ${PROJECT_SOURCE_DIR}/robot_agent/dds/view_delta_codec.cpp
-  ${PROJECT_SOURCE_DIR}/robot_agent/mapping/pipeline/component_quantizer.cpp)
+  ${PROJECT_SOURCE_DIR}/robot_agent/mapping/pipeline/component_quantizer.cpp
+  ${sharing}/support_ledger.cpp ${sharing}/store_digest.cpp ${sharing}/team_map_merger.cpp
+  ${sharing}/store_checkpoint.cpp)
 target_include_directories(murmur_fuzz_entries PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(murmur_fuzz_entries
-  PUBLIC murmur::sharing murmur::world_scene murmur::config murmur::dds murmur::msgs Eigen3::Eigen
+  PUBLIC murmur::world_scene murmur::config murmur::dds murmur::msgs Eigen3::Eigen
   PRIVATE murmur::warnings)
 
 if(MURMUR_FUZZ)

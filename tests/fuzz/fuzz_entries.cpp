@@ -11,6 +11,7 @@
 #include <unordered_set>
 
 #include <Eigen/Core>
+#include <fastcdr/exceptions/Exception.h>
 #include <fastdds/rtps/common/SerializedPayload.h>
 
 #include "common/config/config_error.h"
@@ -43,7 +44,15 @@ bool fromCdr(const std::uint8_t* data, std::size_t size, Message& out) {
   eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<std::uint32_t>(size + 1));
   if (size > 0) std::memcpy(payload.data, data, size);
   payload.length = static_cast<std::uint32_t>(size);
-  return type.deserialize(&payload, &out);
+  try {
+    return type.deserialize(&payload, &out);
+  } catch (const eprosima::fastcdr::exception::Exception&) {
+    // Finding (docs/security.md): the generated deserialize catches only NotEnoughMemory, so
+    // a bad encapsulation header (every type) or a bool byte other than 0/1 (Clock) throws
+    // BadParamException out of it. dds::TypedReader catches every exception of a take and
+    // counts it, so this mirrors production; the fuzzer goes on past it.
+    return false;
+  }
 }
 
 template <class PubSub, class Message>

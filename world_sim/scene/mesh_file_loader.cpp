@@ -30,6 +30,9 @@ void appendNode(const aiScene& scene, const aiNode& node, const Eigen::Matrix4d&
     for (unsigned f = 0; f < mesh.mNumFaces; ++f) {
       const aiFace& face = mesh.mFaces[f];
       if (face.mNumIndices != 3) continue;  // points and lines left by the triangulation
+      if (face.mIndices[0] >= mesh.mNumVertices || face.mIndices[1] >= mesh.mNumVertices ||
+          face.mIndices[2] >= mesh.mNumVertices)
+        continue;  // a malformed file: never index past the mesh's vertices
       out.addTriangle(offset + face.mIndices[0], offset + face.mIndices[1], offset + face.mIndices[2]);
     }
   }
@@ -39,14 +42,18 @@ void appendNode(const aiScene& scene, const aiNode& node, const Eigen::Matrix4d&
 }  // namespace
 
 TriangleMesh loadMeshFile(const std::string& path) {
-  if (!std::filesystem::is_regular_file(path)) throw WorldLoadError("mesh file not found: " + path);
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) throw WorldLoadError("mesh file not found: " + path);
   Assimp::Importer importer;
   // Gazebo ignores <up_axis> (meshes are taken as Z-up whatever they say); assimp would
   // otherwise rotate Z_UP files into its Y-up convention. <unit meter> stays applied.
+  // ValidateDataStructure refuses malformed imports before the other steps run: Debian's
+  // assimp aborts on an assertion in Triangulate otherwise (found by fuzzing, OFF file).
   importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
   const aiScene* scene = importer.ReadFile(
-      path, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_SortByPType | aiProcess_FindDegenerates);
+      path, aiProcess_ValidateDataStructure | aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
+                aiProcess_SortByPType | aiProcess_FindDegenerates);
   if (scene == nullptr || scene->mRootNode == nullptr) {
     throw WorldLoadError("cannot read mesh file " + path + ": " + importer.GetErrorString());
   }

@@ -13,6 +13,17 @@ namespace murmur::scene {
 namespace fs = std::filesystem;
 namespace {
 
+// Paths come from the world file: a name too long or a loop must be "not found", not a
+// filesystem_error escaping the loader (found by fuzzing).
+bool isDirectory(const fs::path& p) {
+  std::error_code ec;
+  return fs::is_directory(p, ec);
+}
+bool isRegularFile(const fs::path& p) {
+  std::error_code ec;
+  return fs::is_regular_file(p, ec);
+}
+
 constexpr int kMaxIncludeDepth = 16;
 
 std::vector<double> parseNumbers(const char* text) {
@@ -75,7 +86,7 @@ fs::path modelFileIn(const fs::path& dir) {
     const tinyxml2::XMLElement* model = config.FirstChildElement("model");
     const tinyxml2::XMLElement* sdf = model != nullptr ? model->FirstChildElement("sdf") : nullptr;
     const std::string name = sdf != nullptr ? trimmed(sdf->GetText()) : std::string();
-    if (!name.empty() && fs::is_regular_file(dir / name)) return dir / name;
+    if (!name.empty() && isRegularFile(dir / name)) return dir / name;
   }
   return dir / "model.sdf";
 }
@@ -117,7 +128,7 @@ fs::path Parser::resolveModelDir(const std::string& uri) const {
   const std::string tail = rest.size() > name.size() ? rest.substr(name.size() + 1) : std::string();
   for (const std::string& dir : model_paths_) {
     const fs::path candidate = fs::path(dir) / name;
-    if (fs::is_directory(candidate)) return tail.empty() ? candidate : candidate / tail;
+    if (isDirectory(candidate)) return tail.empty() ? candidate : candidate / tail;
   }
   fail("cannot resolve " + uri + " (model '" + name + "' not found in the model paths)");
 }
@@ -201,8 +212,8 @@ void Parser::addInclude(const tinyxml2::XMLElement& include, const Eigen::Isomet
   const std::string uri = trimmed(childText(include, "uri"));
   if (uri.empty()) fail("<include> without <uri>");
   fs::path sdf = resolveUri(uri);
-  if (fs::is_directory(sdf)) sdf = modelFileIn(sdf);
-  if (!fs::is_regular_file(sdf)) fail("model file not found: " + sdf.string() + " (from " + uri + ")");
+  if (isDirectory(sdf)) sdf = modelFileIn(sdf);
+  if (!isRegularFile(sdf)) fail("model file not found: " + sdf.string() + " (from " + uri + ")");
 
   tinyxml2::XMLDocument doc;
   const tinyxml2::XMLElement* model = openModelFile(sdf, doc);
@@ -236,7 +247,7 @@ void Parser::loadFile(const fs::path& path, World& world) {
   file_ = path;
   model_ = "(world)";
   tinyxml2::XMLDocument doc;
-  if (!fs::is_regular_file(path)) throw WorldLoadError("world file not found: " + path.string());
+  if (!isRegularFile(path)) throw WorldLoadError("world file not found: " + path.string());
   if (doc.LoadFile(path.string().c_str()) != tinyxml2::XML_SUCCESS) {
     throw WorldLoadError("cannot parse world file " + path.string() + ": " + doc.ErrorStr());
   }
