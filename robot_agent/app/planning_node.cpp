@@ -57,6 +57,21 @@ void PlanningNode::carveKnownFree(planning::GridSnapshot& snapshot) const {
   for (const Eigen::Vector3d& p : trail_W_) carveSphere(snapshot, p, config_.trail_free_radius_m);
 }
 
+void PlanningNode::fenceOutside(planning::GridSnapshot& snapshot) const {
+  if (!config_.hasGeofence()) return;
+  const auto inside = [&](int axis, int i) {
+    const double c = snapshot.origin_W[axis] + (i + 0.5) * snapshot.resolution_m;
+    return c >= config_.geofence_min_m[axis] && c <= config_.geofence_max_m[axis];
+  };
+  std::size_t index = 0;
+  for (int z = 0; z < snapshot.dims.z(); ++z)
+    for (int y = 0; y < snapshot.dims.y(); ++y) {
+      const bool row_inside = inside(2, z) && inside(1, y);
+      for (int x = 0; x < snapshot.dims.x(); ++x, ++index)
+        if (!row_inside || !inside(0, x)) snapshot.occupancy[index] = 1.0F;
+    }
+}
+
 ReplanOutcome PlanningNode::replan(const mapping::OccupancyGrid& grid, const Eigen::Vector3d& position_W, double yaw_rad,
                                    double now_s) {
   if (!start_W_) start_W_ = position_W;
@@ -64,9 +79,11 @@ ReplanOutcome PlanningNode::replan(const mapping::OccupancyGrid& grid, const Eig
   while (static_cast<int>(trail_W_.size()) > std::max(1, config_.trail_length)) trail_W_.pop_front();
   builder_.fill(grid, snapshot_);
   carveKnownFree(snapshot_);
+  fenceOutside(snapshot_);
   const motion::FlatState start = startState(position_W, yaw_rad, now_s);
   planning::PlanResult result = planner_.plan(snapshot_, start, now_s, library_, seed_ + replans_++);
-  ReplanOutcome out{result.status, std::nullopt, std::move(result.view_delta), result.reward, result.iterations};
+  ReplanOutcome out{result.status,         std::nullopt,           std::move(result.view_delta), result.reward,
+                    result.information_nats, result.distance_gain_m, result.actions,                result.iterations};
   if (result.status == planning::PlannerStatus::kPlanned && !result.trajectory.empty()) {
     plan_ = result.trajectory;
     replan_at_s_ = result.execute_until_s;

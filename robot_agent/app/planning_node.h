@@ -17,10 +17,14 @@ namespace murmur::robot_agent {
 struct PlanningSection {
   bool enabled = true;                    ///< plan and fly (false: hover and only map)
   planning::ExplorationPlanner::Config planner;
-  double start_free_radius_m = 0.6;       ///< the launch site is clear (start sampler keeps 0.65 m): free around the first position
-  double trail_free_radius_m = 0.35;      ///< the robot's body swept along its trail is free space
+  double start_free_radius_m = 0.75;      ///< the launch site is clear (world_sim starts robots 0.8 m from anything): free around the first position
+  double trail_free_radius_m = 0.3;       ///< the robot's body (0.3 m sphere) swept along its trail is free space
   int trail_length = 600;                 ///< past positions kept free in the planner's view
   double replan_margin_s = 0.0;           ///< replan this long before the first action ends
+  /// The region to explore (frame W): cells outside count as obstacles, so robots neither fly
+  /// out of an open-topped building nor value what lies beyond. Off when min > max.
+  Eigen::Vector3d geofence_min_m{1.0, 1.0, 1.0};
+  Eigen::Vector3d geofence_max_m{-1.0, -1.0, -1.0};
 
   template <class V>
   void visitFields(V& v) {
@@ -30,12 +34,18 @@ struct PlanningSection {
     v("trail_free_radius_m", trail_free_radius_m);
     v("trail_length", trail_length);
     v("replan_margin_s", replan_margin_s);
+    v("geofence_min_m", geofence_min_m);
+    v("geofence_max_m", geofence_max_m);
   }
+  /// True when a geofence is set.
+  bool hasGeofence() const { return (geofence_min_m.array() <= geofence_max_m.array()).all(); }
   void validate(config::Issues& issues) const {
     issues.check(start_free_radius_m >= 0.0, "start_free_radius_m", "must be >= 0");
     issues.check(trail_free_radius_m >= 0.0, "trail_free_radius_m", "must be >= 0");
     issues.check(trail_length >= 0, "trail_length", "must be >= 0");
     issues.check(replan_margin_s >= 0.0, "replan_margin_s", "must be >= 0");
+    const bool off = (geofence_min_m.array() > geofence_max_m.array()).all();
+    issues.check(hasGeofence() || off, "geofence_max_m", "must be >= geofence_min_m on every axis (or min > max on all: no fence)");
   }
 };
 
@@ -45,6 +55,9 @@ struct ReplanOutcome {
   std::optional<motion::PolyTrajectory> command;  ///< new trajectory to send (none: keep the last one)
   planning::ViewLibraryDelta view_delta;
   double reward = 0.0;
+  double information_nats = 0.0;  ///< R_inf of the plan
+  double distance_gain_m = 0.0;   ///< R_dist of the plan (before alpha)
+  std::vector<int> actions;       ///< primitive indices of the plan
   std::int64_t iterations = 0;
 };
 
@@ -69,6 +82,7 @@ class PlanningNode {
  private:
   motion::FlatState startState(const Eigen::Vector3d& position_W, double yaw_rad, double now_s) const;
   void carveKnownFree(planning::GridSnapshot& snapshot) const;
+  void fenceOutside(planning::GridSnapshot& snapshot) const;
   static void carveSphere(planning::GridSnapshot& snapshot, const Eigen::Vector3d& center_W, double radius_m);
 
   PlanningSection config_;

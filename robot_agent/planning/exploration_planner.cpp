@@ -32,12 +32,14 @@ const char* toString(PlannerStatus status) {
 }
 
 InformationReward::Config ExplorationPlanner::Config::defaultInformation() {
-  // The default mapping grid clamps log-odds to [-2, 3.5] (robot_agent/mapping/grid): p 0.11920
-  // and 0.97069. A cell at a clamp cannot become more certain (docs/planning.md), so it is
-  // known. clampThresholds() in grid_snapshot_builder.h derives these from any grid config.
+  // Known for the information reward = decided for the planner: free at the safe set's free
+  // threshold (p <= 0.35: two misses of the default grid, -0.8 log-odds), occupied from one hit
+  // (0.85 log-odds, p 0.70). Counting cells as unknown until the grid's clamps (p 0.12 / 0.97,
+  // four or five observations) made robots re-observe the same cells over and over instead of
+  // moving on (measured with solo_explore, docs/planning.md).
   InformationReward::Config c;
-  c.known_free_below = 0.11920292 + 1e-4;
-  c.known_occupied_above = 0.97068777 - 1e-4;
+  c.known_free_below = 0.35;
+  c.known_occupied_above = 0.69;
   return c;
 }
 

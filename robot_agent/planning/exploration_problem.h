@@ -24,7 +24,7 @@ class ExplorationProblem {
   using State = motion::FlatState;
 
   struct Config {
-    double alpha = 5.0;             ///< weight of R_dist (nats per metre); 0 disables it (experiment E3)
+    double alpha = 15.0;            ///< weight of R_dist (nats per metre); 0 disables it (experiment E3)
     int view_cache_entries = 1024;  ///< sequence prefixes memoised per problem (~20 kB each)
 
     template <class V>

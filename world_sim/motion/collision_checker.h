@@ -28,7 +28,7 @@ Eigen::Vector3d closestPointOnTriangle(const Eigen::Vector3d& p, const Eigen::Ve
 class CollisionChecker {
  public:
   struct Config {
-    double radius_m = 0.35;               ///< robot sphere radius
+    double radius_m = 0.3;                ///< robot sphere radius (the planner keeps 0.5 m: this plus two half cell diagonals)
     double cell_size_m = 0.5;             ///< grid cell edge; grown automatically for huge worlds
     double sweep_spacing_fraction = 0.5;  ///< sample spacing along a segment, as a fraction of radius
 

@@ -16,7 +16,7 @@ struct StartPoseSampler {
   struct Config {
     double floor_z_m = 0.0;           ///< height of the floor in W
     double height_above_floor_m = 1.0;
-    double clearance_margin_m = 0.3;  ///< extra free distance beyond the robot radius
+    double clearance_margin_m = 0.5;  ///< extra free distance beyond the robot radius (the launch site robots may assume free)
     double min_separation_m = 1.5;    ///< between any two starts
     double border_m = 0.5;            ///< kept away from the world bounds in x and y
     int max_attempts = 20000;

@@ -38,6 +38,27 @@ struct Update {
   }
 };
 
+// As Update, but cells marked as holding an endpoint of this frame take no misses: a beam
+// grazing a thin surface must not erase what the frame's other beams hit (OctoMap's
+// insertPointCloud gives occupied cells of a scan the same precedence).
+struct UpdateHitsFirst {
+  std::int16_t* cells;
+  const std::uint8_t* hit_marks;
+  int miss;
+  int end_delta;
+  bool end_is_hit;
+  int lo;
+  int hi;
+
+  void operator()(int /*x*/, int /*y*/, int /*z*/, std::size_t index, bool at_end) const {
+    const bool hit = at_end && end_is_hit;
+    if (!hit && hit_marks[index] != 0) return;
+    std::int16_t& c = cells[index];
+    const int v = c + (at_end ? end_delta : miss);
+    c = static_cast<std::int16_t>(v < lo ? lo : (v > hi ? hi : v));
+  }
+};
+
 // Sums the entropy reduction the beam would cause, without writing.
 struct EntropyReduction {
   const std::int16_t* cells;
@@ -180,9 +201,27 @@ bool OccupancyGrid::integrateClipped(const Eigen::Vector3f& origin_W, const Eige
 
 void OccupancyGrid::integrate(const BeamBatch& beams) {
   assert(beams.in_range.size() == beams.ends_W.size());
+  // Pass 1 marks the cells holding this frame's returns; pass 2 walks every beam, misses
+  // skipping the marked cells; then the marks are cleared (only the cells set).
+  if (hit_marks_.size() != cells_.size()) hit_marks_.assign(cells_.size(), 0);
+  marked_.clear();
   for (std::size_t i = 0; i < beams.ends_W.size(); ++i) {
-    integrateClipped(beams.origin_W, beams.ends_W[i], beams.in_range[i] != 0, box_);
+    if (beams.in_range[i] == 0) continue;
+    const Eigen::Vector3i cell = cellOf(beams.ends_W[i]);
+    if (!box_.contains(cell)) continue;
+    const std::size_t index = storageIndex(cell);
+    if (hit_marks_[index] == 0) {
+      hit_marks_[index] = 1;
+      marked_.push_back(index);
+    }
   }
+  for (std::size_t i = 0; i < beams.ends_W.size(); ++i) {
+    const bool in_range = beams.in_range[i] != 0;
+    const UpdateHitsFirst update{cells_.data(), hit_marks_.data(), miss_q_, in_range ? hit_q_ : miss_q_, in_range,
+                                 min_q_, max_q_};
+    traverseSegment(beams.origin_W, beams.ends_W[i], config_.resolution_m, box_, size_, update);
+  }
+  for (const std::size_t index : marked_) hit_marks_[index] = 0;
 }
 
 BeamEntropyChange OccupancyGrid::beamEntropyChange(const Eigen::Vector3f& origin_W, const Eigen::Vector3f& end_W,

@@ -88,7 +88,9 @@ class OccupancyGrid {
   /// As integrateBeam, but only cells inside `restrict_to` (global cells) are updated.
   bool integrateBeam(const Eigen::Vector3f& origin_W, const Eigen::Vector3f& end_W, bool in_range,
                      const CellBox& restrict_to);
-  /// Integrates every beam of `beams` in order.
+  /// Integrates a frame: every beam of `beams`, except that cells holding one of the frame's
+  /// returns take no misses from it (hits first, as OctoMap's insertPointCloud), so beams
+  /// grazing a thin surface do not erase it.
   void integrate(const BeamBatch& beams);
   /// Entropy reduction the beam alone would cause, against the current contents (no update).
   BeamEntropyChange beamEntropyChange(const Eigen::Vector3f& origin_W, const Eigen::Vector3f& end_W,
@@ -127,6 +129,8 @@ class OccupancyGrid {
   int max_q_;
   std::vector<std::int16_t> cells_;  // x fastest, then y, then z; storage index of g = g mod size_
   std::vector<float> entropy_bits_;  // binary entropy per fixed-point log-odds in [min_q_, max_q_]
+  std::vector<std::uint8_t> hit_marks_;  // integrate(): 1 on cells holding a return of the frame
+  std::vector<std::size_t> marked_;      // integrate(): the cells set in hit_marks_
 };
 
 }  // namespace murmur::mapping

@@ -1,3 +1,4 @@
+#include <cmath>
 #include <gtest/gtest.h>
 
 #include <random>
@@ -76,10 +77,22 @@ TEST(GridSnapshotBuilder, ClampThresholdsMakeClampedCellsKnown) {
   // One miss above the clamp is still uncertain.
   EXPECT_GT(double{builder.probabilityOfRaw(static_cast<int>((c.min_log_odds - c.miss_log_odds) * 1000.0F))},
             t.known_free_below);
-  // The planner's defaults are the default grid's clamps.
+}
+
+// The planner's defaults decide a cell as the safe set does: free after two misses of the default
+// grid (not one), occupied after one hit, and within the clamps.
+TEST(GridSnapshotBuilder, PlannerKnownThresholdsMatchTheGridUpdates) {
+  const mapping::OccupancyGrid::Config c;
+  const GridSnapshotBuilder builder(c);
   const InformationReward::Config planner = ExplorationPlanner::Config::defaultInformation();
-  EXPECT_NEAR(planner.known_free_below, t.known_free_below, 1e-6);
-  EXPECT_NEAR(planner.known_occupied_above, t.known_occupied_above, 1e-6);
+  const auto p = [&](float log_odds) { return double{builder.probabilityOfRaw(static_cast<int>(std::lround(log_odds * 1000.0F)))}; };
+  EXPECT_LE(p(2.0F * c.miss_log_odds), planner.known_free_below);
+  EXPECT_GT(p(c.miss_log_odds), planner.known_free_below);
+  EXPECT_GE(p(c.hit_log_odds), planner.known_occupied_above);
+  EXPECT_LT(p(0.0F), planner.known_occupied_above);
+  EXPECT_DOUBLE_EQ(planner.known_free_below, ExplorationPlanner::Config{}.safe_set.free_max_probability);
+  EXPECT_GE(planner.known_free_below, p(c.min_log_odds));
+  EXPECT_LE(planner.known_occupied_above, p(c.max_log_odds));
 }
 
 }  // namespace

@@ -1,0 +1,96 @@
+#include "tests/support/solo_explorer.h"
+
+#include <chrono>
+
+#include "world_sim/motion/robot_body.h"
+
+namespace murmur::testing {
+namespace {
+
+double wallSeconds() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+}  // namespace
+
+SoloResult runSolo(const scene::World& world, const SoloConfig& config,
+                   const std::function<void(const SoloReplan&)>& on_replan) {
+  SoloResult result;
+  const render::CameraModel camera = render::CameraModel::fromConfig(config.camera);
+  render::DepthRenderer renderer(world.mesh, config.render);
+  const motion::CollisionChecker checker(world.mesh, config.collision);
+  motion::RobotBody body(checker, config.start_W, config.start_yaw_rad, 0.0);
+  mapping::FrameMapper mapper(config.mapping, 1, 1, wallSeconds);
+  robot_agent::PlanningNode planner(config.planning, config.mapping.grid, 1, 1, 0x5eedULL);
+  monitor::EvaluationGrid evaluation(world.bounds_W, config.evaluation);
+  result.initial_entropy_bits = evaluation.initialEntropyBits();
+
+  std::vector<std::uint16_t> depth(camera.pixelCount());
+  Eigen::Vector3d last_W = config.start_W;
+  const int ticks = static_cast<int>(config.duration_s / config.tick_s + 0.5);
+  for (int tick = 0; tick <= ticks; ++tick) {
+    const double t_s = tick * config.tick_s;
+    body.step(t_s);
+    result.path_length_m += (body.state().position_W - last_W).norm();
+    last_W = body.state().position_W;
+    const Eigen::Isometry3d T_W_B = body.T_W_B();
+    const Eigen::Isometry3d T_W_C = T_W_B * camera.T_B_C;
+    renderer.render(camera, T_W_C, depth, static_cast<std::uint64_t>(tick));
+
+    mapping::DepthFrameView view;
+    view.width = camera.width;
+    view.height = camera.height;
+    view.fx = static_cast<float>(camera.fx);
+    view.fy = static_cast<float>(camera.fy);
+    view.cx = static_cast<float>(camera.cx);
+    view.cy = static_cast<float>(camera.cy);
+    view.max_range_m = static_cast<float>(camera.max_range_m);
+    view.depth_mm = depth;
+    const double map_start = wallSeconds();
+    mapper.process(view, T_W_C, T_W_B.translation(), 1);
+    result.mapping_wall_s += wallSeconds() - map_start;
+
+    monitor::DepthFrameView truth;
+    truth.width = camera.width;
+    truth.height = camera.height;
+    truth.fx = camera.fx;
+    truth.fy = camera.fy;
+    truth.cx = camera.cx;
+    truth.cy = camera.cy;
+    truth.max_range_m = camera.max_range_m;
+    truth.depth_mm = depth;
+    truth.T_W_C = T_W_C;
+    evaluation.integrate(truth);
+    result.entropy_reduction_bits.emplace_back(t_s, evaluation.entropyReductionBits());
+    result.end_s = t_s;
+
+    if (!planner.dueAt(t_s)) continue;
+    const double yaw = std::atan2(T_W_B.linear()(1, 0), T_W_B.linear()(0, 0));
+    const double plan_start = wallSeconds();
+    const robot_agent::ReplanOutcome outcome = planner.replan(mapper.grid(), T_W_B.translation(), yaw, t_s);
+    SoloReplan r;
+    r.t_s = t_s;
+    r.position_W = T_W_B.translation();
+    r.yaw_rad = yaw;
+    r.status = planning::toString(outcome.status);
+    r.information_nats = outcome.information_nats;
+    r.distance_gain_m = outcome.distance_gain_m;
+    r.actions = outcome.actions;
+    r.reward = outcome.reward;
+    r.iterations = outcome.iterations;
+    r.views = planner.views();
+    r.wall_ms = 1000.0 * (wallSeconds() - plan_start);
+    result.planning_wall_s += r.wall_ms / 1000.0;
+    result.replans.push_back(r);
+    if (on_replan) on_replan(r);
+    if (outcome.command) body.setTrajectory(*outcome.command);
+    if (outcome.status == planning::PlannerStatus::kNothingToGain) {
+      result.done = true;
+      if (config.stop_when_done) break;
+    }
+  }
+  result.collisions = body.state().collisions;
+  return result;
+}
+
+}  // namespace murmur::testing
