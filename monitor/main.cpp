@@ -1,4 +1,3 @@
-#include <filesystem>
 #include <iostream>
 
 #include <CLI/CLI.hpp>
@@ -26,9 +25,8 @@ int main(int argc, char** argv) {
     auto log = logging::makeProcessLogger("monitor", "monitor", options.log_level);
     log->info("effective configuration:\n{}", config::ScenarioDocument::effective(config));
     util::Shutdown::installSignalHandlers();
-    monitor::MonitorApp monitor(config, options.run_dir, options.scenario_path.empty() ? std::string("defaults") : std::filesystem::path(options.scenario_path).stem().string(), log);
-    monitor.run();
-    if (!options.run_dir.empty()) cli::writeJson(options.run_dir + "/monitor.json", monitor.summary());
+    monitor::MonitorApp monitor(config, options.run_dir, log);
+    monitor.run();  // writes monitor.json and the other outputs into the run folder
     return 0;
   } catch (const std::exception& e) {
     std::cerr << "monitor: " << e.what() << "\n";

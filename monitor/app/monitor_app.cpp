@@ -1,5 +1,6 @@
 #include "monitor/app/monitor_app.h"
 
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -42,10 +43,16 @@ nlohmann::json telemetryJson(const msg::Telemetry& t) {
 
 }  // namespace
 
-MonitorApp::MonitorApp(MonitorConfig config, std::string run_dir, std::string scenario_stem, std::shared_ptr<spdlog::logger> log)
+double processCpuSeconds() {
+  rusage usage{};
+  if (::getrusage(RUSAGE_SELF, &usage) != 0) return -1.0;
+  return static_cast<double>(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) +
+         1e-6 * static_cast<double>(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
+}
+
+MonitorApp::MonitorApp(MonitorConfig config, std::string run_dir, std::shared_ptr<spdlog::logger> log)
     : config_(std::move(config)),
       run_dir_(std::move(run_dir)),
-      scenario_stem_(std::move(scenario_stem)),
       log_(std::move(log)),
       bus_(config_.dds, config_.monitor.evaluate ? config_.common.team.robots : 0,
            static_cast<std::size_t>(config_.monitor.frame_queue_depth), config_.monitor.wire_statistics),
@@ -138,6 +145,12 @@ void MonitorApp::report(double now_s) {
                   r.rates.samples_per_s, r.rates.bytes_per_s);
     csv_ += line;
   }
+  if (!wire_seen_) return;
+  for (const auto& [robot, w] : wire_.perRobot(sim_s_)) {
+    std::snprintf(line, sizeof line, "%.3f,%.3f,%d,%llu,%llu,%.1f\n", now_s - start_s_, sim_s_, robot,
+                  static_cast<unsigned long long>(w.packets), static_cast<unsigned long long>(w.bytes), w.bytes_per_s);
+    wire_csv_ += line;
+  }
 }
 
 void MonitorApp::publishDashboard(double now_s) {
@@ -195,20 +208,30 @@ void MonitorApp::run() {
   const double now = util::steadySeconds();
   report(now);
   publishDashboard(now);
+  run_wall_s_ = now - start_s_;  // the summary's span: start to end of listening (not the plots)
+  run_cpu_s_ = processCpuSeconds();
   if (!run_dir_.empty()) writeOutputs();
   dashboard_.stop();
 }
 
 void MonitorApp::writeOutputs() {
+  // monitor.json first: the launcher stops the monitor launch.grace_s after world_sim ends, and
+  // the screenshot and the plots (child processes, several seconds) must not cost the numbers.
+  cli::writeJson(run_dir_ + "/monitor.json", summary());
   cli::writeFileAtomically(run_dir_ + "/traffic.csv", csv_);
+  if (wire_seen_) cli::writeFileAtomically(run_dir_ + "/wire.csv", "wall_s,sim_s,robot,packets,wire_bytes,wire_bytes_per_s\n" + wire_csv_);
   cli::writeFileAtomically(run_dir_ + "/robots.csv", robots_.csv().empty() ? std::string(RobotTracker::kCsvHeader) : robots_.csv());
   if (grid_) {
     cli::writeFileAtomically(run_dir_ + "/entropy.csv", metrics_.csv());
     if (writeGridBt(*grid_, run_dir_ + "/evaluation_grid.bt") != GridFileStatus::kOk)
       log_->error("could not write {}/evaluation_grid.bt", run_dir_);
   }
-  if (config_.monitor.plots) runPlots();
+  if (util::Shutdown::requested()) {
+    log_->info("stop requested: dashboard screenshot and plots skipped");
+    return;
+  }
   if (config_.monitor.dashboard.screenshot && !dashboard_.url().empty()) takeScreenshot();
+  if (config_.monitor.plots) runPlots();
 }
 
 nlohmann::json MonitorApp::summary() {

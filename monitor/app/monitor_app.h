@@ -24,15 +24,15 @@ namespace murmur::monitor {
 
 /// The ground station: listens to the team, shows the live view (terminal and dashboard),
 /// evaluates every depth frame in the independent grid and writes the run outputs
-/// (traffic.csv, entropy.csv, robots.csv, plots, evaluation_grid.bt; monitor.json by main).
-/// Never publishes.
+/// (monitor.json, traffic.csv, wire.csv, entropy.csv, robots.csv, evaluation_grid.bt,
+/// dashboard.png, plots). Never publishes.
 class MonitorApp {
  public:
-  /// `scenario_stem` names the scenario in the summary (the scenario file's stem).
-  MonitorApp(MonitorConfig config, std::string run_dir, std::string scenario_stem, std::shared_ptr<spdlog::logger> log);
+  /// Creates the bus and the evaluation grid; `run_dir` empty: no run outputs. Throws on start-up failure.
+  MonitorApp(MonitorConfig config, std::string run_dir, std::shared_ptr<spdlog::logger> log);
 
   /// Runs until the final tick has been seen and the frame backlog evaluated (plus a short
-  /// drain) or a stop request.
+  /// drain) or a stop request, then writes the run outputs when there is a run folder.
   void run();
   /// monitor.json: totals per robot and topic, the last telemetry of each robot, the
   /// exploration summary and the run "summary" (docs/monitor.md).
@@ -52,7 +52,6 @@ class MonitorApp {
 
   MonitorConfig config_;
   std::string run_dir_;
-  std::string scenario_stem_;
   std::shared_ptr<spdlog::logger> log_;
   MonitorBus bus_;
   TrafficMeter meter_;
@@ -68,6 +67,7 @@ class MonitorApp {
   bool final_seen_ = false;
   bool wire_seen_ = false;
   std::string csv_;
+  std::string wire_csv_;  ///< rows of wire.csv (only when statistics arrive)
   std::map<int, nlohmann::json> last_telemetry_;
   std::unique_ptr<EvaluationGrid> grid_;   ///< null when evaluation is off
   Eigen::AlignedBox3d bounds_W_;
@@ -77,6 +77,11 @@ class MonitorApp {
   std::uint64_t frames_dropped_ = 0;       ///< dropped from pending_ (the bus's drops are added)
   std::size_t components_overheard_ = 0;
   std::size_t ellipses_published_ = 0;
+  double run_wall_s_ = 0.0;   ///< start to the end of listening (set when run() ends)
+  double run_cpu_s_ = -1.0;   ///< the process's CPU seconds at that moment
 };
+
+/// This process's user + system CPU seconds so far (-1 if unknown).
+double processCpuSeconds();
 
 }  // namespace murmur::monitor

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstddef>
+#include <string>
 
 #include "common/config/scenario_common.h"
 #include "common/dds/dds_config.h"
@@ -20,9 +21,10 @@ struct MonitorSection {
   bool evaluate = true;              ///< build the independent evaluation grid from every depth frame
   int frame_queue_depth = 256;       ///< depth frames held per robot while the evaluation catches up
   double evaluation_budget_s = 0.25; ///< wall seconds of evaluation per loop turn, so the views stay live
-  double max_backlog_drain_s = 60.0; ///< after the final tick, evaluate the backlog at most this long
+  double max_backlog_drain_s = 5.0;  ///< after the final tick, evaluate the backlog at most this long (the launcher's grace_s bounds it too)
   bool wire_statistics = true;       ///< read Fast DDS RTPS_SENT statistics (on-the-wire bytes)
   bool plots = true;                 ///< write traffic.png / entropy.png at the end (python3 + matplotlib)
+  std::string config_name;           ///< the run's configuration label in the summary (e.g. "E1"); "" = the scenario's name
   TerminalView::Config terminal;
   DashboardServer::Config dashboard;
   EvaluationGrid::Config evaluation;
@@ -39,6 +41,7 @@ struct MonitorSection {
     v("max_backlog_drain_s", max_backlog_drain_s);
     v("wire_statistics", wire_statistics);
     v("plots", plots);
+    v("config_name", config_name);
     v("terminal", terminal);
     v("dashboard", dashboard);
     v("evaluation", evaluation);

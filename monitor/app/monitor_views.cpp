@@ -119,8 +119,8 @@ nlohmann::json MonitorApp::dashboardState(double now_s) {
                {"series", series}};
   }
   return {{"schema_version", 1},
-          {"scenario", scenario_stem_},
-          {"config_name", config_.common.name},
+          {"scenario", config_.common.name},
+          {"config_name", config_.monitor.config_name.empty() ? config_.common.name : config_.monitor.config_name},
           {"wall_s", now_s - start_s_},
           {"sim_s", sim_s_},
           {"duration_s", config_.common.duration_s},
@@ -140,11 +140,11 @@ nlohmann::json MonitorApp::dashboardState(double now_s) {
 
 nlohmann::json MonitorApp::runSummary() {
   RunSummaryInputs in;
-  in.scenario = scenario_stem_;
-  in.config_name = config_.common.name;
+  in.scenario = config_.common.name;
+  in.config_name = config_.monitor.config_name.empty() ? config_.common.name : config_.monitor.config_name;
   in.robots = config_.common.team.robots;
   in.simulated_s = sim_s_;
-  in.wall_s = util::steadySeconds() - start_s_;
+  in.wall_s = run_wall_s_ > 0.0 ? run_wall_s_ : util::steadySeconds() - start_s_;
   if (grid_) {
     in.exploration = metrics_.summary();
     in.box_bits = grid_->initialEntropyBits();
@@ -157,6 +157,7 @@ nlohmann::json MonitorApp::runSummary() {
   in.views_known = team_map_.viewCount();
   in.frames_evaluated = frames_evaluated_;
   in.frames_dropped = frames_dropped_ + bus_.framesDropped();
+  in.cpu_s = run_cpu_s_ >= 0.0 ? run_cpu_s_ : processCpuSeconds();
   return buildRunSummary(in);
 }
 
@@ -181,7 +182,7 @@ void MonitorApp::takeScreenshot() {
     return;
   }
   const HeadlessBrowser chromium(*browser, run_dir_ + "/logs/chromium_profile");
-  const BrowserRun shot = chromium.screenshot(dashboard_.url(), run_dir_ + "/dashboard.png", 3000, 60.0);
+  const BrowserRun shot = chromium.screenshot(dashboard_.url(), run_dir_ + "/dashboard.png", 2000, 15.0);
   std::error_code ec;
   std::filesystem::remove_all(run_dir_ + "/logs/chromium_profile", ec);
   if (std::filesystem::exists(run_dir_ + "/dashboard.png")) log_->info("dashboard screenshot: {}/dashboard.png", run_dir_);

@@ -104,7 +104,10 @@ nlohmann::json buildRunSummary(const RunSummaryInputs& in) {
           {"components", {{"overheard", in.components_overheard}, {"per_robot", components}}},
           {"views", {{"known", in.views_known}}},
           {"rejected_messages", {{"total", rejected_total}, {"per_robot", rejected}}},
-          {"frames", {{"evaluated", in.frames_evaluated}, {"dropped", in.frames_dropped}}}};
+          {"frames", {{"evaluated", in.frames_evaluated}, {"dropped", in.frames_dropped}}},
+          {"monitor_cpu",
+           in.cpu_s < 0.0 ? nlohmann::json(nullptr)
+                          : nlohmann::json{{"cpu_s", in.cpu_s}, {"share_of_one_core", in.wall_s > 0.0 ? in.cpu_s / in.wall_s : 0.0}}}};
 }
 
 }  // namespace murmur::monitor

@@ -16,8 +16,8 @@ namespace murmur::monitor {
 
 /// Everything the run summary is made of (gathered by MonitorApp at the end of a run).
 struct RunSummaryInputs {
-  std::string scenario;                 ///< scenario file stem
-  std::string config_name;              ///< the scenario's `name`
+  std::string scenario;                 ///< the scenario's `name` (it names the run folder)
+  std::string config_name;              ///< monitor.config_name, else the scenario's name
   int robots = 0;                       ///< team.robots
   double simulated_s = 0.0;             ///< last simulated time seen on the clock
   double wall_s = 0.0;                  ///< monitor's wall time from start to end
@@ -31,6 +31,7 @@ struct RunSummaryInputs {
   std::size_t views_known = 0;          ///< views in the union of the libraries heard
   std::uint64_t frames_evaluated = 0;
   std::uint64_t frames_dropped = 0;
+  double cpu_s = -1.0;                  ///< the monitor's own CPU time (user + system); < 0: unknown
 };
 
 /// The "summary" object of monitor.json (schema: docs/monitor.md, monitor/app/summary_schema.json).

@@ -28,7 +28,7 @@ class HeadlessBrowser {
   BrowserRun dumpDom(const std::string& url, int script_time_ms, double timeout_s) const;
   /// Loads `url` and saves a PNG of `width` x `height` pixels at `png_path`.
   BrowserRun screenshot(const std::string& url, const std::string& png_path, int script_time_ms, double timeout_s,
-                        int width = 1400, int height = 1300) const;
+                        int width = 1400, int height = 1500) const;
 
  private:
   BrowserRun run(std::vector<std::string> extra, double timeout_s) const;

@@ -1,5 +1,6 @@
 #include "monitor/dds/monitor_bus.h"
 
+#include <cstdlib>
 #include <type_traits>
 
 namespace murmur::monitor {
@@ -12,10 +13,18 @@ ParticipantPrefix prefixOf(const std::array<std::uint8_t, 16>& guid) {
   return p;
 }
 
+bool withoutStatistics() {
+  // The monitor's own participants must not publish statistics (they would register Fast DDS's
+  // statistics types under the names RtpsSentReader uses, and add traffic of their own).
+  ::unsetenv("FASTDDS_STATISTICS");
+  return true;
+}
+
 }  // namespace
 
 MonitorBus::MonitorBus(const dds::DdsConfig& config, int frames_of_robots, std::size_t frame_queue_depth, bool wire_statistics)
-    : sim_(dds::Domain::kSim, config, "monitor_sim"),
+    : statistics_off_(withoutStatistics()),
+      sim_(dds::Domain::kSim, config, "monitor_sim"),
       team_(dds::Domain::kTeam, config, "monitor"),
       clock_reader_(sim_, dds::Topic::kClock, 64),
       telemetry_reader_(team_, dds::Topic::kTelemetry, 4096),

@@ -74,6 +74,7 @@ class MonitorBus {
   template <class Reader>
   void drainCounts(Reader& reader, dds::Topic topic, std::vector<TeamSample>& out);
 
+  bool statistics_off_;  ///< set first: FASTDDS_STATISTICS is cleared before the participants exist
   dds::DdsNode sim_;
   dds::DdsNode team_;
   dds::TypedReader<msg::ClockPubSubType> clock_reader_;

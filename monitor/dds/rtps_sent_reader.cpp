@@ -5,6 +5,7 @@
 #include <fastcdr/Cdr.h>
 #include <fastcdr/FastBuffer.h>
 #include <fastcdr/exceptions/Exception.h>
+#include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
@@ -119,12 +120,24 @@ WireSample toWireSample(const RtpsSentSample& s) {
 
 RtpsSentReader::RtpsSentReader(dds::DdsNode& node, std::size_t queue_capacity)
     : node_(node), type_(new RtpsSentType()), queue_(queue_capacity) {
+  // A participant with statistics enabled has Fast DDS's own type under this name; reading its
+  // samples into RtpsSentSample would be wrong, so refuse (the monitor never enables them).
+  const fdds::TypeSupport registered = node.participant()->find_type(type_.get_type_name());
+  if (!registered.empty() && registered.get() != type_.get())
+    throw dds::DdsError("the statistics type is already registered on the monitor's TEAM participant "
+                        "(FASTDDS_STATISTICS or fastdds.statistics set for the monitor?)");
   fdds::Topic* topic = node.topic(eprosima::fastdds::statistics::RTPS_SENT_TOPIC, type_);
   fdds::DataReaderQos qos = fdds::DATAREADER_QOS_DEFAULT;
   qos.reliability().kind = fdds::BEST_EFFORT_RELIABILITY_QOS;
   qos.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
   qos.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
-  qos.history().depth = 4;
+  qos.history().depth = 1;  // counters are cumulative: the newest report of an instance is enough
+  // One instance per (participant, destination locator): a robot alone reports some 40
+  // locators (its discovery peers), more than the default limit of 10 instances.
+  qos.resource_limits().max_instances = 0;  // 0 = unlimited
+  qos.resource_limits().max_samples = 0;
+  qos.resource_limits().max_samples_per_instance = 1;
+  qos.endpoint().history_memory_policy = eprosima::fastrtps::rtps::DYNAMIC_REUSABLE_MEMORY_MODE;
   qos.data_sharing().off();
   reader_ = node.subscriber()->create_datareader(topic, qos, this);
   if (reader_ == nullptr) throw dds::DdsError("cannot create the RTPS_SENT statistics reader");

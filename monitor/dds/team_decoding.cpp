@@ -23,13 +23,16 @@ float halfToFloat(std::uint16_t bits) {
 std::vector<MapEllipse> ellipsesOf(const msg::MapDelta& delta) {
   std::vector<MapEllipse> out;
   out.reserve(delta.added().size());
-  const std::uint64_t owner = (static_cast<std::uint64_t>(delta.robot()) << 48) | (static_cast<std::uint64_t>(delta.incarnation()) << 32);
+  // Catch-up deltas carry another owner's components (idl/map_delta.idl: 0 = the sender's).
+  const std::uint16_t owner_robot = delta.owner_robot() != 0 ? delta.owner_robot() : delta.robot();
+  const std::uint16_t owner_incarnation = delta.owner_incarnation() != 0 ? delta.owner_incarnation() : delta.incarnation();
+  const std::uint64_t owner = (static_cast<std::uint64_t>(owner_robot) << 48) | (static_cast<std::uint64_t>(owner_incarnation) << 32);
   for (const msg::GmmComponent& c : delta.added()) {
     if (c.origin() >= delta.origins().size()) continue;
     const msg::Vec3f& o = delta.origins()[c.origin()];
     MapEllipse e;
     e.id = owner | c.counter();
-    e.robot = delta.robot();
+    e.robot = owner_robot;
     e.mean_W = Eigen::Vector3d(o.x(), o.y(), o.z()) +
                1e-3 * Eigen::Vector3d(c.mean_mm()[0], c.mean_mm()[1], c.mean_mm()[2]);
     const auto& h = c.chol_f16();

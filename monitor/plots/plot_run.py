@@ -2,7 +2,7 @@
 """Plots of a murmur run folder: traffic.png and entropy.png (the one place for plotting).
 
 Usage: /usr/bin/python3 monitor/plots/plot_run.py RUN_DIR
-Reads traffic.csv, robots.csv and entropy.csv written by the monitor (docs/monitor.md).
+Reads traffic.csv, wire.csv (if any), robots.csv and entropy.csv written by the monitor (docs/monitor.md).
 Exit status: 0 plots written, 2 bad usage or unreadable input, 3 matplotlib missing
 (Debian package python3-matplotlib).
 """
@@ -44,6 +44,17 @@ def plot_traffic(plt, run_dir):
             running.update(team.get(t, {}))
             cum_team.append(sum(running.values()))
         ax_cum.plot(times, cum_team, label="team payload (overheard)", linewidth=2)
+    wire = read_csv(os.path.join(run_dir, "wire.csv"))
+    if wire:
+        latest, times, totals = {}, [], []
+        for r in wire:
+            latest[int(r["robot"])] = float(r["wire_bytes"])
+            if times and times[-1] == float(r["sim_s"]):
+                totals[-1] = sum(latest.values())
+            else:
+                times.append(float(r["sim_s"]))
+                totals.append(sum(latest.values()))
+        ax_cum.plot(times, totals, label="team wire (RTPS datagrams)", linewidth=2)
     per_robot = {}
     for r in robots:
         per_robot.setdefault(int(r["robot"]), []).append(

@@ -57,6 +57,9 @@ function drawCharts(s) {
 
 function drawMap(s) {
   const canvas = document.getElementById('map');
+  // Draw at the displayed size: metres stay square whatever the window's width.
+  if (canvas.clientWidth > 0 && canvas.width !== canvas.clientWidth) canvas.width = canvas.clientWidth;
+  if (canvas.clientHeight > 0 && canvas.height !== canvas.clientHeight) canvas.height = canvas.clientHeight;
   const ctx = canvas.getContext('2d');
   ctx.clearRect(0, 0, canvas.width, canvas.height);
   const lo = s.world_box.min_W, hi = s.world_box.max_W;

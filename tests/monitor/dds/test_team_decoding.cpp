@@ -59,6 +59,14 @@ TEST(TeamDecoding, ComponentMeanAndCovarianceFromTheWireFields) {
   EXPECT_NEAR(e[0].cov_W(0, 1), 0.05, 0.05 * 2 * kHalfRelTol);
   EXPECT_NEAR(e[0].cov_W(1, 1), 0.02, 0.02 * 2 * kHalfRelTol);
   EXPECT_NEAR(e[0].cov_W(2, 2), 0.0625, 0.0625 * 2 * kHalfRelTol);
+
+  // A catch-up delta returns robot 5's own components (incarnation 1) through robot 2.
+  d.owner_robot(5);
+  d.owner_incarnation(1);
+  const std::vector<MapEllipse> returned = ellipsesOf(d);
+  ASSERT_EQ(returned.size(), 1U);
+  EXPECT_EQ(returned[0].id, (5ULL << 48) | (1ULL << 32) | 7ULL);
+  EXPECT_EQ(returned[0].robot, 5);
 }
 
 TEST(TeamDecoding, ViewsAndTelemetry) {
