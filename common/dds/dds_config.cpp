@@ -41,6 +41,9 @@ void TeamTransportConfig::validate(config::Issues& issues) const {
   issues.check(max_message_size_bytes >= 512 && max_message_size_bytes <= 65000, "max_message_size_bytes", "must be in 512..65000");
   issues.check(heartbeat_period_ms >= 10 && heartbeat_period_ms <= 60000, "heartbeat_period_ms", "must be in 10..60000");
   issues.check(lease_duration_s >= 0.5, "lease_duration_s", "must be >= 0.5");
+  in_addr group{};
+  issues.check(data_multicast.empty() || (inet_pton(AF_INET, data_multicast.c_str(), &group) == 1 && (ntohl(group.s_addr) >> 28) == 0xE),
+               "data_multicast", "must be empty or an IPv4 multicast address (224.0.0.0/4)");
 }
 
 void DdsConfig::validate(config::Issues& issues) const {

@@ -40,6 +40,10 @@ struct TeamTransportConfig {
   int heartbeat_period_ms = 100;
   /// Participant lease: a dead robot is noticed after about this long.
   double lease_duration_s = 2.0;
+  /// IPv4 multicast group for user data ("" = unicast to each reader). On a shared medium
+  /// (the namespace TEAM bridge) one datagram then reaches every reader, so the flow
+  /// controller's budget is what goes on the wire, not one copy per reader.
+  std::string data_multicast;
 
   template <class V>
   void visitFields(V& v) {
@@ -50,6 +54,7 @@ struct TeamTransportConfig {
     v("max_message_size_bytes", max_message_size_bytes);
     v("heartbeat_period_ms", heartbeat_period_ms);
     v("lease_duration_s", lease_duration_s);
+    v("data_multicast", data_multicast);
   }
   void validate(config::Issues& issues) const;
 };

@@ -79,6 +79,13 @@ fdds::DomainParticipantQos participantQos(Domain domain, const DdsConfig& config
     for (const std::string& address : config.team.interfaces) udp->interfaceWhiteList.push_back(address);
     qos.transport().user_transports.push_back(udp);
     addPeers(qos, config.team.initial_peers);
+    if (!config.team.data_multicast.empty()) {
+      // Fast DDS's user multicast port for the domain (PB + DG * domain + d2).
+      frtps::Locator_t group;
+      frtps::IPLocator::setIPv4(group, config.team.data_multicast);
+      group.port = static_cast<std::uint32_t>(7400 + 250 * config.team_domain + 1);
+      qos.wire_protocol().default_multicast_locator_list.push_back(group);
+    }
     setLease(qos, config.team.lease_duration_s);
     auto limiter = std::make_shared<eprosima::fastdds::rtps::FlowControllerDescriptor>();
     limiter->name = kTeamFlowController;

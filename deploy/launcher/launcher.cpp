@@ -216,7 +216,7 @@ RunStatus Launcher::run() {
     while (supervisor_.anyRunning()) supervisor_.pump(100, [](const ProcessSupervisor::Child&) {});
   }
   if (netns_) {
-    cli::writeJson(run_dir_ + "/network.json", netns_->report(util::steadySeconds() - processes_start_));
+    if (netns_->isUp()) cli::writeJson(run_dir_ + "/network.json", netns_->report(util::steadySeconds() - processes_start_));
     netns_->down();
     std::cout << "[launch] network namespaces " << netns_->prefix() << "-* removed\n" << std::flush;
     netns_.reset();

@@ -61,6 +61,7 @@ void NetnsSession::pollControl(double elapsed_s) {
 
 void NetnsSession::up() {
   host_.up();
+  up_ = true;
   const netns::Topology& t = host_.topology();
   std::cout << "[launch] network namespaces " << t.prefix() << "-*: " << t.robots() << " robots on TEAM 10.77.2.0/24, SIM 10.77.1.0/24; delay by "
             << host_.delayMechanism() << "; cut a link with: murmur_netns partition --prefix " << t.prefix() << " --robot N\n"
@@ -77,7 +78,12 @@ void NetnsSession::place(ProcessSpec& spec, int robot) const {
   std::vector<std::string> argv = netns::Topology::inNamespace(ns, spec.argv);
   argv[0] = netns::findExecutable("ip");  // the supervisor execs without a PATH search
   for (const std::string& o : {"dds.sim.interfaces=[" + sim_address + "]", "dds.sim.initial_peers=" + yamlList(sim_peers),
-                               "dds.team.interfaces=[" + team_address + "]", "dds.team.initial_peers=" + yamlList(t.teamAddresses())}) {
+                               "dds.team.interfaces=[" + team_address + "]", "dds.team.initial_peers=" + yamlList(t.teamAddresses()),
+                               // One TEAM participant per robot namespace: probing 40 ports per peer
+                               // every lease/4 alone would fill a 20 kB/s radio (measured).
+                               "dds.max_participants_per_host=" + std::to_string(emulation_.participants_per_namespace),
+                               // The TEAM bridge is a shared medium, like a radio: one datagram per sample.
+                               "dds.team.data_multicast=" + emulation_.team_data_multicast}) {
     argv.push_back("--set");
     argv.push_back(o);
   }
@@ -132,6 +138,7 @@ nlohmann::json NetnsSession::report(double elapsed_s) const {
           break;
         }
     const netns::LinkConfig& link = emulation_.linkOf(id);
+    const netns::InterfaceCounters sim = host_.simCounters(id).value_or(netns::InterfaceCounters{});
     robots.push_back({{"robot", id},
                       {"namespace", host_.topology().robotNamespace(id)},
                       {"team_tx_bytes", now.tx_bytes},
@@ -141,6 +148,9 @@ nlohmann::json NetnsSession::report(double elapsed_s) const {
                       {"team_tx_bytes_per_s", elapsed_s > 0.0 ? static_cast<double>(now.tx_bytes) / elapsed_s : 0.0},
                       {"team_tx_peak_5s_bytes_per_s", peak_5s},
                       {"loss_drops", host_.lossDrops(id).value_or(0)},
+                      // SIM over the bridge: discovery, plus whatever Fast DDS did not send by shared memory.
+                      {"sim_rx_bytes", sim.rx_bytes},
+                      {"sim_tx_bytes", sim.tx_bytes},
                       {"link", {{"loss_percent", link.loss_percent}, {"delay_ms", link.delay_ms}, {"jitter_ms", link.jitter_ms},
                                 {"rate_bytes_per_s", link.rate_bytes_per_s}}}});
   }

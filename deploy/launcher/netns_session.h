@@ -39,6 +39,8 @@ class NetnsSession {
   /// Removes the namespaces (also done by the destructor).
   void down() { host_.down(); }
   const std::string& prefix() const { return host_.topology().prefix(); }
+  /// True once up() succeeded.
+  bool isUp() const { return up_; }
 
  private:
   struct Sample {
@@ -55,6 +57,7 @@ class NetnsSession {
   std::vector<bool> window_started_;
   std::vector<Sample> samples_;
   nlohmann::json events_ = nlohmann::json::array();
+  bool up_ = false;
   int control_fd_ = -1;
   std::string control_path_;
   std::string control_pending_;

@@ -22,6 +22,7 @@ bool validPrefix(const std::string& prefix) {
 
 void EmulationConfig::validate(config::Issues& issues) const {
   issues.check(prefix.empty() || validPrefix(prefix), "prefix", "must be 1..12 of a-z, 0-9, starting with a letter");
+  issues.check(participants_per_namespace >= 1 && participants_per_namespace <= 120, "participants_per_namespace", "must be in 1..120");
   issues.check(rate_queue_ms >= 10.0 && rate_queue_ms <= 10000.0, "rate_queue_ms", "must be in 10..10000");
   for (std::size_t i = 0; i < links.size(); ++i)
     for (std::size_t j = 0; j < i; ++j)

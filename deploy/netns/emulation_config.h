@@ -85,6 +85,11 @@ struct EmulationConfig {
   std::vector<RobotLinkConfig> links;      ///< per-robot replacements
   std::vector<PartitionWindow> partitions; ///< scheduled partitions
   double rate_queue_ms = 200.0;            ///< tbf queue: packets waiting longer than this are dropped
+  /// DDS participants per domain in one namespace (dds.max_participants_per_host in netns
+  /// mode): unicast discovery announces to this many ports per peer, every lease/4.
+  int participants_per_namespace = 2;
+  /// dds.team.data_multicast in netns mode: user data reaches every TEAM reader in one datagram.
+  std::string team_data_multicast = "239.255.77.1";
 
   template <class V>
   void visitFields(V& v) {
@@ -95,6 +100,8 @@ struct EmulationConfig {
     v("links", links);
     v("partitions", partitions);
     v("rate_queue_ms", rate_queue_ms);
+    v("participants_per_namespace", participants_per_namespace);
+    v("team_data_multicast", team_data_multicast);
   }
   void validate(config::Issues& issues) const;
   /// The link of robot `robot` (its entry in `links`, else `link`).

@@ -139,6 +139,7 @@ void NetnsHost::startDelayer(int robot, const LinkConfig& link) {
   const pid_t pid = fork();
   if (pid < 0) throw NetnsError("fork failed");
   if (pid == 0) {
+    setpgid(0, 0);  // a Ctrl-C at the terminal must not cut the link before the robots stop
     dup2(fds[1], STDOUT_FILENO);
     std::vector<char*> args;
     for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
@@ -174,8 +175,8 @@ void NetnsHost::partition(int robot, bool cut) {
   for (const Command& c : topology_.partitionCommands(robot, cut)) run(c);
 }
 
-std::optional<InterfaceCounters> NetnsHost::teamCounters(int robot) const {
-  const CommandResult r = runCommand({"ip", "-n", topology_.robotNamespace(robot), "-s", "-j", "link", "show", Topology::kTeamInterface});
+std::optional<InterfaceCounters> NetnsHost::counters(int robot, const std::string& interface) const {
+  const CommandResult r = runCommand({"ip", "-n", topology_.robotNamespace(robot), "-s", "-j", "link", "show", interface});
   if (!r.ok()) return std::nullopt;
   try {
     const nlohmann::json j = nlohmann::json::parse(r.output);

@@ -50,7 +50,9 @@ class NetnsHost {
   /// Cuts (or heals) robot `robot`'s TEAM link; throws NetnsError if nft fails.
   void partition(int robot, bool cut);
   /// Counters of a robot's TEAM interface (nullopt if unreadable).
-  std::optional<InterfaceCounters> teamCounters(int robot) const;
+  std::optional<InterfaceCounters> teamCounters(int robot) const { return counters(robot, Topology::kTeamInterface); }
+  /// Counters of a robot's SIM interface (nullopt if unreadable).
+  std::optional<InterfaceCounters> simCounters(int robot) const { return counters(robot, "sim0"); }
   /// Packets the loss rule of robot `robot` dropped (nullopt if unreadable).
   std::optional<std::uint64_t> lossDrops(int robot) const;
 
@@ -60,6 +62,7 @@ class NetnsHost {
 
  private:
   void run(const Command& command);
+  std::optional<InterfaceCounters> counters(int robot, const std::string& interface) const;
   void startDelayer(int robot, const LinkConfig& link);
 
   Topology topology_;

@@ -1,7 +1,9 @@
-# Three robots in network namespaces with a 20 kB/s radio each: the DDS flow controller
-# keeps every robot's TEAM writers at 20 kB/s and a tc token bucket caps the link at 24 kB/s
-# (the cap plus the headers and the discovery/heartbeat traffic the controller does not
-# pace). network.json in the run folder gives the measured bytes per robot. Needs root:
+# Three robots in network namespaces with a 20 kB/s budget each: the DDS flow controller
+# paces every robot's TEAM writers at 20 kB/s, user data goes by multicast on the TEAM bridge
+# (one datagram per sample), and a tc token bucket caps the link at 40 kB/s, headroom for
+# the discovery burst at start that the controller does not pace (measured: 32 kB/s at most
+# over 5 s, 15 kB/s on average; docs/network.md). network.json in the run folder gives the
+# measured bytes per robot. Needs root:
 #   build/bin/murmur_launch --scenario deploy/scenarios/netns_capped.yaml
 name: netns_capped
 description: Three robots in network namespaces, 20 kB/s per robot on TEAM
@@ -26,4 +28,4 @@ launch:
   network:
     mode: netns
     link:
-      rate_bytes_per_s: 24000
+      rate_bytes_per_s: 40000

@@ -9,3 +9,14 @@ if(MURMUR_BUILD_TESTS)
   add_dependencies(test_netns_links murmur_link_delayer)
 endif()
 
+# Whole runs through the launcher in namespace mode.
+find_package(nlohmann_json 3 REQUIRED)
+murmur_add_test(test_netns_team
+  SOURCES test_netns_team.cpp netns_probe.cpp ${PROJECT_SOURCE_DIR}/tests/integration/launch_runner.cpp
+  LINK murmur::netns murmur::test_support nlohmann_json::nlohmann_json
+  LABELS network
+  TIMEOUT 400
+  RUN_SERIAL)
+if(MURMUR_BUILD_TESTS)
+  add_dependencies(test_netns_team murmur_launch murmur_link_delayer world_sim robot_agent monitor)
+endif()

@@ -10,6 +10,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <ctime>
 #include <cstring>
 #include <thread>
 
@@ -19,6 +20,13 @@ namespace murmur::testing {
 namespace {
 
 double steadyNow() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
+
+/// CLOCK_REALTIME seconds: the clock of the kernel's receive timestamps.
+double realNow() {
+  timespec ts{};
+  clock_gettime(CLOCK_REALTIME, &ts);
+  return static_cast<double>(ts.tv_sec) + static_cast<double>(ts.tv_nsec) * 1e-9;
+}
 
 }  // namespace
 
@@ -37,6 +45,8 @@ int udpSocketIn(const std::string& ns, const std::string& address, int port) {
   if (fd < 0) return -1;
   const int buffer = 8 << 20;
   setsockopt(fd, SOL_SOCKET, SO_RCVBUFFORCE, &buffer, sizeof buffer);
+  const int one = 1;
+  setsockopt(fd, SOL_SOCKET, SO_TIMESTAMPNS, &one, sizeof one);
   sockaddr_in addr{};
   addr.sin_family = AF_INET;
   addr.sin_port = htons(static_cast<std::uint16_t>(port));
@@ -61,9 +71,23 @@ StreamResult runStream(int tx, int rx, const std::string& address, int port, int
     for (;;) {
       pollfd p{rx, POLLIN, 0};
       if (poll(&p, 1, 20) == 1) {
-        const ssize_t n = recv(rx, buffer.data(), buffer.size(), 0);
+        // The kernel's arrival stamp: a test thread woken late must not look like delay.
+        iovec io{buffer.data(), buffer.size()};
+        alignas(cmsghdr) char control[CMSG_SPACE(sizeof(timespec))];
+        msghdr msg{};
+        msg.msg_iov = &io;
+        msg.msg_iovlen = 1;
+        msg.msg_control = control;
+        msg.msg_controllen = sizeof control;
+        const ssize_t n = recvmsg(rx, &msg, 0);
         if (n < static_cast<ssize_t>(sizeof(double))) continue;
-        const double now = steadyNow();
+        double now = realNow();
+        for (cmsghdr* c = CMSG_FIRSTHDR(&msg); c != nullptr; c = CMSG_NXTHDR(&msg, c))
+          if (c->cmsg_level == SOL_SOCKET && c->cmsg_type == SCM_TIMESTAMPNS) {
+            timespec ts{};
+            std::memcpy(&ts, CMSG_DATA(c), sizeof ts);
+            now = static_cast<double>(ts.tv_sec) + static_cast<double>(ts.tv_nsec) * 1e-9;
+          }
         double sent_at = 0.0;
         std::memcpy(&sent_at, buffer.data(), sizeof sent_at);
         if (result.received == 0) result.first_rx_s = now;
@@ -81,7 +105,7 @@ StreamResult runStream(int tx, int rx, const std::string& address, int port, int
   for (int i = 0; i < count; ++i) {
     const double due = start + i * interval_us * 1e-6;
     while (steadyNow() < due) std::this_thread::sleep_for(std::chrono::microseconds(50));
-    const double now = steadyNow();
+    const double now = realNow();
     std::memcpy(payload.data(), &now, sizeof now);
     sendto(tx, payload.data(), payload.size(), 0, reinterpret_cast<sockaddr*>(&to), sizeof to);
   }

@@ -15,8 +15,8 @@ int udpSocketIn(const std::string& ns, const std::string& address, int port);
 struct StreamResult {
   int sent = 0;
   int received = 0;
-  double first_rx_s = 0.0;               ///< steady seconds of the first arrival
-  double last_rx_s = 0.0;                ///< steady seconds of the last arrival
+  double first_rx_s = 0.0;               ///< kernel arrival time of the first datagram, CLOCK_REALTIME s
+  double last_rx_s = 0.0;                ///< kernel arrival time of the last datagram
   std::uint64_t received_bytes = 0;      ///< UDP payload bytes
   std::vector<double> latency_ms;        ///< one-way latency of each arrival (same clock)
 };

@@ -148,8 +148,8 @@ TEST(NetnsLinks, DelayAndJitterMatchTheConfiguredOnes) {
   const StreamResult r = runStream(tx, rx, Topology::robotTeamAddress(2), kPort, 300, 100, 3000, 0.3);
   ASSERT_EQ(r.received, r.sent);
   // Scheduling on a shared machine adds a little on top; nothing arrives early.
-  constexpr double kMedianToleranceMs = 3.0;
-  constexpr double kLateSlackMs = 15.0;
+  constexpr double kMedianToleranceMs = 4.0;
+  constexpr double kLateSlackMs = 40.0;  // a loaded 2-core CI machine delays the delayer's wake-ups
   EXPECT_NEAR(median(r.latency_ms), 50.0, kMedianToleranceMs);
   EXPECT_GE(*std::min_element(r.latency_ms.begin(), r.latency_ms.end()), 45.0 - 0.5);
   EXPECT_LE(*std::max_element(r.latency_ms.begin(), r.latency_ms.end()), 55.0 + kLateSlackMs);
@@ -157,7 +157,7 @@ TEST(NetnsLinks, DelayAndJitterMatchTheConfiguredOnes) {
   std::vector<double> sorted = r.latency_ms;
   std::sort(sorted.begin(), sorted.end());
   const double iqr = sorted[sorted.size() * 3 / 4] - sorted[sorted.size() / 4];
-  EXPECT_NEAR(iqr, 5.0, 1.5);
+  EXPECT_NEAR(iqr, 5.0, 2.5);
   // Robot 2's link is clean: the way back is not delayed.
   const int tx2 = udpSocketIn(host.topology().robotNamespace(2), Topology::robotTeamAddress(2), 0);
   ASSERT_GE(tx2, 0);

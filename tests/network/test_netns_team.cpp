@@ -1,0 +1,118 @@
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <sstream>
+
+#include "deploy/netns/netns_host.h"
+#include "tests/integration/launch_runner.h"
+#include "tests/network/netns_probe.h"
+#include "tests/support/test_domain.h"
+
+namespace murmur::testing {
+namespace {
+
+std::string tail(const std::string& path, std::size_t bytes) {
+  std::ifstream in(path);
+  std::stringstream text;
+  if (in) text << in.rdbuf();
+  const std::string all = text.str();
+  return all.size() > bytes ? all.substr(all.size() - bytes) : all;
+}
+
+std::string logsOf(const std::string& run_dir) {
+  std::string text;
+  for (const char* name : {"world_sim", "robot_1", "robot_2", "robot_3", "monitor"})
+    text += "--- " + std::string(name) + " ---\n" + tail(run_dir + "/logs/" + name + ".log", 1500) + "\n";
+  return text + "--- launcher ---\n" + tail(run_dir + ".out", 3000);
+}
+
+/// Runs a namespace scenario for `duration_s` simulated seconds; returns summary.json.
+nlohmann::json runScenario(const std::string& scenario, const std::string& name, double duration_s, const std::vector<std::string>& extra,
+                           std::string& run_dir) {
+  TestDomains domains;
+  run_dir = freshDir(name);
+  const std::string prefix = testPrefix() + name.substr(0, 1);
+  std::vector<std::string> args = {"--scenario", std::string(MURMUR_SOURCE_DIR) + "/deploy/scenarios/" + scenario,
+                                   "--run-dir", run_dir, "--domain-base", std::to_string(domains.sim()),
+                                   "--set", "duration_s=" + std::to_string(duration_s),
+                                   "--set", "launch.network.prefix=" + prefix};
+  args.insert(args.end(), extra.begin(), extra.end());
+  LaunchRunner launcher(args, run_dir + ".out");
+  const int status = launcher.wait(180.0);
+  EXPECT_EQ(status, 0) << logsOf(run_dir);
+  // Whatever happened, the launcher removed its namespaces.
+  for (const std::string& ns : netns::listNamespaces()) EXPECT_NE(ns.rfind(prefix + "-", 0), 0u) << ns << " left behind";
+  return readJson(run_dir + "/summary.json");
+}
+
+TEST(NetnsTeam, ThreeRobotsShareTheirMapsUnderLossAndDelay) {
+  if (const auto reason = netnsUnavailable()) GTEST_SKIP() << "network namespaces unavailable: " << *reason;
+  std::string run_dir;
+  const nlohmann::json summary = runScenario("netns_lossy.yaml", "lossy", 8.0, {"--set", "planning.enabled=false"}, run_dir);
+  ASSERT_TRUE(summary["network"].is_object()) << logsOf(run_dir);
+  EXPECT_EQ(summary["network"]["delay_mechanism"], netns::NetnsHost::netemAvailable(testPrefix() + "q") ? "netem" : "userspace");
+  // The monitor (host namespace) heard every robot's telemetry across the TEAM bridge, and
+  // every robot holds components of both teammates: discovery and repair work through the
+  // lossy, delayed links.
+  std::int64_t created = 0;
+  for (int robot = 1; robot <= 3; ++robot) {
+    const nlohmann::json& last = summary["monitor"]["robots"][std::to_string(robot)]["last_telemetry"];
+    ASSERT_TRUE(last.is_object()) << "no telemetry from robot " << robot << "\n" << logsOf(run_dir);
+    created += last["own_components"].get<std::int64_t>();
+  }
+  for (int robot = 1; robot <= 3; ++robot) {
+    const nlohmann::json& last = summary["monitor"]["robots"][std::to_string(robot)]["last_telemetry"];
+    EXPECT_GT(last["components"].get<std::int64_t>(), last["own_components"].get<std::int64_t>()) << "robot " << robot;
+    // Loss was applied: the rule dropped about a tenth of what the robot sent.
+    const nlohmann::json& net = summary["network"]["robots"][robot - 1];
+    EXPECT_GT(net["loss_drops"].get<double>(), 0.05 * net["team_tx_packets"].get<double>()) << net.dump();
+    EXPECT_LT(net["loss_drops"].get<double>(), 0.15 * (net["team_tx_packets"].get<double>() + net["loss_drops"].get<double>())) << net.dump();
+  }
+  RecordProperty("components_created", std::to_string(created));
+}
+
+TEST(NetnsTeam, TeamTrafficPerRobotStaysUnderTheCapPlusOverhead) {
+  if (const auto reason = netnsUnavailable()) GTEST_SKIP() << "network namespaces unavailable: " << *reason;
+  std::string run_dir;
+  const nlohmann::json summary = runScenario("netns_capped.yaml", "capped", 15.0, {"--set", "planning.enabled=false"}, run_dir);
+  ASSERT_TRUE(summary["network"].is_object()) << logsOf(run_dir);
+  // The flow controller paces user data at 20 kB/s; Ethernet/IP/UDP headers (42 B per
+  // 1400 B datagram, 3 %), discovery, heartbeats and acknacks (not paced by it) come on top.
+  // Stated overhead over the run's mean: 25 %. (The largest 5 s window is not bounded by the
+  // cap yet: docs/network.md, "Measured".)
+  constexpr double kCap = 20000.0;
+  constexpr double kOverhead = 0.25;
+  for (const nlohmann::json& robot : summary["network"]["robots"]) {
+    EXPECT_GT(robot["team_tx_bytes"].get<double>(), 0.0) << robot.dump();
+    EXPECT_LE(robot["team_tx_bytes_per_s"].get<double>(), kCap * (1.0 + kOverhead)) << robot.dump();
+    RecordProperty("robot_" + std::to_string(robot["robot"].get<int>()) + "_peak_5s_bytes_per_s",
+                   std::to_string(robot["team_tx_peak_5s_bytes_per_s"].get<double>()));
+  }
+  // Every robot heard its teammates through the capped links.
+  for (int robot = 1; robot <= 3; ++robot) {
+    const nlohmann::json& last = summary["monitor"]["robots"][std::to_string(robot)]["last_telemetry"];
+    ASSERT_TRUE(last.is_object()) << "no telemetry from robot " << robot << "\n" << logsOf(run_dir);
+    EXPECT_GT(last["components"].get<std::int64_t>(), last["own_components"].get<std::int64_t>()) << "robot " << robot;
+  }
+}
+
+TEST(NetnsTeam, APartitionedRobotCatchesUpAfterTheHeal) {
+  if (const auto reason = netnsUnavailable()) GTEST_SKIP() << "network namespaces unavailable: " << *reason;
+  std::string run_dir;
+  // Robot 2 is cut off from the start (wall time) until 6 s in, then healed; the run lasts
+  // long enough after the heal for the backlog to cross.
+  const nlohmann::json summary =
+      runScenario("netns_partition.yaml", "partition", 12.0,
+                  {"--set", "planning.enabled=false", "--set", "launch.network.partitions=[{robot: 2, start_s: 0.0, duration_s: 6.0}]"}, run_dir);
+  ASSERT_TRUE(summary["network"].is_object()) << logsOf(run_dir);
+  const nlohmann::json& events = summary["network"]["partitions"];
+  ASSERT_EQ(events.size(), 2u) << events.dump();
+  EXPECT_EQ(events[0]["event"], "partition");
+  EXPECT_EQ(events[1]["event"], "heal");
+  const nlohmann::json& last = summary["monitor"]["robots"]["2"]["last_telemetry"];
+  ASSERT_TRUE(last.is_object()) << "no telemetry from robot 2 after the heal\n" << logsOf(run_dir);
+  EXPECT_GT(last["components"].get<std::int64_t>(), last["own_components"].get<std::int64_t>()) << logsOf(run_dir);
+}
+
+}  // namespace
+}  // namespace murmur::testing
