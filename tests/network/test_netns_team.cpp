@@ -68,6 +68,14 @@ TEST(NetnsTeam, ThreeRobotsShareTheirMapsUnderLossAndDelay) {
     EXPECT_GT(net["loss_drops"].get<double>(), 0.05 * net["team_tx_packets"].get<double>()) << net.dump();
     EXPECT_LT(net["loss_drops"].get<double>(), 0.15 * (net["team_tx_packets"].get<double>() + net["loss_drops"].get<double>())) << net.dump();
   }
+  // Converged: every robot holds exactly the union of what the three created, and all
+  // digests agree.
+  const nlohmann::json& first = summary["monitor"]["robots"]["1"]["last_telemetry"];
+  for (int robot = 1; robot <= 3; ++robot) {
+    const nlohmann::json& last = summary["monitor"]["robots"][std::to_string(robot)]["last_telemetry"];
+    EXPECT_EQ(last["components"].get<std::int64_t>(), created) << "robot " << robot;
+    EXPECT_EQ(last["map_digest"], first["map_digest"]) << "robot " << robot;
+  }
   RecordProperty("components_created", std::to_string(created));
 }
 
@@ -112,6 +120,9 @@ TEST(NetnsTeam, APartitionedRobotCatchesUpAfterTheHeal) {
   const nlohmann::json& last = summary["monitor"]["robots"]["2"]["last_telemetry"];
   ASSERT_TRUE(last.is_object()) << "no telemetry from robot 2 after the heal\n" << logsOf(run_dir);
   EXPECT_GT(last["components"].get<std::int64_t>(), last["own_components"].get<std::int64_t>()) << logsOf(run_dir);
+  // After the heal robot 2 converged with the others.
+  for (int robot : {1, 3})
+    EXPECT_EQ(summary["monitor"]["robots"][std::to_string(robot)]["last_telemetry"]["map_digest"], last["map_digest"]) << "robot " << robot;
 }
 
 }  // namespace
