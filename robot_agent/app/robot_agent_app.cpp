@@ -62,6 +62,17 @@ bool RobotAgentApp::teamAgrees(double window_s) const {
   return true;
 }
 
+void RobotAgentApp::logSharingTotals() {
+  const MappingTotals& m = mapping_.totals();
+  const dds::WriterStats map = bus_.mapDeltaStats();
+  const auto [count, digest] = mapping_.digest();
+  log_->info("sharing: {} map deltas ({} B payload): {} components, {} supports fresh, {} components and {} supports "
+             "re-sent ({} re-sends, {} returns); {} teammates' components merged, {} rejected; store {} components, digest "
+             "{:016x}",
+             map.samples, map.payload_bytes, m.components_sent, m.supports_sent, m.resent_components, m.resent_supports,
+             m.resends, m.returns, m.remote_components, m.rejected, count, digest);
+}
+
 void RobotAgentApp::drain(const TickEvent& last) {
   const double start = util::steadySeconds();
   double last_telemetry = -1e9;
@@ -104,7 +115,7 @@ AgentOutcome RobotAgentApp::run() {
     if (!joined) log_->info("joined the team clock at tick {}", tick->tick);
     joined = true;
     const bool frame_ok = processTick(*tick);
-    if (frame_ok) bus_.sendAck(tick->tick);
+    if (frame_ok) bus_.sendAck(tick->tick, state_ == msg::STATE_DONE);  // ACK_DONE lets world_sim end an explored run
     else bus_.sendFrameMissing(tick->tick);
     if (util::DumpRequest::take()) dumpMap("request");
     if (tick->final_tick) {
@@ -116,6 +127,7 @@ AgentOutcome RobotAgentApp::run() {
       dumpMap("final");
       log_->info("final tick {} processed ({} ticks, {} frames, {} frames missing)", tick->tick, ticks_processed_, frames_,
                  frames_missing_);
+      logSharingTotals();
       return AgentOutcome::kFinished;
     }
   }
@@ -124,6 +136,7 @@ AgentOutcome RobotAgentApp::run() {
   saveCheckpoint();
   dumpMap("final");
   log_->info("stopping on request after tick {}", last_tick_);
+  logSharingTotals();
   return AgentOutcome::kInterrupted;
 }
 

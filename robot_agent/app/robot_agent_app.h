@@ -42,6 +42,8 @@ class RobotAgentApp {
   /// After the final tick: keeps exchanging until nothing waits and every teammate heard
   /// recently reports this robot's store digest, or the drain timeout.
   void drain(const TickEvent& last);
+  /// One log line with what the robot sent and merged (the traffic table reads it).
+  void logSharingTotals();
   /// Every teammate heard within the last `window_s` wall seconds reports our digest.
   bool teamAgrees(double window_s) const;
 
