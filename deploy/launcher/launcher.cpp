@@ -55,6 +55,15 @@ void Launcher::prepare() {
       options_.scenario_path.empty() ? config::ScenarioDocument::parse("{}", overrides)
                                      : config::ScenarioDocument::loadFile(options_.scenario_path, overrides);
   doc.read(config_);
+  // The monitor owns its section; the launcher only needs the dashboard's port to print its URL.
+  try {
+    const YAML::Node monitor = doc.root()["monitor"];
+    const YAML::Node dashboard = monitor && monitor.IsMap() ? monitor["dashboard"] : YAML::Node();
+    const YAML::Node port = dashboard && dashboard.IsMap() ? dashboard["port"] : YAML::Node();
+    if (port && port.IsScalar()) dashboard_port_ = port.as<int>();
+  } catch (const YAML::Exception&) {
+    // the monitor's own --check reports a malformed section
+  }
   run_dir_ = options_.run_dir.empty() ? options_.runs_dir + "/" + timestamp() + "-" + config_.common.name : options_.run_dir;
   fs::create_directories(run_dir_ + "/logs");
   run_dir_ = fs::canonical(run_dir_).string();
@@ -163,6 +172,18 @@ void Launcher::writeSummary(RunStatus status, double wall_s) {
                             {"world_sim", readJsonOrNull(run_dir_ + "/world_sim.json")},
                             {"monitor", readJsonOrNull(run_dir_ + "/monitor.json")},
                             {"network", readJsonOrNull(run_dir_ + "/network.json")}};
+  // The run report (docs/monitor.md) at the top level: the monitor's summary plus what only
+  // world_sim knows (collisions, the outcome).
+  const nlohmann::json& monitor = summary["monitor"];
+  if (monitor.is_object() && monitor.contains("summary") && monitor["summary"].is_object()) {
+    for (const auto& [key, value] : monitor["summary"].items())
+      if (!summary.contains(key)) summary[key] = value;
+  }
+  const nlohmann::json& world = summary["world_sim"];
+  if (world.is_object()) {
+    if (world.contains("collisions")) summary["collisions"] = world["collisions"];
+    if (world.contains("outcome")) summary["outcome"] = world["outcome"];
+  }
   cli::writeJson(run_dir_ + "/summary.json", summary);
 }
 
@@ -186,8 +207,10 @@ RunStatus Launcher::startAndSupervise() {
   }
   cli::writeJson(run_dir_ + "/processes.json", pids);
   std::cout << "[launch] started world_sim, " << config_.common.team.robots << " robots"
-            << (config_.launch.monitor ? " and the monitor" : "") << (netns_ ? " in their network namespaces" : "") << "\n"
-            << std::flush;
+            << (config_.launch.monitor ? " and the monitor" : "") << (netns_ ? " in their network namespaces" : "") << "\n";
+  if (config_.launch.monitor && dashboard_port_ > 0 && !netns_)
+    std::cout << "[launch] dashboard: http://127.0.0.1:" << dashboard_port_ << "/\n";
+  std::cout << std::flush;
   return supervise();
 }
 

@@ -48,6 +48,7 @@ class Launcher {
   LaunchConfig config_;
   std::string run_dir_;
   std::string scenario_copy_;
+  int dashboard_port_ = 8088;  // monitor.dashboard.port of the scenario (0 = off)
   ProcessSupervisor supervisor_;
   nlohmann::json deaths_ = nlohmann::json::array();
   std::unique_ptr<NetnsSession> netns_;  ///< set in netns mode

@@ -4,7 +4,7 @@
 # scenario files of their own (large_warehouse.yaml, aws_warehouse.yaml).
 name: default
 description: Three robots explore a small procedural warehouse, with the live monitor
-duration_s: 240.0
+duration_s: 150.0
 team:
   robots: 3
 clock:

@@ -160,7 +160,7 @@ void RobotBus::sendAckStatus(std::uint32_t tick, msg::AckStatus status) {
 }
 
 void RobotBus::sendHello() { sendAckStatus(0, msg::ACK_HELLO); }
-void RobotBus::sendAck(std::uint32_t tick) { sendAckStatus(tick, msg::ACK_OK); }
+void RobotBus::sendAck(std::uint32_t tick, bool done) { sendAckStatus(tick, done ? msg::ACK_DONE : msg::ACK_OK); }
 void RobotBus::sendFrameMissing(std::uint32_t tick) { sendAckStatus(tick, msg::ACK_FRAME_MISSING); }
 void RobotBus::sendBye(std::uint32_t tick) { sendAckStatus(tick, msg::ACK_BYE); }
 

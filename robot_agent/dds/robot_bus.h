@@ -47,7 +47,7 @@ class RobotBus {
   /// The depth frame of `tick`, waiting at most `timeout_ms`; older frames are discarded.
   std::optional<SensorFrame> frameFor(std::uint32_t tick, int timeout_ms);
   void sendHello();
-  void sendAck(std::uint32_t tick);
+  void sendAck(std::uint32_t tick, bool done = false);
   void sendFrameMissing(std::uint32_t tick);
   void sendBye(std::uint32_t tick);
   /// Publishes telemetry (best effort); the byte counters of this bus's writers are filled in.

@@ -152,7 +152,13 @@ PlanResult ExplorationPlanner::plan(const GridSnapshot& grid, const motion::Flat
   result.information_nats = information_.sequence(grid, views);
   if (distance && config_.problem.alpha > 0.0)
     result.distance_gain_m = distance->reward(mcts.states.front().position_m, mcts.states.back().position_m);
-  if (!has_target && result.reward < config_.nothing_to_gain_nats) result.status = PlannerStatus::kNothingToGain;
+  // A target counts only if the robot can reach it: views (or frontiers) the safe set cannot
+  // lead to, e.g. inside shelves, never end the exploration otherwise.
+  if (has_target && distance != nullptr) {
+    const Eigen::Vector3i start_cell = grid.cellOf(start.position_m);
+    has_target = grid.contains(start_cell) && std::isfinite(distance->distanceAt(grid.linear(start_cell)));
+  }
+  if (!has_target && result.information_nats < config_.nothing_to_gain_nats) result.status = PlannerStatus::kNothingToGain;
   return result;
 }
 

@@ -77,7 +77,7 @@ class ExplorationPlanner {
     DistanceSource distance_source = DistanceSource::kViewLibrary;  ///< E1/E2 views, E4 frontiers, E3 none
     int boundary_views = 16;            ///< nearest outside views that set the boundary values
     double frontier_unknown_band = 0.01;  ///< |p - 0.5| <= this is unknown for frontier detection
-    double nothing_to_gain_nats = 0.5;  ///< plan rewards below this count as nothing to gain
+    double nothing_to_gain_nats = 3.0;  ///< with no reachable target, plans gaining less than this (eps_view) end exploring
 
     template <class V>
     void visitFields(V& v) {

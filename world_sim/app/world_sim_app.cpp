@@ -71,6 +71,9 @@ void WorldSimApp::handleAck(const AckEvent& event, double now_s) {
     case AckEvent::Kind::kHello: coordinator_.onHello(event.robot, event.incarnation); break;
     case AckEvent::Kind::kBye: coordinator_.onBye(event.robot, event.incarnation); break;
     case AckEvent::Kind::kAck:
+      done_[event.robot] = event.done;
+      coordinator_.onAck(event.robot, event.incarnation, event.tick, now_s);
+      break;
     case AckEvent::Kind::kFrameMissing: coordinator_.onAck(event.robot, event.incarnation, event.tick, now_s); break;
   }
 }
@@ -180,7 +183,7 @@ RunOutcome WorldSimApp::run() {
     if (outcome_ == RunOutcome::kNoRobots) log_->error("no robot said hello within {:.0f} s", config_.common.clock.startup_timeout_s);
     return outcome_;
   }
-  const std::uint32_t total = config_.common.ticks();
+  std::uint32_t total = config_.common.ticks();
   const double run_start = util::steadySeconds();
   const double cpu_start = processCpuSeconds();
   double last_progress = run_start;
@@ -193,6 +196,11 @@ RunOutcome WorldSimApp::run() {
     }
     runTick(tick, total);
     ticks_done_ = tick;
+    if (tick < total && explorationFinished(tick * config_.common.clock.tick_period_s)) {
+      log_->info("every robot reports nothing left to explore at sim {:.1f} s: ending the run", tick * config_.common.clock.tick_period_s);
+      outcome_ = RunOutcome::kExplored;
+      total = tick + 1;  // one more tick, published as final, so everyone ends cleanly
+    }
     const double now = util::steadySeconds();
     if (now - last_progress >= 2.0 || tick == total) {
       const double sim_s = tick * config_.common.clock.tick_period_s;
@@ -204,6 +212,19 @@ RunOutcome WorldSimApp::run() {
   wall_run_s_ = util::steadySeconds() - run_start;
   cpu_run_s_ = processCpuSeconds() - cpu_start;
   return outcome_;
+}
+
+bool WorldSimApp::explorationFinished(double sim_s) {
+  if (config_.sim.end_when_explored_s <= 0.0) return false;
+  const std::vector<std::uint16_t> live = coordinator_.liveRobots();
+  bool all = !live.empty();
+  for (const std::uint16_t robot : live) all = all && done_.count(robot) > 0 && done_.at(robot);
+  if (!all) {
+    all_done_since_s_ = -1.0;
+    return false;
+  }
+  if (all_done_since_s_ < 0.0) all_done_since_s_ = sim_s;
+  return sim_s - all_done_since_s_ >= config_.sim.end_when_explored_s;
 }
 
 nlohmann::json WorldSimApp::summary() const {
@@ -223,7 +244,10 @@ nlohmann::json WorldSimApp::summary() const {
                       {"restarts", r.restarts},
                       {"dead_at_tick", r.dead_at_tick ? nlohmann::json(*r.dead_at_tick) : nlohmann::json(nullptr)}});
   }
-  const char* outcome = outcome_ == RunOutcome::kCompleted ? "completed" : outcome_ == RunOutcome::kInterrupted ? "interrupted" : "no_robots";
+  const char* outcome = outcome_ == RunOutcome::kCompleted   ? "completed"
+                        : outcome_ == RunOutcome::kExplored  ? "explored"
+                        : outcome_ == RunOutcome::kInterrupted ? "interrupted"
+                                                               : "no_robots";
   return {{"outcome", outcome},
           {"ticks_planned", config_.common.ticks()},
           {"ticks_done", ticks_done_},

@@ -21,7 +21,7 @@
 namespace murmur::world_sim {
 
 /// How a simulation run ended.
-enum class RunOutcome { kCompleted, kInterrupted, kNoRobots };
+enum class RunOutcome { kCompleted, kExplored, kInterrupted, kNoRobots };
 
 /// The simulator process: owns the clock and ground truth. Each tick it moves the robots
 /// along their commands (stopping them at walls), renders and publishes their depth frames,
@@ -40,6 +40,7 @@ class WorldSimApp {
  private:
   bool waitForTeam();
   void runTick(std::uint32_t tick, std::uint32_t total);
+  bool explorationFinished(double sim_s);
   void moveRobots(double t_s, const std::vector<std::uint16_t>& live);
   void renderFrames(std::uint32_t tick, std::uint64_t stamp_ns, const std::vector<std::uint16_t>& live);
   void awaitAnnouncedCommands();
@@ -57,6 +58,8 @@ class WorldSimApp {
   LockstepCoordinator coordinator_;
   std::vector<std::uint16_t> depth_buffer_;
   std::map<std::uint16_t, std::uint32_t> announced_cmd_seq_;
+  std::map<std::uint16_t, bool> done_;  // last ack of each robot said ACK_DONE
+  double all_done_since_s_ = -1.0;      // simulated time since which every live robot is done
   double wall_start_s_ = 0.0;
   double wall_run_s_ = 0.0;
   double cpu_run_s_ = 0.0;

@@ -39,6 +39,9 @@ struct BodiesSection {
   motion::StartPoseSampler::Config start_sampler;
   std::uint64_t start_seed = 7;
   double command_wait_s = 2.0;  ///< wall seconds to wait for a command an ack announced
+  /// End the run once every live robot has reported "nothing left to explore" for this long
+  /// (simulated seconds); <= 0 runs to the scenario's duration.
+  double end_when_explored_s = 3.0;
 
   template <class V>
   void visitFields(V& v) {
@@ -47,6 +50,7 @@ struct BodiesSection {
     v("start_sampler", start_sampler);
     v("start_seed", start_seed);
     v("command_wait_s", command_wait_s);
+    v("end_when_explored_s", end_when_explored_s);
   }
   void validate(config::Issues& issues) const {
     for (std::size_t i = 0; i < start_poses.size(); ++i)

@@ -69,6 +69,7 @@ std::optional<AckEvent> SimBus::nextAck(int timeout_ms) {
   AckEvent event{};
   switch (ack.status()) {
     case msg::ACK_OK: event.kind = AckEvent::Kind::kAck; break;
+    case msg::ACK_DONE: event.kind = AckEvent::Kind::kAck; event.done = true; break;
     case msg::ACK_HELLO: event.kind = AckEvent::Kind::kHello; break;
     case msg::ACK_FRAME_MISSING: event.kind = AckEvent::Kind::kFrameMissing; break;
     case msg::ACK_BYE: event.kind = AckEvent::Kind::kBye; break;

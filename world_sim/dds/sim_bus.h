@@ -24,6 +24,7 @@ namespace murmur::world_sim {
 struct AckEvent {
   enum class Kind { kAck, kHello, kFrameMissing, kBye };
   Kind kind;
+  bool done = false;  ///< kAck: the robot reports nothing left to explore (ACK_DONE)
   std::uint16_t robot;
   std::uint16_t incarnation;
   std::uint32_t tick;
