@@ -1,0 +1,49 @@
+// End to end, one robot: a small procedural room (10 x 10 x 3.2 m, two shelf rows, clutter),
+// rendered, mapped and planned with the production cores in lockstep (tests/support/solo_explorer).
+// Ground truth: the simulator's collision count and the independent evaluation grid.
+#include <gtest/gtest.h>
+
+#include "tests/support/solo_explorer.h"
+#include "world_sim/scene/procedural_warehouse.h"
+
+namespace murmur::testing {
+namespace {
+
+constexpr double kDurationS = 40.0;
+constexpr double kMinReducedFraction = 0.6;  // of the room box's entropy (solo_explore: 0.88 after 90 s)
+constexpr double kMinPathM = 5.0;  // it flies (measured 9.95 m in 40 s: the room is small)
+
+scene::ProceduralWarehouse::Config room() {
+  scene::ProceduralWarehouse::Config c;
+  c.size_m = {10.0, 10.0, 3.2};
+  c.shelf_height_m = 2.0;
+  c.shelf_levels = 2;
+  c.row_segment_length_m = 4.0;
+  c.clutter_count = 4;
+  c.offices = false;
+  c.mezzanine = false;
+  c.office_height_m = 2.4;
+  return c;
+}
+
+TEST(SoloExploration, OneRobotExploresASmallRoomWithoutCollisionAndTheEntropyFalls) {
+  const scene::World world = scene::ProceduralWarehouse(room()).generate();
+  SoloConfig config;
+  config.duration_s = kDurationS;
+  config.start_W = {3.61, 0.75, 1.0};  // world_sim's sampled launch site in this room (seed 7, 0.8 m clear)
+  config.planning.geofence_min_m = {-5.0, -5.0, 0.0};
+  config.planning.geofence_max_m = {5.0, 5.0, 3.2};
+  const SoloResult result = runSolo(world, config);
+
+  EXPECT_EQ(result.collisions, 0);
+  EXPECT_GE(result.path_length_m, kMinPathM);
+  ASSERT_FALSE(result.entropy_reduction_bits.empty());
+  EXPECT_GE(result.entropy_reduction_bits.back().second / result.initial_entropy_bits, kMinReducedFraction);
+  // The reduction grows over the run: the second half adds to the first.
+  const auto& half = result.entropy_reduction_bits[result.entropy_reduction_bits.size() / 2];
+  EXPECT_GT(result.entropy_reduction_bits.back().second, half.second);
+  for (const SoloReplan& r : result.replans) EXPECT_NE(r.status, "no_safe_plan") << "at t = " << r.t_s;
+}
+
+}  // namespace
+}  // namespace murmur::testing
