@@ -1,15 +1,12 @@
 #include "tests/support/solo_explorer.h"
 
-#include <chrono>
-
+#include "common/util/steady_clock.h"
 #include "world_sim/motion/robot_body.h"
 
 namespace murmur::testing {
 namespace {
 
-double wallSeconds() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
+double wallSeconds() { return util::steadySeconds(); }
 
 }  // namespace
 
