@@ -1,4 +1,3 @@
-#include <cstdlib>
 #include <iostream>
 
 #include <CLI/CLI.hpp>
@@ -11,9 +10,6 @@
 
 int main(int argc, char** argv) {
   using namespace murmur;
-  // The monitor measures on-the-wire bytes from Fast DDS's RTPS_SENT statistics, which the
-  // robots' participants publish when this is set (docs/monitor.md); a user's setting wins.
-  ::setenv("FASTDDS_STATISTICS", "RTPS_SENT_TOPIC", 0);
   CLI::App app{"robot_agent: one robot of the team (mapping, view library, planner)"};
   cli::ProcessOptions options;
   int robot = 0;
