@@ -61,6 +61,9 @@ void Launcher::prepare() {
     const YAML::Node dashboard = monitor && monitor.IsMap() ? monitor["dashboard"] : YAML::Node();
     const YAML::Node port = dashboard && dashboard.IsMap() ? dashboard["port"] : YAML::Node();
     if (port && port.IsScalar()) dashboard_port_ = port.as<int>();
+    const YAML::Node terminal = monitor && monitor.IsMap() ? monitor["terminal"] : YAML::Node();
+    const YAML::Node mode = terminal && terminal.IsMap() ? terminal["mode"] : YAML::Node();
+    if (mode && mode.IsScalar()) monitor_terminal_mode_ = mode.as<std::string>();
   } catch (const YAML::Exception&) {
     // the monitor's own --check reports a malformed section
   }
@@ -81,7 +84,12 @@ std::vector<ProcessSpec> Launcher::plan() const {
   };
   make("world_sim", "world_sim", "world_sim", {});
   for (int id = 1; id <= config_.common.team.robots; ++id) make("robot_" + std::to_string(id), "robot", "robot_agent", {"--id", std::to_string(id)});
-  if (config_.launch.monitor) make("monitor", "monitor", "monitor", {});
+  if (config_.launch.monitor) {
+    const bool live = supervisor_.consoleMode() == ConsoleMode::kLiveView;
+    make("monitor", "monitor", "monitor", live && monitor_terminal_mode_ == "auto" ? std::vector<std::string>{"--set", "monitor.terminal.mode=table"}
+                                                                                    : std::vector<std::string>{});
+    specs.back().live_view = live;
+  }
   return specs;
 }
 
@@ -96,11 +104,15 @@ bool Launcher::checkScenario() {
                      run_dir_ + "/logs/check_" + exe + ".log"};
     for (const std::string& a : extra) spec.argv.push_back(a);
     std::ofstream(spec.log_path).close();
+    checker.setConsoleMode(ConsoleMode::kLogOnly);  // its effective configuration stays in the log
     checker.start(spec);
     bool done = false;
     while (!done) checker.pump(100, [&](const ProcessSupervisor::Child& c) {
         done = true;
-        if (!c.exit->success()) ok = false;
+        if (c.exit->success()) return;
+        ok = false;
+        std::ifstream log(spec.log_path);
+        for (std::string line; std::getline(log, line);) std::cerr << "[" << spec.name << "] " << line << "\n";
       });
   }
   return ok;
@@ -117,17 +129,15 @@ RunStatus Launcher::supervise() {
       world_done = true;
       world_end = util::steadySeconds();
       world_failed = !e.success() && !stopping;
-      std::cout << "[launch] world_sim " << e.describe() << (world_failed ? ": stopping the run" : "") << "\n";
+      say("world_sim " + e.describe() + (world_failed ? ": stopping the run" : ""));
     } else if (!e.success() && !stopping) {
-      std::cout << "[launch] " << c.spec.name << " died: " << e.describe() << (c.spec.role == "robot" ? "; the team carries on" : "")
-                << "\n";
+      say(c.spec.name + " died: " + e.describe() + (c.spec.role == "robot" ? "; the team carries on" : ""));
       deaths_.push_back({{"process", c.spec.name}, {"pid", c.pid}, {"exit_code", e.exit_code}, {"signal", e.signal}});
       if (c.spec.role == "robot") robot_died = true;
       if (c.spec.role == "monitor") monitor_failed = true;
     } else {
-      std::cout << "[launch] " << c.spec.name << " " << e.describe() << "\n";
+      say(c.spec.name + " " + e.describe());
     }
-    std::cout << std::flush;
   };
   while (supervisor_.anyRunning()) {
     supervisor_.pump(100, on_exit);
@@ -135,12 +145,12 @@ RunStatus Launcher::supervise() {
     if (netns_) netns_->update(now - processes_start_);
     if (util::Shutdown::requested() && !interrupted) {
       interrupted = true;
-      std::cout << "[launch] stop requested: forwarding SIGTERM to every process\n" << std::flush;
+      say("stop requested: forwarding SIGTERM to every process");
       supervisor_.signalAll(SIGTERM);
       term_sent = now;
     }
     if (world_done && term_sent == 0.0 && (world_failed || now - world_end > config_.launch.grace_s)) {
-      if (supervisor_.anyRunning()) std::cout << "[launch] world_sim has ended: stopping the remaining processes\n" << std::flush;
+      if (supervisor_.anyRunning()) say("world_sim has ended: stopping the remaining processes");
       supervisor_.signalAll(SIGTERM);
       term_sent = now;
     }
@@ -206,11 +216,10 @@ RunStatus Launcher::startAndSupervise() {
     pids[spec.name] = supervisor_.children()[index].pid;
   }
   cli::writeJson(run_dir_ + "/processes.json", pids);
-  std::cout << "[launch] started world_sim, " << config_.common.team.robots << " robots"
-            << (config_.launch.monitor ? " and the monitor" : "") << (netns_ ? " in their network namespaces" : "") << "\n";
-  if (config_.launch.monitor && dashboard_port_ > 0 && !netns_)
-    std::cout << "[launch] dashboard: http://127.0.0.1:" << dashboard_port_ << "/\n";
-  std::cout << std::flush;
+  say("started world_sim, " + std::to_string(config_.common.team.robots) + " robots" +
+      (config_.launch.monitor ? " and the monitor" : "") + (netns_ ? " in their network namespaces" : ""));
+  if (supervisor_.consoleMode() == ConsoleMode::kLiveView)
+    say("live table below; the processes' output is in " + run_dir_ + "/logs/ (their warnings and errors are shown here)");
   return supervise();
 }
 
@@ -222,11 +231,17 @@ RunStatus Launcher::run() {
     std::cerr << "murmur_launch: " << e.what() << "\n";
     return RunStatus::kBadScenario;
   }
-  std::cout << "[launch] run folder " << run_dir_ << "\n" << std::flush;
+  const bool netns = config_.launch.network.mode == netns::NetworkMode::kNetns;
+  if (config_.launch.monitor && dashboard_port_ > 0 && !netns) say("dashboard: http://127.0.0.1:" + std::to_string(dashboard_port_) + "/");
+  say("run folder " + run_dir_);
   if (!checkScenario()) {
     std::cerr << "murmur_launch: the scenario was rejected (see the messages above)\n";
     return RunStatus::kBadScenario;
   }
+  say("effective configuration of each process: " + run_dir_ + "/logs/check_{world_sim,robot_agent,monitor}.log (and at the top of its own log)");
+  // On a terminal the monitor's table is redrawn in place under our messages (docs/monitor.md).
+  if (::isatty(STDOUT_FILENO) == 1 && config_.launch.monitor && monitor_terminal_mode_ != "plain")
+    supervisor_.setConsoleMode(ConsoleMode::kLiveView);
   util::Shutdown::installSignalHandlers();
   RunStatus status = RunStatus::kOk;
   try {
@@ -241,13 +256,14 @@ RunStatus Launcher::run() {
   if (netns_) {
     if (netns_->isUp()) cli::writeJson(run_dir_ + "/network.json", netns_->report(util::steadySeconds() - processes_start_));
     netns_->down();
-    std::cout << "[launch] network namespaces " << netns_->prefix() << "-* removed\n" << std::flush;
+    say("network namespaces " + netns_->prefix() + "-* removed");
     netns_.reset();
   }
   writeSummary(status, util::steadySeconds() - start);
   const char* verdict = status == RunStatus::kOk ? "completed" : status == RunStatus::kInterrupted ? "interrupted" : "FAILED";
-  std::cout << "[launch] run " << verdict << " (status " << static_cast<int>(status)
-            << "); summary in " << run_dir_ << "/summary.json\n" << std::flush;
+  if (supervisor_.consoleMode() == ConsoleMode::kLiveView && supervisor_.notableLines() > 0)
+    say(std::to_string(supervisor_.notableLines()) + " warning or error lines from the processes (shown above); their logs: " + run_dir_ + "/logs/");
+  say(std::string("run ") + verdict + " (status " + std::to_string(static_cast<int>(status)) + "); summary in " + run_dir_ + "/summary.json");
   return status;
 }
 

@@ -43,12 +43,14 @@ class Launcher {
   RunStatus startAndSupervise();
   void writeSummary(RunStatus status, double wall_s);
   std::vector<std::string> commonArgs() const;
+  void say(const std::string& text) { supervisor_.announce("[launch] " + text); }
 
   LauncherOptions options_;
   LaunchConfig config_;
   std::string run_dir_;
   std::string scenario_copy_;
   int dashboard_port_ = 8088;  // monitor.dashboard.port of the scenario (0 = off)
+  std::string monitor_terminal_mode_ = "auto";  // monitor.terminal.mode of the scenario
   ProcessSupervisor supervisor_;
   nlohmann::json deaths_ = nlohmann::json::array();
   std::unique_ptr<NetnsSession> netns_;  ///< set in netns mode

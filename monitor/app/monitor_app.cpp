@@ -57,15 +57,21 @@ MonitorApp::MonitorApp(MonitorConfig config, std::string run_dir, std::shared_pt
       bus_(config_.dds, config_.monitor.evaluate ? config_.common.team.robots : 0,
            static_cast<std::size_t>(config_.monitor.frame_queue_depth), config_.monitor.wire_statistics),
       meter_(TrafficMeter::Config{config_.monitor.window_s}),
-      wire_(WireMeter::Config{config_.monitor.window_s}),
+      wire_(WireMeter::Config{config_.monitor.window_s, config_.dds.team_domain}),
+      apportioner_(config_.monitor.wire_apportion),
       terminal_(STDOUT_FILENO, config_.monitor.terminal),
       dashboard_(config_.monitor.dashboard),
       metrics_(config_.monitor.metrics) {
-  csv_ = "wall_s,sim_s,robot,topic,samples,payload_bytes,samples_per_s,payload_bytes_per_s\n";
+  csv_ = "wall_s,sim_s,robot,topic,samples,payload_bytes,samples_per_s,payload_bytes_per_s,wire_bytes,wire_bytes_per_s\n";
   const scene::World world = scene::loadWorld(config_.world);
   bounds_W_ = world.bounds_W;
   if (config_.monitor.evaluate) {
     grid_ = std::make_unique<EvaluationGrid>(world.bounds_W, config_.monitor.evaluation);
+    FrameBacklog::Config backlog;
+    backlog.capacity = static_cast<std::size_t>(config_.monitor.frame_queue_depth) *
+                       static_cast<std::size_t>(std::max(1, config_.common.team.robots));
+    backlog.frame_stride = config_.monitor.evaluation_frame_stride;
+    backlog_ = std::make_unique<FrameBacklog>(*grid_, metrics_, backlog);
     log_->info("evaluation grid over the world's {:.1f} x {:.1f} x {:.1f} m box at {:.2f} m: {} cells",
                world.bounds_W.sizes().x(), world.bounds_W.sizes().y(), world.bounds_W.sizes().z(),
                config_.monitor.evaluation.resolution_m, static_cast<long long>(grid_->initialEntropyBits()));
@@ -73,29 +79,9 @@ MonitorApp::MonitorApp(MonitorConfig config, std::string run_dir, std::shared_pt
 }
 
 void MonitorApp::evaluatePending(double budget_s) {
-  if (!grid_ || pending_.empty()) return;
+  if (!backlog_) return;
   const double until = util::steadySeconds() + budget_s;
-  double latest_s = 0.0;
-  bool any = false;
-  while (!pending_.empty() && util::steadySeconds() < until) {
-    const FrameSample& f = pending_.front();
-    DepthFrameView view;
-    view.width = f.width;
-    view.height = f.height;
-    view.fx = f.fx;
-    view.fy = f.fy;
-    view.cx = f.cx;
-    view.cy = f.cy;
-    view.max_range_m = f.max_range_m;
-    view.depth_mm = f.depth_mm;
-    view.T_W_C = f.T_W_C;
-    grid_->integrate(view);
-    ++frames_evaluated_;
-    latest_s = std::max(latest_s, static_cast<double>(f.stamp_ns) * 1e-9);
-    any = true;
-    pending_.pop_front();
-  }
-  if (any) metrics_.add(latest_s, grid_->entropyBits(), grid_->entropyReductionBits());
+  backlog_->evaluate([&] { return util::steadySeconds() < until; });
 }
 
 void MonitorApp::poll() {
@@ -104,15 +90,8 @@ void MonitorApp::poll() {
     sim_s_ = static_cast<double>(clock->stamp_ns) * 1e-9;
     final_seen_ = final_seen_ || clock->final_tick;
   }
-  const std::size_t max_pending = static_cast<std::size_t>(config_.monitor.frame_queue_depth) *
-                                  static_cast<std::size_t>(std::max(1, config_.common.team.robots));
-  for (FrameSample& f : bus_.drainFrames()) {
-    pending_.push_back(std::move(f));
-    if (pending_.size() > max_pending) {
-      pending_.pop_front();
-      ++frames_dropped_;
-    }
-  }
+  for (FrameSample& f : bus_.drainFrames())
+    if (backlog_) backlog_->push(std::move(f));
   // Rates are per simulated second (the robots' time), as in the paper's Fig. 7.
   for (const TeamSample& s : bus_.drainTeam()) {
     meter_.record(s.robot, dds::topicLabel(s.topic), s.bytes, sim_s_);
@@ -138,17 +117,44 @@ void MonitorApp::poll() {
 
 void MonitorApp::report(double now_s) {
   terminal_.show(liveView());
-  char line[200];
+  const std::map<int, RobotWire> wire = wireByKind();
+  char line[256];
+  auto wireColumns = [&](int robot, const std::string& kind) -> std::string {
+    auto w = wire.find(robot);
+    if (w == wire.end()) return "n/a,n/a";
+    const bool protocol = kind == "protocol";
+    auto total = w->second.total.kinds.find(kind), rate = w->second.rate.kinds.find(kind);
+    const double bytes = protocol ? w->second.total.protocol : total == w->second.total.kinds.end() ? 0.0 : total->second;
+    const double per_s = protocol ? w->second.rate.protocol : rate == w->second.rate.kinds.end() ? 0.0 : rate->second;
+    char text[64];
+    std::snprintf(text, sizeof text, "%.0f,%.1f", bytes, per_s);
+    return text;
+  };
   for (const TrafficRow& r : meter_.rows(sim_s_)) {
-    std::snprintf(line, sizeof line, "%.3f,%.3f,%d,%s,%llu,%llu,%.3f,%.1f\n", now_s - start_s_, sim_s_, r.robot, r.topic.c_str(),
+    std::snprintf(line, sizeof line, "%.3f,%.3f,%d,%s,%llu,%llu,%.3f,%.1f,%s\n", now_s - start_s_, sim_s_, r.robot, r.topic.c_str(),
                   static_cast<unsigned long long>(r.totals.samples), static_cast<unsigned long long>(r.totals.bytes),
-                  r.rates.samples_per_s, r.rates.bytes_per_s);
+                  r.rates.samples_per_s, r.rates.bytes_per_s, wireColumns(r.robot, r.topic).c_str());
+    csv_ += line;
+  }
+  // The statistics samples (their payload is known: a fixed-size type) and the protocol rest.
+  for (const auto& [robot, w] : wire) {
+    const auto stats = w.measured;
+    std::snprintf(line, sizeof line, "%.3f,%.3f,%d,statistics,%llu,%llu,%.3f,%.1f,%s\n", now_s - start_s_, sim_s_, robot,
+                  static_cast<unsigned long long>(stats.statistics_samples), static_cast<unsigned long long>(stats.statistics_bytes),
+                  stats.statistics_samples > 0 ? stats.statistics_bytes_per_s * static_cast<double>(stats.statistics_samples) /
+                                                     static_cast<double>(std::max<std::uint64_t>(1, stats.statistics_bytes))
+                                               : 0.0,
+                  stats.statistics_bytes_per_s, wireColumns(robot, "statistics").c_str());
+    csv_ += line;
+    std::snprintf(line, sizeof line, "%.3f,%.3f,%d,protocol,0,0,0.000,0.0,%s\n", now_s - start_s_, sim_s_, robot,
+                  wireColumns(robot, "protocol").c_str());
     csv_ += line;
   }
   if (!wire_seen_) return;
-  for (const auto& [robot, w] : wire_.perRobot(sim_s_)) {
+  for (const auto& [robot, w] : wire) {
     std::snprintf(line, sizeof line, "%.3f,%.3f,%d,%llu,%llu,%.1f\n", now_s - start_s_, sim_s_, robot,
-                  static_cast<unsigned long long>(w.packets), static_cast<unsigned long long>(w.bytes), w.bytes_per_s);
+                  static_cast<unsigned long long>(w.measured.packets), static_cast<unsigned long long>(w.measured.bytes),
+                  w.measured.bytes_per_s);
     wire_csv_ += line;
   }
 }
@@ -179,7 +185,7 @@ void MonitorApp::run() {
   double last_report = start_s_, last_dashboard = start_s_;
   double final_at = 0.0, idle_since = 0.0;
   while (!util::Shutdown::requested()) {
-    if (pending_.empty()) util::Shutdown::sleepFor(std::chrono::milliseconds(50));
+    if (framesPending() == 0) util::Shutdown::sleepFor(std::chrono::milliseconds(50));
     poll();
     evaluatePending(config_.monitor.evaluation_budget_s);
     const double now = util::steadySeconds();
@@ -194,23 +200,27 @@ void MonitorApp::run() {
     }
     if (final_at == 0.0) continue;
     // After the final tick: evaluate the backlog, then drain a little longer.
-    if (!pending_.empty()) idle_since = 0.0;
+    if (framesPending() > 0) idle_since = 0.0;
     else if (idle_since == 0.0) idle_since = now;
     if (idle_since > 0.0 && now - idle_since >= config_.monitor.drain_after_final_s) break;
     if (now - final_at >= config_.monitor.max_backlog_drain_s + config_.monitor.drain_after_final_s) {
-      log_->warn("{} frames still unevaluated {:.0f} s after the final tick: dropped", pending_.size(), now - final_at);
+      log_->warn("{} frames still unevaluated {:.0f} s after the final tick: dropped", framesPending(), now - final_at);
       break;
     }
   }
   poll();
-  frames_dropped_ += pending_.size();
-  pending_.clear();
+  if (backlog_) backlog_->dropAll();
   const double now = util::steadySeconds();
   report(now);
   publishDashboard(now);
   run_wall_s_ = now - start_s_;  // the summary's span: start to end of listening (not the plots)
   run_cpu_s_ = processCpuSeconds();
   if (!run_dir_.empty()) writeOutputs();
+  if (!dashboard_.url().empty() && config_.monitor.dashboard.linger_s > 0.0) {
+    log_->info("dashboard: serving the final state for {:.0f} s more", config_.monitor.dashboard.linger_s);
+    const double until = util::steadySeconds() + config_.monitor.dashboard.linger_s;
+    while (!util::Shutdown::requested() && util::steadySeconds() < until) util::Shutdown::sleepFor(std::chrono::milliseconds(100));
+  }
   dashboard_.stop();
 }
 
@@ -247,7 +257,7 @@ nlohmann::json MonitorApp::summary() {
                         {"wall_s", util::steadySeconds() - start_s_}, {"robots", robots}, {"topics", topics}};
   if (grid_) {
     out["exploration"] = metrics_.summary();
-    out["exploration"]["frames_evaluated"] = frames_evaluated_;
+    out["exploration"]["frames_evaluated"] = framesEvaluated();
     out["exploration"]["box_cells"] = grid_->initialEntropyBits();
   }
   out["summary"] = runSummary();

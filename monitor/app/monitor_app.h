@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <spdlog/logger.h>
 
+#include "monitor/app/frame_backlog.h"
 #include "monitor/app/live_history.h"
 #include "monitor/app/monitor_config.h"
 #include "monitor/dashboard/dashboard_server.h"
@@ -18,9 +19,17 @@
 #include "monitor/team/team_map_view.h"
 #include "monitor/terminal/terminal_view.h"
 #include "monitor/traffic/traffic_meter.h"
+#include "monitor/traffic/wire_apportion.h"
 #include "monitor/traffic/wire_meter.h"
 
 namespace murmur::monitor {
+
+/// One robot's wire bytes: as measured, and apportioned to kinds (cumulative and per simulated second).
+struct RobotWire {
+  WireTotals measured;
+  WireByKind total;
+  WireByKind rate;
+};
 
 /// The ground station: listens to the team, shows the live view (terminal and dashboard),
 /// evaluates every depth frame in the independent grid and writes the run outputs
@@ -47,8 +56,12 @@ class MonitorApp {
   void runPlots();
   void takeScreenshot();
   LiveView liveView();
+  std::map<int, RobotWire> wireByKind();
   nlohmann::json dashboardState(double now_s);
   nlohmann::json runSummary();
+  std::uint64_t framesEvaluated() const { return backlog_ ? backlog_->evaluated() : 0; }
+  std::uint64_t framesDropped() const { return (backlog_ ? backlog_->dropped() : 0) + bus_.framesDropped(); }
+  std::size_t framesPending() const { return backlog_ ? backlog_->pending() : 0; }
 
   MonitorConfig config_;
   std::string run_dir_;
@@ -56,6 +69,7 @@ class MonitorApp {
   MonitorBus bus_;
   TrafficMeter meter_;
   WireMeter wire_;
+  WireApportioner apportioner_;
   RobotTracker robots_;
   TeamMapView team_map_;
   TerminalView terminal_;
@@ -72,9 +86,7 @@ class MonitorApp {
   std::unique_ptr<EvaluationGrid> grid_;   ///< null when evaluation is off
   Eigen::AlignedBox3d bounds_W_;
   ExplorationMetrics metrics_;
-  std::deque<FrameSample> pending_;        ///< frames received, not yet evaluated
-  std::uint64_t frames_evaluated_ = 0;
-  std::uint64_t frames_dropped_ = 0;       ///< dropped from pending_ (the bus's drops are added)
+  std::unique_ptr<FrameBacklog> backlog_;  ///< frames received, not yet evaluated (null when evaluation is off)
   std::size_t components_overheard_ = 0;
   std::size_t ellipses_published_ = 0;
   double run_wall_s_ = 0.0;   ///< start to the end of listening (set when run() ends)

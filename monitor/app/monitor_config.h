@@ -9,6 +9,7 @@
 #include "monitor/evaluation/evaluation_grid.h"
 #include "monitor/evaluation/exploration_metrics.h"
 #include "monitor/terminal/terminal_view.h"
+#include "monitor/traffic/wire_apportion.h"
 #include "world_sim/scene/world_config.h"
 
 namespace murmur::monitor {
@@ -21,10 +22,12 @@ struct MonitorSection {
   bool evaluate = true;              ///< build the independent evaluation grid from every depth frame
   int frame_queue_depth = 256;       ///< depth frames held per robot while the evaluation catches up
   double evaluation_budget_s = 0.25; ///< wall seconds of evaluation per loop turn, so the views stay live
+  int evaluation_frame_stride = 1;   ///< evaluate every n-th depth frame of each robot (reduced rate for large teams)
   double max_backlog_drain_s = 5.0;  ///< after the final tick, evaluate the backlog at most this long (the launcher's grace_s bounds it too)
   bool wire_statistics = true;       ///< read Fast DDS RTPS_SENT statistics (on-the-wire bytes)
   bool plots = true;                 ///< write traffic.png / entropy.png at the end (python3 + matplotlib)
   std::string config_name;           ///< the run's configuration label in the summary (e.g. "E1"); "" = the scenario's name
+  WireApportioner::Config wire_apportion;  ///< how measured wire bytes are split by kind
   TerminalView::Config terminal;
   DashboardServer::Config dashboard;
   EvaluationGrid::Config evaluation;
@@ -38,10 +41,12 @@ struct MonitorSection {
     v("evaluate", evaluate);
     v("frame_queue_depth", frame_queue_depth);
     v("evaluation_budget_s", evaluation_budget_s);
+    v("evaluation_frame_stride", evaluation_frame_stride);
     v("max_backlog_drain_s", max_backlog_drain_s);
     v("wire_statistics", wire_statistics);
     v("plots", plots);
     v("config_name", config_name);
+    v("wire_apportion", wire_apportion);
     v("terminal", terminal);
     v("dashboard", dashboard);
     v("evaluation", evaluation);
@@ -53,6 +58,7 @@ struct MonitorSection {
     issues.check(drain_after_final_s >= 0.0, "drain_after_final_s", "must be >= 0");
     issues.check(frame_queue_depth >= 1 && frame_queue_depth <= 4096, "frame_queue_depth", "must be in 1..4096");
     issues.check(evaluation_budget_s > 0.0, "evaluation_budget_s", "must be > 0");
+    issues.check(evaluation_frame_stride >= 1 && evaluation_frame_stride <= 100, "evaluation_frame_stride", "must be in 1..100");
     issues.check(max_backlog_drain_s >= 0.0, "max_backlog_drain_s", "must be >= 0");
   }
 };

@@ -16,6 +16,17 @@ namespace murmur::monitor {
 namespace {
 
 constexpr const char* kKinds[] = {"map_delta", "view_delta", "telemetry", "point_delta"};
+constexpr const char* kStatisticsKind = "statistics";
+
+/// Wire bytes per kind as JSON: the four kinds, statistics, protocol and the total.
+nlohmann::json wireKindsJson(const WireByKind& w, double total) {
+  nlohmann::json j = nlohmann::json::object();
+  for (const char* kind : kKinds) j[kind] = w.kinds.count(kind) ? w.kinds.at(kind) : 0.0;
+  j[kStatisticsKind] = w.kinds.count(kStatisticsKind) ? w.kinds.at(kStatisticsKind) : 0.0;
+  j["protocol"] = w.protocol;
+  j["total"] = total;
+  return j;
+}
 
 std::string shellQuote(const std::string& s) {
   std::string out = "'";
@@ -33,13 +44,38 @@ std::string plotScript() {
 
 }  // namespace
 
+std::map<int, RobotWire> MonitorApp::wireByKind() {
+  std::map<int, RobotWire> out;
+  if (!wire_seen_) return out;
+  const std::map<int, WireTotals> measured = wire_.perRobot(sim_s_);
+  std::map<int, std::map<std::string, KindLoad>> totals, rates;
+  for (const TrafficRow& r : meter_.rows(sim_s_)) {
+    auto w = measured.find(r.robot);
+    if (w == measured.end()) continue;
+    // Unicast: one copy per destination reader participant; a multicast group is one locator.
+    const double copies = std::max(1, w->second.user_locators);
+    totals[r.robot][r.topic] = {static_cast<double>(r.totals.samples), static_cast<double>(r.totals.bytes), copies};
+    rates[r.robot][r.topic] = {r.rates.samples_per_s, r.rates.bytes_per_s, copies};
+  }
+  for (const auto& [robot, w] : measured) {
+    const double per_sample = w.statistics_samples > 0 ? static_cast<double>(w.statistics_bytes) / static_cast<double>(w.statistics_samples) : 0.0;
+    totals[robot][kStatisticsKind] = {static_cast<double>(w.statistics_samples), static_cast<double>(w.statistics_bytes), 1.0};
+    rates[robot][kStatisticsKind] = {per_sample > 0.0 ? w.statistics_bytes_per_s / per_sample : 0.0, w.statistics_bytes_per_s, 1.0};
+    RobotWire& rw = out[robot];
+    rw.measured = w;
+    rw.total = apportioner_.apportion(static_cast<double>(w.bytes), static_cast<double>(w.user_bytes), totals[robot]);
+    rw.rate = apportioner_.apportion(w.bytes_per_s, w.user_bytes_per_s, rates[robot]);
+  }
+  return out;
+}
+
 LiveView MonitorApp::liveView() {
   LiveView v;
   v.sim_s = sim_s_;
   v.duration_s = config_.common.duration_s;
   if (grid_) v.explored_fraction = grid_->entropyReductionBits() / std::max(1.0, grid_->initialEntropyBits());
-  v.frames_evaluated = frames_evaluated_;
-  v.frames_dropped = frames_dropped_ + bus_.framesDropped();
+  v.frames_evaluated = framesEvaluated();
+  v.frames_dropped = framesDropped();
   std::map<int, LiveRobotRow> rows;
   for (int r = 1; r <= config_.common.team.robots; ++r) rows[r] = LiveRobotRow{r, "?", 0, 0, 0, 0, -1.0, 0, 0};
   for (const TrafficRow& t : meter_.rows(sim_s_)) {
@@ -51,8 +87,18 @@ LiveView MonitorApp::liveView() {
     else if (t.topic == "telemetry") row.telemetry_kBps = kBps;
     else if (t.topic == "point_delta") row.points_kBps = kBps;
   }
-  if (wire_seen_)
-    for (const auto& [robot, w] : wire_.perRobot(sim_s_)) rows[robot].wire_kBps = w.bytes_per_s / 1000.0;
+  for (const auto& [robot, w] : wireByKind()) {
+    LiveRobotRow& row = rows[robot];
+    row.robot = robot;
+    row.wire_kBps = w.measured.bytes_per_s / 1000.0;
+    auto kind = [&](const char* k) { auto it = w.rate.kinds.find(k); return it == w.rate.kinds.end() ? 0.0 : it->second / 1000.0; };
+    row.map_wire_kBps = kind("map_delta");
+    row.view_wire_kBps = kind("view_delta");
+    row.telemetry_wire_kBps = kind("telemetry");
+    row.points_wire_kBps = kind("point_delta");
+    row.statistics_wire_kBps = kind(kStatisticsKind);
+    row.protocol_wire_kBps = w.rate.protocol / 1000.0;
+  }
   for (const auto& [robot, s] : robots_.latest()) {
     LiveRobotRow& row = rows[robot];
     row.robot = robot;
@@ -65,18 +111,19 @@ LiveView MonitorApp::liveView() {
 }
 
 nlohmann::json MonitorApp::dashboardState(double now_s) {
-  std::map<int, WireTotals> wire = wire_seen_ ? wire_.perRobot(sim_s_) : std::map<int, WireTotals>{};
+  const std::map<int, RobotWire> wire = wireByKind();
   LivePoint point;
   point.sim_s = sim_s_;
   point.wire_bytes = wire_seen_ ? 0.0 : -1.0;
-  for (const auto& [robot, w] : wire) point.wire_bytes += static_cast<double>(w.bytes);
+  for (const auto& [robot, w] : wire) point.wire_bytes += static_cast<double>(w.measured.bytes);
   std::map<int, nlohmann::json> robots;
   for (int r = 1; r <= config_.common.team.robots; ++r) {
     nlohmann::json rates = nlohmann::json::object(), bytes = nlohmann::json::object();
     for (const char* kind : kKinds) rates[kind] = 0.0, bytes[kind] = 0;
     robots[r] = {{"robot", r}, {"state", "?"}, {"p_W", nullptr}, {"yaw_rad", 0.0}, {"components", 0}, {"views", 0},
                  {"trail", nlohmann::json::array()}, {"payload_bytes_per_s", rates}, {"payload_bytes", bytes},
-                 {"wire_bytes_per_s", nullptr}, {"wire_bytes", nullptr}, {"novel_points_bytes", 0}, {"raw_depth_bytes", 0}};
+                 {"wire_bytes_per_s", nullptr}, {"wire_bytes", nullptr}, {"wire_bytes_per_s_by_kind", nullptr},
+                 {"wire_bytes_by_kind", nullptr}, {"novel_points_bytes", 0}, {"raw_depth_bytes", 0}};
   }
   for (const TrafficRow& t : meter_.rows(sim_s_)) {
     if (!robots.count(t.robot)) continue;  // a robot id outside the team: counted in the CSV only
@@ -87,8 +134,10 @@ nlohmann::json MonitorApp::dashboardState(double now_s) {
   }
   for (const auto& [robot, w] : wire) {
     if (!robots.count(robot)) continue;
-    robots[robot]["wire_bytes_per_s"] = w.bytes_per_s;
-    robots[robot]["wire_bytes"] = w.bytes;
+    robots[robot]["wire_bytes_per_s"] = w.measured.bytes_per_s;
+    robots[robot]["wire_bytes"] = w.measured.bytes;
+    robots[robot]["wire_bytes_per_s_by_kind"] = wireKindsJson(w.rate, w.measured.bytes_per_s);
+    robots[robot]["wire_bytes_by_kind"] = wireKindsJson(w.total, static_cast<double>(w.measured.bytes));
   }
   for (const auto& [robot, s] : robots_.latest()) {
     if (!robots.count(robot)) continue;
@@ -134,8 +183,8 @@ nlohmann::json MonitorApp::dashboardState(double now_s) {
           {"components_total", components_overheard_},
           {"ellipses_total", team_map_.ellipseCount()},
           {"wire_measured", wire_seen_},
-          {"frames_evaluated", frames_evaluated_},
-          {"frames_dropped", frames_dropped_ + bus_.framesDropped()}};
+          {"frames_evaluated", framesEvaluated()},
+          {"frames_dropped", framesDropped()}};
 }
 
 nlohmann::json MonitorApp::runSummary() {
@@ -151,12 +200,16 @@ nlohmann::json MonitorApp::runSummary() {
   }
   for (const TrafficRow& r : meter_.rows(sim_s_)) in.payload[r.robot][r.topic] = r.totals;
   in.wire_measured = wire_seen_;
-  in.wire = wire_.perRobot(sim_s_);
+  for (const auto& [robot, w] : wireByKind()) {
+    in.wire[robot] = w.measured;
+    in.wire_by_kind[robot] = wireKindsJson(w.total, static_cast<double>(w.measured.bytes));
+  }
   in.last_status = robots_.latest();
   in.components_overheard = components_overheard_;
   in.views_known = team_map_.viewCount();
-  in.frames_evaluated = frames_evaluated_;
-  in.frames_dropped = frames_dropped_ + bus_.framesDropped();
+  in.frames_evaluated = framesEvaluated();
+  in.frames_dropped = framesDropped();
+  in.frames_skipped = backlog_ ? backlog_->skipped() : 0;
   in.cpu_s = run_cpu_s_ >= 0.0 ? run_cpu_s_ : processCpuSeconds();
   return buildRunSummary(in);
 }
@@ -167,7 +220,8 @@ void MonitorApp::runPlots() {
     log_->info("plots skipped: {}", script.empty() ? "plot_run.py not found" : "/usr/bin/python3 not installed");
     return;
   }
-  const std::string command = "timeout 120 /usr/bin/python3 " + shellQuote(script) + " " + shellQuote(run_dir_);
+  // Its output goes to our log (stderr), never into the live table on stdout.
+  const std::string command = "timeout 120 /usr/bin/python3 " + shellQuote(script) + " " + shellQuote(run_dir_) + " 1>&2";
   const int status = std::system(command.c_str());
   const int code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   if (code == 0) log_->info("plots written: {}/traffic.png, entropy.png", run_dir_);

@@ -40,6 +40,7 @@ nlohmann::json buildRunSummary(const RunSummaryInputs& in) {
   nlohmann::json team_rates = nlohmann::json::object();
   for (const char* kind : kKinds) team_rates[kind] = 0.0;
   double team_total = 0.0, team_wire = 0.0, team_novel = 0.0, team_raw = 0.0;
+  nlohmann::json team_wire_kinds = nlohmann::json::object();
   std::uint64_t rejected_total = 0;
   nlohmann::json rejected = nlohmann::json::object(), components = nlohmann::json::object();
   for (int robot = 1; robot <= in.robots; ++robot) {
@@ -60,7 +61,8 @@ nlohmann::json buildRunSummary(const RunSummaryInputs& in) {
     rates["total"] = perSimS(total);
     team_total += perSimS(total);
     nlohmann::json r = {{"payload_bytes_per_s", rates}, {"payload_bytes", bytes}, {"samples", samples},
-                        {"wire_bytes_per_s", nullptr}, {"wire_bytes", nullptr}, {"wire_packets", nullptr}};
+                        {"wire_bytes_per_s", nullptr}, {"wire_bytes", nullptr}, {"wire_packets", nullptr},
+                        {"wire_bytes_per_s_by_kind", nullptr}};
     if (in.wire_measured) {
       auto w = in.wire.find(robot);
       const WireTotals wt = w == in.wire.end() ? WireTotals{} : w->second;
@@ -68,6 +70,15 @@ nlohmann::json buildRunSummary(const RunSummaryInputs& in) {
       r["wire_bytes"] = wt.bytes;
       r["wire_packets"] = wt.packets;
       team_wire += perSimS(static_cast<double>(wt.bytes));
+      auto k = in.wire_by_kind.find(robot);
+      if (k != in.wire_by_kind.end() && k->second.is_object()) {
+        nlohmann::json by_kind = nlohmann::json::object();
+        for (const auto& [kind, kind_bytes] : k->second.items()) {
+          by_kind[kind] = perSimS(kind_bytes.get<double>());
+          team_wire_kinds[kind] = team_wire_kinds.value(kind, 0.0) + perSimS(kind_bytes.get<double>());
+        }
+        r["wire_bytes_per_s_by_kind"] = by_kind;
+      }
     }
     per_robot[id] = r;
 
@@ -97,14 +108,17 @@ nlohmann::json buildRunSummary(const RunSummaryInputs& in) {
           {"traffic",
            {{"basis", "bytes per simulated second over the run"},
             {"wire_measured", in.wire_measured},
+            {"wire_by_kind_method", in.wire_measured ? nlohmann::json(in.wire_method) : nlohmann::json(nullptr)},
             {"per_robot", per_robot},
-            {"team", {{"payload_bytes_per_s", team_rates}, {"wire_bytes_per_s", in.wire_measured ? nlohmann::json(team_wire) : nlohmann::json(nullptr)}}}}},
+            {"team", {{"payload_bytes_per_s", team_rates},
+                      {"wire_bytes_per_s", in.wire_measured ? nlohmann::json(team_wire) : nlohmann::json(nullptr)},
+                      {"wire_bytes_per_s_by_kind", in.wire_measured ? team_wire_kinds : nlohmann::json(nullptr)}}}}},
           {"counterfactual",
            {{"per_robot", counterfactual}, {"team", {{"novel_points_bytes_per_s", team_novel}, {"raw_depth_bytes_per_s", team_raw}}}}},
           {"components", {{"overheard", in.components_overheard}, {"per_robot", components}}},
           {"views", {{"known", in.views_known}}},
           {"rejected_messages", {{"total", rejected_total}, {"per_robot", rejected}}},
-          {"frames", {{"evaluated", in.frames_evaluated}, {"dropped", in.frames_dropped}}},
+          {"frames", {{"evaluated", in.frames_evaluated}, {"dropped", in.frames_dropped}, {"skipped", in.frames_skipped}}},
           {"monitor_cpu",
            in.cpu_s < 0.0 ? nlohmann::json(nullptr)
                           : nlohmann::json{{"cpu_s", in.cpu_s}, {"share_of_one_core", in.wall_s > 0.0 ? in.cpu_s / in.wall_s : 0.0}}}};

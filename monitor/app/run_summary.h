@@ -26,11 +26,14 @@ struct RunSummaryInputs {
   std::map<int, std::map<std::string, StreamTotals>> payload;  ///< per robot, per kind (topic label)
   bool wire_measured = false;           ///< RTPS_SENT statistics were received
   std::map<int, WireTotals> wire;       ///< per robot
+  std::map<int, nlohmann::json> wire_by_kind;  ///< per robot: cumulative wire bytes per kind, "statistics", "protocol", "total"
+  std::string wire_method = "apportioned";     ///< how wire_by_kind was made (docs/monitor.md)
   std::map<int, RobotStatus> last_status;  ///< last telemetry of each robot
   std::size_t components_overheard = 0; ///< distinct components in the MapDeltas heard
   std::size_t views_known = 0;          ///< views in the union of the libraries heard
   std::uint64_t frames_evaluated = 0;
   std::uint64_t frames_dropped = 0;
+  std::uint64_t frames_skipped = 0;     ///< not evaluated by design (monitor.evaluation_frame_stride)
   double cpu_s = -1.0;                  ///< the monitor's own CPU time (user + system); < 0: unknown
 };
 

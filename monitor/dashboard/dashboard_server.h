@@ -30,15 +30,17 @@ class DashboardServer {
     std::string scripts_dir = "/usr/share/javascript";  ///< where Debian installs libjs-* packages
     double update_period_s = 0.5;               ///< wall seconds between state snapshots
     bool screenshot = true;                     ///< at the end of a run, save dashboard.png with headless Chromium if installed
+    double linger_s = 0.0;                      ///< keep serving the final state this long after the run's outputs are written
 
     template <class V>
     void visitFields(V& v) {
       v("port", port); v("bind_address", bind_address); v("scripts_dir", scripts_dir);
-      v("update_period_s", update_period_s); v("screenshot", screenshot);
+      v("update_period_s", update_period_s); v("screenshot", screenshot); v("linger_s", linger_s);
     }
     void validate(murmur::config::Issues& issues) const {
       issues.check(port >= 0 && port <= 65535, "port", "must be in 0..65535 (0 = off)");
       issues.check(!bind_address.empty(), "bind_address", "must not be empty");
+      issues.check(linger_s >= 0.0 && linger_s <= 3600.0, "linger_s", "must be in 0..3600");
       issues.check(update_period_s > 0.0 && update_period_s <= 1.0, "update_period_s", "must be in (0, 1] (the page polls at >= 1 Hz)");
     }
   };

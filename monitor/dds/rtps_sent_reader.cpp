@@ -111,6 +111,8 @@ WireSample toWireSample(const RtpsSentSample& s) {
     w.locator = hex + text;
   }
   if (w.locator.empty()) w.locator = text;
+  w.port = s.locator_port;
+  w.payload_bytes = kRtpsSentPayloadBytes;
   w.packets = s.packet_count;
   // byte_count is the plain count (it matches the datagrams sent). byte_magnitude_order was 3
   // on every report we saw (counts of 1792..6608 B), so it is no multiplier: ignored.

@@ -28,6 +28,10 @@ struct RtpsSentSample {
   std::int16_t byte_magnitude_order = 0;    ///< not a multiplier in Fast DDS 2.9 (ignored)
 };
 
+/// CDR size of one RtpsSentSample: encapsulation 4 + GUID 16 + kind 4 + port 4 + address 16 +
+/// two counters 8 + 8 + magnitude 2 (the counters fall 8-aligned). A fixed-size type.
+constexpr std::uint32_t kRtpsSentPayloadBytes = 62;
+
 /// TopicDataType of RtpsSentSample under the statistics type name.
 class RtpsSentType : public eprosima::fastdds::dds::TopicDataType {
  public:

@@ -24,6 +24,8 @@ def plot_traffic(plt, run_dir):
     fig, (ax_rate, ax_cum) = plt.subplots(2, 1, figsize=(10, 8), sharex=True)
     streams = {}
     for r in rows:
+        if r["topic"] in ("statistics", "protocol"):  # wire-only rows (docs/monitor.md)
+            continue
         streams.setdefault((int(r["robot"]), r["topic"]), []).append(
             (float(r["sim_s"]), float(r["payload_bytes_per_s"]) / 1000.0, float(r["payload_bytes"])))
     if streams:

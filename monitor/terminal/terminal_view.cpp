@@ -29,33 +29,54 @@ std::string wireText(double kBps) {
   return text;
 }
 
+/// "payload" or, with wire bytes measured, "payload/wire".
+std::string kindText(double payload_kBps, double wire_kBps) {
+  char text[48];
+  if (wire_kBps < 0.0) std::snprintf(text, sizeof text, "%.2f", payload_kBps);
+  else std::snprintf(text, sizeof text, "%.1f/%.1f", payload_kBps, wire_kBps);
+  return text;
+}
+
+double addKnown(double sum, double v) { return v < 0.0 ? sum : std::max(0.0, sum) + v; }
+
 }  // namespace
 
 std::string formatLiveTable(const LiveView& view) {
   std::string out;
-  char line[256];
-  std::snprintf(line, sizeof line, "%-5s %-10s %9s %9s %9s %9s %9s %11s %6s\n", "robot", "state", "map kB/s", "view kB/s",
-                "tel kB/s", "pts kB/s", "wire kB/s", "components", "views");
+  char line[320];
+  const char* format = "%-5s %-10s %10s %10s %10s %10s %6s %6s %7s %10s %6s\n";
+  std::snprintf(line, sizeof line, format, "robot", "state", "map kB/s", "view kB/s", "tel kB/s", "pts kB/s", "stats", "proto",
+                "wire", "components", "views");
   out += line;
   LiveRobotRow total;
-  double wire_total_kBps = 0.0;
-  bool wire_known = false;
+  total.map_wire_kBps = total.view_wire_kBps = total.telemetry_wire_kBps = total.points_wire_kBps = -1.0;
+  total.statistics_wire_kBps = total.protocol_wire_kBps = total.wire_kBps = -1.0;
   for (const LiveRobotRow& r : view.robots) {
-    std::snprintf(line, sizeof line, "%-5d %-10s %9.2f %9.2f %9.2f %9.2f %9s %11u %6u\n", r.robot, r.state.c_str(), r.map_kBps,
-                  r.view_kBps, r.telemetry_kBps, r.points_kBps, wireText(r.wire_kBps).c_str(), r.components, r.views);
+    std::snprintf(line, sizeof line, format, std::to_string(r.robot).c_str(), r.state.c_str(), kindText(r.map_kBps, r.map_wire_kBps).c_str(),
+                  kindText(r.view_kBps, r.view_wire_kBps).c_str(), kindText(r.telemetry_kBps, r.telemetry_wire_kBps).c_str(),
+                  kindText(r.points_kBps, r.points_wire_kBps).c_str(), wireText(r.statistics_wire_kBps).c_str(),
+                  wireText(r.protocol_wire_kBps).c_str(), wireText(r.wire_kBps).c_str(), std::to_string(r.components).c_str(),
+                  std::to_string(r.views).c_str());
     out += line;
     total.map_kBps += r.map_kBps;
     total.view_kBps += r.view_kBps;
     total.telemetry_kBps += r.telemetry_kBps;
     total.points_kBps += r.points_kBps;
-    if (r.wire_kBps >= 0.0) {
-      wire_total_kBps += r.wire_kBps;
-      wire_known = true;
-    }
+    total.map_wire_kBps = addKnown(total.map_wire_kBps, r.map_wire_kBps);
+    total.view_wire_kBps = addKnown(total.view_wire_kBps, r.view_wire_kBps);
+    total.telemetry_wire_kBps = addKnown(total.telemetry_wire_kBps, r.telemetry_wire_kBps);
+    total.points_wire_kBps = addKnown(total.points_wire_kBps, r.points_wire_kBps);
+    total.statistics_wire_kBps = addKnown(total.statistics_wire_kBps, r.statistics_wire_kBps);
+    total.protocol_wire_kBps = addKnown(total.protocol_wire_kBps, r.protocol_wire_kBps);
+    total.wire_kBps = addKnown(total.wire_kBps, r.wire_kBps);
   }
-  std::snprintf(line, sizeof line, "%-5s %-10s %9.2f %9.2f %9.2f %9.2f %9s\n", "team", "", total.map_kBps, total.view_kBps,
-                total.telemetry_kBps, total.points_kBps, wireText(wire_known ? wire_total_kBps : -1.0).c_str());
+  std::snprintf(line, sizeof line, "%-5s %-10s %10s %10s %10s %10s %6s %6s %7s\n", "team", "", kindText(total.map_kBps, total.map_wire_kBps).c_str(),
+                kindText(total.view_kBps, total.view_wire_kBps).c_str(), kindText(total.telemetry_kBps, total.telemetry_wire_kBps).c_str(),
+                kindText(total.points_kBps, total.points_wire_kBps).c_str(), wireText(total.statistics_wire_kBps).c_str(),
+                wireText(total.protocol_wire_kBps).c_str(), wireText(total.wire_kBps).c_str());
   out += line;
+  out += total.wire_kBps < 0.0 ? "payload kB/s per simulated s; wire n/a (robots publish no RTPS_SENT statistics)\n"
+                               : "payload/wire kB/s per simulated s; wire per kind apportioned from RTPS_SENT (docs/monitor.md)\n";
   const double time_fraction = view.duration_s > 0.0 ? view.sim_s / view.duration_s : 0.0;
   std::snprintf(line, sizeof line, "sim      %s %7.1f / %.1f s\n", formatProgressBar(time_fraction, 40).c_str(), view.sim_s,
                 view.duration_s);
@@ -70,7 +91,7 @@ std::string formatLiveTable(const LiveView& view) {
 }
 
 std::string formatPlainLine(const LiveView& view) {
-  char part[256];
+  char part[400];
   std::snprintf(part, sizeof part, "sim %.1f/%.1f s", view.sim_s, view.duration_s);
   std::string out = part;
   if (view.explored_fraction >= 0.0) {
@@ -79,8 +100,10 @@ std::string formatPlainLine(const LiveView& view) {
     out += part;
   }
   for (const LiveRobotRow& r : view.robots) {
-    std::snprintf(part, sizeof part, " | r%d %s map %.2f view %.2f tel %.2f pts %.2f wire %s kB/s, %u comp, %u views", r.robot,
-                  r.state.c_str(), r.map_kBps, r.view_kBps, r.telemetry_kBps, r.points_kBps, wireText(r.wire_kBps).c_str(),
+    std::snprintf(part, sizeof part, " | r%d %s map %s view %s tel %s pts %s stats %s proto %s wire %s kB/s, %u comp, %u views", r.robot,
+                  r.state.c_str(), kindText(r.map_kBps, r.map_wire_kBps).c_str(), kindText(r.view_kBps, r.view_wire_kBps).c_str(),
+                  kindText(r.telemetry_kBps, r.telemetry_wire_kBps).c_str(), kindText(r.points_kBps, r.points_wire_kBps).c_str(),
+                  wireText(r.statistics_wire_kBps).c_str(), wireText(r.protocol_wire_kBps).c_str(), wireText(r.wire_kBps).c_str(),
                   r.components, r.views);
     out += part;
   }

@@ -28,6 +28,12 @@ struct LiveRobotRow {
   double wire_kBps = -1.0;        ///< RTPS bytes on the wire, every kind; < 0: not measured
   std::uint32_t components = 0;
   std::uint32_t views = 0;
+  double map_wire_kBps = -1.0;    ///< the wire bytes apportioned to each kind (docs/monitor.md); < 0: not measured
+  double view_wire_kBps = -1.0;
+  double telemetry_wire_kBps = -1.0;
+  double points_wire_kBps = -1.0;
+  double statistics_wire_kBps = -1.0;  ///< the RTPS_SENT statistics samples themselves
+  double protocol_wire_kBps = -1.0;    ///< discovery, heartbeats, acknacks, resends
 };
 
 /// Everything the live view shows at one moment.

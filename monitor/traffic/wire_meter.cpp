@@ -4,26 +4,46 @@
 
 namespace murmur::monitor {
 
+LocatorUse classifyPort(std::uint32_t port, int domain) {
+  const long offset = static_cast<long>(port) - 7400L - 250L * domain;
+  if (offset == 0) return LocatorUse::kDiscovery;  // SPDP multicast
+  if (offset == 1) return LocatorUse::kUserData;   // user multicast
+  if (offset >= 10 && offset < 250) return offset % 2 == 0 ? LocatorUse::kDiscovery : LocatorUse::kUserData;
+  return LocatorUse::kUnknown;
+}
+
 std::uint64_t WireMeter::Participant::packets() const {
   std::uint64_t sum = 0;
-  for (const auto& [locator, counts] : per_locator) sum += counts.first;
+  for (const auto& [locator, c] : per_locator) sum += c.packets;
   return sum;
 }
 
-std::uint64_t WireMeter::Participant::bytes() const {
+std::uint64_t WireMeter::Participant::bytes(bool user_only) const {
   std::uint64_t sum = 0;
-  for (const auto& [locator, counts] : per_locator) sum += counts.second;
+  for (const auto& [locator, c] : per_locator)
+    if (!user_only || c.user) sum += c.bytes;
   return sum;
+}
+
+int WireMeter::Participant::userLocators() const {
+  int n = 0;
+  for (const auto& [locator, c] : per_locator) n += c.user && c.bytes > 0 ? 1 : 0;
+  return n;
 }
 
 void WireMeter::learnParticipant(const ParticipantPrefix& participant, int robot) { robot_of_[participant] = robot; }
 
 void WireMeter::record(const WireSample& sample, double now_s) {
   Participant& p = participants_[sample.participant];
-  auto& counts = p.per_locator[sample.locator];
-  if (sample.bytes < counts.second) return;  // reports may arrive out of order; counters only grow
-  counts = {sample.packets, sample.bytes};
-  p.history.emplace_back(now_s, p.bytes());
+  ++p.statistics_samples;
+  p.statistics_bytes += sample.payload_bytes;
+  Counts& counts = p.per_locator[sample.locator];
+  if (sample.bytes >= counts.bytes) {  // reports may arrive out of order; counters only grow
+    counts.packets = sample.packets;
+    counts.bytes = sample.bytes;
+    counts.user = config_.team_domain < 0 || classifyPort(sample.port, config_.team_domain) == LocatorUse::kUserData;
+  }
+  p.history.push_back({now_s, p.bytes(false), p.bytes(true), p.statistics_bytes});
 }
 
 std::map<int, WireTotals> WireMeter::perRobot(double now_s) {
@@ -32,15 +52,25 @@ std::map<int, WireTotals> WireMeter::perRobot(double now_s) {
     auto robot = robot_of_.find(prefix);
     if (robot == robot_of_.end()) continue;
     // Keep one point at or before the window start, so the rate spans the whole window.
-    while (p.history.size() > 1 && p.history[1].first <= now_s - config_.window_s) p.history.pop_front();
+    while (p.history.size() > 1 && p.history[1].time_s <= now_s - config_.window_s) p.history.pop_front();
     WireTotals& t = out[robot->second];
+    const std::uint64_t bytes = p.bytes(false), user = p.bytes(true);
     t.packets += p.packets();
-    t.bytes += p.bytes();
+    t.bytes += bytes;
+    t.user_bytes += user;
+    t.user_locators = std::max(t.user_locators, p.userLocators());
+    t.statistics_samples += p.statistics_samples;
+    t.statistics_bytes += p.statistics_bytes;
     if (!p.history.empty()) {
       // Bytes since the oldest point kept, over the time it spans (at most the window): a
       // participant first heard inside the window is measured from its first report.
-      const double span_s = std::min(config_.window_s, now_s - p.history.front().first);
-      if (span_s > 0.1 * config_.window_s) t.bytes_per_s += static_cast<double>(p.bytes() - p.history.front().second) / span_s;
+      const Point& first = p.history.front();
+      const double span_s = std::min(config_.window_s, now_s - first.time_s);
+      if (span_s > 0.1 * config_.window_s) {
+        t.bytes_per_s += static_cast<double>(bytes - first.bytes) / span_s;
+        t.user_bytes_per_s += static_cast<double>(user - first.user_bytes) / span_s;
+        t.statistics_bytes_per_s += static_cast<double>(p.statistics_bytes - first.statistics_bytes) / span_s;
+      }
     }
   }
   return out;
@@ -49,7 +79,7 @@ std::map<int, WireTotals> WireMeter::perRobot(double now_s) {
 std::uint64_t WireMeter::unattributedBytes() const {
   std::uint64_t sum = 0;
   for (const auto& [prefix, p] : participants_)
-    if (robot_of_.find(prefix) == robot_of_.end()) sum += p.bytes();
+    if (robot_of_.find(prefix) == robot_of_.end()) sum += p.bytes(false);
   return sum;
 }
 

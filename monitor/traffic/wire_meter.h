@@ -18,13 +18,28 @@ struct WireSample {
   std::string locator;          ///< destination, e.g. "UDPv4:127.0.0.1:7411"
   std::uint64_t packets = 0;    ///< cumulative RTPS datagrams
   std::uint64_t bytes = 0;      ///< cumulative RTPS datagram bytes (UDP payload)
+  std::uint32_t port = 0;       ///< the locator's port (0: unknown)
+  std::uint32_t payload_bytes = 0;  ///< CDR size of this statistics sample itself (its own cost on the wire)
 };
+
+/// What a destination port is for, from the RTPS well-known port mapping (RTPS 2.3, 9.6.1.1:
+/// PB 7400, DG 250, PG 2, d0 0, d1 10, d2 1, d3 11) of a domain.
+enum class LocatorUse { kDiscovery, kUserData, kUnknown };
+/// Classifies a destination port of `domain` (discovery multicast and metatraffic unicast:
+/// kDiscovery; user multicast and user unicast: kUserData).
+LocatorUse classifyPort(std::uint32_t port, int domain);
 
 /// Wire totals of one robot.
 struct WireTotals {
   std::uint64_t packets = 0;
   std::uint64_t bytes = 0;      ///< RTPS bytes, every destination summed (what its radio transmits)
   double bytes_per_s = 0.0;     ///< over the sliding window
+  std::uint64_t user_bytes = 0; ///< of them to user-data locators (DATA, heartbeats, acknacks of the topics' endpoints)
+  double user_bytes_per_s = 0.0;
+  int user_locators = 0;        ///< distinct user-data destinations (readers' participants or a multicast group)
+  std::uint64_t statistics_samples = 0;  ///< RTPS_SENT reports its participants published
+  std::uint64_t statistics_bytes = 0;    ///< their CDR payload bytes
+  double statistics_bytes_per_s = 0.0;
 };
 
 /// On-the-wire bytes per robot from Fast DDS's RTPS_SENT statistics: cumulative counters per
@@ -34,6 +49,7 @@ class WireMeter {
  public:
   struct Config {
     double window_s = 5.0;  ///< sliding window of the rates
+    int team_domain = -1;   ///< domain of the ports (classifyPort); < 0: every destination counts as user data
   };
 
   WireMeter() = default;
@@ -49,11 +65,22 @@ class WireMeter {
   std::uint64_t unattributedBytes() const;
 
  private:
+  struct Counts {
+    std::uint64_t packets = 0;
+    std::uint64_t bytes = 0;
+    bool user = true;
+  };
+  struct Point {
+    double time_s;
+    std::uint64_t bytes, user_bytes, statistics_bytes;
+  };
   struct Participant {
-    std::map<std::string, std::pair<std::uint64_t, std::uint64_t>> per_locator;  ///< (packets, bytes)
-    std::deque<std::pair<double, std::uint64_t>> history;  ///< (time, total bytes) inside the window
+    std::map<std::string, Counts> per_locator;
+    std::uint64_t statistics_samples = 0, statistics_bytes = 0;
+    std::deque<Point> history;  ///< totals inside the window
     std::uint64_t packets() const;
-    std::uint64_t bytes() const;
+    std::uint64_t bytes(bool user_only) const;
+    int userLocators() const;
   };
 
   Config config_;

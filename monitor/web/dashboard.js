@@ -95,14 +95,21 @@ function drawMap(s) {
 
 function drawTable(s) {
   const kB = v => (v === null || v === undefined) ? 'n/a' : (v / 1000).toFixed(2);
+  // Per kind: payload, or payload / wire when RTPS_SENT statistics are measured (wire apportioned, docs/monitor.md).
+  const cell = (p, w) => w ? kB(p) + ' / ' + kB(w) : kB(p);
   let html = '<tr><th>robot</th><th>state</th><th>map kB/s</th><th>view kB/s</th><th>tel kB/s</th><th>pts kB/s</th>' +
-             '<th>wire kB/s</th><th>components</th><th>views</th></tr>';
+             '<th>stats kB/s</th><th>proto kB/s</th><th>wire kB/s</th><th>components</th><th>views</th></tr>';
   for (const r of s.robots) {
-    const p = r.payload_bytes_per_s;
-    html += '<tr class="robot-row"><td>' + r.robot + '</td><td>' + r.state + '</td><td>' + kB(p.map_delta) + '</td><td>' + kB(p.view_delta) +
-            '</td><td>' + kB(p.telemetry) + '</td><td>' + kB(p.point_delta) + '</td><td>' + kB(r.wire_bytes_per_s) +
+    const p = r.payload_bytes_per_s, w = r.wire_bytes_per_s_by_kind;
+    html += '<tr class="robot-row"><td>' + r.robot + '</td><td>' + r.state + '</td><td>' + cell(p.map_delta, w && w.map_delta) +
+            '</td><td>' + cell(p.view_delta, w && w.view_delta) + '</td><td>' + cell(p.telemetry, w && w.telemetry) +
+            '</td><td>' + cell(p.point_delta, w && w.point_delta) + '</td><td>' + kB(w ? w.statistics : null) +
+            '</td><td>' + kB(w ? w.protocol : null) + '</td><td>' + kB(r.wire_bytes_per_s) +
             '</td><td>' + r.components + '</td><td>' + r.views + '</td></tr>';
   }
+  html += '<tr><td colspan="11" style="text-align:left">' + (s.wire_measured
+    ? 'payload / wire kB/s per simulated second; wire per kind apportioned from RTPS_SENT (estimate), proto = discovery, heartbeats, acknacks, resends'
+    : 'payload kB/s per simulated second; wire n/a: the robots publish no RTPS_SENT statistics') + '</td></tr>';
   document.getElementById('robots').innerHTML = html;
 }
 

@@ -4,3 +4,6 @@ murmur_add_benchmark(bench_monitor_evaluation
 murmur_add_benchmark(bench_monitor_live_views
   SOURCES bench_live_views.cpp
   LINK murmur::monitor_app)
+murmur_add_benchmark(bench_monitor_team_evaluation
+  SOURCES bench_team_evaluation.cpp
+  LINK murmur::monitor_app murmur::world_render murmur::world_scene)

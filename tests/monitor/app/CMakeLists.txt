@@ -1,1 +1,1 @@
-murmur_add_test(test_monitor_run_summary SOURCES test_run_summary.cpp LINK murmur::monitor_app)
+murmur_add_test(test_monitor_run_summary SOURCES test_run_summary.cpp test_frame_backlog.cpp LINK murmur::monitor_app)

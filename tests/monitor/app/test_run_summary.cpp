@@ -29,6 +29,8 @@ RunSummaryInputs inputs(bool with_wire, bool with_evaluation) {
   if (with_wire) {
     in.wire_measured = true;
     in.wire[1] = {400, 80000, 0.0};
+    in.wire_by_kind[1] = {{"map_delta", 50000.0}, {"view_delta", 0.0}, {"telemetry", 6000.0}, {"point_delta", 0.0},
+                          {"statistics", 4000.0}, {"protocol", 20000.0}, {"total", 80000.0}};
   }
   if (with_evaluation) {
     ExplorationMetrics metrics;
@@ -106,6 +108,22 @@ TEST(LiveHistory, SeriesAlignedWithNullsAndDecimatedWhenFull) {
   EXPECT_EQ(j["payload_bytes_per_s"]["2"]["telemetry"].size(), t.size());
   EXPECT_TRUE(j["payload_bytes_per_s"]["2"]["telemetry"][0].is_null());
   EXPECT_TRUE(j["cumulative"]["wire_bytes"][0].is_null());
+}
+
+TEST(RunSummary, WireBytesPerKindPerSimulatedSecond) {
+  const nlohmann::json s = buildRunSummary(inputs(true, false));
+  const nlohmann::json& by_kind = s["traffic"]["per_robot"]["1"]["wire_bytes_per_s_by_kind"];
+  ASSERT_TRUE(by_kind.is_object()) << s.dump(1);
+  EXPECT_NEAR(by_kind["map_delta"].get<double>(), 50000.0 / 20.0, kRelTol);
+  EXPECT_NEAR(by_kind["protocol"].get<double>(), 20000.0 / 20.0, kRelTol);
+  EXPECT_NEAR(by_kind["total"].get<double>(), s["traffic"]["per_robot"]["1"]["wire_bytes_per_s"].get<double>(), kRelTol);
+  EXPECT_EQ(s["traffic"]["wire_by_kind_method"], "apportioned");
+  EXPECT_NEAR(s["traffic"]["team"]["wire_bytes_per_s_by_kind"]["statistics"].get<double>(), 4000.0 / 20.0, kRelTol);
+  // Not measured: null, never a made-up number.
+  const nlohmann::json none = buildRunSummary(inputs(false, false));
+  EXPECT_TRUE(none["traffic"]["per_robot"]["1"]["wire_bytes_per_s_by_kind"].is_null());
+  EXPECT_TRUE(none["traffic"]["team"]["wire_bytes_per_s_by_kind"].is_null());
+  EXPECT_TRUE(none["traffic"]["wire_by_kind_method"].is_null());
 }
 
 }  // namespace

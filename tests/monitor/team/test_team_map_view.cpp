@@ -38,6 +38,32 @@ TEST(TeamMapView, EllipseAxesAndAngleFromTheCovariance) {
   EXPECT_NEAR(std::cos(2 * angle), std::cos(1.0), 2 * kTol);
 }
 
+TEST(TeamMapView, DrawnEllipseIsTheTwoSigmaContourOfTheTopDownMarginal) {
+  // A large component tilted out of the x-y plane (a slanted surface): Sigma = R diag(s^2) R^T
+  // with R about a skew axis, so z mixes into x and y. Its top-down shadow at 2 sigma is the set
+  // p with (p - mu)^T Sigma_xy^-1 (p - mu) = 4, centred on the mean: no offset along x.
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(0.7, Eigen::Vector3d(1.0, 2.0, 3.0).normalized()).toRotationMatrix();
+  MapEllipse c;
+  c.id = 1;
+  c.robot = 2;
+  c.mean_W = Eigen::Vector3d(10.0, -3.0, 2.0);
+  c.cov_W = R * Eigen::Vector3d(1.5 * 1.5, 0.6 * 0.6, 0.05 * 0.05).asDiagonal() * R.transpose();
+  TeamMapView view;
+  ASSERT_TRUE(view.addComponent(c));
+  const auto e = view.ellipsesJson(0, 1)["ellipses"][0];
+  const Eigen::Vector2d centre(e[1].get<double>(), e[2].get<double>());
+  EXPECT_NEAR((centre - c.mean_W.head<2>()).norm(), 0.0, kTol);
+  const Eigen::Matrix2d info = c.cov_W.topLeftCorner<2, 2>().inverse();
+  const double a = e[3].get<double>(), b = e[4].get<double>(), angle = e[5].get<double>();
+  const Eigen::Vector2d u(std::cos(angle), std::sin(angle)), v(-std::sin(angle), std::cos(angle));
+  constexpr double kMahalanobisTol = 0.01;  // mm rounding of a, b and the angle
+  for (int k = 0; k < 64; ++k) {
+    const double t = 2.0 * M_PI * k / 64.0;
+    const Eigen::Vector2d d = a * std::cos(t) * u + b * std::sin(t) * v;  // as the canvas draws it, about the centre
+    EXPECT_NEAR(std::sqrt(d.dot(info * d)), 2.0, kMahalanobisTol) << "t = " << t;
+  }
+}
+
 TEST(TeamMapView, DuplicatesAndFreeSpaceComponentsAreNotDrawn) {
   TeamMapView view;
   EXPECT_TRUE(view.addComponent(rotated(1, 0.0, 0.2, 0.1)));

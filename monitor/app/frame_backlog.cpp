@@ -1,0 +1,53 @@
+#include "monitor/app/frame_backlog.h"
+
+#include <algorithm>
+
+namespace murmur::monitor {
+
+FrameBacklog::FrameBacklog(EvaluationGrid& grid, ExplorationMetrics& metrics, Config config)
+    : grid_(grid), metrics_(metrics), config_(config) {}
+
+void FrameBacklog::push(dds::SensorFrame frame) {
+  const std::uint64_t n = received_[frame.robot]++;
+  if (config_.frame_stride > 1 && n % static_cast<std::uint64_t>(config_.frame_stride) != 0) {
+    ++skipped_;
+    return;
+  }
+  queue_.push_back(std::move(frame));
+  if (queue_.size() > std::max<std::size_t>(1, config_.capacity)) {
+    queue_.pop_front();
+    ++dropped_;
+  }
+}
+
+std::size_t FrameBacklog::evaluate(const std::function<bool()>& keep_going) {
+  std::size_t done = 0;
+  double latest_s = 0.0;
+  while (!queue_.empty() && keep_going()) {
+    const dds::SensorFrame& f = queue_.front();
+    DepthFrameView view;
+    view.width = f.width;
+    view.height = f.height;
+    view.fx = f.fx;
+    view.fy = f.fy;
+    view.cx = f.cx;
+    view.cy = f.cy;
+    view.max_range_m = f.max_range_m;
+    view.depth_mm = f.depth_mm;
+    view.T_W_C = f.T_W_C;
+    grid_.integrate(view);
+    latest_s = std::max(latest_s, static_cast<double>(f.stamp_ns) * 1e-9);
+    queue_.pop_front();
+    ++done;
+  }
+  evaluated_ += done;
+  if (done > 0) metrics_.add(latest_s, grid_.entropyBits(), grid_.entropyReductionBits());
+  return done;
+}
+
+void FrameBacklog::dropAll() {
+  dropped_ += queue_.size();
+  queue_.clear();
+}
+
+}  // namespace murmur::monitor

@@ -1,0 +1,52 @@
+#pragma once
+
+#include <map>
+#include <string>
+
+#include "common/config/config_issues.h"
+
+namespace murmur::monitor {
+
+/// What one kind of a robot's samples put on its writers (cumulative, or per second).
+struct KindLoad {
+  double samples = 0.0;
+  double payload_bytes = 0.0;   ///< CDR bytes
+  double copies = 1.0;          ///< datagram copies of each sample (one per destination reader locator)
+};
+
+/// A robot's wire bytes split by kind.
+struct WireByKind {
+  std::map<std::string, double> kinds;  ///< estimated bytes (or bytes/s) per kind, same keys as the loads
+  double protocol = 0.0;        ///< the rest: discovery, heartbeats, acknacks, resends (measured total - kinds)
+  double scale = 1.0;           ///< < 1 when the estimate exceeded the user-data bytes measured and was scaled down
+};
+
+/// Splits a robot's measured RTPS bytes (Fast DDS RTPS_SENT, per participant and locator, not
+/// per writer) into kinds: each kind is estimated as copies x (payload + samples x per-sample
+/// RTPS overhead), scaled down to the bytes measured to user-data locators if it exceeds them;
+/// protocol is whatever remains of the measured total. Pure (docs/monitor.md, "Wire per kind").
+class WireApportioner {
+ public:
+  struct Config {
+    double per_sample_overhead_bytes = 56.0;  ///< RTPS header 20 + INFO_TS 12 + DATA header 24 (RTPS 2.3, 8.3.3, 8.3.7)
+
+    template <class V>
+    void visitFields(V& v) {
+      v("per_sample_overhead_bytes", per_sample_overhead_bytes);
+    }
+    void validate(murmur::config::Issues& issues) const {
+      issues.check(per_sample_overhead_bytes >= 0.0, "per_sample_overhead_bytes", "must be >= 0");
+    }
+  };
+
+  WireApportioner() = default;
+  explicit WireApportioner(Config config) : config_(config) {}
+
+  /// `total_bytes`: every destination; `user_bytes`: to user-data locators (<= total).
+  WireByKind apportion(double total_bytes, double user_bytes, const std::map<std::string, KindLoad>& loads) const;
+
+ private:
+  Config config_;
+};
+
+}  // namespace murmur::monitor
