@@ -3,7 +3,10 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <thread>
+
+#include <nlohmann/json.hpp>
 
 #include "common/util/dump_request.h"
 #include "common/util/shutdown.h"
@@ -11,9 +14,23 @@
 #include "robot_agent/mapping/gmm/gmm_file.h"
 
 namespace murmur::robot_agent {
+namespace {
+/// The configuration with the experiment's planning settings applied (E1-E4 differ in one key).
+RobotAgentConfig withExperiment(RobotAgentConfig config) {
+  config.planning = planningFor(config.planning, config.experiment.config);
+  return config;
+}
+
+const char* rejectName(fulldata::PointReject reason) {
+  for (const auto& [value, name] : fulldata::enumNames(fulldata::PointReject{}))
+    if (value == reason) return name;
+  return "unknown";
+}
+}  // namespace
+
 RobotAgentApp::RobotAgentApp(RobotAgentConfig config, std::uint16_t robot, std::uint16_t incarnation, std::string run_dir,
                              std::shared_ptr<spdlog::logger> log)
-    : config_(std::move(config)),
+    : config_(withExperiment(std::move(config))),
       robot_(robot),
       incarnation_(incarnation),
       run_dir_(std::move(run_dir)),
@@ -25,7 +42,74 @@ RobotAgentApp::RobotAgentApp(RobotAgentConfig config, std::uint16_t robot, std::
       checkpoint_file_(stateDirOf(config_.robot, run_dir_), robot),
       planning_(config_.planning, config_.mapping.grid, robot, incarnation, 0x9e3779b97f4a7c15ULL ^ robot) {
   util::DumpRequest::install();
+  if (config_.experiment.fullData()) {
+    full_data_ = std::make_unique<fulldata::FullDataMapper>(
+        config_.experiment.full_data, config_.mapping.points, config_.mapping.grid, config_.mapping.novelty, robot,
+        incarnation, config_.common.team.robots, static_cast<double>(config_.dds.team.bandwidth_bytes_per_s));
+    point_bus_ = std::make_unique<PointBus>(config_.dds, robot);
+    log_->info("full-data mapping (baseline E2/E4): global occupancy grid, novel points shared as PointDelta");
+    return;  // no GMM map to recover
+  }
   recover();
+}
+
+const mapping::OccupancyGrid& RobotAgentApp::localGrid() const {
+  return full_data_ ? full_data_->localGrid() : mapping_.mapper().grid();
+}
+
+void RobotAgentApp::exchangePoints() {
+  if (!full_data_) return;
+  for (const fulldata::PointBatch& batch : point_bus_->drain()) {
+    const std::optional<fulldata::PointReject> reject = full_data_->onRemote(batch);
+    // Rejects are counted in telemetry; the log says so at most once a minute.
+    if (reject && util::steadySeconds() - last_point_reject_log_s_ > 60.0) {
+      log_->warn("rejected point batch {} from robot {} ({} total so far): {}", batch.seq, batch.robot,
+                 full_data_->totals().rejected, rejectName(*reject));
+      last_point_reject_log_s_ = util::steadySeconds();
+    }
+  }
+  while (std::optional<fulldata::PointBatch> batch = full_data_->nextOutgoing(util::steadySeconds())) {
+    if (!point_bus_->publish(*batch)) log_->error("could not publish point batch {} ({} points)", batch->seq, batch->size());
+  }
+}
+
+void RobotAgentApp::reportFullData() {
+  if (!full_data_) return;
+  const fulldata::FullDataTotals& t = full_data_->totals();
+  const dds::WriterStats sent = point_bus_->stats();
+  nlohmann::json j;
+  j["robot"] = robot_;
+  j["frames"] = t.frames;
+  j["points_in"] = t.points_in;
+  j["points_shared"] = t.points_novel;
+  j["batches_queued"] = t.batches_queued;
+  j["batches_sent"] = sent.samples;
+  j["payload_bytes_sent"] = sent.payload_bytes;
+  j["batches_dropped"] = full_data_->outbox().dropped();
+  j["remote_batches"] = t.remote_batches;
+  j["remote_points"] = t.remote_points;
+  nlohmann::json by_sender = nlohmann::json::object();
+  for (const auto& [sender, points] : full_data_->remotePointsBySender()) by_sender[std::to_string(sender)] = points;
+  j["remote_points_by_sender"] = by_sender;
+  nlohmann::json rejects = nlohmann::json::object();
+  for (const auto& [reason, name] : fulldata::enumNames(fulldata::PointReject{}))
+    rejects[name] = full_data_->rejects()[static_cast<std::size_t>(reason)];
+  j["rejected"] = t.rejected;
+  j["rejects"] = rejects;
+  j["unreachable_cells"] = t.unreachable_cells;
+  j["global_blocks"] = full_data_->globalGrid().blockCount();
+  j["global_bytes"] = full_data_->globalGrid().sizeBytes();
+  j["global_known_cells"] = full_data_->globalGrid().observedCellCount();
+  log_->info("full data: {} frames, {} own points shared in {} batches ({} B), {} teammates' points merged from {} batches, "
+             "{} rejected; global grid {} known cells in {} blocks",
+             t.frames, t.points_novel, sent.samples, sent.payload_bytes, t.remote_points, t.remote_batches, t.rejected,
+             j["global_known_cells"].get<long long>(), j["global_blocks"].get<std::size_t>());
+  if (run_dir_.empty()) return;
+  std::error_code ec;
+  std::filesystem::create_directories(run_dir_ + "/fulldata", ec);
+  std::ofstream out(run_dir_ + "/fulldata/robot_" + std::to_string(robot_) + ".json");
+  out << j.dump(2) << "\n";
+  if (!out) log_->error("could not write {}/fulldata/robot_{}.json", run_dir_, robot_);
 }
 
 void RobotAgentApp::recover() {
@@ -78,13 +162,15 @@ void RobotAgentApp::drain(const TickEvent& last) {
   double last_telemetry = -1e9;
   while (!util::Shutdown::requested() && util::steadySeconds() - start < config_.robot.drain_timeout_s) {
     exchangeMaps();
+    exchangePoints();
     const double now = util::steadySeconds();
     if (now - last_telemetry >= 0.25) {  // teammates compare digests from these
       publishTelemetry(last, msg::STATE_STOPPING);
       last_telemetry = now;
     }
     // Give teammates half a second of reports before trusting an agreement.
-    if (mapping_.outbox().empty() && now - start >= 0.5 && teamAgrees(0.6)) break;
+    const bool points_sent = !full_data_ || full_data_->outbox().empty();
+    if (mapping_.outbox().empty() && points_sent && now - start >= 0.5 && teamAgrees(0.6)) break;
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
 }
@@ -120,9 +206,11 @@ AgentOutcome RobotAgentApp::run() {
     if (util::DumpRequest::take()) dumpMap("request");
     if (tick->final_tick) {
       // Quiescence: deliver what waits and let teammates catch up (bounded by the timeout).
-      if (config_.network.share_map) drain(*tick);
+      if (config_.network.share_map || full_data_) drain(*tick);
       publishTelemetry(*tick, msg::STATE_STOPPING);
       bus_.flush(2000);
+      if (point_bus_) point_bus_->flush(2000);
+      reportFullData();
       saveCheckpoint();
       dumpMap("final");
       log_->info("final tick {} processed ({} ticks, {} frames, {} frames missing)", tick->tick, ticks_processed_, frames_,
@@ -133,6 +221,7 @@ AgentOutcome RobotAgentApp::run() {
   }
   bus_.sendBye(last_tick_);
   bus_.flush(1000);
+  reportFullData();
   saveCheckpoint();
   dumpMap("final");
   log_->info("stopping on request after tick {}", last_tick_);
@@ -156,6 +245,7 @@ bool RobotAgentApp::processTick(const TickEvent& tick) {
     }
   }
   exchangeMaps();
+  exchangePoints();
   const double sim_s = static_cast<double>(tick.stamp_ns) * 1e-9;
   if (config_.robot.checkpoint_period_s > 0.0 && sim_s - last_checkpoint_s_ >= config_.robot.checkpoint_period_s) {
     saveCheckpoint();
@@ -179,6 +269,12 @@ void RobotAgentApp::processFrame(const SensorFrame& frame) {
   view.cy = frame.cy;
   view.max_range_m = frame.max_range_m;
   view.depth_mm = frame.depth_mm;
+  if (full_data_) {
+    const fulldata::FullDataFrameStats stats = full_data_->onFrame(view, frame.T_W_C, position_W_, frame.stamp_ns);
+    log_->debug("frame {}: {} points, {} novel hits and {} novel misses shared in {} batches", frame.tick, stats.points_in,
+                stats.novel_hits, stats.novel_misses, stats.batches);
+    return;
+  }
   const mapping::FrameStats stats = mapping_.onFrame(view, frame.T_W_C, position_W_, frame.stamp_ns);
   log_->debug("frame {}: {} points, {} novel, {} matched, {} new components, {:.1f} ms", frame.tick, stats.points_in,
               stats.novel, stats.matched, stats.new_components, 1000.0 * stats.timings.total_s);
@@ -187,7 +283,7 @@ void RobotAgentApp::processFrame(const SensorFrame& frame) {
 void RobotAgentApp::plan(std::uint32_t tick, double now_s) {
   if (!planning_.dueAt(now_s)) return;
   const double start = util::steadySeconds();
-  const ReplanOutcome outcome = planning_.replan(mapping_.mapper().grid(), position_W_, yaw_rad_, now_s);
+  const ReplanOutcome outcome = planning_.replan(localGrid(), position_W_, yaw_rad_, now_s);
   last_planning_ms_ = 1000.0 * (util::steadySeconds() - start);
   if (outcome.command) {
     if (bus_.publishTrajectory(*outcome.command, tick) == 0) log_->error("could not send the trajectory of tick {}", tick);
@@ -260,7 +356,7 @@ void RobotAgentApp::publishTelemetry(const TickEvent& tick, msg::RobotState stat
   t.own_components(static_cast<std::uint32_t>(mapping_.ownComponents()));
   t.map_bytes(static_cast<std::uint32_t>(mapping_.mapper().store().memoryBytes()));
   t.map_digest(digest);
-  t.local_entropy_bits(static_cast<float>(mapping_.mapper().grid().totalEntropyBits()));
+  t.local_entropy_bits(static_cast<float>(localGrid().totalEntropyBits()));
   t.mapping_ms(static_cast<float>(m.last_mapping_ms));
   t.planning_ms(static_cast<float>(last_planning_ms_));
   t.points_ms(static_cast<float>(1000.0 * m.last_timings.points_s));
@@ -284,6 +380,16 @@ void RobotAgentApp::publishTelemetry(const TickEvent& tick, msg::RobotState stat
   t.novel_points_bytes(m.novel_points_bytes);
   t.raw_depth_bytes(m.raw_depth_bytes);
   t.rejected_messages(static_cast<std::uint32_t>(m.rejected + view_rejects_));
+  if (full_data_) {
+    // E2/E4: the point pipeline's counters take the GMM pipeline's places.
+    const fulldata::FullDataTotals& f = full_data_->totals();
+    t.frames(f.frames);
+    t.points_in(f.points_in);
+    t.points_novel(f.points_novel);
+    t.novel_points_bytes(f.novel_points_bytes);
+    t.raw_depth_bytes(f.raw_depth_bytes);
+    t.rejected_messages(static_cast<std::uint32_t>(m.rejected + view_rejects_ + f.rejected));
+  }
   for (const auto& [sender, counts] : mapping_.rejectsBySender()) {
     for (std::size_t reason = 0; reason < counts.size(); ++reason) {
       if (counts[reason] == 0 || t.rejects().size() == 256) continue;

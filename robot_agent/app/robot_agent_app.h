@@ -10,7 +10,9 @@
 #include "robot_agent/app/mapping_node.h"
 #include "robot_agent/app/planning_node.h"
 #include "robot_agent/app/robot_agent_config.h"
+#include "robot_agent/dds/point_bus.h"
 #include "robot_agent/dds/robot_bus.h"
+#include "robot_agent/fulldata/full_data_mapper.h"
 
 namespace murmur::robot_agent {
 
@@ -33,6 +35,12 @@ class RobotAgentApp {
   bool processTick(const TickEvent& tick);
   void processFrame(const SensorFrame& frame);
   void exchangeMaps();
+  /// E2/E4: integrates the teammates' point batches and publishes the own ones.
+  void exchangePoints();
+  /// E2/E4: writes `<run>/fulldata/robot_K.json` (what the global grid received) and logs it.
+  void reportFullData();
+  /// The local grid the planner reads: the GMM pipeline's, or the cut of the global grid.
+  const mapping::OccupancyGrid& localGrid() const;
   void plan(std::uint32_t tick, double now_s);
   void dumpMap(const std::string& tag);
   void publishTelemetry(const TickEvent& tick, msg::RobotState state);
@@ -64,6 +72,9 @@ class RobotAgentApp {
   };
   std::map<std::uint16_t, PeerDigest> peer_digests_;
   PlanningNode planning_;
+  std::unique_ptr<fulldata::FullDataMapper> full_data_;  ///< E2/E4 only
+  std::unique_ptr<PointBus> point_bus_;                  ///< E2/E4 only
+  double last_point_reject_log_s_ = -1e9;
   msg::RobotState state_ = msg::STATE_STARTING;
   double last_planning_ms_ = 0.0;
   std::uint32_t view_rejects_ = 0;

@@ -1,10 +1,13 @@
 #pragma once
 
+#include <array>
 #include <string>
+#include <utility>
 
 #include "common/config/scenario_common.h"
 #include "common/dds/dds_config.h"
 #include "robot_agent/app/planning_node.h"
+#include "robot_agent/fulldata/full_data_mapper.h"
 #include "robot_agent/mapping/pipeline/frame_mapper.h"
 #include "robot_agent/sharing/map_outbox.h"
 #include "robot_agent/sharing/team_map_merger.h"
@@ -63,6 +66,56 @@ struct NetworkSection {
   void validate(config::Issues&) const {}
 };
 
+/// The configurations of the paper's experiments (Sec. VI), each selected by one key.
+enum class ExperimentConfig {
+  kCustom,  ///< the scenario's own mapping and planning keys (GMM mapping)
+  kE1,      ///< GMM mapping + view-library distance reward (the proposed system)
+  kE2,      ///< full-data global occupancy grid (team's novel points) + view-library distance reward
+  kE3,      ///< GMM mapping, no distance reward (alpha = 0)
+  kE4,      ///< full-data global occupancy grid + frontier distance reward
+};
+
+/// YAML spellings of ExperimentConfig.
+constexpr std::array<std::pair<ExperimentConfig, const char*>, 5> enumNames(ExperimentConfig) {
+  return {{{ExperimentConfig::kCustom, "custom"},
+           {ExperimentConfig::kE1, "E1"},
+           {ExperimentConfig::kE2, "E2"},
+           {ExperimentConfig::kE3, "E3"},
+           {ExperimentConfig::kE4, "E4"}}};
+}
+
+/// The `experiment` section: which configuration the robot runs, and the full-data mapping
+/// of E2/E4. E1-E4 override `planning.planner.distance_source` (and alpha for E3); every
+/// other key is the scenario's, so the configurations differ in this one key.
+struct ExperimentSection {
+  ExperimentConfig config = ExperimentConfig::kCustom;
+  fulldata::FullDataMapper::Config full_data;  ///< used by E2 and E4
+
+  template <class V>
+  void visitFields(V& v) {
+    v("config", config);
+    v("full_data", full_data);
+  }
+  void validate(config::Issues&) const {}
+  /// True when the robot maps with the full-data global grid (E2, E4).
+  bool fullData() const { return config == ExperimentConfig::kE2 || config == ExperimentConfig::kE4; }
+};
+
+/// The planning section an experiment configuration runs with.
+inline PlanningSection planningFor(PlanningSection planning, ExperimentConfig config) {
+  switch (config) {
+    case ExperimentConfig::kCustom: break;
+    case ExperimentConfig::kE1:
+    case ExperimentConfig::kE2: planning.planner.distance_source = planning::DistanceSource::kViewLibrary; break;
+    case ExperimentConfig::kE3:
+      planning.planner.distance_source = planning::DistanceSource::kNone;
+      planning.planner.problem.alpha = 0.0;
+      break;
+    case ExperimentConfig::kE4: planning.planner.distance_source = planning::DistanceSource::kFrontiers; break;
+  }
+  return planning;
+}
+
 /// The scenario sections robot_agent reads.
 struct RobotAgentConfig {
   config::ScenarioCommon common;
@@ -71,6 +124,7 @@ struct RobotAgentConfig {
   mapping::FrameMapper::Config mapping;
   PlanningSection planning;
   NetworkSection network;
+  ExperimentSection experiment;
 
   template <class V>
   void visitFields(V& v) {
@@ -80,6 +134,7 @@ struct RobotAgentConfig {
     v("mapping", mapping);
     v("planning", planning);
     v("network", network);
+    v("experiment", experiment);
   }
   void validate(config::Issues& issues) const { common.validate(issues); }
 };

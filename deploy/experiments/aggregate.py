@@ -1,0 +1,385 @@
+#!/usr/bin/python3
+"""Aggregation of an experiment folder (deploy/experiments/run_matrix.py writes it):
+
+    EXP/<config>/trial_<k>/   one murmur run folder each (entropy.csv, traffic.csv, robots.csv,
+                              summary.json, world_sim.json; docs/monitor.md)
+
+Writes into EXP: results.json (every number below), results.md (the tables), fig6_entropy.png,
+fig7_traffic.png (when python3-matplotlib is installed).
+
+* Fig. 6 analogue: mean entropy reduction over simulated time per configuration, with
+  standard-error bands (trials resampled on a common 1 s grid, each held at its last value).
+* Table I analogue: time for the mean reduction to reach 10/30/60/90 % of the largest mean
+  final reduction over the configurations (linear interpolation), or the final percentage.
+* Fig. 7 analogue: team data rate per robot over time: map deltas (components + supports),
+  view deltas, point deltas (measured payload, from traffic.csv) and the raw-depth and
+  novel-point counterfactuals (robots.csv), mean over trials.
+* Run table: collisions, real-time factor, wall time, components and views per configuration.
+
+Usage: /usr/bin/python3 deploy/experiments/aggregate.py EXP [--levels 0.1,0.3,0.6,0.9] [--step 1.0]
+Pure functions (no matplotlib) are tested by tests/experiments/test_aggregate.py.
+"""
+import argparse
+import csv
+import json
+import math
+import os
+import sys
+
+LEVELS = (0.1, 0.3, 0.6, 0.9)
+TOPICS = ("map_delta", "view_delta", "point_delta", "telemetry")
+
+
+def read_csv(path):
+    if not os.path.exists(path):
+        return []
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def read_json(path):
+    try:
+        with open(path) as f:
+            return json.load(f)
+    except (OSError, ValueError):
+        return {}
+
+
+def mean_se(values):
+    """Mean and standard error (sample standard deviation / sqrt(n); 0 for n < 2)."""
+    n = len(values)
+    if n == 0:
+        return None, None
+    m = sum(values) / n
+    if n < 2:
+        return m, 0.0
+    var = sum((v - m) ** 2 for v in values) / (n - 1)
+    return m, math.sqrt(var / n)
+
+
+def hold_resample(times, values, grid):
+    """Value of a step series (times ascending) at each grid time: the last sample at or before
+    it (0 before the first sample)."""
+    out, i, last = [], 0, 0.0
+    for t in grid:
+        while i < len(times) and times[i] <= t + 1e-9:
+            last = values[i]
+            i += 1
+        out.append(last)
+    return out
+
+
+def time_grid(end_s, step_s):
+    n = int(math.floor(end_s / step_s + 1e-9))
+    return [k * step_s for k in range(n + 1)]
+
+
+def entropy_series(run_dir):
+    """(sim_s, entropy_reduction_bits) of a run's entropy.csv."""
+    rows = read_csv(os.path.join(run_dir, "entropy.csv"))
+    return [float(r["sim_s"]) for r in rows], [float(r["entropy_reduction_bits"]) for r in rows]
+
+
+def mean_curves(series_list, grid):
+    """Per grid time: (mean, standard error) over the series, each hold-resampled."""
+    resampled = [hold_resample(t, v, grid) for t, v in series_list]
+    means, ses = [], []
+    for k in range(len(grid)):
+        m, se = mean_se([r[k] for r in resampled])
+        means.append(m if m is not None else 0.0)
+        ses.append(se if se is not None else 0.0)
+    return means, ses
+
+
+def time_to_level(grid, curve, target):
+    """First time the curve reaches target, linearly interpolated; None if never."""
+    for k, v in enumerate(curve):
+        if v >= target:
+            if k == 0:
+                return grid[0]
+            v0, t0, t1 = curve[k - 1], grid[k - 1], grid[k]
+            return t0 + (target - v0) / (v - v0) * (t1 - t0) if v != v0 else t1
+    return None
+
+
+def table_one(curves, grid, levels=LEVELS):
+    """Table I analogue. curves: {config: mean curve}. Reference = largest final mean."""
+    reference = max((c[-1] for c in curves.values() if c), default=0.0)
+    table = {}
+    for config, curve in curves.items():
+        final = curve[-1] if curve else 0.0
+        row = {"final_reduction_bits": final, "final_percent": 100.0 * final / reference if reference > 0 else 0.0,
+               "levels": {}}
+        for level in levels:
+            t = time_to_level(grid, curve, level * reference) if reference > 0 else None
+            row["levels"][str(level)] = t
+        table[config] = row
+    return reference, table
+
+
+def cumulative_topic_bytes(run_dir):
+    """{(robot, topic): ([sim_s], [cumulative payload bytes])} from traffic.csv."""
+    out = {}
+    for r in read_csv(os.path.join(run_dir, "traffic.csv")):
+        key = (int(r["robot"]), r["topic"])
+        t, v = out.setdefault(key, ([], []))
+        t.append(float(r["sim_s"]))
+        v.append(float(r["payload_bytes"]))
+    return out
+
+
+def cumulative_counterfactuals(run_dir):
+    """{(robot, column): ([sim_s], [cumulative bytes])} for raw depth and novel points (robots.csv)."""
+    out = {}
+    for r in read_csv(os.path.join(run_dir, "robots.csv")):
+        for column in ("raw_depth_bytes", "novel_points_bytes"):
+            if column not in r or r[column] in ("", None):
+                continue
+            t, v = out.setdefault((int(r["robot"]), column), ([], []))
+            t.append(float(r["sim_s"]))
+            v.append(float(r[column]))
+    return out
+
+
+def rate_per_robot(cumulative, stream, robots, grid, window_s):
+    """Team bytes per simulated second per robot of one stream over time: the sum over robots of
+    the cumulative bytes, differenced over window_s (trailing), divided by the team size."""
+    total = [0.0] * len(grid)
+    for (robot, name), (t, v) in cumulative.items():
+        if name != stream:
+            continue
+        for k, x in enumerate(hold_resample(t, v, grid)):
+            total[k] += x
+    rates = []
+    step = grid[1] - grid[0] if len(grid) > 1 else 1.0
+    lag = max(1, int(round(window_s / step)))
+    for k in range(len(grid)):
+        j = max(0, k - lag)
+        dt = grid[k] - grid[j]
+        rates.append((total[k] - total[j]) / dt / robots if dt > 0 and robots > 0 else 0.0)
+    return rates, (total[-1] / grid[-1] / robots if grid and grid[-1] > 0 and robots > 0 else 0.0)
+
+
+def run_facts(run_dir):
+    """Collisions, real-time factor, wall time, components, views and outcome of one run."""
+    s = read_json(os.path.join(run_dir, "summary.json"))
+    w = read_json(os.path.join(run_dir, "world_sim.json"))
+    mon = read_json(os.path.join(run_dir, "monitor.json")).get("summary", {})
+    pick = lambda key: s.get(key, mon.get(key))  # noqa: E731
+    comps = pick("components") or {}
+    per_robot = comps.get("per_robot") or {}
+    globals_ = [v.get("global") for v in per_robot.values() if isinstance(v, dict) and v.get("global") is not None]
+    views_robot = [v.get("views") for v in per_robot.values() if isinstance(v, dict) and v.get("views") is not None]
+    views = pick("views") or {}
+    collisions = s.get("collisions", w.get("collisions"))
+    if isinstance(collisions, dict):
+        collisions = collisions.get("total")
+    return {
+        "collisions": collisions,
+        "real_time_factor": w.get("real_time_factor", pick("real_time_factor")),
+        "wall_s": s.get("wall_s", w.get("wall_s")),
+        "simulated_s": pick("simulated_s") or w.get("simulated_s"),
+        "components_per_robot": sum(globals_) / len(globals_) if globals_ else None,
+        "views_known": views.get("known") if isinstance(views, dict) else None,
+        "views_per_robot": sum(views_robot) / len(views_robot) if views_robot else None,
+        "outcome": s.get("outcome", w.get("outcome")),
+        "status": s.get("status"),
+    }
+
+
+def trial_dirs(exp_dir, config):
+    d = os.path.join(exp_dir, config)
+    if not os.path.isdir(d):
+        return []
+    names = sorted((n for n in os.listdir(d) if n.startswith("trial_") and n[6:].isdigit()
+                    and os.path.isdir(os.path.join(d, n))), key=lambda n: int(n[6:]))
+    return [os.path.join(d, n) for n in names if os.path.exists(os.path.join(d, n, "summary.json"))]
+
+
+def configs_in(exp_dir):
+    manifest = read_json(os.path.join(exp_dir, "experiment.json"))
+    if manifest.get("configs"):
+        return list(manifest["configs"])
+    return sorted(n for n in os.listdir(exp_dir) if os.path.isdir(os.path.join(exp_dir, n)) and trial_dirs(exp_dir, n))
+
+
+def aggregate(exp_dir, levels=LEVELS, step_s=1.0, window_s=5.0):
+    manifest = read_json(os.path.join(exp_dir, "experiment.json"))
+    robots = int(manifest.get("robots", 0)) or None
+    configs = [c for c in configs_in(exp_dir) if trial_dirs(exp_dir, c)]
+    end_s = 0.0
+    series = {}
+    for c in configs:
+        series[c] = [entropy_series(d) for d in trial_dirs(exp_dir, c)]
+        for t, _ in series[c]:
+            if t:
+                end_s = max(end_s, t[-1])
+    if manifest.get("duration_s"):
+        end_s = max(end_s, float(manifest["duration_s"]))
+    grid = time_grid(end_s, step_s) if end_s > 0 else [0.0]
+    curves, bands = {}, {}
+    for c in configs:
+        curves[c], bands[c] = mean_curves(series[c], grid)
+    reference, table = table_one(curves, grid, levels)
+    traffic, facts = {}, {}
+    for c in configs:
+        dirs = trial_dirs(exp_dir, c)
+        streams = {}
+        finals = {}
+        for d in dirs:
+            team = robots or read_json(os.path.join(d, "summary.json")).get("robots") or 1
+            cum = cumulative_topic_bytes(d)
+            cum.update(cumulative_counterfactuals(d))
+            for stream in TOPICS + ("raw_depth_bytes", "novel_points_bytes"):
+                rates, final = rate_per_robot(cum, stream, int(team), grid, window_s)
+                streams.setdefault(stream, []).append(rates)
+                finals.setdefault(stream, []).append(final)
+        traffic[c] = {
+            "rate_per_robot": {s: [mean_se([r[k] for r in v])[0] for k in range(len(grid))] for s, v in streams.items()},
+            "mean_bytes_per_s_per_robot": {s: mean_se(v)[0] for s, v in finals.items()},
+        }
+        per_run = [run_facts(d) for d in dirs]
+        summary = {}
+        for key in ("collisions", "real_time_factor", "wall_s", "components_per_robot", "views_known", "views_per_robot"):
+            vals = [r[key] for r in per_run if isinstance(r.get(key), (int, float))]
+            m, se = mean_se(vals)
+            summary[key] = {"mean": m, "se": se, "n": len(vals)}
+        summary["collisions_total"] = sum(r["collisions"] for r in per_run if isinstance(r.get("collisions"), (int, float)))
+        summary["outcomes"] = [r.get("outcome") for r in per_run]
+        summary["trials"] = len(dirs)
+        facts[c] = summary
+    return {
+        "experiment": manifest,
+        "configs": configs,
+        "grid_s": grid,
+        "reference_reduction_bits": reference,
+        "entropy": {c: {"mean": curves[c], "se": bands[c], "trials": len(series[c])} for c in configs},
+        "table_one": table,
+        "traffic": traffic,
+        "runs": facts,
+        "levels": list(levels),
+    }
+
+
+def fmt(v, digits=1):
+    if v is None:
+        return "-"
+    if isinstance(v, float):
+        return ("%." + str(digits) + "f") % v
+    return str(v)
+
+
+def markdown(result):
+    lines = []
+    levels = result["levels"]
+    lines.append("| config | trials | " + " | ".join("%d %%" % round(100 * l) for l in levels) + " | final |")
+    lines.append("|---|---|" + "---|" * len(levels) + "---|")
+    for c in result["configs"]:
+        row = result["table_one"][c]
+        cells = []
+        for l in levels:
+            t = row["levels"][str(l)]
+            cells.append("%.1f s" % t if t is not None else "(%.1f %%)" % row["final_percent"])
+        lines.append("| %s | %d | %s | %.1f %% |" % (c, result["entropy"][c]["trials"], " | ".join(cells), row["final_percent"]))
+    lines.append("")
+    lines.append("Reference: %.0f bits (largest mean final reduction)." % result["reference_reduction_bits"])
+    lines.append("")
+    lines.append("| config | map_delta B/s | view_delta B/s | point_delta B/s | telemetry B/s | novel points (cf.) B/s | raw depth (cf.) B/s |")
+    lines.append("|---|---|---|---|---|---|---|")
+    for c in result["configs"]:
+        m = result["traffic"][c]["mean_bytes_per_s_per_robot"]
+        lines.append("| %s | %s | %s | %s | %s | %s | %s |" % (
+            c, fmt(m.get("map_delta"), 0), fmt(m.get("view_delta"), 0), fmt(m.get("point_delta"), 0),
+            fmt(m.get("telemetry"), 0), fmt(m.get("novel_points_bytes"), 0), fmt(m.get("raw_depth_bytes"), 0)))
+    lines.append("")
+    lines.append("Bytes per simulated second per robot, mean over trials (payload overheard by the monitor; cf. = counterfactual).")
+    lines.append("")
+    lines.append("| config | collisions (total) | real-time factor | wall s | components per robot | views known | outcomes |")
+    lines.append("|---|---|---|---|---|---|---|")
+    for c in result["configs"]:
+        r = result["runs"][c]
+        pm = lambda k, d=1: "%s +- %s" % (fmt(r[k]["mean"], d), fmt(r[k]["se"], d)) if r[k]["mean"] is not None else "-"  # noqa: E731
+        lines.append("| %s | %d | %s | %s | %s | %s | %s |" % (
+            c, r["collisions_total"], pm("real_time_factor", 2), pm("wall_s", 0), pm("components_per_robot", 0),
+            pm("views_known", 0), ", ".join(str(o) for o in r["outcomes"])))
+    return "\n".join(lines) + "\n"
+
+
+def plot(result, exp_dir):
+    try:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError:
+        return False
+    grid = result["grid_s"]
+    fig, ax = plt.subplots(figsize=(8, 5))
+    for c in result["configs"]:
+        m = result["entropy"][c]["mean"]
+        se = result["entropy"][c]["se"]
+        ax.plot(grid, [v / 1e6 for v in m], label="%s (%d trials)" % (c, result["entropy"][c]["trials"]))
+        ax.fill_between(grid, [(a - b) / 1e6 for a, b in zip(m, se)], [(a + b) / 1e6 for a, b in zip(m, se)], alpha=0.25)
+    ax.set_xlabel("simulated time (s)")
+    ax.set_ylabel("entropy reduction (Mbit)")
+    ax.set_title("Fig. 6 analogue: mean entropy reduction, standard-error bands")
+    ax.grid(True, alpha=0.3)
+    ax.legend()
+    fig.tight_layout()
+    fig.savefig(os.path.join(exp_dir, "fig6_entropy.png"), dpi=120)
+    plt.close(fig)
+
+    fig, ax = plt.subplots(figsize=(8, 5))
+    styles = {"map_delta": ("components + supports", "-"), "view_delta": ("views", "--"),
+              "point_delta": ("novel points (measured)", "-"), "raw_depth_bytes": ("raw depth (counterfactual)", ":")}
+    for c in result["configs"]:
+        rates = result["traffic"][c]["rate_per_robot"]
+        for stream, (label, style) in styles.items():
+            series = rates.get(stream)
+            if not series or max(series) <= 0:
+                continue
+            if stream == "raw_depth_bytes" and c != result["configs"][0]:
+                continue  # the same camera in every configuration
+            ax.plot(grid, [max(v, 1e-3) / 1000.0 for v in series], style, label="%s %s" % (c, label))
+    ax.set_yscale("log")
+    ax.set_xlabel("simulated time (s)")
+    ax.set_ylabel("team data rate per robot (kB/s)")
+    ax.set_title("Fig. 7 analogue: data rate per robot (5 s windows)")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(os.path.join(exp_dir, "fig7_traffic.png"), dpi=120)
+    plt.close(fig)
+    return True
+
+
+def main(argv):
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("exp_dir")
+    p.add_argument("--levels", default="0.1,0.3,0.6,0.9")
+    p.add_argument("--step", type=float, default=1.0, help="resampling step, simulated seconds")
+    args = p.parse_args(argv)
+    if not os.path.isdir(args.exp_dir):
+        print("aggregate: no such folder: %s" % args.exp_dir, file=sys.stderr)
+        return 2
+    try:
+        levels = tuple(float(x) for x in args.levels.split(","))
+    except ValueError:
+        print("aggregate: --levels must be comma-separated numbers", file=sys.stderr)
+        return 2
+    result = aggregate(args.exp_dir, levels, args.step)
+    if not result["configs"]:
+        print("aggregate: no finished runs in %s" % args.exp_dir, file=sys.stderr)
+        return 3
+    with open(os.path.join(args.exp_dir, "results.json"), "w") as f:
+        json.dump(result, f, indent=1)
+    with open(os.path.join(args.exp_dir, "results.md"), "w") as f:
+        f.write(markdown(result))
+    plotted = plot(result, args.exp_dir)
+    print(markdown(result))
+    print("written: results.json, results.md%s" % (", fig6_entropy.png, fig7_traffic.png" if plotted else
+                                                   " (no plots: python3-matplotlib missing)"))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))

@@ -1,0 +1,15 @@
+# Experiments (issue 8): the aggregation against constructed CSVs, a 2-robot E2 run on the
+# launcher, and the quick matrix end to end.
+find_package(nlohmann_json 3 REQUIRED)
+if(MURMUR_BUILD_TESTS)
+  add_test(NAME experiments_aggregate COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_aggregate.py)
+  set_tests_properties(experiments_aggregate PROPERTIES TIMEOUT 60)
+endif()
+murmur_add_test(test_experiment_runs
+  SOURCES test_experiment_runs.cpp ../integration/launch_runner.cpp
+  LINK murmur::test_support nlohmann_json::nlohmann_json
+  LABELS integration
+  TIMEOUT 600)
+if(MURMUR_BUILD_TESTS)
+  add_dependencies(test_experiment_runs murmur_launch world_sim robot_agent monitor)
+endif()
