@@ -15,6 +15,7 @@ option(MURMUR_BUILD_BENCHMARKS "Build the Google Benchmark executables" ON)
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/common/cmake)
 include(MurmurHelpers)
 include(MurmurOpenCV)
+include(MurmurSanitizers)
 
 find_package(Threads REQUIRED)
 find_package(fastcdr REQUIRED)

@@ -46,6 +46,16 @@ void TeamTransportConfig::validate(config::Issues& issues) const {
                "data_multicast", "must be empty or an IPv4 multicast address (224.0.0.0/4)");
 }
 
+void SecurityConfig::validate(config::Issues& issues) const {
+  issues.check(!enabled || !certs_dir.empty(), "certs_dir",
+               "must name the directory made by deploy/security/make-certs when security is enabled");
+  issues.check(member.find('/') == std::string::npos && member != "." && member != "..", "member",
+               "must be a member name made by make-certs (robot_K or monitor), got '" + member + "'");
+  issues.check(min_message_size_bytes >= 8192 && min_message_size_bytes <= 65000, "min_message_size_bytes",
+               "must be 8192..65000 (the authentication handshake needs about 5 KB datagrams), got " +
+                   std::to_string(min_message_size_bytes));
+}
+
 void DdsConfig::validate(config::Issues& issues) const {
   // Fast DDS maps domain ids to UDP ports 7400 + 250 * id: 232 is the largest that fits.
   issues.check(sim_domain >= 0 && sim_domain <= 232, "sim_domain", "must be in 0..232");

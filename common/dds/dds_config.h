@@ -59,6 +59,28 @@ struct TeamTransportConfig {
   void validate(config::Issues& issues) const;
 };
 
+/// DDS-Security of the TEAM domain (docs/security.md): where the PKI made by
+/// deploy/security/make-certs lives and whether the TEAM participant uses it. The SIM domain
+/// is never secured (it models the on-board bus).
+struct SecurityConfig {
+  bool enabled = false;          ///< off: the participant QoS is left untouched
+  /// make-certs output directory (absolute, or relative to the working directory; make-certs' default).
+  std::string certs_dir = "runs/pki";
+  /// Identity and permissions to use ("" = the TEAM participant's name: robot_K or monitor).
+  std::string member;
+  /// Smallest UDP datagram with security on: the authentication handshake needs about 5 KB.
+  int min_message_size_bytes = 8192;
+
+  template <class V>
+  void visitFields(V& v) {
+    v("enabled", enabled);
+    v("certs_dir", certs_dir);
+    v("member", member);
+    v("min_message_size_bytes", min_message_size_bytes);
+  }
+  void validate(config::Issues& issues) const;
+};
+
 /// DDS settings of a run (ARCHITECTURE section 1: two domains per process).
 struct DdsConfig {
   int sim_domain = 10;           ///< SIM domain id (sensor/actuator bus)
@@ -68,6 +90,7 @@ struct DdsConfig {
   int max_participants_per_host = 40;  ///< unicast discovery probes this many participant ids per peer
   SimTransportConfig sim;
   TeamTransportConfig team;
+  SecurityConfig security;       ///< TEAM only; SIM stays unsecured
 
   template <class V>
   void visitFields(V& v) {
@@ -78,6 +101,7 @@ struct DdsConfig {
     v("max_participants_per_host", max_participants_per_host);
     v("sim", sim);
     v("team", team);
+    v("security", security);
   }
   void validate(config::Issues& issues) const;
 };

@@ -3,6 +3,7 @@
 #include <array>
 #include <atomic>
 #include <cstdint>
+#include <functional>
 #include <string>
 
 #include <fastdds/dds/subscriber/DataReader.hpp>
@@ -34,27 +35,37 @@ class TypedReader : private eprosima::fastdds::dds::DataReaderListener {
  public:
   using Message = typename PubSubType::type;
   using Queue = util::BoundedQueue<Received<Message>>;
+  /// Decides, on the listener thread, whether a received sample enters the queue (rate and
+  /// size limits); must be thread-safe and must not throw.
+  using Admission = std::function<bool(const Received<Message>&)>;
 
-  /// Creates the DataReader with the topic's preset QoS (or its XML profile). Throws DdsError.
-  TypedReader(DdsNode& node, Topic topic, std::size_t queue_capacity, int robot = 0)
-      : node_(node), type_(new PubSubType()), name_(dds::topicName(topic, robot)), queue_(queue_capacity) {
+  /// Creates the DataReader with the topic's preset QoS (or its XML profile); `admit`, if
+  /// set, filters samples before they are queued (refusals counted). Throws DdsError.
+  TypedReader(DdsNode& node, Topic topic, std::size_t queue_capacity, int robot = 0, Admission admit = {})
+      : node_(node), type_(new PubSubType()), name_(dds::topicName(topic, robot)), queue_(queue_capacity), admit_(std::move(admit)) {
     eprosima::fastdds::dds::Topic* dds_topic = node.topic(name_, type_);
     eprosima::fastdds::dds::DataReaderQos qos = readerQos(topic, node.config());
-    if (!node.config().profiles_file.empty()) node.subscriber()->get_datareader_qos_from_profile(readerProfileName(topic), qos);
-    reader_ = node.subscriber()->create_datareader(dds_topic, qos, this);
-    if (reader_ == nullptr) throw DdsError("cannot create reader for " + name_);
+    if (!node.config().profiles_file.empty()) node.dataSubscriber()->get_datareader_qos_from_profile(readerProfileName(topic), qos);
+    reader_ = node.dataSubscriber()->create_datareader(dds_topic, qos, this);
+    if (reader_ == nullptr)
+      throw DdsError("cannot create reader for " + name_ +
+                     (node.secured() ? " (missing permissions: access control refused subscribing to it in partition robot_*)" : ""));
   }
   ~TypedReader() override {
     reader_->set_listener(nullptr);
-    node_.subscriber()->delete_datareader(reader_);
+    node_.dataSubscriber()->delete_datareader(reader_);
   }
   TypedReader(const TypedReader&) = delete;
   TypedReader& operator=(const TypedReader&) = delete;
 
   /// Samples received, oldest first.
   Queue& queue() { return queue_; }
+  /// The queue, for its counters.
+  const Queue& queue() const { return queue_; }
   /// Samples the listener failed to take or decode (counted, never thrown).
   std::uint64_t errors() const { return errors_.load(); }
+  /// Samples the admission function refused (never queued).
+  std::uint64_t refused() const { return refused_.load(); }
   /// Number of writers currently matched.
   int matchedWriters() const {
     eprosima::fastdds::dds::SubscriptionMatchedStatus status;
@@ -76,6 +87,10 @@ class TypedReader : private eprosima::fastdds::dds::DataReaderListener {
         for (std::size_t i = 0; i < 12; ++i) received.writer_guid[i] = guid.guidPrefix.value[i];
         for (std::size_t i = 0; i < 4; ++i) received.writer_guid[12 + i] = guid.entityId.value[i];
         received.source_timestamp_ns = info.source_timestamp.to_ns();
+        if (admit_ && !admit_(received)) {
+          refused_.fetch_add(1);
+          continue;
+        }
         queue_.push(std::move(received));
       }
     } catch (...) {
@@ -87,8 +102,10 @@ class TypedReader : private eprosima::fastdds::dds::DataReaderListener {
   eprosima::fastdds::dds::TypeSupport type_;
   std::string name_;
   Queue queue_;
+  Admission admit_;
   eprosima::fastdds::dds::DataReader* reader_ = nullptr;
   std::atomic<std::uint64_t> errors_{0};
+  std::atomic<std::uint64_t> refused_{0};
 };
 
 }  // namespace murmur::dds

@@ -33,11 +33,13 @@ class TypedWriter {
       : node_(node), type_(new PubSubType()), name_(dds::topicName(topic, robot)) {
     eprosima::fastdds::dds::Topic* dds_topic = node.topic(name_, type_);
     eprosima::fastdds::dds::DataWriterQos qos = writerQos(topic, node.config());
-    if (!node.config().profiles_file.empty()) node.publisher()->get_datawriter_qos_from_profile(writerProfileName(topic), qos);
-    writer_ = node.publisher()->create_datawriter(dds_topic, qos);
-    if (writer_ == nullptr) throw DdsError("cannot create writer for " + name_);
+    if (!node.config().profiles_file.empty()) node.dataPublisher()->get_datawriter_qos_from_profile(writerProfileName(topic), qos);
+    writer_ = node.dataPublisher()->create_datawriter(dds_topic, qos);
+    if (writer_ == nullptr)
+      throw DdsError("cannot create writer for " + name_ +
+                     (node.secured() ? " (missing permissions: access control refused publishing it in this member's partition)" : ""));
   }
-  ~TypedWriter() { node_.publisher()->delete_datawriter(writer_); }
+  ~TypedWriter() { node_.dataPublisher()->delete_datawriter(writer_); }
   TypedWriter(const TypedWriter&) = delete;
   TypedWriter& operator=(const TypedWriter&) = delete;
 

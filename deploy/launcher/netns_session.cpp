@@ -5,6 +5,8 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cstdlib>
+#include <filesystem>
 #include <iostream>
 #include <sstream>
 
@@ -19,10 +21,33 @@ std::string yamlList(const std::vector<std::string>& items) {
   return text + "]";
 }
 
+/// The value after `flag` in `argv`, or "".
+std::string argValue(const std::vector<std::string>& argv, const std::string& flag) {
+  for (std::size_t i = 0; i + 1 < argv.size(); ++i)
+    if (argv[i] == flag) return argv[i + 1];
+  return "";
+}
+
+/// deploy/security/make-certs of the source tree the binaries were built from: $MURMUR_MAKE_CERTS,
+/// else searched upwards from the binaries' folder (build/bin -> the repository).
+std::string findMakeCerts(const std::string& bin_dir) {
+  if (const char* env = std::getenv("MURMUR_MAKE_CERTS"); env != nullptr && *env != '\0') return env;
+  std::error_code ec;
+  std::filesystem::path dir = std::filesystem::weakly_canonical(bin_dir, ec);
+  for (int up = 0; up < 4 && !dir.empty(); ++up, dir = dir.parent_path()) {
+    const std::filesystem::path candidate = dir / "deploy" / "security" / "make-certs";
+    if (std::filesystem::is_regular_file(candidate, ec)) return candidate.string();
+    if (dir == dir.parent_path()) break;
+  }
+  return "";
+}
+
 }  // namespace
 
 NetnsSession::NetnsSession(const netns::EmulationConfig& emulation, int robots, const std::string& prefix, const std::string& bin_dir)
     : emulation_(emulation),
+      robots_(robots),
+      bin_dir_(bin_dir),
       host_(netns::Topology(prefix, robots), emulation, bin_dir + "/murmur_link_delayer"),
       cut_(static_cast<std::size_t>(robots), false),
       window_done_(emulation.partitions.size(), false),
@@ -68,13 +93,42 @@ void NetnsSession::up() {
             << std::flush;
 }
 
-void NetnsSession::place(ProcessSpec& spec, int robot) const {
+const std::string& NetnsSession::ensurePki(const std::vector<std::string>& argv) {
+  if (!pki_dir_.empty()) return pki_dir_;
+  const std::string run_dir = argValue(argv, "--run-dir");
+  const std::string scenario = argValue(argv, "--scenario");
+  const std::string certs = !emulation_.certs_dir.empty() ? emulation_.certs_dir : (run_dir.empty() ? "runs/pki" : run_dir + "/pki");
+  const std::string make_certs = findMakeCerts(bin_dir_);
+  if (make_certs.empty())
+    throw netns::NetnsError("launch.network.secure: deploy/security/make-certs not found above " + bin_dir_ +
+                            " (set MURMUR_MAKE_CERTS, or --set launch.network.secure=false to run unsecured)");
+  std::vector<std::string> command = {"/bin/bash", make_certs, "--robots", std::to_string(robots_), "--out", certs};
+  if (!scenario.empty()) command.insert(command.end(), {"--scenario", scenario});
+  const netns::CommandResult result = netns::runCommand(command);
+  if (result.exit_code != 0)
+    throw netns::NetnsError("launch.network.secure: " + netns::describeCommand(command) + " failed (" + std::to_string(result.exit_code) +
+                            "): " + result.output);
+  std::error_code ec;
+  pki_dir_ = std::filesystem::absolute(certs, ec).lexically_normal().string();
+  std::cout << "[launch] TEAM secured with DDS-Security, PKI in " << pki_dir_
+            << " (--set launch.network.secure=false runs unsecured)\n" << std::flush;
+  return pki_dir_;
+}
+
+void NetnsSession::place(ProcessSpec& spec, int robot) {
   const netns::Topology& t = host_.topology();
   const std::string ns = robot == 0 ? t.hostNamespace() : t.robotNamespace(robot);
   const std::string sim_address = robot == 0 ? netns::Topology::hostSimAddress() : netns::Topology::robotSimAddress(robot);
   const std::string team_address = robot == 0 ? netns::Topology::hostTeamAddress() : netns::Topology::robotTeamAddress(robot);
   // A robot talks to world_sim on SIM; world_sim and the monitor to every robot.
   const std::vector<std::string> sim_peers = robot == 0 ? t.simAddresses() : std::vector<std::string>{netns::Topology::hostSimAddress()};
+  std::vector<std::string> overrides;
+  if (emulation_.secure) {
+    // Every process gets the same settings; each TEAM participant uses its own name as member
+    // (robot_K, monitor) and world_sim has no TEAM participant (SIM is never secured).
+    overrides.push_back("dds.security.enabled=true");
+    overrides.push_back("dds.security.certs_dir=" + ensurePki(spec.argv));
+  }
   std::vector<std::string> argv = netns::Topology::inNamespace(ns, spec.argv);
   argv[0] = netns::findExecutable("ip");  // the supervisor execs without a PATH search
   for (const std::string& o : {"dds.sim.interfaces=[" + sim_address + "]", "dds.sim.initial_peers=" + yamlList(sim_peers),
@@ -84,6 +138,10 @@ void NetnsSession::place(ProcessSpec& spec, int robot) const {
                                "dds.max_participants_per_host=" + std::to_string(emulation_.participants_per_namespace),
                                // The TEAM bridge is a shared medium, like a radio: one datagram per sample.
                                "dds.team.data_multicast=" + emulation_.team_data_multicast}) {
+    argv.push_back("--set");
+    argv.push_back(o);
+  }
+  for (const std::string& o : overrides) {
     argv.push_back("--set");
     argv.push_back(o);
   }

@@ -25,8 +25,11 @@ class NetnsSession {
   /// Makes the namespaces; throws netns::NetnsError with a clear message.
   void up();
   /// Runs `spec` inside robot `robot`'s namespace (0: the host namespace of world_sim and
-  /// the monitor) with DDS bound to that namespace's addresses.
-  void place(ProcessSpec& spec, int robot) const;
+  /// the monitor) with DDS bound to that namespace's addresses and, unless
+  /// launch.network.secure is false, DDS-Security on TEAM with the team's PKI (made by
+  /// deploy/security/make-certs on the first call). Throws netns::NetnsError if the PKI
+  /// cannot be made.
+  void place(ProcessSpec& spec, int robot);
   /// Applies scheduled partitions and heals due at `elapsed_s` (wall seconds since the
   /// processes started) and samples the counters once a second.
   void update(double elapsed_s);
@@ -49,8 +52,13 @@ class NetnsSession {
   };
 
   void pollControl(double elapsed_s);
+  /// The PKI folder for the run of `argv` (its --run-dir and --scenario), made once.
+  const std::string& ensurePki(const std::vector<std::string>& argv);
 
   netns::EmulationConfig emulation_;
+  int robots_;
+  std::string bin_dir_;
+  std::string pki_dir_;  ///< "" until ensurePki succeeded
   netns::NetnsHost host_;
   std::vector<bool> cut_;           ///< index robot - 1
   std::vector<bool> window_done_;   ///< per scheduled partition: healed

@@ -90,6 +90,12 @@ struct EmulationConfig {
   int participants_per_namespace = 2;
   /// dds.team.data_multicast in netns mode: user data reaches every TEAM reader in one datagram.
   std::string team_data_multicast = "239.255.77.1";
+  /// DDS-Security on the TEAM domain (docs/security.md): on by default in namespace mode, the
+  /// deployed configuration; false is the one switch that turns it off for debugging.
+  bool secure = true;
+  /// The team's PKI (deploy/security/make-certs output; made or completed at start, idempotent);
+  /// "" = <run folder>/pki.
+  std::string certs_dir;
 
   template <class V>
   void visitFields(V& v) {
@@ -102,6 +108,8 @@ struct EmulationConfig {
     v("rate_queue_ms", rate_queue_ms);
     v("participants_per_namespace", participants_per_namespace);
     v("team_data_multicast", team_data_multicast);
+    v("secure", secure);
+    v("certs_dir", certs_dir);
   }
   void validate(config::Issues& issues) const;
   /// The link of robot `robot` (its entry in `links`, else `link`).

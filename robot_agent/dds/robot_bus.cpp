@@ -10,21 +10,51 @@
 
 namespace murmur::robot_agent {
 
-RobotBus::RobotBus(const dds::DdsConfig& config, std::uint16_t robot, std::uint16_t incarnation)
+RobotBus::RobotBus(const dds::DdsConfig& config, std::uint16_t robot, std::uint16_t incarnation,
+                   const sharing::IngestLimiter::Config& ingest, IngestClock ingest_clock_s)
     : robot_(robot),
       incarnation_(incarnation),
+      limiter_(ingest),
+      ingest_clock_s_(ingest_clock_s ? std::move(ingest_clock_s)
+                                     : IngestClock([] { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); })),
       sim_(dds::Domain::kSim, config, "robot_" + std::to_string(robot) + "_sim"),
       team_(dds::Domain::kTeam, config, "robot_" + std::to_string(robot)),
       clock_reader_(sim_, dds::Topic::kClock, 16),
       ack_writer_(sim_, dds::Topic::kAck),
       frame_reader_(sim_, dds::Topic::kDepthFrame, 4, robot),
       telemetry_writer_(team_, dds::Topic::kTelemetry),
-      telemetry_reader_(team_, dds::Topic::kTelemetry, 256),
+      telemetry_reader_(team_, dds::Topic::kTelemetry, 256, 0, admission<msg::TelemetryPubSubType>()),
       map_writer_(team_, dds::Topic::kMapDelta),
-      map_reader_(team_, dds::Topic::kMapDelta, 4096),
+      map_reader_(team_, dds::Topic::kMapDelta, 4096, 0, admission<msg::MapDeltaPubSubType>()),
       cmd_writer_(sim_, dds::Topic::kTrajectoryCmd, robot),
       view_writer_(team_, dds::Topic::kViewDelta),
-      view_reader_(team_, dds::Topic::kViewDelta, 1024) {}
+      view_reader_(team_, dds::Topic::kViewDelta, 1024, 0, admission<msg::ViewDeltaPubSubType>()) {}
+
+bool RobotBus::admit(const std::array<std::uint8_t, 16>& writer_guid, std::uint32_t bytes, std::uint16_t claimed_robot) {
+  sharing::SenderKey sender{};
+  std::copy_n(writer_guid.begin(), sender.size(), sender.begin());
+  // Our own samples come back on the shared topics and are skipped when drained: not charged.
+  const auto& own = team_.participant()->guid().guidPrefix.value;
+  if (std::equal(sender.begin(), sender.end(), own)) return true;
+  const double now_s = ingest_clock_s_();
+  std::lock_guard<std::mutex> lock(ingest_mutex_);
+  return limiter_.admit(sender, bytes, now_s, claimed_robot) == sharing::IngestVerdict::kAccepted;
+}
+
+IngestReport RobotBus::ingestReport() const {
+  IngestReport report;
+  {
+    std::lock_guard<std::mutex> lock(ingest_mutex_);
+    report.by_sender = limiter_.counts();
+    report.untracked_dropped = limiter_.untrackedDropped();
+  }
+  for (const auto& [sender, counts] : report.by_sender) {
+    report.over_rate_samples += counts.over_rate_samples;
+    report.too_large_samples += counts.too_large_samples;
+  }
+  report.queue_dropped = map_reader_.queue().dropped() + view_reader_.queue().dropped() + telemetry_reader_.queue().dropped();
+  return report;
+}
 
 std::uint32_t RobotBus::publishTrajectory(const motion::PolyTrajectory& trajectory, std::uint32_t tick) {
   msg::TrajectoryCmd cmd;

@@ -1,6 +1,9 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
+#include <map>
+#include <mutex>
 #include <optional>
 #include <vector>
 
@@ -19,6 +22,7 @@
 #include "robot_agent/dds/view_delta_codec.h"
 #include "robot_agent/dds/map_delta_codec.h"
 #include "idl/telemetryPubSubTypes.h"
+#include "robot_agent/sharing/ingest_limiter.h"
 #include "robot_agent/sharing/team_sync.h"
 
 namespace murmur::robot_agent {
@@ -35,12 +39,27 @@ struct TickEvent {
 /// One depth image from the robot's camera with its true poses.
 using SensorFrame = dds::SensorFrame;
 
+/// Received TEAM samples admitted and dropped so far (rate and size limits, full queues).
+struct IngestReport {
+  std::map<sharing::SenderKey, sharing::IngestCounts> by_sender;  ///< per sending participant
+  std::uint64_t untracked_dropped = 0;  ///< dropped: more senders than IngestLimiter::Config::max_senders
+  std::uint64_t queue_dropped = 0;      ///< admitted but pushed out of a full receive queue
+  std::uint64_t over_rate_samples = 0;  ///< sum over senders
+  std::uint64_t too_large_samples = 0;  ///< sum over senders
+};
+
 /// A robot's two DDS participants (SIM: its sensors and motors; TEAM: its radio) and their
-/// endpoints. Thin adapter: converts between messages and plain values.
+/// endpoints. Thin adapter: converts between messages and plain values. Every TEAM sample
+/// from a teammate passes a per-sender sharing::IngestLimiter before it is queued.
 class RobotBus {
  public:
-  /// Creates both participants and endpoints. Throws dds::DdsError.
-  RobotBus(const dds::DdsConfig& config, std::uint16_t robot, std::uint16_t incarnation);
+  /// Seconds of a monotonic clock, read on DDS listener threads (must be thread-safe).
+  using IngestClock = std::function<double()>;
+
+  /// Creates both participants and endpoints; `ingest_clock_s` defaults to the steady clock
+  /// (tests pass a fake one). Throws dds::DdsError.
+  RobotBus(const dds::DdsConfig& config, std::uint16_t robot, std::uint16_t incarnation,
+           const sharing::IngestLimiter::Config& ingest = {}, IngestClock ingest_clock_s = {});
 
   /// Next tick, waiting at most `timeout_ms`.
   std::optional<TickEvent> nextTick(int timeout_ms);
@@ -80,12 +99,25 @@ class RobotBus {
 
   /// Traffic this robot produced on TEAM so far.
   dds::WriterStats telemetryStats() const { return telemetry_writer_.stats(); }
+  /// What the ingest limits admitted and dropped so far, per sender (thread-safe).
+  IngestReport ingestReport() const;
+  /// Remote TEAM participants authenticated and refused (zeros when unsecured).
+  dds::AuthenticationStats authenticationStats() const { return team_.authenticationStats(); }
 
  private:
   void sendAckStatus(std::uint32_t tick, msg::AckStatus status);
+  /// The limiter's decision for one received TEAM sample (own samples always pass).
+  bool admit(const std::array<std::uint8_t, 16>& writer_guid, std::uint32_t bytes, std::uint16_t claimed_robot);
+  template <class Message>
+  typename dds::TypedReader<Message>::Admission admission() {
+    return [this](const dds::Received<typename Message::type>& r) { return admit(r.writer_guid, r.serialized_bytes, r.message.robot()); };
+  }
 
   std::uint16_t robot_;
   std::uint16_t incarnation_;
+  mutable std::mutex ingest_mutex_;
+  sharing::IngestLimiter limiter_;  ///< guarded by ingest_mutex_
+  IngestClock ingest_clock_s_;
   dds::DdsNode sim_;
   dds::DdsNode team_;
   dds::TypedReader<msg::ClockPubSubType> clock_reader_;

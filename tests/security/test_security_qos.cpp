@@ -109,12 +109,19 @@ TEST(SecurityQos, ValidateNamesBadFields) {
   EXPECT_TRUE(ok.empty());
 
   config.enabled = true;
+  config.certs_dir = "";
   config.min_message_size_bytes = 1400;
   config::Issues bad;
   config.validate(bad);
   ASSERT_EQ(bad.all().size(), 2U);
   EXPECT_EQ(bad.all()[0].key, "certs_dir");
   EXPECT_EQ(bad.all()[1].key, "min_message_size_bytes");
+  config = SecurityConfig{};
+  config.member = "../robot_1";
+  config::Issues member;
+  config.validate(member);
+  ASSERT_EQ(member.all().size(), 1U);
+  EXPECT_EQ(member.all()[0].key, "member");
 }
 
 TEST(SecurityQos, MemberAndPartitionNamesMatchTheGrants) {
