@@ -10,7 +10,10 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <set>
 #include <thread>
+
+#include <gtest/gtest.h>
 
 #include "robot_agent/mapping/gmm/gmm_file.h"
 
@@ -28,8 +31,10 @@ TeamProcesses::~TeamProcesses() {
   }
 }
 
-pid_t TeamProcesses::start(const std::string& name, const std::string& exe, const std::vector<std::string>& extra) {
-  std::vector<std::string> args{std::string(MURMUR_BINARY_DIR) + "/bin/" + exe, "--scenario", scenario_, "--run-dir", run_dir_};
+pid_t TeamProcesses::start(const std::string& name, const std::string& exe, const std::vector<std::string>& extra,
+                           const std::vector<std::string>& wrapper) {
+  std::vector<std::string> args = wrapper;
+  args.insert(args.end(), {std::string(MURMUR_BINARY_DIR) + "/bin/" + exe, "--scenario", scenario_, "--run-dir", run_dir_});
   for (const std::string& o : overrides_) args.insert(args.end(), {"--set", o});
   args.insert(args.end(), extra.begin(), extra.end());
   const std::string log_path = run_dir_ + "/logs/" + name + ".log";
@@ -102,10 +107,36 @@ MapDump readMapDump(const std::string& path) {
   dump.message = r.message;
   for (const mapping::GmmStore::Entry* e : store.all()) {
     dump.digest.add(e->component);
-    dump.ids.push_back(e->component.id);
+    dump.components.push_back(e->component);
   }
-  std::sort(dump.ids.begin(), dump.ids.end());
+  std::sort(dump.components.begin(), dump.components.end(),
+            [](const mapping::GaussianComponent& a, const mapping::GaussianComponent& b) { return a.id < b.id; });
+  for (const mapping::GaussianComponent& c : dump.components) dump.ids.push_back(c.id);
   return dump;
+}
+
+void expectConverged(const std::string& run_dir, int robots, const std::string& logs) {
+  std::vector<MapDump> dumps;
+  for (int r = 1; r <= robots; ++r) {
+    dumps.push_back(readMapDump(run_dir + "/maps/robot_" + std::to_string(r) + ".gmm"));
+    ASSERT_TRUE(dumps.back().ok) << dumps.back().message << "\n" << logs;
+  }
+  std::set<std::uint64_t> created;  // the union of what each robot holds of its own
+  for (int r = 1; r <= robots; ++r) {
+    std::size_t own = 0;
+    for (const mapping::ComponentId id : dumps[static_cast<std::size_t>(r - 1)].ids)
+      if (id.robot() == r) {
+        created.insert(id.value);
+        ++own;
+      }
+    EXPECT_GT(own, 0U) << "robot " << r << " mapped nothing\n" << logs;
+  }
+  for (int r = 1; r <= robots; ++r) {
+    const MapDump& d = dumps[static_cast<std::size_t>(r - 1)];
+    EXPECT_EQ(d.ids.size(), created.size()) << "robot " << r << "\n" << logs;
+    EXPECT_TRUE(d.digest == dumps[0].digest) << "robot " << r << " differs from robot 1 (" << d.digest.count() << " vs "
+                                             << dumps[0].digest.count() << " components)\n" << logs;
+  }
 }
 
 }  // namespace murmur::testing

@@ -22,7 +22,10 @@ class TeamProcesses {
 
   /// Starts `exe` (in the build's bin folder) with the common arguments and `extra`; its
   /// output goes to <run_dir>/logs/<name>.log (appended: a restart keeps the first run's log).
-  pid_t start(const std::string& name, const std::string& exe, const std::vector<std::string>& extra = {});
+  /// A non-empty `wrapper` (absolute argv[0], e.g. `ip netns exec NS`) runs in front of it and
+  /// must exec the program in place, so that the pid and signals are the program's own.
+  pid_t start(const std::string& name, const std::string& exe, const std::vector<std::string>& extra = {},
+              const std::vector<std::string>& wrapper = {});
   /// Sends `signal` to the process started as `name`.
   bool signal(const std::string& name, int signal);
   /// Waits until `name` exits (at most `timeout_s`); its exit status, or -signal, or -1000 on timeout.
@@ -47,8 +50,15 @@ struct MapDump {
   bool ok = false;
   std::string message;
   sharing::StoreDigest digest;
-  std::vector<mapping::ComponentId> ids;  ///< ascending
+  std::vector<mapping::ComponentId> ids;               ///< ascending
+  std::vector<mapping::GaussianComponent> components;  ///< in the order of `ids`
 };
+/// Reads a map dump; `ok` false with the loader's message when it is missing or bad.
 MapDump readMapDump(const std::string& path);
+
+/// GoogleTest expectations that maps/robot_1..robots.gmm under `run_dir` are one store: the
+/// same digest everywhere, holding exactly the union of what each robot holds of its own.
+/// `logs` is appended to failure messages.
+void expectConverged(const std::string& run_dir, int robots, const std::string& logs);
 
 }  // namespace murmur::testing

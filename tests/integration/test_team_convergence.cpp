@@ -38,31 +38,6 @@ std::vector<std::string> overrides(const TestDomains& domains, double duration_s
           "planning.enabled=false"};
 }
 
-/// Every dump is the same store, holding exactly the components their creators hold.
-void expectConverged(const std::string& run_dir, int robots, const std::string& logs) {
-  std::vector<MapDump> dumps;
-  for (int r = 1; r <= robots; ++r) {
-    dumps.push_back(readMapDump(run_dir + "/maps/robot_" + std::to_string(r) + ".gmm"));
-    ASSERT_TRUE(dumps.back().ok) << dumps.back().message << "\n" << logs;
-  }
-  std::set<std::uint64_t> created;  // the union of what each robot holds of its own
-  for (int r = 1; r <= robots; ++r) {
-    std::size_t own = 0;
-    for (const mapping::ComponentId id : dumps[static_cast<std::size_t>(r - 1)].ids)
-      if (id.robot() == r) {
-        created.insert(id.value);
-        ++own;
-      }
-    EXPECT_GT(own, 0U) << "robot " << r << " mapped nothing\n" << logs;
-  }
-  for (int r = 1; r <= robots; ++r) {
-    const MapDump& d = dumps[static_cast<std::size_t>(r - 1)];
-    EXPECT_EQ(d.ids.size(), created.size()) << "robot " << r << "\n" << logs;
-    EXPECT_TRUE(d.digest == dumps[0].digest) << "robot " << r << " differs from robot 1 (" << d.digest.count() << " vs "
-                                             << dumps[0].digest.count() << " components)\n" << logs;
-  }
-}
-
 TEST(TeamConvergence, ThreeRobotsMapTheWarehouseThenAgree) {
   ASSERT_TRUE(fs::exists(warehouseWorld())) << "no AWS warehouse under " << sharedDataDir();
   TestDomains domains;

@@ -107,22 +107,36 @@ TEST(NetnsTeam, TeamTrafficPerRobotStaysUnderTheCapPlusOverhead) {
 TEST(NetnsTeam, APartitionedRobotCatchesUpAfterTheHeal) {
   if (const auto reason = netnsUnavailable()) GTEST_SKIP() << "network namespaces unavailable: " << *reason;
   std::string run_dir;
-  // Robot 2 is cut off from the start (wall time) until 6 s in, then healed; the run lasts
-  // long enough after the heal for the backlog to cross.
-  const nlohmann::json summary =
-      runScenario("netns_partition.yaml", "partition", 12.0,
-                  {"--set", "planning.enabled=false", "--set", "launch.network.partitions=[{robot: 2, start_s: 0.0, duration_s: 6.0}]"}, run_dir);
+  // Robot 2 is cut off 3 s (wall) after the start, once discovery has matched everyone, for
+  // 30 s: its teammates' leases (2 s) expire and it maps alone, then the heal must bring
+  // rediscovery and the catch-up both ways. The clock runs at most in real time, so the run
+  // (40 simulated s) lasts past the heal by at least 7 s, and the drain follows.
+  constexpr double kCutS = 3.0;
+  constexpr double kPartitionS = 30.0;
+  const nlohmann::json summary = runScenario(
+      "netns_partition.yaml", "partition", 40.0,
+      {"--set", "planning.enabled=false", "--set", "clock.max_real_time_factor=1.0", "--set",
+       "launch.network.partitions=[{robot: 2, start_s: " + std::to_string(kCutS) + ", duration_s: " + std::to_string(kPartitionS) + "}]"},
+      run_dir);
   ASSERT_TRUE(summary["network"].is_object()) << logsOf(run_dir);
   const nlohmann::json& events = summary["network"]["partitions"];
   ASSERT_EQ(events.size(), 2u) << events.dump();
   EXPECT_EQ(events[0]["event"], "partition");
   EXPECT_EQ(events[1]["event"], "heal");
+  // The launcher polls its schedule every 0.1 s or so.
+  EXPECT_GE(events[1]["elapsed_s"].get<double>() - events[0]["elapsed_s"].get<double>(), kPartitionS - 0.5) << events.dump();
   const nlohmann::json& last = summary["monitor"]["robots"]["2"]["last_telemetry"];
   ASSERT_TRUE(last.is_object()) << "no telemetry from robot 2 after the heal\n" << logsOf(run_dir);
-  EXPECT_GT(last["components"].get<std::int64_t>(), last["own_components"].get<std::int64_t>()) << logsOf(run_dir);
-  // After the heal robot 2 converged with the others.
-  for (int robot : {1, 3})
-    EXPECT_EQ(summary["monitor"]["robots"][std::to_string(robot)]["last_telemetry"]["map_digest"], last["map_digest"]) << "robot " << robot;
+  // After the heal every robot holds the union of what the three created, and all digests agree.
+  std::int64_t created = 0;
+  for (int robot = 1; robot <= 3; ++robot)
+    created += summary["monitor"]["robots"][std::to_string(robot)]["last_telemetry"]["own_components"].get<std::int64_t>();
+  for (int robot = 1; robot <= 3; ++robot) {
+    const nlohmann::json& t = summary["monitor"]["robots"][std::to_string(robot)]["last_telemetry"];
+    EXPECT_EQ(t["components"].get<std::int64_t>(), created) << "robot " << robot << "\n" << logsOf(run_dir);
+    EXPECT_EQ(t["map_digest"], last["map_digest"]) << "robot " << robot;
+  }
+  RecordProperty("components_created", std::to_string(created));
 }
 
 }  // namespace

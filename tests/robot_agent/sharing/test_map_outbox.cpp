@@ -1,5 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <unordered_map>
+
 #include "robot_agent/sharing/map_outbox.h"
 
 namespace murmur::sharing {
@@ -75,6 +78,83 @@ TEST(MapOutbox, SupportUpdatesAreCoalescedPerComponent) {
   ASSERT_TRUE(delta);
   ASSERT_EQ(delta->supports.size(), 2U);
   EXPECT_FLOAT_EQ(delta->supports[0].support, 99.0F) << "only the newest value is sent";
+}
+
+// Issue 5, item 4: production above the cap for many periods. The map grows for 60 s, then
+// stops growing while every frame keeps raising supports (2.5x the budget) for 4 more
+// minutes, and a full catch-up is requested every 10 s. What waits must stay within one
+// map's worth (unsent components x component size + components x update size + one pending
+// catch-up), however long production exceeds the budget; once production stops, everything
+// is delivered, each support at its newest value.
+TEST(MapOutbox, PendingBytesStayBoundedByTheMapUnderSustainedOverload) {
+  constexpr double kLink = 20000.0;  // bytes/s
+  constexpr double kPeriodS = 0.1;   // one frame
+  constexpr double kGrowS = 60.0;
+  constexpr double kProduceS = 300.0;
+  constexpr int kNewPerFrame = 60;        // 16.8 kB/s of components alone: above the 16 kB/s budget
+  constexpr int kUpdatesPerFrame = 500;  // 40 kB/s of support updates
+  constexpr std::uint32_t kBulkTag = 7;
+  MapOutbox outbox(MapOutbox::Config{}, kLink);
+  std::vector<GaussianComponent> map;  // what the robot holds of its own
+  std::unordered_map<std::uint64_t, float> newest;   // newest support the robot set
+  std::unordered_map<std::uint64_t, float> received; // what a teammate would hold
+  std::uint32_t state = 12345;  // fixed-seed LCG: which components get support
+  std::size_t peak_late = 0;    // largest pending after the map stopped growing
+  std::size_t peak_early = 0;   // largest pending while it grew
+  auto take = [&](const TeamDelta& d) {
+    for (const GaussianComponent& c : d.added) received[c.id.value] = std::max(received[c.id.value], c.support);
+    for (const SupportChange& s : d.supports) received[s.id.value] = std::max(received[s.id.value], s.support);
+  };
+  double produced_bytes = 0.0;
+  std::size_t bulk_bound = 0;
+  std::size_t bulk_bound_size = 0;
+  const int steps = static_cast<int>(kProduceS / kPeriodS);
+  for (int step = 0; step < steps + 20000; ++step) {
+    const double t = kPeriodS * step;
+    if (step < steps) {
+      if (t < kGrowS) {
+        std::vector<GaussianComponent> fresh = frame(static_cast<std::uint32_t>(map.size() + 1), kNewPerFrame);
+        for (GaussianComponent& c : fresh) newest[c.id.value] = c.support;
+        outbox.addComponents(fresh);
+        map.insert(map.end(), fresh.begin(), fresh.end());
+        produced_bytes += kNewPerFrame * MapOutbox::kComponentBytes;
+      }
+      for (int u = 0; u < kUpdatesPerFrame; ++u) {
+        state = state * 1664525U + 1013904223U;
+        GaussianComponent& c = map[state % map.size()];
+        c.support += 1.0F;  // supports only grow
+        newest[c.id.value] = c.support;
+        outbox.setOwnSupport(c.id, c.support);
+      }
+      produced_bytes += kUpdatesPerFrame * MapOutbox::kSupportBytes;
+      if (step % 100 == 0) outbox.addBulk(kBulkTag, map, {}, 0);  // a re-send of the whole map
+    }
+    while (auto d = outbox.next(t)) take(*d);
+    if (map.size() != bulk_bound_size) {
+      // One pending catch-up of the whole map: its chunks, as an idle outbox holds them.
+      MapOutbox idle(MapOutbox::Config{}, kLink);
+      idle.addBulk(kBulkTag, map, {}, 0);
+      bulk_bound = idle.pendingBytes();
+      bulk_bound_size = map.size();
+    }
+    const std::size_t bound =
+        outbox.pendingComponents() * MapOutbox::kComponentBytes + map.size() * MapOutbox::kSupportBytes + bulk_bound;
+    ASSERT_LE(outbox.pendingBytes(), bound) << "at t = " << t;
+    ASSERT_LE(outbox.pendingSupports(), map.size()) << "at t = " << t;
+    if (t < kGrowS) peak_early = std::max(peak_early, outbox.pendingBytes());
+    if (t > kGrowS + 60.0 && step < steps) peak_late = std::max(peak_late, outbox.pendingBytes());
+    if (step >= steps && outbox.empty()) break;
+  }
+  // Production exceeded the budget 2.5-fold for 4 minutes: 13 MB produced, while what waits
+  // never exceeded about one map's worth (36,000 components of 28 B + 8 B, plus one catch-up).
+  EXPECT_GT(produced_bytes, 10e6);
+  EXPECT_LE(peak_late, map.size() * (MapOutbox::kComponentBytes + MapOutbox::kSupportBytes) * 2);
+  RecordProperty("pending_peak_growing_bytes", std::to_string(peak_early));
+  RecordProperty("pending_peak_late_bytes", std::to_string(peak_late));
+  // Bandwidth returned (production stopped): everything was delivered at its newest value.
+  EXPECT_TRUE(outbox.empty());
+  ASSERT_EQ(received.size(), map.size());
+  for (const auto& [id, support] : newest) EXPECT_EQ(received[id], support) << "component " << id;
 }
 
 }  // namespace
