@@ -57,7 +57,7 @@ MonitorApp::MonitorApp(MonitorConfig config, std::string run_dir, std::shared_pt
       bus_(config_.dds, config_.monitor.evaluate ? config_.common.team.robots : 0,
            static_cast<std::size_t>(config_.monitor.frame_queue_depth), config_.monitor.wire_statistics),
       meter_(TrafficMeter::Config{config_.monitor.window_s}),
-      wire_(WireMeter::Config{config_.monitor.window_s, config_.dds.team_domain}),
+      wire_(WireMeter::Config{config_.monitor.window_s}),
       apportioner_(config_.monitor.wire_apportion),
       terminal_(STDOUT_FILENO, config_.monitor.terminal),
       dashboard_(config_.monitor.dashboard),

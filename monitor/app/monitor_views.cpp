@@ -50,10 +50,10 @@ std::map<int, RobotWire> MonitorApp::wireByKind() {
   const std::map<int, WireTotals> measured = wire_.perRobot(sim_s_);
   std::map<int, std::map<std::string, KindLoad>> totals, rates;
   for (const TrafficRow& r : meter_.rows(sim_s_)) {
-    auto w = measured.find(r.robot);
-    if (w == measured.end()) continue;
-    // Unicast: one copy per destination reader participant; a multicast group is one locator.
-    const double copies = std::max(1, w->second.user_locators);
+    if (measured.find(r.robot) == measured.end()) continue;
+    // Every robot and the monitor read map, view and telemetry deltas (and the E2 robots the
+    // point deltas): unicast sends each sample once per reader participant, a multicast group once.
+    const double copies = config_.dds.team.data_multicast.empty() ? std::max(1, config_.common.team.robots) : 1.0;
     totals[r.robot][r.topic] = {static_cast<double>(r.totals.samples), static_cast<double>(r.totals.bytes), copies};
     rates[r.robot][r.topic] = {r.rates.samples_per_s, r.rates.bytes_per_s, copies};
   }
@@ -63,8 +63,8 @@ std::map<int, RobotWire> MonitorApp::wireByKind() {
     rates[robot][kStatisticsKind] = {per_sample > 0.0 ? w.statistics_bytes_per_s / per_sample : 0.0, w.statistics_bytes_per_s, 1.0};
     RobotWire& rw = out[robot];
     rw.measured = w;
-    rw.total = apportioner_.apportion(static_cast<double>(w.bytes), static_cast<double>(w.user_bytes), totals[robot]);
-    rw.rate = apportioner_.apportion(w.bytes_per_s, w.user_bytes_per_s, rates[robot]);
+    rw.total = apportioner_.apportion(static_cast<double>(w.bytes), totals[robot]);
+    rw.rate = apportioner_.apportion(w.bytes_per_s, rates[robot]);
   }
   return out;
 }

@@ -4,7 +4,7 @@
 
 namespace murmur::monitor {
 
-WireByKind WireApportioner::apportion(double total_bytes, double user_bytes, const std::map<std::string, KindLoad>& loads) const {
+WireByKind WireApportioner::apportion(double total_bytes, const std::map<std::string, KindLoad>& loads) const {
   WireByKind out;
   double estimate = 0.0;
   for (const auto& [kind, load] : loads) {
@@ -12,7 +12,7 @@ WireByKind WireApportioner::apportion(double total_bytes, double user_bytes, con
     out.kinds[kind] = bytes;
     estimate += bytes;
   }
-  const double budget = std::clamp(user_bytes, 0.0, std::max(0.0, total_bytes));
+  const double budget = std::max(0.0, total_bytes);
   if (estimate > budget) {
     out.scale = estimate > 0.0 ? budget / estimate : 1.0;
     for (auto& [kind, bytes] : out.kinds) bytes *= out.scale;

@@ -11,20 +11,20 @@ namespace murmur::monitor {
 struct KindLoad {
   double samples = 0.0;
   double payload_bytes = 0.0;   ///< CDR bytes
-  double copies = 1.0;          ///< datagram copies of each sample (one per destination reader locator)
+  double copies = 1.0;          ///< datagram copies of each sample (unicast: one per reader participant)
 };
 
 /// A robot's wire bytes split by kind.
 struct WireByKind {
   std::map<std::string, double> kinds;  ///< estimated bytes (or bytes/s) per kind, same keys as the loads
   double protocol = 0.0;        ///< the rest: discovery, heartbeats, acknacks, resends (measured total - kinds)
-  double scale = 1.0;           ///< < 1 when the estimate exceeded the user-data bytes measured and was scaled down
+  double scale = 1.0;           ///< < 1 when the estimate exceeded the bytes measured and was scaled down
 };
 
 /// Splits a robot's measured RTPS bytes (Fast DDS RTPS_SENT, per participant and locator, not
 /// per writer) into kinds: each kind is estimated as copies x (payload + samples x per-sample
-/// RTPS overhead), scaled down to the bytes measured to user-data locators if it exceeds them;
-/// protocol is whatever remains of the measured total. Pure (docs/monitor.md, "Wire per kind").
+/// RTPS overhead), scaled down to the bytes measured if it exceeds them; protocol is whatever
+/// remains of the measured total. Pure (docs/monitor.md, "Wire per kind").
 class WireApportioner {
  public:
   struct Config {
@@ -42,8 +42,8 @@ class WireApportioner {
   WireApportioner() = default;
   explicit WireApportioner(Config config) : config_(config) {}
 
-  /// `total_bytes`: every destination; `user_bytes`: to user-data locators (<= total).
-  WireByKind apportion(double total_bytes, double user_bytes, const std::map<std::string, KindLoad>& loads) const;
+  /// `total_bytes`: measured, every destination (cumulative bytes, or bytes/s).
+  WireByKind apportion(double total_bytes, const std::map<std::string, KindLoad>& loads) const;
 
  private:
   Config config_;

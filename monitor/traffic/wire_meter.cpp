@@ -4,30 +4,21 @@
 
 namespace murmur::monitor {
 
-LocatorUse classifyPort(std::uint32_t port, int domain) {
-  const long offset = static_cast<long>(port) - 7400L - 250L * domain;
-  if (offset == 0) return LocatorUse::kDiscovery;  // SPDP multicast
-  if (offset == 1) return LocatorUse::kUserData;   // user multicast
-  if (offset >= 10 && offset < 250) return offset % 2 == 0 ? LocatorUse::kDiscovery : LocatorUse::kUserData;
-  return LocatorUse::kUnknown;
-}
-
 std::uint64_t WireMeter::Participant::packets() const {
   std::uint64_t sum = 0;
   for (const auto& [locator, c] : per_locator) sum += c.packets;
   return sum;
 }
 
-std::uint64_t WireMeter::Participant::bytes(bool user_only) const {
+std::uint64_t WireMeter::Participant::bytes() const {
   std::uint64_t sum = 0;
-  for (const auto& [locator, c] : per_locator)
-    if (!user_only || c.user) sum += c.bytes;
+  for (const auto& [locator, c] : per_locator) sum += c.bytes;
   return sum;
 }
 
-int WireMeter::Participant::userLocators() const {
+int WireMeter::Participant::destinations() const {
   int n = 0;
-  for (const auto& [locator, c] : per_locator) n += c.user && c.bytes > 0 ? 1 : 0;
+  for (const auto& [locator, c] : per_locator) n += c.bytes > 0 ? 1 : 0;
   return n;
 }
 
@@ -41,9 +32,8 @@ void WireMeter::record(const WireSample& sample, double now_s) {
   if (sample.bytes >= counts.bytes) {  // reports may arrive out of order; counters only grow
     counts.packets = sample.packets;
     counts.bytes = sample.bytes;
-    counts.user = config_.team_domain < 0 || classifyPort(sample.port, config_.team_domain) == LocatorUse::kUserData;
   }
-  p.history.push_back({now_s, p.bytes(false), p.bytes(true), p.statistics_bytes});
+  p.history.push_back({now_s, p.bytes(), p.statistics_bytes});
 }
 
 std::map<int, WireTotals> WireMeter::perRobot(double now_s) {
@@ -54,11 +44,10 @@ std::map<int, WireTotals> WireMeter::perRobot(double now_s) {
     // Keep one point at or before the window start, so the rate spans the whole window.
     while (p.history.size() > 1 && p.history[1].time_s <= now_s - config_.window_s) p.history.pop_front();
     WireTotals& t = out[robot->second];
-    const std::uint64_t bytes = p.bytes(false), user = p.bytes(true);
+    const std::uint64_t bytes = p.bytes();
     t.packets += p.packets();
     t.bytes += bytes;
-    t.user_bytes += user;
-    t.user_locators = std::max(t.user_locators, p.userLocators());
+    t.destinations = std::max(t.destinations, p.destinations());
     t.statistics_samples += p.statistics_samples;
     t.statistics_bytes += p.statistics_bytes;
     if (!p.history.empty()) {
@@ -68,7 +57,6 @@ std::map<int, WireTotals> WireMeter::perRobot(double now_s) {
       const double span_s = std::min(config_.window_s, now_s - first.time_s);
       if (span_s > 0.1 * config_.window_s) {
         t.bytes_per_s += static_cast<double>(bytes - first.bytes) / span_s;
-        t.user_bytes_per_s += static_cast<double>(user - first.user_bytes) / span_s;
         t.statistics_bytes_per_s += static_cast<double>(p.statistics_bytes - first.statistics_bytes) / span_s;
       }
     }
@@ -79,7 +67,7 @@ std::map<int, WireTotals> WireMeter::perRobot(double now_s) {
 std::uint64_t WireMeter::unattributedBytes() const {
   std::uint64_t sum = 0;
   for (const auto& [prefix, p] : participants_)
-    if (robot_of_.find(prefix) == robot_of_.end()) sum += p.bytes(false);
+    if (robot_of_.find(prefix) == robot_of_.end()) sum += p.bytes();
   return sum;
 }
 

@@ -22,21 +22,12 @@ struct WireSample {
   std::uint32_t payload_bytes = 0;  ///< CDR size of this statistics sample itself (its own cost on the wire)
 };
 
-/// What a destination port is for, from the RTPS well-known port mapping (RTPS 2.3, 9.6.1.1:
-/// PB 7400, DG 250, PG 2, d0 0, d1 10, d2 1, d3 11) of a domain.
-enum class LocatorUse { kDiscovery, kUserData, kUnknown };
-/// Classifies a destination port of `domain` (discovery multicast and metatraffic unicast:
-/// kDiscovery; user multicast and user unicast: kUserData).
-LocatorUse classifyPort(std::uint32_t port, int domain);
-
 /// Wire totals of one robot.
 struct WireTotals {
   std::uint64_t packets = 0;
   std::uint64_t bytes = 0;      ///< RTPS bytes, every destination summed (what its radio transmits)
   double bytes_per_s = 0.0;     ///< over the sliding window
-  std::uint64_t user_bytes = 0; ///< of them to user-data locators (DATA, heartbeats, acknacks of the topics' endpoints)
-  double user_bytes_per_s = 0.0;
-  int user_locators = 0;        ///< distinct user-data destinations (readers' participants or a multicast group)
+  int destinations = 0;         ///< distinct destination locators that received bytes
   std::uint64_t statistics_samples = 0;  ///< RTPS_SENT reports its participants published
   std::uint64_t statistics_bytes = 0;    ///< their CDR payload bytes
   double statistics_bytes_per_s = 0.0;
@@ -49,7 +40,6 @@ class WireMeter {
  public:
   struct Config {
     double window_s = 5.0;  ///< sliding window of the rates
-    int team_domain = -1;   ///< domain of the ports (classifyPort); < 0: every destination counts as user data
   };
 
   WireMeter() = default;
@@ -68,19 +58,18 @@ class WireMeter {
   struct Counts {
     std::uint64_t packets = 0;
     std::uint64_t bytes = 0;
-    bool user = true;
   };
   struct Point {
     double time_s;
-    std::uint64_t bytes, user_bytes, statistics_bytes;
+    std::uint64_t bytes, statistics_bytes;
   };
   struct Participant {
     std::map<std::string, Counts> per_locator;
     std::uint64_t statistics_samples = 0, statistics_bytes = 0;
     std::deque<Point> history;  ///< totals inside the window
     std::uint64_t packets() const;
-    std::uint64_t bytes(bool user_only) const;
-    int userLocators() const;
+    std::uint64_t bytes() const;
+    int destinations() const;
   };
 
   Config config_;

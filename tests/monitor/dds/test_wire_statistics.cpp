@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <map>
 #include <cstdlib>
 #include <thread>
 
@@ -10,6 +11,7 @@
 #include "common/dds/typed_writer.h"
 #include "idl/view_deltaPubSubTypes.h"
 #include "monitor/dds/monitor_bus.h"
+#include "monitor/dds/rtps_sent_reader.h"
 #include "monitor/traffic/wire_meter.h"
 #include "tests/support/test_domain.h"
 
@@ -37,6 +39,17 @@ msg::ViewDelta makeDelta(std::uint32_t seq) {
     d.upsert().push_back(v);
   }
   return d;
+}
+
+TEST(WireStatistics, AStatisticsSampleIsSixtyTwoBytesOfCdr) {
+  // The monitor counts what the statistics themselves cost on the wire with this size.
+  RtpsSentType type;
+  RtpsSentSample sample;
+  sample.packet_count = 12345;
+  sample.byte_count = 6789012;
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(256);
+  ASSERT_TRUE(type.serialize(&sample, &payload));
+  EXPECT_EQ(payload.length, kRtpsSentPayloadBytes);
 }
 
 TEST(WireStatistics, RtpsSentBytesExceedThePayloadByTheHeaders) {
@@ -68,6 +81,7 @@ TEST(WireStatistics, RtpsSentBytesExceedThePayloadByTheHeaders) {
   }
 
   WireMeter wire;
+  std::map<std::string, std::uint32_t> locators;
   std::uint64_t samples = 0, payload = 0, views = 0;
   auto robot_wire = [&] { return wire.perRobot(0.0)[1]; };
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
@@ -78,10 +92,14 @@ TEST(WireStatistics, RtpsSentBytesExceedThePayloadByTheHeaders) {
       wire.learnParticipant(s.participant, s.robot);
     }
     for (const ViewChanges& c : bus.drainViewChanges()) views += c.upsert.size();
-    for (const WireSample& w : bus.drainWire()) wire.record(w, 0.0);
+    for (const WireSample& w : bus.drainWire()) {
+      wire.record(w, 0.0);
+      locators[w.locator] = w.port;
+    }
     if (samples == kSamples && robot_wire().bytes >= payload + kSamples * kMinOverheadPerSampleBytes) break;
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
+  for (const auto& [locator, port] : locators) std::printf("RTPS_SENT destination %s (port %u)\n", locator.c_str(), port);
   // Payload: exact.
   EXPECT_EQ(samples, static_cast<std::uint64_t>(kSamples));
   EXPECT_EQ(payload, payload_sent);

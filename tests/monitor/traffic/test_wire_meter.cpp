@@ -46,32 +46,21 @@ TEST(WireMeter, RateOverTheWindowFromCumulativeReports) {
   EXPECT_NEAR(later.bytes_per_s, 0.0, 1e-9);
 }
 
-TEST(WireMeter, PortsOfTheRtpsMappingAreClassified) {
-  // Domain 3: PB + DG * 3 = 8150; participant 2: metatraffic unicast 8150 + 10 + 4, user unicast 8150 + 11 + 4.
-  EXPECT_EQ(classifyPort(8150, 3), LocatorUse::kDiscovery);  // SPDP multicast
-  EXPECT_EQ(classifyPort(8151, 3), LocatorUse::kUserData);   // user multicast
-  EXPECT_EQ(classifyPort(8164, 3), LocatorUse::kDiscovery);
-  EXPECT_EQ(classifyPort(8165, 3), LocatorUse::kUserData);
-  EXPECT_EQ(classifyPort(7411, 3), LocatorUse::kUnknown);    // another domain's port
-}
-
-TEST(WireMeter, UserDataBytesAndStatisticsCost) {
-  WireMeter meter(WireMeter::Config{5.0, 0});
+TEST(WireMeter, DestinationsAndTheStatisticsSamplesCost) {
+  WireMeter meter(WireMeter::Config{5.0});
   meter.learnParticipant(prefix(1), 1);
-  // Domain 0: 7410 metatraffic unicast of participant 0, 7411 and 7413 user unicast of participants 0 and 1.
   for (int i = 0; i <= 20; ++i) {
     const auto n = static_cast<std::uint64_t>(i);
     meter.record({prefix(1), "UDPv4:127.0.0.1:7410", n, 100 * n, 7410, 62}, 0.5 * i);
-    meter.record({prefix(1), "UDPv4:127.0.0.1:7411", n, 1000 * n, 7411, 62}, 0.5 * i);
-    meter.record({prefix(1), "UDPv4:127.0.0.1:7413", n, 1000 * n, 7413, 62}, 0.5 * i);
+    meter.record({prefix(1), "UDPv4:127.0.0.1:7412", n, 1000 * n, 7412, 62}, 0.5 * i);
+    meter.record({prefix(1), "UDPv4:127.0.0.1:7414", n, 1000 * n, 7414, 62}, 0.5 * i);
   }
   const WireTotals t = meter.perRobot(10.0)[1];
   EXPECT_EQ(t.bytes, 42000U);
-  EXPECT_EQ(t.user_bytes, 40000U);
-  EXPECT_EQ(t.user_locators, 2);
-  EXPECT_EQ(t.statistics_samples, 63U);
+  EXPECT_EQ(t.destinations, 3);
+  EXPECT_EQ(t.statistics_samples, 63U);  // every report is one statistics sample
   EXPECT_EQ(t.statistics_bytes, 63U * 62U);
-  EXPECT_NEAR(t.user_bytes_per_s, 4000.0, 4000.0 * kRateRelTol);
+  EXPECT_NEAR(t.bytes_per_s, 4200.0, 4200.0 * kRateRelTol);
   EXPECT_NEAR(t.statistics_bytes_per_s, 6.0 * 62.0, 6.0 * 62.0 * kRateRelTol);  // 3 reports per 0.5 s
 }
 
@@ -79,16 +68,16 @@ TEST(WireApportion, KindsByPayloadAndPerSampleOverheadTheRestIsProtocol) {
   const WireApportioner apportioner(WireApportioner::Config{56.0});
   // 100 map deltas of 400 B and 10 telemetry samples of 100 B, each sent to 2 readers.
   const std::map<std::string, KindLoad> loads = {{"map_delta", {100, 40000, 2}}, {"telemetry", {10, 1000, 2}}};
-  const WireByKind w = apportioner.apportion(120000.0, 110000.0, loads);
+  const WireByKind w = apportioner.apportion(120000.0, loads);
   EXPECT_DOUBLE_EQ(w.kinds.at("map_delta"), 2 * (40000.0 + 100 * 56.0));
   EXPECT_DOUBLE_EQ(w.kinds.at("telemetry"), 2 * (1000.0 + 10 * 56.0));
   EXPECT_DOUBLE_EQ(w.scale, 1.0);
   EXPECT_DOUBLE_EQ(w.protocol, 120000.0 - w.kinds.at("map_delta") - w.kinds.at("telemetry"));
-  // More estimated than measured to user-data locators: scaled down to it, nothing is invented.
-  const WireByKind tight = apportioner.apportion(60000.0, 50000.0, loads);
-  EXPECT_NEAR(tight.kinds.at("map_delta") + tight.kinds.at("telemetry"), 50000.0, 1e-6);
+  // More estimated than measured: scaled down to it, nothing is invented.
+  const WireByKind tight = apportioner.apportion(60000.0, loads);
+  EXPECT_NEAR(tight.kinds.at("map_delta") + tight.kinds.at("telemetry"), 60000.0, 1e-6);
   EXPECT_LT(tight.scale, 1.0);
-  EXPECT_NEAR(tight.protocol, 10000.0, 1e-6);
+  EXPECT_NEAR(tight.protocol, 0.0, 1e-6);
 }
 
 }  // namespace
