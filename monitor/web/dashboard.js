@@ -65,15 +65,26 @@ function drawMap(s) {
   const lo = s.world_box.min_W, hi = s.world_box.max_W;
   const pad = 10;
   const scale = Math.min((canvas.width - 2 * pad) / (hi[0] - lo[0]), (canvas.height - 2 * pad) / (hi[1] - lo[1]));
-  const X = x => pad + (x - lo[0]) * scale;
-  const Y = y => canvas.height - pad - (y - lo[1]) * scale;  // +y (north) up
+  // The box centred in the canvas, metres square.
+  const padX = (canvas.width - (hi[0] - lo[0]) * scale) / 2, padY = (canvas.height - (hi[1] - lo[1]) * scale) / 2;
+  const X = x => padX + (x - lo[0]) * scale;
+  const Y = y => canvas.height - padY - (y - lo[1]) * scale;  // +y (north) up
+  const boxW = (hi[0] - lo[0]) * scale, boxH = (hi[1] - lo[1]) * scale;
   ctx.strokeStyle = '#000'; ctx.lineWidth = 2;
-  ctx.strokeRect(X(lo[0]), Y(hi[1]), (hi[0] - lo[0]) * scale, (hi[1] - lo[1]) * scale);
+  ctx.strokeRect(X(lo[0]), Y(hi[1]), boxW, boxH);
+  // Components are drawn clipped to the world box: a large one's 2-sigma ellipse reaches past
+  // the walls, and unclipped only the side with canvas to spare (the right) showed it, which
+  // made large ellipses look displaced toward +x.
+  ctx.save();
+  ctx.beginPath(); ctx.rect(X(lo[0]), Y(hi[1]), boxW, boxH); ctx.clip();
   for (const e of ellipses) {
     ctx.beginPath();
     ctx.ellipse(X(e[1]), Y(e[2]), Math.max(0.5, e[3] * scale), Math.max(0.5, e[4] * scale), -e[5], 0, 2 * Math.PI);
     ctx.fillStyle = robotColor(e[0], 0.25); ctx.fill();
   }
+  ctx.restore();
+  document.getElementById('drawn').setAttribute('data-map-box',
+    [X(lo[0]), Y(hi[1]), boxW, boxH, canvas.width, canvas.height].map(v => v.toFixed(1)).join(','));
   for (const v of s.views) {
     ctx.save(); ctx.translate(X(v[1]), Y(v[2])); ctx.rotate(-v[3]);
     ctx.beginPath(); ctx.moveTo(6, 0); ctx.lineTo(-3, 3); ctx.lineTo(-3, -3); ctx.closePath();

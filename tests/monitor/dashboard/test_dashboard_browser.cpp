@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <filesystem>
 #include <regex>
 
@@ -47,6 +48,12 @@ TEST(DashboardBrowser, HeadlessChromiumDrawsTheChartsAndTheMap) {
   EXPECT_EQ(attribute(dom, "data-entropy-points"), "11");
   EXPECT_EQ(attribute(dom, "data-traffic-points"), "33");  // 3 streams x 11 points
   EXPECT_NE(dom.find("class=\"robot-row\""), std::string::npos) << "robot table missing";
+  // The world box is centred in the map canvas (components are clipped to it): equal margins.
+  double x0 = 0, y0 = 0, w = 0, h = 0, cw = 0, ch = 0;
+  ASSERT_EQ(std::sscanf(attribute(dom, "data-map-box").c_str(), "%lf,%lf,%lf,%lf,%lf,%lf", &x0, &y0, &w, &h, &cw, &ch), 6) << "no data-map-box";
+  constexpr double kMarginTolPx = 1.0;
+  EXPECT_NEAR(x0, cw - (x0 + w), kMarginTolPx);
+  EXPECT_NEAR(y0, ch - (y0 + h), kMarginTolPx);
   EXPECT_EQ(dom.find("monitor unreachable"), std::string::npos);
 
   const std::string png = dir + "/dashboard.png";
