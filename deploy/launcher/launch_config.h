@@ -9,7 +9,7 @@ namespace murmur::launch {
 /// The `launch` section: how the launcher runs the processes.
 struct LaunchSection {
   bool monitor = true;            ///< start the monitor
-  double grace_s = 15.0;          ///< after world_sim ends, wait this long for the others before SIGTERM
+  double grace_s = 30.0;          ///< after world_sim ends, wait this long for the others before SIGTERM (the monitor's screenshot and plots take 10-20 s on a loaded machine)
   double kill_after_s = 5.0;      ///< after SIGTERM, wait this long before SIGKILL
   netns::EmulationConfig network; ///< host network, or namespaces with impaired TEAM links (docs/network.md)
 
