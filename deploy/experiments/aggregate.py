@@ -187,12 +187,16 @@ def run_facts(run_dir):
     }
 
 
-def trial_dirs(exp_dir, config):
+def trial_dirs(exp_dir, config, only=None):
+    """Finished trial folders of a configuration (holding summary.json), ascending trial; `only`:
+    a set of trial numbers to keep (None = all)."""
     d = os.path.join(exp_dir, config)
     if not os.path.isdir(d):
         return []
     names = sorted((n for n in os.listdir(d) if n.startswith("trial_") and n[6:].isdigit()
                     and os.path.isdir(os.path.join(d, n))), key=lambda n: int(n[6:]))
+    if only is not None:
+        names = [n for n in names if int(n[6:]) in only]
     return [os.path.join(d, n) for n in names if os.path.exists(os.path.join(d, n, "summary.json"))]
 
 
@@ -203,14 +207,15 @@ def configs_in(exp_dir):
     return sorted(n for n in os.listdir(exp_dir) if os.path.isdir(os.path.join(exp_dir, n)) and trial_dirs(exp_dir, n))
 
 
-def aggregate(exp_dir, levels=LEVELS, step_s=1.0, window_s=5.0):
+def aggregate(exp_dir, levels=LEVELS, step_s=1.0, window_s=5.0, only=None):
     manifest = read_json(os.path.join(exp_dir, "experiment.json"))
     robots = int(manifest.get("robots", 0)) or None
-    configs = [c for c in configs_in(exp_dir) if trial_dirs(exp_dir, c)]
+    runs_of = lambda c: trial_dirs(exp_dir, c, only)  # noqa: E731
+    configs = [c for c in configs_in(exp_dir) if runs_of(c)]
     end_s = 0.0
     series = {}
     for c in configs:
-        series[c] = [entropy_series(d) for d in trial_dirs(exp_dir, c)]
+        series[c] = [entropy_series(d) for d in runs_of(c)]
         for t, _ in series[c]:
             if t:
                 end_s = max(end_s, t[-1])
@@ -223,7 +228,7 @@ def aggregate(exp_dir, levels=LEVELS, step_s=1.0, window_s=5.0):
     reference, table = table_one(curves, grid, levels)
     traffic, facts = {}, {}
     for c in configs:
-        dirs = trial_dirs(exp_dir, c)
+        dirs = runs_of(c)
         streams = {}
         finals = {}
         for d in dirs:
@@ -305,7 +310,7 @@ def markdown(result):
     return "\n".join(lines) + "\n"
 
 
-def plot(result, exp_dir):
+def plot(result, exp_dir, suffix=""):
     try:
         import matplotlib
         matplotlib.use("Agg")
@@ -325,7 +330,7 @@ def plot(result, exp_dir):
     ax.grid(True, alpha=0.3)
     ax.legend()
     fig.tight_layout()
-    fig.savefig(os.path.join(exp_dir, "fig6_entropy.png"), dpi=120)
+    fig.savefig(os.path.join(exp_dir, "fig6_entropy%s.png" % suffix), dpi=120)
     plt.close(fig)
 
     fig, ax = plt.subplots(figsize=(8, 5))
@@ -339,7 +344,7 @@ def plot(result, exp_dir):
                 continue
             if stream == "raw_depth_bytes" and c != result["configs"][0]:
                 continue  # the same camera in every configuration
-            ax.plot(grid, [max(v, 1e-3) / 1000.0 for v in series], style, label="%s %s" % (c, label))
+            ax.plot(grid, [v / 1000.0 if v > 0 else float("nan") for v in series], style, label="%s %s" % (c, label))
     ax.set_yscale("log")
     ax.set_xlabel("simulated time (s)")
     ax.set_ylabel("team data rate per robot (kB/s)")
@@ -347,7 +352,7 @@ def plot(result, exp_dir):
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize=8)
     fig.tight_layout()
-    fig.savefig(os.path.join(exp_dir, "fig7_traffic.png"), dpi=120)
+    fig.savefig(os.path.join(exp_dir, "fig7_traffic%s.png" % suffix), dpi=120)
     plt.close(fig)
     return True
 
@@ -357,6 +362,8 @@ def main(argv):
     p.add_argument("exp_dir")
     p.add_argument("--levels", default="0.1,0.3,0.6,0.9")
     p.add_argument("--step", type=float, default=1.0, help="resampling step, simulated seconds")
+    p.add_argument("--trials", default=None, help="comma-separated trial numbers to include (default: all)")
+    p.add_argument("--tag", default="", help="suffix of the output files (results_<tag>.json, ...)")
     args = p.parse_args(argv)
     if not os.path.isdir(args.exp_dir):
         print("aggregate: no such folder: %s" % args.exp_dir, file=sys.stderr)
@@ -366,18 +373,24 @@ def main(argv):
     except ValueError:
         print("aggregate: --levels must be comma-separated numbers", file=sys.stderr)
         return 2
-    result = aggregate(args.exp_dir, levels, args.step)
+    try:
+        only = {int(x) for x in args.trials.split(",")} if args.trials else None
+    except ValueError:
+        print("aggregate: --trials must be comma-separated integers", file=sys.stderr)
+        return 2
+    result = aggregate(args.exp_dir, levels, args.step, only=only)
     if not result["configs"]:
         print("aggregate: no finished runs in %s" % args.exp_dir, file=sys.stderr)
         return 3
-    with open(os.path.join(args.exp_dir, "results.json"), "w") as f:
+    suffix = "_" + args.tag if args.tag else ""
+    with open(os.path.join(args.exp_dir, "results%s.json" % suffix), "w") as f:
         json.dump(result, f, indent=1)
-    with open(os.path.join(args.exp_dir, "results.md"), "w") as f:
+    with open(os.path.join(args.exp_dir, "results%s.md" % suffix), "w") as f:
         f.write(markdown(result))
-    plotted = plot(result, args.exp_dir)
+    plotted = plot(result, args.exp_dir, suffix)
     print(markdown(result))
-    print("written: results.json, results.md%s" % (", fig6_entropy.png, fig7_traffic.png" if plotted else
-                                                   " (no plots: python3-matplotlib missing)"))
+    print("written: results%s.json, results%s.md%s" % (suffix, suffix, (", fig6_entropy%s.png, fig7_traffic%s.png" % (
+        suffix, suffix)) if plotted else " (no plots: python3-matplotlib missing)"))
     return 0
 
 

@@ -102,6 +102,11 @@ class AggregateTest(unittest.TestCase):
         self.assertAlmostEqual(a["components_per_robot"]["mean"], 300.0, delta=1e-9)
         self.assertEqual(self.result["runs"]["B"]["trials"], 1)
 
+    def test_a_subset_of_trials(self):
+        only_first = aggregate.aggregate(self.tmp.name, only={1})
+        self.assertEqual(only_first["entropy"]["A"]["trials"], 1)
+        self.assertAlmostEqual(only_first["entropy"]["A"]["mean"][-1], 100.0, delta=TOL)  # 10 t at t = 10
+
     def test_time_to_level_interpolates(self):
         grid = [0.0, 1.0, 2.0]
         self.assertAlmostEqual(aggregate.time_to_level(grid, [0.0, 10.0, 30.0], 20.0), 1.5)
