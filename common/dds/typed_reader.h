@@ -18,6 +18,30 @@
 
 namespace murmur::dds {
 
+/// The generated type `PubSubType` with a deserialize that never throws. Fast CDR throws
+/// BadParamException out of the generated deserialize for a malformed payload (an unknown
+/// encapsulation kind, a bool byte other than 0/1: fuzzing finding 1 in docs/security.md), and
+/// Fast DDS 2.9 then leaves the sample at the head of the reader's history, so every later
+/// take throws again and the reader receives nothing more (tests/security/test_malformed_sample).
+/// Returning false instead makes Fast DDS drop the sample. Failures are counted (thread-safe).
+template <class PubSubType>
+class GuardedType : public PubSubType {
+ public:
+  bool deserialize(eprosima::fastrtps::rtps::SerializedPayload_t* payload, void* data) override {
+    try {
+      if (PubSubType::deserialize(payload, data)) return true;
+    } catch (...) {
+    }
+    failures_.fetch_add(1);
+    return false;
+  }
+  /// Payloads that could not be deserialized so far.
+  std::uint64_t failures() const { return failures_.load(); }
+
+ private:
+  std::atomic<std::uint64_t> failures_{0};
+};
+
 /// A sample as the reader's owner sees it.
 template <class Message>
 struct Received {
@@ -42,8 +66,11 @@ class TypedReader : private eprosima::fastdds::dds::DataReaderListener {
   /// Creates the DataReader with the topic's preset QoS (or its XML profile); `admit`, if
   /// set, filters samples before they are queued (refusals counted). Throws DdsError.
   TypedReader(DdsNode& node, Topic topic, std::size_t queue_capacity, int robot = 0, Admission admit = {})
-      : node_(node), type_(new PubSubType()), name_(dds::topicName(topic, robot)), queue_(queue_capacity), admit_(std::move(admit)) {
+      : node_(node), type_(new GuardedType<PubSubType>()), name_(dds::topicName(topic, robot)), queue_(queue_capacity), admit_(std::move(admit)) {
     eprosima::fastdds::dds::Topic* dds_topic = node.topic(name_, type_);
+    // The participant deserializes with the type registered first under this name (ours, a
+    // TypedWriter's, or someone else's): count through it when it is a guarded one.
+    registered_ = dynamic_cast<const GuardedType<PubSubType>*>(node.participant()->find_type(type_.get_type_name()).get());
     eprosima::fastdds::dds::DataReaderQos qos = readerQos(topic, node.config());
     if (!node.config().profiles_file.empty()) node.dataSubscriber()->get_datareader_qos_from_profile(readerProfileName(topic), qos);
     reader_ = node.dataSubscriber()->create_datareader(dds_topic, qos, this);
@@ -62,8 +89,9 @@ class TypedReader : private eprosima::fastdds::dds::DataReaderListener {
   Queue& queue() { return queue_; }
   /// The queue, for its counters.
   const Queue& queue() const { return queue_; }
-  /// Samples the listener failed to take or decode (counted, never thrown).
-  std::uint64_t errors() const { return errors_.load(); }
+  /// Samples the listener failed to take or decode (counted, never thrown), including
+  /// malformed payloads of this type dropped by the participant (shared by its readers of the type).
+  std::uint64_t errors() const { return errors_.load() + (registered_ != nullptr ? registered_->failures() : 0); }
   /// Samples the admission function refused (never queued).
   std::uint64_t refused() const { return refused_.load(); }
   /// Number of writers currently matched.
@@ -103,6 +131,7 @@ class TypedReader : private eprosima::fastdds::dds::DataReaderListener {
   std::string name_;
   Queue queue_;
   Admission admit_;
+  const GuardedType<PubSubType>* registered_ = nullptr;  ///< the participant's registered type, if guarded
   eprosima::fastdds::dds::DataReader* reader_ = nullptr;
   std::atomic<std::uint64_t> errors_{0};
   std::atomic<std::uint64_t> refused_{0};

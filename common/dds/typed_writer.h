@@ -10,6 +10,7 @@
 
 #include "common/dds/dds_node.h"
 #include "common/dds/qos_presets.h"
+#include "common/dds/typed_reader.h"
 
 namespace murmur::dds {
 
@@ -30,7 +31,7 @@ class TypedWriter {
 
   /// Creates the DataWriter with the topic's preset QoS (or its XML profile). Throws DdsError.
   TypedWriter(DdsNode& node, Topic topic, int robot = 0)
-      : node_(node), type_(new PubSubType()), name_(dds::topicName(topic, robot)) {
+      : node_(node), type_(new GuardedType<PubSubType>()), name_(dds::topicName(topic, robot)) {
     eprosima::fastdds::dds::Topic* dds_topic = node.topic(name_, type_);
     eprosima::fastdds::dds::DataWriterQos qos = writerQos(topic, node.config());
     if (!node.config().profiles_file.empty()) node.dataPublisher()->get_datawriter_qos_from_profile(writerProfileName(topic), qos);

@@ -42,13 +42,35 @@ std::string findMakeCerts(const std::string& bin_dir) {
   return "";
 }
 
+/// DDS-Security's authentication handshake sends datagrams of about 5 KB, IP-fragmented on the
+/// bridge; a tbf queue shorter than a few of them drops fragments and the handshake never
+/// completes. Measured on netns_capped (40 kB/s links): 200 ms (default) no robot heard another,
+/// 1000 ms the robots converged but the monitor (four handshakes at once) heard nobody, 3000 ms all.
+constexpr double kSecureQueueBytes = 131072.0;
+
+netns::EmulationConfig withHandshakeQueue(netns::EmulationConfig emulation) {
+  if (!emulation.secure) return emulation;
+  std::int64_t slowest = emulation.link.rate_bytes_per_s;
+  for (const netns::RobotLinkConfig& entry : emulation.links)
+    if (entry.link.rate_bytes_per_s > 0 && (slowest == 0 || entry.link.rate_bytes_per_s < slowest)) slowest = entry.link.rate_bytes_per_s;
+  if (slowest <= 0) return emulation;
+  const double needed_ms = std::min(10000.0, 1000.0 * kSecureQueueBytes / static_cast<double>(slowest));
+  if (needed_ms > emulation.rate_queue_ms) {
+    std::cout << "[launch] launch.network.rate_queue_ms raised from " << emulation.rate_queue_ms << " to " << needed_ms
+              << " ms: the DDS-Security handshake needs " << kSecureQueueBytes / 1024.0 << " KiB of queue on a capped link\n"
+              << std::flush;
+    emulation.rate_queue_ms = needed_ms;
+  }
+  return emulation;
+}
+
 }  // namespace
 
 NetnsSession::NetnsSession(const netns::EmulationConfig& emulation, int robots, const std::string& prefix, const std::string& bin_dir)
-    : emulation_(emulation),
+    : emulation_(withHandshakeQueue(emulation)),
       robots_(robots),
       bin_dir_(bin_dir),
-      host_(netns::Topology(prefix, robots), emulation, bin_dir + "/murmur_link_delayer"),
+      host_(netns::Topology(prefix, robots), emulation_, bin_dir + "/murmur_link_delayer"),
       cut_(static_cast<std::size_t>(robots), false),
       window_done_(emulation.partitions.size(), false),
       window_started_(emulation.partitions.size(), false) {}

@@ -123,5 +123,39 @@ TEST(SecureNode, TeamExchangesThroughPartitionsAndARogueIsRefusedAndLoggedOnce) 
   RecordProperty("refusal_events", std::to_string(s1.refusals + s2.refusals + si.refusals));
 }
 
+TEST(SecureNode, ASecuredTeamUnderABandwidthCapStillExchanges) {
+  // The flow controller paces datagrams of max_message_size_bytes; encryption adds its
+  // overhead on top, which must still fit the controller's period budget.
+  eprosima::fastrtps::LibrarySettingsAttributes settings;
+  settings.intraprocess_delivery = eprosima::fastrtps::INTRAPROCESS_OFF;
+  eprosima::fastrtps::xmlparser::XMLProfileManager::library_settings(settings);
+  testing::TempDir tmp;
+  testing::TestDomains domains;
+  ASSERT_TRUE(testing::runMakeCerts("--robots 2 --domain " + std::to_string(domains.team()) + " --out '" + (tmp.path() / "pki").string() + "'",
+                                    tmp.path() / "log"));
+  DdsConfig team;
+  team.sim_domain = domains.sim();
+  team.team_domain = domains.team();
+  team.team.bandwidth_bytes_per_s = 20000;
+  team.security.enabled = true;
+  team.security.certs_dir = (tmp.path() / "pki").string();
+  DdsNode robot1(Domain::kTeam, team, "robot_1");
+  DdsNode robot2(Domain::kTeam, team, "robot_2");
+  TypedWriter<msg::MapDeltaPubSubType> writer(robot1, Topic::kMapDelta);
+  TypedReader<msg::MapDeltaPubSubType> reader(robot2, Topic::kMapDelta, 64);
+  const auto deadline = Clock::now() + kJoinTimeout;
+  while (writer.matchedReaders() == 0 && Clock::now() < deadline) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  ASSERT_GT(writer.matchedReaders(), 0);
+  // Samples of one and of several datagrams.
+  msg::MapDelta small = delta(1, 1);
+  msg::MapDelta large = delta(1, 2);
+  large.added().resize(300);
+  ASSERT_TRUE(writer.write(small));
+  ASSERT_TRUE(writer.write(large));
+  std::vector<int> seen;
+  while (countFrom(reader, 1, seen) < 2 && Clock::now() < deadline) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  EXPECT_EQ(countFrom(reader, 1, seen), 2) << "a secured, capped writer delivered nothing";
+}
+
 }  // namespace
 }  // namespace murmur::dds
