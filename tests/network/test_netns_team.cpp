@@ -26,6 +26,12 @@ std::string logsOf(const std::string& run_dir) {
   return text + "--- launcher ---\n" + tail(run_dir + ".out", 3000);
 }
 
+/// The monitor's last telemetry of `robot` in a summary; null when it heard none.
+nlohmann::json lastTelemetry(const nlohmann::json& summary, int robot) {
+  const nlohmann::json::json_pointer at("/monitor/robots/" + std::to_string(robot) + "/last_telemetry");
+  return summary.contains(at) ? summary.at(at) : nlohmann::json();
+}
+
 /// Runs a namespace scenario for `duration_s` simulated seconds; returns summary.json.
 nlohmann::json runScenario(const std::string& scenario, const std::string& name, double duration_s, const std::vector<std::string>& extra,
                            std::string& run_dir) {
@@ -56,12 +62,12 @@ TEST(NetnsTeam, ThreeRobotsShareTheirMapsUnderLossAndDelay) {
   // lossy, delayed links.
   std::int64_t created = 0;
   for (int robot = 1; robot <= 3; ++robot) {
-    const nlohmann::json& last = summary["monitor"]["robots"][std::to_string(robot)]["last_telemetry"];
+    const nlohmann::json last = lastTelemetry(summary, robot);
     ASSERT_TRUE(last.is_object()) << "no telemetry from robot " << robot << "\n" << logsOf(run_dir);
     created += last["own_components"].get<std::int64_t>();
   }
   for (int robot = 1; robot <= 3; ++robot) {
-    const nlohmann::json& last = summary["monitor"]["robots"][std::to_string(robot)]["last_telemetry"];
+    const nlohmann::json last = lastTelemetry(summary, robot);
     EXPECT_GT(last["components"].get<std::int64_t>(), last["own_components"].get<std::int64_t>()) << "robot " << robot;
     // Loss was applied: the rule dropped about a tenth of what the robot sent.
     const nlohmann::json& net = summary["network"]["robots"][robot - 1];
@@ -70,9 +76,9 @@ TEST(NetnsTeam, ThreeRobotsShareTheirMapsUnderLossAndDelay) {
   }
   // Converged: every robot holds exactly the union of what the three created, and all
   // digests agree.
-  const nlohmann::json& first = summary["monitor"]["robots"]["1"]["last_telemetry"];
+  const nlohmann::json first = lastTelemetry(summary, 1);
   for (int robot = 1; robot <= 3; ++robot) {
-    const nlohmann::json& last = summary["monitor"]["robots"][std::to_string(robot)]["last_telemetry"];
+    const nlohmann::json last = lastTelemetry(summary, robot);
     EXPECT_EQ(last["components"].get<std::int64_t>(), created) << "robot " << robot;
     EXPECT_EQ(last["map_digest"], first["map_digest"]) << "robot " << robot;
   }
@@ -98,7 +104,7 @@ TEST(NetnsTeam, TeamTrafficPerRobotStaysUnderTheCapPlusOverhead) {
   }
   // Every robot heard its teammates through the capped links.
   for (int robot = 1; robot <= 3; ++robot) {
-    const nlohmann::json& last = summary["monitor"]["robots"][std::to_string(robot)]["last_telemetry"];
+    const nlohmann::json last = lastTelemetry(summary, robot);
     ASSERT_TRUE(last.is_object()) << "no telemetry from robot " << robot << "\n" << logsOf(run_dir);
     EXPECT_GT(last["components"].get<std::int64_t>(), last["own_components"].get<std::int64_t>()) << "robot " << robot;
   }
@@ -125,14 +131,15 @@ TEST(NetnsTeam, APartitionedRobotCatchesUpAfterTheHeal) {
   EXPECT_EQ(events[1]["event"], "heal");
   // The launcher polls its schedule every 0.1 s or so.
   EXPECT_GE(events[1]["elapsed_s"].get<double>() - events[0]["elapsed_s"].get<double>(), kPartitionS - 0.5) << events.dump();
-  const nlohmann::json& last = summary["monitor"]["robots"]["2"]["last_telemetry"];
+  const nlohmann::json last = lastTelemetry(summary, 2);
   ASSERT_TRUE(last.is_object()) << "no telemetry from robot 2 after the heal\n" << logsOf(run_dir);
   // After the heal every robot holds the union of what the three created, and all digests agree.
   std::int64_t created = 0;
   for (int robot = 1; robot <= 3; ++robot)
-    created += summary["monitor"]["robots"][std::to_string(robot)]["last_telemetry"]["own_components"].get<std::int64_t>();
+    created += lastTelemetry(summary, robot).value("own_components", std::int64_t{0});
   for (int robot = 1; robot <= 3; ++robot) {
-    const nlohmann::json& t = summary["monitor"]["robots"][std::to_string(robot)]["last_telemetry"];
+    const nlohmann::json t = lastTelemetry(summary, robot);
+    ASSERT_TRUE(t.is_object()) << "no telemetry from robot " << robot << "\n" << logsOf(run_dir);
     EXPECT_EQ(t["components"].get<std::int64_t>(), created) << "robot " << robot << "\n" << logsOf(run_dir);
     EXPECT_EQ(t["map_digest"], last["map_digest"]) << "robot " << robot;
   }
