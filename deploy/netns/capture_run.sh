@@ -10,13 +10,11 @@ here=$(cd "$(dirname "$0")" && pwd)
 rm -rf "$out"; mkdir -p "$out"
 "$build/bin/murmur_launch" --scenario "$scenario" --run-dir "$out/run" --set "launch.network.prefix=$prefix" "$@" > "$out/launch.out" 2>&1 &
 launcher=$!
-robots=0
+# Every namespace and link exists once the launcher has announced them.
 for _ in $(seq 1 300); do
-  robots=$(ip netns list | grep -c "^$prefix-r[0-9]") || true
-  [ "$robots" -gt 0 ] && ip netns list | grep -q "^$prefix-host" && break
+  grep -q "^\[launch\] network namespaces $prefix-" "$out/launch.out" 2> /dev/null && break
   sleep 0.1
 done
-sleep 0.5
 robots=$(ip netns list | grep -c "^$prefix-r[0-9]")
 for r in $(seq 1 "$robots"); do
   ip netns exec "$prefix-r$r" python3 "$here/rtps_capture.py" --interface team0 --seconds 3600 --while-pid "$launcher" \
