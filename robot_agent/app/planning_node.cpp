@@ -10,6 +10,27 @@ namespace {
 /// was moved): plan from rest at the true position instead.
 constexpr double kStalePlanM = 0.05;
 constexpr float kKnownFreeProbability = 0.12F;  // the mapping grid's free clamp
+/// Poses along the flown plan checked against the library's views, this far apart in time.
+constexpr double kVisitSampleS = 0.1;
+/// After a replan without a new plan, try again this much later; once done, less often.
+constexpr double kRetryS = 0.5;
+constexpr double kDoneRecheckS = 2.0;
+/// World cell (i, j, k) of a snapshot cell, packed 21 bits per axis (+-1e6 cells).
+std::int64_t packWorldCell(const planning::GridSnapshot& g, const Eigen::Vector3i& ijk) {
+  constexpr std::int64_t kBias = 1 << 20;
+  const Eigen::Vector3i w = ijk + (g.origin_W / g.resolution_m).array().round().cast<int>().matrix();
+  return ((w.x() + kBias) << 42) | ((w.y() + kBias) << 21) | (w.z() + kBias);
+}
+Eigen::Vector3i unpackWorldCell(std::int64_t key) {
+  constexpr std::int64_t kBias = 1 << 20, kMask = (1 << 21) - 1;
+  return {static_cast<int>(((key >> 42) & kMask) - kBias), static_cast<int>(((key >> 21) & kMask) - kBias),
+          static_cast<int>((key & kMask) - kBias)};
+}
+planning::ExplorationPlanner::Config escapeConfig(const PlanningSection& section) {
+  planning::ExplorationPlanner::Config c = section.planner;
+  if (section.escape_collision_radius_m > 0.0) c.safe_set.collision_radius_m = section.escape_collision_radius_m;
+  return c;
+}
 }  // namespace
 
 PlanningNode::PlanningNode(const PlanningSection& config, const mapping::OccupancyGrid::Config& grid, std::uint16_t robot,
@@ -17,10 +38,27 @@ PlanningNode::PlanningNode(const PlanningSection& config, const mapping::Occupan
     : config_(config),
       builder_(grid),
       planner_(config.planner),
+      escape_planner_(escapeConfig(config)),
       library_(config.planner.view_library, robot, incarnation),
       seed_(seed) {}
 
-bool PlanningNode::dueAt(double now_s) const { return !plan_ || now_s + 1e-9 >= replan_at_s_ - config_.replan_margin_s; }
+PlanningNode::~PlanningNode() {
+  if (pending_ && pending_->result.valid()) pending_->result.wait();
+}
+
+bool PlanningNode::dueAt(double now_s) const {
+  if (pending_) return now_s + 1e-9 >= pending_->start_s;
+  return !plan_ || now_s + 1e-9 >= replan_at_s_ - config_.plan_ahead_s;
+}
+
+void PlanningNode::mergeViews(const planning::ViewLibraryDelta& delta) {
+  if (pending_) {
+    held_views_.push_back(delta);  // the worker owns the library until its search ends
+    return;
+  }
+  library_.merge(delta);
+  views_ = library_.size();
+}
 
 motion::FlatState PlanningNode::startState(const Eigen::Vector3d& position_W, double yaw_rad, double now_s) const {
   if (plan_) {
@@ -72,16 +110,105 @@ void PlanningNode::fenceOutside(planning::GridSnapshot& snapshot) const {
     }
 }
 
-ReplanOutcome PlanningNode::replan(const mapping::OccupancyGrid& grid, const Eigen::Vector3d& position_W, double yaw_rad,
-                                   double now_s) {
+void PlanningNode::prepareSnapshot(const mapping::OccupancyGrid& grid, const Eigen::Vector3d& position_W) {
   if (!start_W_) start_W_ = position_W;
   if (trail_W_.empty() || (trail_W_.back() - position_W).norm() > 0.05) trail_W_.push_back(position_W);
   while (static_cast<int>(trail_W_.size()) > std::max(1, config_.trail_length)) trail_W_.pop_front();
   builder_.fill(grid, snapshot_);
   carveKnownFree(snapshot_);
   fenceOutside(snapshot_);
+  const Eigen::Vector3i origin = (snapshot_.origin_W / snapshot_.resolution_m).array().round().cast<int>();
+  // Only while still uncertain: a settled cell seen free since is free (and only uncertain
+  // cells are settled, which the safe set avoids anyway, so safety never changes).
+  const planning::InformationReward& information = planner_.information();
+  for (const std::int64_t key : unresolved_)
+    if (const Eigen::Vector3i ijk = unpackWorldCell(key) - origin; snapshot_.contains(ijk)) {
+      float& p = snapshot_.occupancy[static_cast<std::size_t>(snapshot_.linear(ijk))];
+      if (const double o = information.rewardOccupancy(p); o > 0.0 && o < 1.0) p = 1.0F;
+    }
+}
+
+void PlanningNode::settleUnresolved(const planning::ViewPose& pose) {
+  if (!config_.settle_unresolved) return;
+  scratch_cells_.clear();
+  planner_.information().uncertainCells(snapshot_, pose, scratch_cells_);
+  for (const std::int64_t index : scratch_cells_) {
+    snapshot_.occupancy[static_cast<std::size_t>(index)] = 1.0F;
+    unresolved_.insert(packWorldCell(snapshot_, snapshot_.unlinear(index)));
+  }
+}
+
+planning::ViewLibraryDelta PlanningNode::consumeVisitedViews(const Eigen::Vector3d& position_W, double yaw_rad,
+                                                             double now_s) {
+  std::vector<planning::ViewPose> flown{{position_W, yaw_rad}};
+  if (plan_)
+    for (double t = std::max(visits_checked_s_, plan_->startTime()); t < now_s; t += kVisitSampleS)
+      if (const std::optional<motion::FlatState> s = plan_->evaluate(t)) flown.push_back({s->position_m, s->yaw_rad});
+  visits_checked_s_ = now_s;
+  const auto stamp_ns = static_cast<std::uint64_t>(std::llround(std::max(now_s, 0.0) * 1e9));
+  return library_.consumeVisited(flown, stamp_ns);
+}
+
+planning::PlanResult PlanningNode::search(const motion::FlatState& start, double t_s, std::uint64_t seed) {
+  planning::PlanResult result = planner_.plan(snapshot_, start, t_s, library_, seed);
+  if (result.status != planning::PlannerStatus::kNoSafePlan || config_.escape_collision_radius_m <= 0.0) return result;
+  planning::PlanResult escape = escape_planner_.plan(snapshot_, start, t_s, library_, seed);
+  // One delta for both library updates (same stamp; the second saw the first's changes).
+  planning::ViewLibraryDelta& d = escape.view_delta;
+  d.upsert.insert(d.upsert.begin(), result.view_delta.upsert.begin(), result.view_delta.upsert.end());
+  d.removed.insert(d.removed.begin(), result.view_delta.removed.begin(), result.view_delta.removed.end());
+  if (d.seq == 0) d.seq = result.view_delta.seq;
+  if (d.stamp_ns == 0) d.stamp_ns = result.view_delta.stamp_ns;
+  return escape;
+}
+
+ReplanOutcome PlanningNode::replan(const mapping::OccupancyGrid& grid, const Eigen::Vector3d& position_W, double yaw_rad,
+                                   double now_s) {
+  if (pending_) {
+    planning::PlanResult result = pending_->result.get();
+    const double start_s = pending_->start_s;
+    pending_.reset();
+    for (const planning::ViewLibraryDelta& delta : held_views_) library_.merge(delta);
+    held_views_.clear();
+    // The search started from where the plan would be now; if the robot is elsewhere (it
+    // collided), that plan is stale: plan again from the true state.
+    const bool on_track = result.states.empty() || (result.states.front().position_m - position_W).norm() < kStalePlanM;
+    if (on_track) return finish(std::move(result), start_s);
+    // Stale (the robot collided): publish the library's changes, plan from rest next tick.
+    plan_.reset();
+    views_ = library_.size();
+    return ReplanOutcome{result.status, std::nullopt, std::move(result.view_delta), 0.0, 0.0, 0.0, {}, result.iterations};
+  }
+  prepareSnapshot(grid, position_W);
+  planning::ViewLibraryDelta taken = consumeVisitedViews(position_W, yaw_rad, now_s);
+  views_ = library_.size();  // before a search starts: from then on the worker owns the library
+  settleUnresolved({position_W, yaw_rad});
+  if (config_.plan_ahead_s > 0.0 && plan_ && replan_at_s_ > now_s + 1e-9) {
+    if (const std::optional<motion::FlatState> start = plan_->evaluate(replan_at_s_)) {
+      // Search on the worker from the state the current plan reaches at its action's end;
+      // the worker owns planner_, library_ and snapshot_ until replan() takes the result.
+      const double start_s = replan_at_s_;
+      const std::uint64_t seed = seed_ + replans_++;
+      pending_ = Pending{start_s, std::async(std::launch::async, [this, s = *start, start_s, seed] {
+                           return search(s, start_s, seed);
+                         })};
+      ReplanOutcome out{planning::PlannerStatus::kPlanned, std::nullopt, std::move(taken), 0.0, 0.0, 0.0, {}, 0};
+      out.pending = true;
+      return out;
+    }
+  }
   const motion::FlatState start = startState(position_W, yaw_rad, now_s);
-  planning::PlanResult result = planner_.plan(snapshot_, start, now_s, library_, seed_ + replans_++);
+  planning::PlanResult result = search(start, now_s, seed_ + replans_++);
+  // One delta for this instant: the views taken and Algorithm 1's changes (same stamp).
+  planning::ViewLibraryDelta& delta = result.view_delta;
+  delta.removed.insert(delta.removed.begin(), taken.removed.begin(), taken.removed.end());
+  if (delta.seq == 0) delta.seq = taken.seq;
+  if (delta.stamp_ns == 0) delta.stamp_ns = taken.stamp_ns;
+  return finish(std::move(result), now_s);
+}
+
+ReplanOutcome PlanningNode::finish(planning::PlanResult result, double now_s) {
+  views_ = library_.size();
   ReplanOutcome out{result.status,         std::nullopt,           std::move(result.view_delta), result.reward,
                     result.information_nats, result.distance_gain_m, result.actions,                result.iterations};
   if (result.status == planning::PlannerStatus::kPlanned && !result.trajectory.empty()) {
@@ -90,7 +217,7 @@ ReplanOutcome PlanningNode::replan(const mapping::OccupancyGrid& grid, const Eig
     out.command = plan_;
   } else {
     // No new plan: keep executing the last safe one (it ends at rest) and try again soon.
-    replan_at_s_ = now_s + 0.5;
+    replan_at_s_ = now_s + (result.status == planning::PlannerStatus::kNothingToGain ? kDoneRecheckS : kRetryS);
   }
   return out;
 }

@@ -2,8 +2,10 @@
 
 #include <cstdint>
 #include <deque>
+#include <future>
 #include <optional>
 #include <random>
+#include <unordered_set>
 
 #include "common/motion/poly_trajectory.h"
 #include "robot_agent/mapping/grid/occupancy_grid.h"
@@ -20,9 +22,22 @@ struct PlanningSection {
   double start_free_radius_m = 0.75;      ///< the launch site is clear (world_sim starts robots 0.8 m from anything): free around the first position
   double trail_free_radius_m = 0.3;       ///< the robot's body (0.3 m sphere) swept along its trail is free space
   int trail_length = 600;                 ///< past positions kept free in the planner's view
-  double replan_margin_s = 0.0;           ///< replan this long before the first action ends
+  /// Start each replan this long before the current action ends, on a worker thread, from the
+  /// state the plan reaches then; its plan takes over exactly at that end (deterministic in
+  /// simulated time, and mapping goes on meanwhile). 0: plan at the end, holding the tick.
+  double plan_ahead_s = 0.5;
   /// The region to explore (frame W): cells outside count as obstacles, so robots neither fly
   /// out of an open-topped building nor value what lies beyond. Off when min > max.
+  /// Cells the camera has just looked at (beams of the robot's own pose at a replan) that stay
+  /// uncertain count as occupied from then on: the sensor cannot resolve them (surface cells
+  /// that hits and grazing misses keep undecided, and what lies behind them), so views that
+  /// promise them would keep the team exploring forever.
+  bool settle_unresolved = true;
+  /// A robot can end up closer to a surface than the planner's collision radius (it saw the
+  /// surface only on arrival); then no plan is safe and it would hover there forever. Such a
+  /// replan searches again with this smaller radius (still above the body's), to move away.
+  /// 0: off.
+  double escape_collision_radius_m = 0.35;
   Eigen::Vector3d geofence_min_m{1.0, 1.0, 1.0};
   Eigen::Vector3d geofence_max_m{-1.0, -1.0, -1.0};
 
@@ -33,7 +48,9 @@ struct PlanningSection {
     v("start_free_radius_m", start_free_radius_m);
     v("trail_free_radius_m", trail_free_radius_m);
     v("trail_length", trail_length);
-    v("replan_margin_s", replan_margin_s);
+    v("plan_ahead_s", plan_ahead_s);
+    v("settle_unresolved", settle_unresolved);
+    v("escape_collision_radius_m", escape_collision_radius_m);
     v("geofence_min_m", geofence_min_m);
     v("geofence_max_m", geofence_max_m);
   }
@@ -43,7 +60,9 @@ struct PlanningSection {
     issues.check(start_free_radius_m >= 0.0, "start_free_radius_m", "must be >= 0");
     issues.check(trail_free_radius_m >= 0.0, "trail_free_radius_m", "must be >= 0");
     issues.check(trail_length >= 0, "trail_length", "must be >= 0");
-    issues.check(replan_margin_s >= 0.0, "replan_margin_s", "must be >= 0");
+    issues.check(plan_ahead_s >= 0.0, "plan_ahead_s", "must be >= 0");
+    issues.check(escape_collision_radius_m >= 0.0 && escape_collision_radius_m < planner.safe_set.collision_radius_m,
+                 "escape_collision_radius_m", "must be in [0, planner.safe_set.collision_radius_m)");
     const bool off = (geofence_min_m.array() > geofence_max_m.array()).all();
     issues.check(hasGeofence() || off, "geofence_max_m", "must be >= geofence_min_m on every axis (or min > max on all: no fence)");
   }
@@ -59,35 +78,68 @@ struct ReplanOutcome {
   double distance_gain_m = 0.0;   ///< R_dist of the plan (before alpha)
   std::vector<int> actions;       ///< primitive indices of the plan
   std::int64_t iterations = 0;
+  bool pending = false;  ///< a replan started on the worker: its outcome comes from a later call
 };
 
 /// One robot's planner side (Sec. V): turns the local grid into the planner's snapshot (the
 /// robot's own volume and trail known free), keeps the view library, replans on the
-/// receding horizon and keeps the last safe plan when planning fails. Pure: time passed in.
+/// receding horizon and keeps the last safe plan when planning fails. Simulated time is passed
+/// in; with plan_ahead_s > 0 the search runs on a worker thread between two calls.
 class PlanningNode {
  public:
   PlanningNode(const PlanningSection& config, const mapping::OccupancyGrid::Config& grid, std::uint16_t robot,
                std::uint16_t incarnation, std::uint64_t seed);
+  /// Waits for a replan still running on the worker.
+  ~PlanningNode();
+  PlanningNode(const PlanningNode&) = delete;
+  PlanningNode& operator=(const PlanningNode&) = delete;
 
-  /// True when the current plan's first action is (almost) done, or there is no plan.
+  /// True when replan() has work at now_s: start the next replan (plan_ahead_s before the
+  /// current action ends, or at its end), or take the one running on the worker.
   bool dueAt(double now_s) const;
-  /// Replans from the robot's state at now_s (true position; velocity from the last plan).
+  /// Replans from the robot's state (true position; velocity from the last plan). Ahead of the
+  /// action's end it only starts the search from the state the plan reaches then (`pending`);
+  /// at the end it returns that search's outcome, waiting for the worker if needed.
   ReplanOutcome replan(const mapping::OccupancyGrid& grid, const Eigen::Vector3d& position_W, double yaw_rad, double now_s);
-  /// Merges a teammate's view delta.
-  int mergeViews(const planning::ViewLibraryDelta& delta) { return library_.merge(delta); }
+  /// Merges a teammate's view delta (held while a search runs, merged when it ends).
+  void mergeViews(const planning::ViewLibraryDelta& delta);
 
-  std::size_t views() const { return library_.size(); }
+  /// Live views of the library (as of the last finished replan).
+  std::size_t views() const { return views_; }
   const std::optional<motion::PolyTrajectory>& currentPlan() const { return plan_; }
+  /// The planner's view of the last replan's grid (known free carved, fence applied); only
+  /// while no search runs.
+  const planning::GridSnapshot& snapshot() const { return snapshot_; }
+  /// The view library; only while no search runs.
+  const planning::ViewLibrary& library() const { return library_; }
 
  private:
+  /// The search started ahead of time: its start time and its result.
+  struct Pending {
+    double start_s = 0.0;
+    std::future<planning::PlanResult> result;
+  };
+
   motion::FlatState startState(const Eigen::Vector3d& position_W, double yaw_rad, double now_s) const;
+  /// Snapshot of the grid as the planner sees it, into snapshot_.
+  void prepareSnapshot(const mapping::OccupancyGrid& grid, const Eigen::Vector3d& position_W);
+  /// The planner's search from `start` at t_s, with the escape radius when nothing is safe.
+  planning::PlanResult search(const motion::FlatState& start, double t_s, std::uint64_t seed);
+  /// Removes the library's views the robot took since the last call (along the plan it flew
+  /// and at its true pose now).
+  planning::ViewLibraryDelta consumeVisitedViews(const Eigen::Vector3d& position_W, double yaw_rad, double now_s);
+  /// Adopts a finished search's plan (or keeps the last one) and returns what it decided.
+  ReplanOutcome finish(planning::PlanResult result, double now_s);
   void carveKnownFree(planning::GridSnapshot& snapshot) const;
   void fenceOutside(planning::GridSnapshot& snapshot) const;
+  /// Marks the cells the robot's own view at `pose` leaves uncertain as unresolvable.
+  void settleUnresolved(const planning::ViewPose& pose);
   static void carveSphere(planning::GridSnapshot& snapshot, const Eigen::Vector3d& center_W, double radius_m);
 
   PlanningSection config_;
   planning::GridSnapshotBuilder builder_;
   planning::ExplorationPlanner planner_;
+  planning::ExplorationPlanner escape_planner_;  ///< the same with escape_collision_radius_m
   planning::ViewLibrary library_;
   planning::GridSnapshot snapshot_;
   std::optional<motion::PolyTrajectory> plan_;
@@ -96,6 +148,12 @@ class PlanningNode {
   std::optional<Eigen::Vector3d> start_W_;
   std::uint64_t seed_;
   std::uint64_t replans_ = 0;
+  std::size_t views_ = 0;
+  double visits_checked_s_ = -1.0;  ///< consumeVisitedViews covered the flight up to here
+  std::optional<Pending> pending_;
+  std::vector<planning::ViewLibraryDelta> held_views_;
+  std::unordered_set<std::int64_t> unresolved_;  ///< cells (packed world indices) settled as occupied
+  std::vector<std::int64_t> scratch_cells_;  ///< teammates' deltas that came during a search
 };
 
 }  // namespace murmur::robot_agent

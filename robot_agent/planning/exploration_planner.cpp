@@ -40,6 +40,11 @@ InformationReward::Config ExplorationPlanner::Config::defaultInformation() {
   InformationReward::Config c;
   c.known_free_below = 0.35;
   c.known_occupied_above = 0.69;
+  // Any evidence decides a cell for the reward (free below 0.5, occupied from 0.5): surface
+  // cells hit and grazed in turn never settle, and kept ~50 views alive after a room was
+  // explored (solo_explore --diagnose: 94 % of the cells still "unknown" lay within 0.1 m of a
+  // surface). Unobserved cells (exactly 0.5) remain the information.
+  c.observed_free_below = 0.5;
   return c;
 }
 

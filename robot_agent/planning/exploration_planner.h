@@ -115,6 +115,8 @@ class ExplorationPlanner {
   const SafeSet& safeSet() const { return safe_; }
   /// Distance field of the last replan (all +infinity with DistanceSource::kNone).
   const DistanceField& distanceField() const { return distance_; }
+  /// The information reward (its known rules and camera).
+  const InformationReward& information() const { return information_; }
   /// The motion primitives.
   const MotionPrimitiveLibrary& primitives() const { return primitives_; }
 

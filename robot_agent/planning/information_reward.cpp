@@ -14,6 +14,7 @@ void InformationReward::Config::validate(config::Issues& issues) const {
   issues.check(min_reach_probability >= 0.0 && min_reach_probability < 1.0, "min_reach_probability", "must be in [0, 1)");
   issues.check(known_free_below >= 0.0 && known_free_below < 0.5, "known_free_below", "must be in [0, 0.5)");
   issues.check(known_occupied_above > 0.5 && known_occupied_above <= 1.0, "known_occupied_above", "must be in (0.5, 1]");
+  issues.check(observed_free_below < 1.0, "observed_free_below", "must be < 1 (<= 0: off)");
 }
 
 InformationReward::InformationReward(Config config)
@@ -26,13 +27,10 @@ double InformationReward::traceBeam(const GridSnapshot& grid, const Eigen::Vecto
   double reach = 1.0;
   const double min_reach = config_.min_reach_probability;
   const bool claims = claims_active_;
-  const double known_free = config_.known_free_below, known_occupied = config_.known_occupied_above;
   traverseRay(grid, origin_W, dir_W, config_.camera.max_range_m, [&](std::int64_t index, double t_in, double t_out) {
-    double o = grid.occupancy[static_cast<std::size_t>(index)];
-    // A cell at the map's clamping bound cannot become more certain: treat it as known.
-    if (o <= known_free) o = 0.0;
-    else if (o >= known_occupied) o = 1.0;
-    else if (claims && claim_epoch_[static_cast<std::size_t>(index)] == epoch_) o = o < 0.5 ? 0.0 : 1.0;
+    // Known cells cannot become more certain (docs/planning.md, "Known cells").
+    double o = rewardOccupancy(grid.occupancy[static_cast<std::size_t>(index)]);
+    if (o > 0.0 && o < 1.0 && claims && claim_epoch_[static_cast<std::size_t>(index)] == epoch_) o = o < 0.5 ? 0.0 : 1.0;
     if (record) pending_.push_back(index);
     if (o > 0.0) {  // known free cells change nothing (docs/planning.md)
       ranges_.push_back(0.5 * (t_in + t_out));
@@ -48,6 +46,27 @@ double InformationReward::traceBeam(const GridSnapshot& grid, const Eigen::Vecto
 double InformationReward::beam(const GridSnapshot& grid, const Eigen::Vector3d& origin_W, const Eigen::Vector3d& dir_W) {
   claims_active_ = false;
   return traceBeam(grid, origin_W, dir_W, false);
+}
+
+double InformationReward::rewardOccupancy(double o) const {
+  if (o <= config_.known_free_below) return 0.0;
+  if (o >= config_.known_occupied_above) return 1.0;
+  if (config_.observed_free_below > 0.0 && o != 0.5) return o < config_.observed_free_below ? 0.0 : 1.0;
+  return o;
+}
+
+void InformationReward::uncertainCells(const GridSnapshot& grid, const ViewPose& pose, std::vector<std::int64_t>& out) const {
+  const double c = std::cos(pose.yaw_rad), s = std::sin(pose.yaw_rad);
+  for (const Eigen::Vector3d& d_B : camera_.directions_B()) {
+    const Eigen::Vector3d d_W(c * d_B.x() - s * d_B.y(), s * d_B.x() + c * d_B.y(), d_B.z());
+    double reach = 1.0;
+    traverseRay(grid, pose.position_W, d_W, config_.camera.max_range_m, [&](std::int64_t index, double, double) {
+      const double o = rewardOccupancy(grid.occupancy[static_cast<std::size_t>(index)]);
+      if (o > 0.0 && o < 1.0) out.push_back(index);
+      reach *= 1.0 - o;
+      return reach > config_.min_reach_probability;
+    });
+  }
 }
 
 double InformationReward::viewInternal(const GridSnapshot& grid, const ViewPose& pose, bool record) {

@@ -25,6 +25,10 @@ class InformationReward {
     double min_reach_probability = 1e-4;  ///< stop a beam once P(no return so far) drops below
     double known_free_below = 0.0;        ///< p <= this counts as known free (set to the map's lower clamp)
     double known_occupied_above = 1.0;    ///< p >= this counts as known occupied (the map's upper clamp)
+    /// Cells with any evidence (p != 0.5 exactly) count as known: free below this, occupied at
+    /// or above. Surface cells hit and grazed in turn never settle in a log-odds grid, and would
+    /// otherwise promise information forever. <= 0: off (only the two thresholds above).
+    double observed_free_below = 0.0;
 
     template <class V>
     void visitFields(V& v) {
@@ -33,6 +37,7 @@ class InformationReward {
       v("min_reach_probability", min_reach_probability);
       v("known_free_below", known_free_below);
       v("known_occupied_above", known_occupied_above);
+      v("observed_free_below", observed_free_below);
     }
     void validate(config::Issues& issues) const;
   };
@@ -52,6 +57,12 @@ class InformationReward {
   /// With a `cache` (of this grid), prefixes already evaluated are looked up, not re-traced.
   double sequence(const GridSnapshot& grid, std::span<const ViewPose> poses, std::vector<double>* gains = nullptr,
                   ViewPrefixCache* cache = nullptr);
+  /// A cell's occupancy as the reward sees it: 0 or 1 when known, else the grid's p.
+  double rewardOccupancy(double p) const;
+  /// Cells that carry information for the view at `pose`: uncertain (after the known rules)
+  /// and reached by its beams with probability above min_reach_probability. Appended to `out`
+  /// (indices into the grid, repeats possible).
+  void uncertainCells(const GridSnapshot& grid, const ViewPose& pose, std::vector<std::int64_t>& out) const;
 
  private:
   double traceBeam(const GridSnapshot& grid, const Eigen::Vector3d& origin_W, const Eigen::Vector3d& dir_W,

@@ -25,6 +25,9 @@ ViewLibrary::Record tombstone(ViewId id, std::uint64_t stamp_ns, std::uint16_t w
   return r;
 }
 
+/// |a - b| wrapped to [0, pi].
+double yawDifference(double a, double b) { return std::abs(std::remainder(a - b, 2.0 * std::numbers::pi)); }
+
 double distanceToBox(const Eigen::Vector3d& p, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
   return (lo - p).cwiseMax(p - hi).cwiseMax(0.0).norm();
 }
@@ -39,6 +42,8 @@ void ViewLibrary::Config::validate(config::Issues& issues) const {
   issues.check(novelty_radius_m >= 0.0, "novelty_radius_m", "must be >= 0");
   issues.check(max_novelty_views >= 0, "max_novelty_views", "must be >= 0");
   issues.check(min_relative_change >= 0.0, "min_relative_change", "must be >= 0");
+  issues.check(visit_radius_m >= 0.0, "visit_radius_m", "must be >= 0");
+  issues.check(visit_yaw_rad >= 0.0, "visit_yaw_rad", "must be >= 0");
 }
 
 ViewLibrary::ViewLibrary(Config config, std::uint16_t robot, std::uint16_t incarnation)
@@ -63,6 +68,38 @@ int ViewLibrary::merge(const ViewLibraryDelta& delta) {
   }
   for (const ViewId id : delta.removed) changed += apply(tombstone(id, delta.stamp_ns, delta.robot)) ? 1 : 0;
   return changed;
+}
+
+ViewLibraryDelta ViewLibrary::consumeVisited(const std::vector<ViewPose>& poses, std::uint64_t stamp_ns) {
+  ViewLibraryDelta delta;
+  delta.robot = robot_;
+  delta.incarnation = incarnation_;
+  delta.stamp_ns = stamp_ns;
+  const double r2 = config_.visit_radius_m * config_.visit_radius_m;
+  std::vector<LibraryView> taken;
+  for (const auto& [id, rec] : records_) {
+    if (rec.removed) continue;
+    for (const ViewPose& p : poses)
+      if ((p.position_W - rec.view.pose.position_W).squaredNorm() <= r2 &&
+          yawDifference(p.yaw_rad, rec.view.pose.yaw_rad) <= config_.visit_yaw_rad) {
+        taken.push_back(rec.view);
+        break;
+      }
+  }
+  for (const LibraryView& v : taken)
+    if (apply(tombstone(v.id, stamp_ns, robot_))) {
+      delta.removed.push_back(v.id);
+      taken_.push_back(v.pose);
+    }
+  if (!delta.empty()) delta.seq = next_seq_++;
+  return delta;
+}
+
+bool ViewLibrary::visited(const ViewPose& pose) const {
+  const double r2 = config_.visit_radius_m * config_.visit_radius_m;
+  return std::any_of(taken_.begin(), taken_.end(), [&](const ViewPose& t) {
+    return (t.position_W - pose.position_W).squaredNorm() <= r2 && yawDifference(t.yaw_rad, pose.yaw_rad) <= config_.visit_yaw_rad;
+  });
 }
 
 bool ViewLibrary::inLocalMap(const GridSnapshot& grid, const Eigen::Vector3d& p_W) const {
@@ -179,6 +216,10 @@ ViewLibraryDelta ViewLibrary::update(const GridSnapshot& grid, const SafeSet& sa
       pose.position_W = grid.cellCenter_W(c) + offset * (0.999 * grid.resolution_m);  // stays in the cell
       pose.yaw_rad = yaw(rng);
       ++stats.sampled;
+      if (visited(pose)) {  // a view taken from here already: what remains cannot be seen from it
+        ++stats.rejected_visited;
+        continue;
+      }
       const CandidateCheck check = checkCandidate(grid, information, pose);
       if (check.gain_nats < config_.eps_view_nats) {
         ++stats.rejected_low;

@@ -78,6 +78,8 @@ class ViewLibrary {
     double novelty_radius_m = 5.0;     ///< views within this distance are "nearby" (camera range)
     int max_novelty_views = 8;         ///< nearest nearby views used in the novelty check
     double min_relative_change = 0.1;  ///< re-evaluated gains that moved less are not republished
+    double visit_radius_m = 0.5;       ///< a robot this close to a view ...
+    double visit_yaw_rad = 0.6;        ///< ... and facing within this of its yaw has taken it (consumeVisited)
 
     template <class V>
     void visitFields(V& v) {
@@ -88,6 +90,8 @@ class ViewLibrary {
       v("novelty_radius_m", novelty_radius_m);
       v("max_novelty_views", max_novelty_views);
       v("min_relative_change", min_relative_change);
+      v("visit_radius_m", visit_radius_m);
+      v("visit_yaw_rad", visit_yaw_rad);
     }
     /// Reports out-of-range values.
     void validate(config::Issues& issues) const;
@@ -101,6 +105,7 @@ class ViewLibrary {
     int sampled = 0;                  ///< candidates evaluated (line 11)
     int rejected_low = 0;             ///< candidates below eps_view
     int rejected_novelty = 0;         ///< candidates below eps_novelty over nearby views
+    int rejected_visited = 0;         ///< candidates at a pose this robot already took
     int accepted = 0;                 ///< candidates added
   };
 
@@ -134,6 +139,13 @@ class ViewLibrary {
                           std::uint64_t stamp_ns, std::mt19937_64& rng, UpdateStats* stats = nullptr);
   /// Novelty check of `pose` against the live views in the local map within novelty_radius_m.
   CandidateCheck checkCandidate(const GridSnapshot& grid, InformationReward& information, const ViewPose& pose) const;
+  /// Removes the live views that one of `poses` takes (within visit_radius_m, facing within
+  /// visit_yaw_rad): what they promised was seen from there, or cannot be seen from there (a
+  /// grid cell the sensor never resolves). The poses are kept, so no candidate taken from them
+  /// is accepted again. Returns the removals, stamped stamp_ns.
+  ViewLibraryDelta consumeVisited(const std::vector<ViewPose>& poses, std::uint64_t stamp_ns);
+  /// True when `pose` lies within the visit tolerances of a pose consumeVisited took a view at.
+  bool visited(const ViewPose& pose) const;
   /// Merges a teammate's (or any) delta; returns the number of records that changed.
   int merge(const ViewLibraryDelta& delta);
 
@@ -162,6 +174,7 @@ class ViewLibrary {
   std::uint32_t next_counter_ = 1;
   std::uint32_t next_seq_ = 1;
   std::map<std::uint64_t, Record> records_;  // ordered: deterministic iteration
+  std::vector<ViewPose> taken_;              // poses of views consumeVisited removed (local, not replicated)
 };
 
 }  // namespace murmur::planning

@@ -11,7 +11,8 @@ double wallSeconds() { return util::steadySeconds(); }
 }  // namespace
 
 SoloResult runSolo(const scene::World& world, const SoloConfig& config,
-                   const std::function<void(const SoloReplan&)>& on_replan) {
+                   const std::function<void(const SoloReplan&)>& on_replan,
+                   const std::function<void(const robot_agent::PlanningNode&, const mapping::FrameMapper&)>& on_finish) {
   SoloResult result;
   const render::CameraModel camera = render::CameraModel::fromConfig(config.camera);
   render::DepthRenderer renderer(world.mesh, config.render);
@@ -65,6 +66,10 @@ SoloResult runSolo(const scene::World& world, const SoloConfig& config,
     const double yaw = std::atan2(T_W_B.linear()(1, 0), T_W_B.linear()(0, 0));
     const double plan_start = wallSeconds();
     const robot_agent::ReplanOutcome outcome = planner.replan(mapper.grid(), T_W_B.translation(), yaw, t_s);
+    if (outcome.pending) {  // the search runs on the worker while the frames go on
+      result.planning_wall_s += wallSeconds() - plan_start;
+      continue;
+    }
     SoloReplan r;
     r.t_s = t_s;
     r.position_W = T_W_B.translation();
@@ -87,6 +92,7 @@ SoloResult runSolo(const scene::World& world, const SoloConfig& config,
     }
   }
   result.collisions = body.state().collisions;
+  if (on_finish) on_finish(planner, mapper);
   return result;
 }
 

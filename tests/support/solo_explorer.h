@@ -63,7 +63,9 @@ struct SoloResult {
 
 /// Runs one robot in `world` from config.start_W until done or duration_s. `on_replan`
 /// (optional) sees every replan as it happens (progress output).
+/// `on_finish` (optional) inspects the planner and mapper at the end (diagnostics).
 SoloResult runSolo(const scene::World& world, const SoloConfig& config,
-                   const std::function<void(const SoloReplan&)>& on_replan = {});
+                   const std::function<void(const SoloReplan&)>& on_replan = {},
+                   const std::function<void(const robot_agent::PlanningNode&, const mapping::FrameMapper&)>& on_finish = {});
 
 }  // namespace murmur::testing

@@ -35,6 +35,58 @@ struct SoloScenario {
   void validate(murmur::config::Issues&) const {}
 };
 
+/// Unknown cells of the planner's last grid, binned by their distance to the true surface, and
+/// the views left with their gains: why exploration has not ended.
+nlohmann::json diagnoseEnd(const murmur::scene::World& world, const murmur::testing::SoloConfig& config,
+                           const murmur::robot_agent::PlanningNode& planner) {
+  const murmur::planning::GridSnapshot& g = planner.snapshot();
+  const auto& info = config.planning.planner.information;
+  const murmur::motion::CollisionChecker checker(world.mesh, config.collision);
+  std::array<std::int64_t, 4> by_clearance{};  // < 0.1, < 0.2, < 0.4, further (m)
+  std::array<std::int64_t, 10> histogram{};
+  std::int64_t unknown = 0, unobserved = 0;
+  std::array<std::int64_t, 4> unobserved_by_clearance{};
+  for (int z = 0; z < g.dims.z(); ++z)
+    for (int y = 0; y < g.dims.y(); ++y)
+      for (int x = 0; x < g.dims.x(); ++x) {
+        const Eigen::Vector3i ijk(x, y, z);
+        const float p = g.occupancy[static_cast<std::size_t>(g.linear(ijk))];
+        if (p >= 1.0F) continue;  // fenced
+        histogram[std::min<std::size_t>(9, static_cast<std::size_t>(p * 10.0F))]++;
+        if (p <= info.known_free_below || p >= info.known_occupied_above) continue;
+        ++unknown;
+        const double c = checker.clearance(g.cellCenter_W(ijk), 0.5);
+        by_clearance[c < 0.1 ? 0 : c < 0.2 ? 1 : c < 0.4 ? 2 : 3]++;
+        if (p != 0.5F) continue;
+        ++unobserved;
+        unobserved_by_clearance[c < 0.1 ? 0 : c < 0.2 ? 1 : c < 0.4 ? 2 : 3]++;
+      }
+  // Obstacle cells (p > the safe set's free threshold) within 0.6 m of the last position.
+  nlohmann::json near = nlohmann::json::array();
+  if (!planner.currentPlan()) return {};
+  const Eigen::Vector3d here = planner.currentPlan()->evaluate(planner.currentPlan()->endTime())->position_m;
+  for (int z = 0; z < g.dims.z(); ++z)
+    for (int y = 0; y < g.dims.y(); ++y)
+      for (int x = 0; x < g.dims.x(); ++x) {
+        const Eigen::Vector3d c = g.cellCenter_W({x, y, z});
+        const float p = g.occupancy[static_cast<std::size_t>(g.linear({x, y, z}))];
+        if ((c - here).norm() < 0.6 && p > config.planning.planner.safe_set.free_max_probability)
+          near.push_back({{"d", (c - here).norm()}, {"p", p}, {"dz", c.z() - here.z()}, {"truth_clearance", checker.clearance(c, 0.5)}});
+      }
+  nlohmann::json views = nlohmann::json::array();
+  for (const auto& v : planner.library().views())
+    views.push_back({{"pos", {v.pose.position_W.x(), v.pose.position_W.y(), v.pose.position_W.z()}},
+                     {"yaw", v.pose.yaw_rad},
+                     {"gain_nats", v.gain_nats}});
+  return {{"obstacles_near_last_plan_end", near},
+          {"unknown_cells", unknown},
+          {"unknown_by_surface_distance_m", {{"lt0.1", by_clearance[0]}, {"lt0.2", by_clearance[1]}, {"lt0.4", by_clearance[2]}, {"ge0.4", by_clearance[3]}}},
+          {"unobserved_cells", unobserved},
+          {"unobserved_by_surface_distance_m", {{"lt0.1", unobserved_by_clearance[0]}, {"lt0.2", unobserved_by_clearance[1]}, {"lt0.4", unobserved_by_clearance[2]}, {"ge0.4", unobserved_by_clearance[3]}}},
+          {"p_histogram_deciles", histogram},
+          {"views", views}};
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -43,10 +95,12 @@ int main(int argc, char** argv) {
   std::vector<std::string> overrides;
   int robot = 1;
   bool quiet = false;
+  bool diagnose = false;
   app.add_option("-s,--scenario", scenario_path, "Scenario YAML (default: built-in defaults)")->check(CLI::ExistingFile);
   app.add_option("--set", overrides, "Override a scenario key (repeatable)");
   app.add_option("--robot", robot, "Whose start pose to use (1-based)")->check(CLI::Range(1, 64));
   app.add_flag("-q,--quiet", quiet, "No per-replan lines");
+  app.add_flag("--diagnose", diagnose, "At the end: what the planner still counts as unknown, and the views left");
   CLI11_PARSE(app, argc, argv);
 
   SoloScenario scenario;
@@ -90,7 +144,11 @@ int main(int argc, char** argv) {
                  r.information_nats, r.distance_gain_m, static_cast<long long>(r.iterations), r.views, r.wall_ms,
                  actions.c_str());
   };
-  const murmur::testing::SoloResult result = murmur::testing::runSolo(world, config, progress);
+  nlohmann::json diagnosis;
+  const auto finish = [&](const murmur::robot_agent::PlanningNode& planner, const murmur::mapping::FrameMapper&) {
+    if (diagnose) diagnosis = diagnoseEnd(world, config, planner);
+  };
+  const murmur::testing::SoloResult result = murmur::testing::runSolo(world, config, progress, finish);
   double t90 = -1.0;
   const double final_reduction = result.entropy_reduction_bits.empty() ? 0.0 : result.entropy_reduction_bits.back().second;
   for (const auto& [t, bits] : result.entropy_reduction_bits)
@@ -108,6 +166,7 @@ int main(int argc, char** argv) {
                         {"mapping_wall_s", result.mapping_wall_s},
                         {"planning_wall_s", result.planning_wall_s},
                         {"real_time_factor", result.end_s / std::max(1e-9, result.mapping_wall_s + result.planning_wall_s)}};
+  if (diagnose) out["diagnosis"] = diagnosis;
   std::cout << out.dump(2) << "\n";
   return 0;
 }

@@ -1,1 +1,2 @@
 murmur_add_test(test_mapping_node_team SOURCES test_mapping_node_team.cpp LINK murmur::robot_agent_app)
+murmur_add_test(test_planning_node SOURCES test_planning_node.cpp LINK murmur::robot_agent_app)

@@ -90,6 +90,68 @@ TEST(InformationReward, CellsAtTheMapClampsCountAsKnown) {
   EXPECT_NEAR(clamped.view(g, pose), 0.0, 1e-9);
 }
 
+TEST(InformationReward, ObservedCellsCountAsKnownAndOnlyUnobservedOnesCarryInformation) {
+  // Free space to x = 3 m, then a band of undecided surface-like cells (p 0.45 and 0.55, i.e.
+  // observed), then unobserved space (exactly 0.5) behind them.
+  const auto grid = [](float near_band, float far_band) {
+    GridSnapshot g = GridSnapshot::filled(Eigen::Vector3d::Zero(), 0.1, {60, 60, 30}, 0.5F);
+    for (std::int64_t i = 0; i < g.size(); ++i) {
+      const double x = g.cellCenter_W(g.unlinear(i)).x();
+      float& o = g.occupancy[static_cast<std::size_t>(i)];
+      if (x < 3.0) o = 0.1F;
+      else if (x < 3.2) o = near_band;
+      else if (x < 3.4) o = far_band;
+    }
+    return g;
+  };
+  InformationReward::Config c = smallCamera();
+  c.known_free_below = 0.35;
+  c.known_occupied_above = 0.69;
+  c.observed_free_below = 0.5;
+  InformationReward info(c);
+  const ViewPose pose{{1.5, 3.0, 1.5}, 0.0};
+  EXPECT_NEAR(info.rewardOccupancy(0.45), 0.0, 0.0);
+  EXPECT_NEAR(info.rewardOccupancy(0.55), 1.0, 0.0);
+  EXPECT_NEAR(info.rewardOccupancy(0.5), 0.5, 0.0);
+  // Behind an observed occupied band: nothing to learn. Behind an observed free band: the
+  // unobserved space beyond still counts, as much as with no band at all.
+  EXPECT_NEAR(info.view(grid(0.45F, 0.55F), pose), 0.0, 1e-9);
+  const double through_free_band = info.view(grid(0.45F, 0.45F), pose);
+  EXPECT_GT(through_free_band, 1.0);
+  EXPECT_NEAR(through_free_band, info.view(grid(0.1F, 0.1F), pose), 1e-9);
+  // Off, the same bands are uncertain themselves and carry information.
+  c.observed_free_below = 0.0;
+  InformationReward off(c);
+  EXPECT_GT(off.view(grid(0.45F, 0.55F), pose), 1.0);
+}
+
+TEST(InformationReward, UncertainCellsAreTheOnesItsBeamsReach) {
+  // Known free up to x = 3 m, unknown from there, a known wall at x = 5 m.
+  GridSnapshot g = GridSnapshot::filled(Eigen::Vector3d::Zero(), 0.1, {60, 60, 30}, 0.1F);
+  for (std::int64_t i = 0; i < g.size(); ++i) {
+    const double x = g.cellCenter_W(g.unlinear(i)).x();
+    if (x > 3.0) g.occupancy[static_cast<std::size_t>(i)] = 0.5F;
+    if (x > 5.0) g.occupancy[static_cast<std::size_t>(i)] = 0.97F;
+  }
+  InformationReward::Config c = smallCamera();
+  c.known_free_below = 0.35;
+  c.known_occupied_above = 0.69;
+  const InformationReward info(c);
+  std::vector<std::int64_t> cells;
+  info.uncertainCells(g, {{1.5, 3.0, 1.5}, 0.0}, cells);
+  ASSERT_FALSE(cells.empty());
+  // Oracle: every listed cell is unknown and in front of the wall; each beam stops within a
+  // few unknown cells (reach 0.5^k < 1e-4 after 14 cells), so none is deep behind x = 3 m.
+  for (const std::int64_t i : cells) {
+    EXPECT_EQ(g.occupancy[static_cast<std::size_t>(i)], 0.5F);
+    EXPECT_LT(g.cellCenter_W(g.unlinear(i)).x(), 3.0 + 15 * 0.1 * std::sqrt(3.0));
+  }
+  // Looking away from the unknown side (yaw pi: towards x = 0, all known): none.
+  cells.clear();
+  info.uncertainCells(g, {{2.5, 3.0, 1.5}, M_PI}, cells);
+  EXPECT_TRUE(cells.empty());
+}
+
 TEST(InformationReward, RepeatedViewAddsAlmostNothing) {
   InformationReward info(smallCamera());
   const GridSnapshot room = roomGrid();

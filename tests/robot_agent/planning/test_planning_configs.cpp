@@ -55,9 +55,9 @@ TEST(PlanningConfigs, DefaultsAreValidAndEveryFieldHasAKey) {
   EXPECT_EQ(keysOf(Mcts::Config{}).size(), 4U);
   EXPECT_EQ(keysOf(ExplorationProblem::Config{}).size(), 2U);
   const std::vector<std::string> info = keysOf(InformationReward::Config{});
-  ASSERT_EQ(info.size(), 5U + 2U + 3U);
+  ASSERT_EQ(info.size(), 5U + 2U + 4U);
   EXPECT_EQ(info.front(), "camera.width_px");
-  EXPECT_EQ(info.back(), "known_occupied_above");
+  EXPECT_EQ(info.back(), "observed_free_below");
 }
 
 TEST(PlanningConfigs, BadNestedValuesAreReportedWithTheirPath) {

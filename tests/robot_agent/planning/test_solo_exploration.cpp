@@ -9,9 +9,10 @@
 namespace murmur::testing {
 namespace {
 
-constexpr double kDurationS = 40.0;
-constexpr double kMinReducedFraction = 0.6;  // of the room box's entropy (solo_explore: 0.88 after 90 s)
-constexpr double kMinPathM = 5.0;  // it flies (measured 9.95 m in 40 s: the room is small)
+constexpr double kDurationS = 120.0;         // an upper bound: it stops when done (measured: 65 s)
+constexpr double kMinReducedFraction = 0.8;  // of the room box's entropy (measured 0.887 when done; the rest is inside solids)
+constexpr double kMinPathM = 5.0;            // it flies (measured 18.8 m)
+constexpr int kMaxNoSafePlan = 3;  // a search ahead from the plan's future state may find it unsafe on newer cells (measured 1)
 
 scene::ProceduralWarehouse::Config room() {
   scene::ProceduralWarehouse::Config c;
@@ -26,7 +27,7 @@ scene::ProceduralWarehouse::Config room() {
   return c;
 }
 
-TEST(SoloExploration, OneRobotExploresASmallRoomWithoutCollisionAndTheEntropyFalls) {
+TEST(SoloExploration, OneRobotExploresASmallRoomUntilDoneWithoutCollision) {
   const scene::World world = scene::ProceduralWarehouse(room()).generate();
   SoloConfig config;
   config.duration_s = kDurationS;
@@ -35,6 +36,7 @@ TEST(SoloExploration, OneRobotExploresASmallRoomWithoutCollisionAndTheEntropyFal
   config.planning.geofence_max_m = {5.0, 5.0, 3.2};
   const SoloResult result = runSolo(world, config);
 
+  EXPECT_TRUE(result.done) << "still exploring at t = " << result.end_s << " s";
   EXPECT_EQ(result.collisions, 0);
   EXPECT_GE(result.path_length_m, kMinPathM);
   ASSERT_FALSE(result.entropy_reduction_bits.empty());
@@ -42,7 +44,9 @@ TEST(SoloExploration, OneRobotExploresASmallRoomWithoutCollisionAndTheEntropyFal
   // The reduction grows over the run: the second half adds to the first.
   const auto& half = result.entropy_reduction_bits[result.entropy_reduction_bits.size() / 2];
   EXPECT_GT(result.entropy_reduction_bits.back().second, half.second);
-  for (const SoloReplan& r : result.replans) EXPECT_NE(r.status, "no_safe_plan") << "at t = " << r.t_s;
+  int no_safe_plan = 0;
+  for (const SoloReplan& r : result.replans) no_safe_plan += r.status == "no_safe_plan";
+  EXPECT_LE(no_safe_plan, kMaxNoSafePlan);
 }
 
 }  // namespace

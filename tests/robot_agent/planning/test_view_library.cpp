@@ -218,6 +218,53 @@ TEST(ViewLibrary, SpatialQueries) {
   EXPECT_EQ(out[1].pose.position_W.x(), 8.0);
 }
 
+TEST(ViewLibrary, AViewTakenIsRemovedAndNoCandidateIsAcceptedThereAgain) {
+  Fixture f(true);  // unknown beyond x = 14 m: views facing +x near it are valuable
+  ViewLibrary::Config c;
+  ViewLibrary lib(c, 1, 0);
+  const ViewId near_id = ViewId::make(2, 0, 1), turned = ViewId::make(2, 0, 2), far_id = ViewId::make(2, 0, 3);
+  const Eigen::Vector3d p(12.0, 5.0, 1.5);
+  lib.merge(deltaFrom(2, 10, {view(near_id, p + Eigen::Vector3d(0.3, 0.0, 0.0), 0.2, 50.0),
+                              view(turned, p, c.visit_yaw_rad + 0.3, 50.0),          // same place, facing elsewhere
+                              view(far_id, p + Eigen::Vector3d(0.0, 1.0, 0.0), 0.0, 50.0)}));  // 1 m away
+  // A pose whose yaw wraps around (2 pi - 0.1 is 0.1 from 0): still facing near_id's way.
+  const ViewLibraryDelta taken = lib.consumeVisited({{p, 2.0 * M_PI - 0.1}}, 20);
+  ASSERT_EQ(taken.removed.size(), 1U);
+  EXPECT_EQ(taken.removed[0], near_id);
+  EXPECT_EQ(taken.stamp_ns, 20U);
+  EXPECT_GT(taken.seq, 0U);
+  EXPECT_FALSE(lib.find(near_id));
+  EXPECT_TRUE(lib.find(turned));
+  EXPECT_TRUE(lib.find(far_id));
+  EXPECT_TRUE(lib.consumeVisited({{p, 0.0}}, 30).empty());  // nothing left to take there
+  EXPECT_TRUE(lib.visited({p + Eigen::Vector3d(0.3, 0.0, 0.0), 0.2}));
+  EXPECT_FALSE(lib.visited({p, M_PI}));
+  // A teammate's library applying the removal converges to the same records.
+  ViewLibrary mate(c, 2, 0);
+  mate.merge(deltaFrom(2, 10, {view(near_id, p + Eigen::Vector3d(0.3, 0.0, 0.0), 0.2, 50.0)}));
+  ViewLibraryDelta sent = taken;
+  mate.merge(sent);
+  EXPECT_FALSE(mate.find(near_id));
+}
+
+TEST(ViewLibrary, CandidatesAtATakenPoseAreRejected) {
+  Fixture f(true);
+  ViewLibrary::Config c;
+  c.n_budget = 400;
+  c.visit_radius_m = 100.0;  // everything lies within the radius of the taken pose ...
+  c.visit_yaw_rad = M_PI;    // ... facing any way
+  ViewLibrary lib(c, 1, 0);
+  const ViewId id = ViewId::make(2, 0, 1);
+  lib.merge(deltaFrom(2, 10, {view(id, {12.0, 5.0, 1.5}, 0.0, 50.0)}));
+  ASSERT_EQ(lib.consumeVisited({{{12.0, 5.0, 1.5}, 0.0}}, 20).removed.size(), 1U);
+  std::mt19937_64 rng(3);
+  ViewLibrary::UpdateStats stats;
+  lib.update(f.grid, f.safe, f.information, 30, rng, &stats);
+  EXPECT_GT(stats.rejected_visited, 0);
+  EXPECT_EQ(stats.accepted, 0);
+  EXPECT_EQ(lib.size(), 0U);
+}
+
 TEST(ViewLibrary, ConfigDefaultsAreValid) {
   config::Issues issues;
   ViewLibrary::Config{}.validate(issues);

@@ -1,0 +1,136 @@
+// PlanningNode: planning ahead on the worker is planning at the action's end, and cells the
+// robot's own view leaves uncertain are settled.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "robot_agent/app/planning_node.h"
+
+namespace murmur::robot_agent {
+namespace {
+
+constexpr double kSameTrajectoryTolM = 1e-12;  // the same computation: bit for bit in practice
+constexpr int kHemisphereBeams = 20000;  // < 0.1 m apart at 2.6 m: every cell crossed
+
+mapping::OccupancyGrid::Config gridConfig() {
+  mapping::OccupancyGrid::Config c;
+  c.size_x_cells = 100;
+  c.size_y_cells = 100;
+  c.size_z_cells = 40;
+  return c;
+}
+
+/// Integrates `repeats` no-return beams from `origin` to every point of a sphere of `radius_m`
+/// within the half space x >= origin.x - behind_m (a fan of misses).
+void integrateMisses(mapping::OccupancyGrid& grid, const Eigen::Vector3f& origin, float radius_m, int repeats,
+                     float behind_m = 100.0F) {
+  for (int r = 0; r < repeats; ++r)
+    for (int i = 0; i < kHemisphereBeams; ++i) {
+      // Fibonacci sphere: even directions, no randomness.
+      const double z = 1.0 - 2.0 * (i + 0.5) / kHemisphereBeams;
+      const double phi = i * 2.399963229728653;
+      const Eigen::Vector3f d(static_cast<float>(std::sqrt(1 - z * z) * std::cos(phi)),
+                              static_cast<float>(std::sqrt(1 - z * z) * std::sin(phi)), static_cast<float>(z));
+      if (d.x() * radius_m < -behind_m) continue;
+      grid.integrateBeam(origin, origin + radius_m * d, false);
+    }
+}
+
+PlanningSection section(double plan_ahead_s) {
+  PlanningSection s;
+  s.plan_ahead_s = plan_ahead_s;
+  s.trail_free_radius_m = 0.0;           // the trail would differ between the two call times
+  s.settle_unresolved = false;           // so would the settled cells
+  s.planner.view_library.visit_radius_m = 0.0;  // and the views taken
+  s.planner.mcts.iterations = 200;
+  return s;
+}
+
+TEST(PlanningNode, PlanningAheadGivesThePlanOfPlanningAtTheActionsEnd) {
+  const Eigen::Vector3f center(0.0F, 0.0F, 1.5F);
+  mapping::OccupancyGrid grid(gridConfig(), center);
+  integrateMisses(grid, center, 3.0F, 3);  // a known free ball of 3 m, unknown beyond
+  const Eigen::Vector3d start = center.cast<double>();
+
+  PlanningNode ahead(section(0.5), gridConfig(), 1, 1, 42);
+  PlanningNode at_end(section(0.0), gridConfig(), 1, 1, 42);
+  const ReplanOutcome first_a = ahead.replan(grid, start, 0.0, 0.0);
+  const ReplanOutcome first_b = at_end.replan(grid, start, 0.0, 0.0);
+  ASSERT_TRUE(first_a.command && first_b.command);
+  ASSERT_EQ(first_a.actions, first_b.actions);
+  const motion::PolyTrajectory& plan = *first_a.command;
+  const double action_end_s = plan.startTime() + plan.segments().front().duration_s;
+
+  // The node planning ahead starts its search half a second early, from the plan's state then.
+  const double early_s = action_end_s - 0.5;
+  EXPECT_FALSE(ahead.dueAt(early_s - 0.1));
+  ASSERT_TRUE(ahead.dueAt(early_s));
+  const motion::FlatState at_early = *plan.evaluate(early_s);
+  const ReplanOutcome started = ahead.replan(grid, at_early.position_m, at_early.yaw_rad, early_s);
+  EXPECT_TRUE(started.pending);
+  EXPECT_FALSE(started.command);
+  EXPECT_FALSE(ahead.dueAt(action_end_s - 0.1));  // nothing to do until the action ends
+
+  const motion::FlatState at_action_end = *plan.evaluate(action_end_s);
+  ASSERT_TRUE(ahead.dueAt(action_end_s));
+  ASSERT_TRUE(at_end.dueAt(action_end_s));
+  const ReplanOutcome a = ahead.replan(grid, at_action_end.position_m, at_action_end.yaw_rad, action_end_s);
+  const ReplanOutcome b = at_end.replan(grid, at_action_end.position_m, at_action_end.yaw_rad, action_end_s);
+  EXPECT_FALSE(a.pending);
+  ASSERT_TRUE(a.command && b.command);
+  EXPECT_EQ(a.actions, b.actions);
+  EXPECT_DOUBLE_EQ(a.reward, b.reward);
+  EXPECT_DOUBLE_EQ(a.command->startTime(), action_end_s);
+  for (double t = a.command->startTime(); t <= a.command->endTime(); t += 0.05)
+    EXPECT_LE((a.command->evaluate(t)->position_m - b.command->evaluate(t)->position_m).norm(), kSameTrajectoryTolM);
+  // Continuous at the switch: the new plan starts where the old one is at that instant.
+  EXPECT_LE((a.command->evaluate(action_end_s)->position_m - at_action_end.position_m).norm(), kSameTrajectoryTolM);
+}
+
+TEST(PlanningNode, CellsItsOwnViewLeavesUncertainAreSettledUntilSeenFree) {
+  const Eigen::Vector3f center(0.0F, 0.0F, 1.5F);
+  mapping::OccupancyGrid grid(gridConfig(), center);
+  integrateMisses(grid, center, 2.0F, 3);  // known free to 2 m
+  PlanningSection s;
+  s.planner.mcts.iterations = 50;
+  PlanningNode node(s, gridConfig(), 1, 1, 7);
+  // Facing +x: the view reaches the unknown beyond 2 m, which the "sensor" (this test) never
+  // resolves. After the replan those cells count as occupied.
+  // Oracle: the cells the reward's own beams from this pose find uncertain, on the same grid.
+  const planning::GridSnapshot before = planning::GridSnapshotBuilder(gridConfig()).build(grid);
+  const planning::InformationReward information(s.planner.information);
+  std::vector<std::int64_t> expected;
+  information.uncertainCells(before, {center.cast<double>(), 0.0}, expected);
+  std::sort(expected.begin(), expected.end());
+  expected.erase(std::unique(expected.begin(), expected.end()), expected.end());
+  ASSERT_GT(expected.size(), 100U);
+
+  node.replan(grid, center.cast<double>(), 0.0, 0.0);
+  const planning::GridSnapshot& snap = node.snapshot();
+  ASSERT_EQ(snap.origin_W, before.origin_W);
+  std::size_t settled = 0;
+  for (std::size_t i = 0; i < snap.occupancy.size(); ++i) settled += snap.occupancy[i] == 1.0F;
+  EXPECT_EQ(settled, expected.size());  // those and nothing else (the grid holds no hits)
+  for (const std::int64_t i : expected) EXPECT_EQ(snap.occupancy[static_cast<std::size_t>(i)], 1.0F);
+
+  // Seen free since (misses out to 3 m ahead): free again, none overridden; the others stay.
+  integrateMisses(grid, center, 3.0F, 4, 0.5F);
+  const planning::GridSnapshot later = planning::GridSnapshotBuilder(gridConfig()).build(grid);
+  node.replan(grid, center.cast<double>(), M_PI, 10.0);
+  int freed = 0;
+  for (const std::int64_t i : expected) {
+    const auto k = static_cast<std::size_t>(i);
+    if (later.occupancy[k] < 0.35F) {
+      EXPECT_EQ(snap.occupancy[k], later.occupancy[k]);
+      ++freed;
+    } else if (later.occupancy[k] == 0.5F) {
+      EXPECT_EQ(snap.occupancy[k], 1.0F);
+    }
+  }
+  EXPECT_GT(freed, 0);
+}
+
+}  // namespace
+}  // namespace murmur::robot_agent
