@@ -291,7 +291,7 @@ void RobotAgentApp::plan(std::uint32_t tick, double now_s) {
   } else if (outcome.status == planning::PlannerStatus::kNothingToGain) {
     if (state_ != msg::STATE_DONE) log_->info("nothing left worth exploring within reach at t = {:.1f} s", now_s);
     state_ = msg::STATE_DONE;
-  } else {
+  } else if (!outcome.pending) {  // pending: the search started ahead runs on the worker
     ++plans_failed_;
     log_->debug("replan at t = {:.1f} s: {}; keeping the last safe plan", now_s, planning::toString(outcome.status));
   }

@@ -141,10 +141,35 @@ std::optional<GaussianComponent> fromWire(const WireComponent& wire, const Eigen
   return c;
 }
 
-std::optional<GaussianComponent> snap(const GaussianComponent& component) {
+namespace {
+
+std::optional<GaussianComponent> snapOnce(const GaussianComponent& component) {
   const auto wire = toWire(component, component.origin_W);
   if (!wire) return std::nullopt;
   return fromWire(*wire, component.origin_W, component.id);
+}
+
+bool sameBits(const GaussianComponent& a, const GaussianComponent& b) {
+  return a.support == b.support && a.in_range == b.in_range && a.mean_W == b.mean_W && a.covariance == b.covariance &&
+         a.origin_W == b.origin_W;
+}
+
+}  // namespace
+
+std::optional<GaussianComponent> snap(const GaussianComponent& component) {
+  // One round trip is usually a fixed point; for very thin components the factor re-derived
+  // from float(L L^T) can land one half step off (polish does not always find it), and then a
+  // teammate decodes a covariance one ulp away from the owner's. Iterate to a fixed point;
+  // components that do not reach one are not representable.
+  constexpr int kMaxRounds = 4;
+  std::optional<GaussianComponent> s = snapOnce(component);
+  for (int round = 0; s && round < kMaxRounds; ++round) {
+    std::optional<GaussianComponent> again = snapOnce(*s);
+    if (!again) return std::nullopt;
+    if (sameBits(*again, *s)) return s;
+    s = std::move(again);
+  }
+  return std::nullopt;
 }
 
 }  // namespace murmur::mapping::component_quantizer

@@ -26,9 +26,9 @@ bool bitEqual(const GaussianComponent& a, const GaussianComponent& b) {
 
 // Random components like EM's: standard deviations 1 cm .. 2 m (anisotropy up to 200), random
 // orientation, mean up to 30 m from an origin anywhere within 200 m.
-GaussianComponent randomComponent(std::mt19937_64& rng, std::uint32_t counter) {
+GaussianComponent randomComponent(std::mt19937_64& rng, std::uint32_t counter, float min_sigma_m = 0.01F) {
   std::uniform_real_distribution<float> u(-1.0F, 1.0F);
-  std::uniform_real_distribution<float> log_sigma(std::log(0.01F), std::log(2.0F));
+  std::uniform_real_distribution<float> log_sigma(std::log(min_sigma_m), std::log(2.0F));
   GaussianComponent c;
   c.id = ComponentId::make(3, 7, counter);
   c.support = 1.0F + 500.0F * (u(rng) + 1.0F);
@@ -71,6 +71,28 @@ TEST(ComponentQuantizer, RoundTripIsBitExactAfterSnapping) {
     EXPECT_TRUE(GmmStore::isValid(*s));
   }
   EXPECT_EQ(snapped_count, kComponents);
+}
+
+// Surface components are much thinner across the surface than along it (measured in the
+// default run: 4 of 5,430 snapped covariances re-encoded one ulp apart, so the team's digests
+// never agreed). Whatever snap accepts must be a fixed point of the wire round trip.
+TEST(ComponentQuantizer, ThinComponentsAreFixedPointsOfTheRoundTrip) {
+  constexpr int kComponents = 100000;
+  constexpr float kThinSigmaM = 0.0005F;  // 0.5 mm across, up to 2 m along: anisotropy 4000
+  std::mt19937_64 rng(7);
+  int accepted = 0;
+  for (int k = 1; k <= kComponents; ++k) {
+    const GaussianComponent c = randomComponent(rng, static_cast<std::uint32_t>(k), kThinSigmaM);
+    const auto s = cq::snap(c);
+    if (!s) continue;  // not representable: the caller drops and counts it
+    ++accepted;
+    const auto wire = cq::toWire(*s, s->origin_W);
+    ASSERT_TRUE(wire.has_value()) << k;
+    const auto back = cq::fromWire(*wire, s->origin_W, s->id);
+    ASSERT_TRUE(back.has_value()) << k;
+    ASSERT_TRUE(bitEqual(*back, *s)) << "component " << k;
+  }
+  EXPECT_GT(accepted, kComponents * 97 / 100);  // measured 98.6 %: the rest are not positive-definite in half precision or reach no fixed point
 }
 
 TEST(ComponentQuantizer, ErrorsStayWithinTheWirePrecision) {
