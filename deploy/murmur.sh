@@ -20,7 +20,7 @@ PACKAGES=(
   libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev libopencv-ml-dev
   libembree-dev libassimp-dev liboctomap-dev libcpp-httplib-dev
   iproute2 nftables openssl python3 python3-matplotlib
-  libjs-chart.js chromium
+  libjs-chart.js chromium tshark
 )
 
 log() { printf '[murmur] %s\n' "$*"; }

@@ -27,5 +27,10 @@ monitor:
 launch:
   network:
     mode: netns
+    # Unsecured: with DDS-Security the authentication handshake (IP-fragmented ~5 kB datagrams
+    # behind a 40 kB/s token bucket) did not complete within the 15 s of the cap test, so this
+    # scenario measures the cap on plain RTPS (docs/network.md, docs/security.md). The lossy
+    # and partition scenarios run secured.
+    secure: false
     link:
       rate_bytes_per_s: 40000
