@@ -4,7 +4,7 @@
 # scenario files of their own (large_warehouse.yaml, aws_warehouse.yaml).
 name: default
 description: Three robots explore a small procedural warehouse, with the live monitor
-duration_s: 150.0
+duration_s: 300.0   # an upper bound: the run ends when every robot reports nothing left to explore (measured: 195 s)
 team:
   robots: 3
 clock:
