@@ -141,9 +141,11 @@ def cumulative_counterfactuals(run_dir):
     return out
 
 
-def rate_per_robot(cumulative, stream, robots, grid, window_s):
+def rate_per_robot(cumulative, stream, robots, grid, window_s, end_s=None):
     """Team bytes per simulated second per robot of one stream over time: the sum over robots of
-    the cumulative bytes, differenced over window_s (trailing), divided by the team size."""
+    the cumulative bytes, differenced over window_s (trailing), divided by the team size. The
+    whole-run mean divides the bytes by the run's own end (end_s, default the grid's end): a run
+    that ended when its robots were done does not count the grid's time after it."""
     total = [0.0] * len(grid)
     for (robot, name), (t, v) in cumulative.items():
         if name != stream:
@@ -157,7 +159,45 @@ def rate_per_robot(cumulative, stream, robots, grid, window_s):
         j = max(0, k - lag)
         dt = grid[k] - grid[j]
         rates.append((total[k] - total[j]) / dt / robots if dt > 0 and robots > 0 else 0.0)
-    return rates, (total[-1] / grid[-1] / robots if grid and grid[-1] > 0 and robots > 0 else 0.0)
+    end = grid[-1] if end_s is None or end_s <= 0 or not grid else min(end_s, grid[-1])
+    at_end = hold_resample(grid, total, [end])[0] if grid else 0.0
+    return rates, (at_end / end / robots if end > 0 and robots > 0 else 0.0)
+
+
+def run_end_s(run_dir):
+    """Simulated end of a run: world_sim's simulated_s, else the last entropy sample."""
+    w = read_json(os.path.join(run_dir, "world_sim.json"))
+    if isinstance(w.get("simulated_s"), (int, float)) and w["simulated_s"] > 0:
+        return float(w["simulated_s"])
+    t, _ = entropy_series(run_dir)
+    return t[-1] if t else None
+
+
+def collision_events(run_dir):
+    """world_sim's collision events of a run: [(robot, time_s, [x, y, z])], in time order."""
+    w = read_json(os.path.join(run_dir, "world_sim.json"))
+    out = []
+    for e in w.get("events") or []:
+        if isinstance(e, dict) and e.get("event") == "collision":
+            out.append((e.get("robot"), e.get("time_s"), e.get("position")))
+    return sorted(out, key=lambda e: (e[1] if isinstance(e[1], (int, float)) else 0.0))
+
+
+def collision_spots(events, radius_m=0.5):
+    """Collision events grouped per robot and spot (within radius_m of the group's first event):
+    [{robot, count, first_s, last_s, position}] in order of the first event."""
+    groups = []
+    for robot, t, pos in events:
+        if not isinstance(pos, list) or len(pos) != 3:
+            continue
+        for g in groups:
+            if g["robot"] == robot and math.dist(g["position"], pos) <= radius_m:
+                g["count"] += 1
+                g["last_s"] = t
+                break
+        else:
+            groups.append({"robot": robot, "count": 1, "first_s": t, "last_s": t, "position": list(pos)})
+    return groups
 
 
 def run_facts(run_dir):
@@ -184,6 +224,7 @@ def run_facts(run_dir):
         "views_per_robot": sum(views_robot) / len(views_robot) if views_robot else None,
         "outcome": s.get("outcome", w.get("outcome")),
         "status": s.get("status"),
+        "end_s": run_end_s(run_dir),
     }
 
 
@@ -231,27 +272,33 @@ def aggregate(exp_dir, levels=LEVELS, step_s=1.0, window_s=5.0, only=None):
         dirs = runs_of(c)
         streams = {}
         finals = {}
+        totals = {}
         for d in dirs:
             team = robots or read_json(os.path.join(d, "summary.json")).get("robots") or 1
+            end = run_end_s(d)
             cum = cumulative_topic_bytes(d)
             cum.update(cumulative_counterfactuals(d))
             for stream in TOPICS + ("raw_depth_bytes", "novel_points_bytes"):
-                rates, final = rate_per_robot(cum, stream, int(team), grid, window_s)
+                rates, final = rate_per_robot(cum, stream, int(team), grid, window_s, end)
                 streams.setdefault(stream, []).append(rates)
                 finals.setdefault(stream, []).append(final)
+                totals.setdefault(stream, []).append(final * (min(end, grid[-1]) if end else grid[-1]))
         traffic[c] = {
             "rate_per_robot": {s: [mean_se([r[k] for r in v])[0] for k in range(len(grid))] for s, v in streams.items()},
             "mean_bytes_per_s_per_robot": {s: mean_se(v)[0] for s, v in finals.items()},
+            "bytes_per_robot": {s: mean_se(v)[0] for s, v in totals.items()},
         }
         per_run = [run_facts(d) for d in dirs]
         summary = {}
-        for key in ("collisions", "real_time_factor", "wall_s", "components_per_robot", "views_known", "views_per_robot"):
+        for key in ("collisions", "real_time_factor", "wall_s", "components_per_robot", "views_known", "views_per_robot",
+                    "end_s"):
             vals = [r[key] for r in per_run if isinstance(r.get(key), (int, float))]
             m, se = mean_se(vals)
             summary[key] = {"mean": m, "se": se, "n": len(vals)}
         summary["collisions_total"] = sum(r["collisions"] for r in per_run if isinstance(r.get("collisions"), (int, float)))
         summary["outcomes"] = [r.get("outcome") for r in per_run]
         summary["trials"] = len(dirs)
+        summary["collision_spots"] = {os.path.basename(d): collision_spots(collision_events(d)) for d in dirs}
         facts[c] = summary
     return {
         "experiment": manifest,
@@ -297,16 +344,39 @@ def markdown(result):
             c, fmt(m.get("map_delta"), 0), fmt(m.get("view_delta"), 0), fmt(m.get("point_delta"), 0),
             fmt(m.get("telemetry"), 0), fmt(m.get("novel_points_bytes"), 0), fmt(m.get("raw_depth_bytes"), 0)))
     lines.append("")
-    lines.append("Bytes per simulated second per robot, mean over trials (payload overheard by the monitor; cf. = counterfactual).")
+    lines.append("Bytes per simulated second per robot, mean over trials (payload overheard by the monitor; cf. = counterfactual);")
+    lines.append("each run's bytes over its own simulated length.")
     lines.append("")
-    lines.append("| config | collisions (total) | real-time factor | wall s | components per robot | views known | outcomes |")
+    lines.append("| config | map_delta kB | view_delta kB | point_delta kB | telemetry kB | novel points (cf.) kB | raw depth (cf.) kB |")
     lines.append("|---|---|---|---|---|---|---|")
     for c in result["configs"]:
+        m = result["traffic"][c].get("bytes_per_robot", {})
+        k = lambda key: fmt(m[key] / 1000.0, 0) if isinstance(m.get(key), (int, float)) else "-"  # noqa: E731
+        lines.append("| %s | %s | %s | %s | %s | %s | %s |" % (
+            c, k("map_delta"), k("view_delta"), k("point_delta"), k("telemetry"), k("novel_points_bytes"),
+            k("raw_depth_bytes")))
+    lines.append("")
+    lines.append("Bytes per robot over the whole run, mean over trials.")
+    lines.append("")
+    lines.append("| config | collisions (total) | simulated end s | real-time factor | wall s | components per robot | views known | outcomes |")
+    lines.append("|---|---|---|---|---|---|---|---|")
+    for c in result["configs"]:
         r = result["runs"][c]
-        pm = lambda k, d=1: "%s +- %s" % (fmt(r[k]["mean"], d), fmt(r[k]["se"], d)) if r[k]["mean"] is not None else "-"  # noqa: E731
-        lines.append("| %s | %d | %s | %s | %s | %s | %s |" % (
-            c, r["collisions_total"], pm("real_time_factor", 2), pm("wall_s", 0), pm("components_per_robot", 0),
-            pm("views_known", 0), ", ".join(str(o) for o in r["outcomes"])))
+        pm = lambda k, d=1: "%s +- %s" % (fmt(r[k]["mean"], d), fmt(r[k]["se"], d)) if r.get(k, {}).get("mean") is not None else "-"  # noqa: E731
+        lines.append("| %s | %d | %s | %s | %s | %s | %s | %s |" % (
+            c, r["collisions_total"], pm("end_s", 1), pm("real_time_factor", 2), pm("wall_s", 0),
+            pm("components_per_robot", 0), pm("views_known", 0), ", ".join(str(o) for o in r["outcomes"])))
+    spots = [(c, trial, g) for c in result["configs"] for trial, gs in sorted(result["runs"][c].get("collision_spots", {}).items())
+             for g in gs]
+    if spots:
+        lines.append("")
+        lines.append("| config | trial | robot | events | first s | last s | position (x, y, z) m |")
+        lines.append("|---|---|---|---|---|---|---|")
+        for c, trial, g in spots:
+            lines.append("| %s | %s | %s | %d | %.1f | %.1f | (%.2f, %.2f, %.2f) |" % (
+                c, trial, g["robot"], g["count"], g["first_s"], g["last_s"], *g["position"]))
+        lines.append("")
+        lines.append("Collision events (world_sim.json) grouped per robot and spot (within 0.5 m).")
     return "\n".join(lines) + "\n"
 
 

@@ -47,6 +47,13 @@ std::uint64_t GlobalOccupancyGrid::blockKey(const Eigen::Vector3i& block) {
   return part(block.x()) | (part(block.y()) << kKeyBits) | (part(block.z()) << (2 * kKeyBits));
 }
 
+Eigen::Vector3i GlobalOccupancyGrid::firstCellOfKey(std::uint64_t key) {
+  const auto part = [key](int i) {
+    return static_cast<int>((key >> (i * kKeyBits)) & ((1ULL << kKeyBits) - 1)) - kKeyOffset;
+  };
+  return Eigen::Vector3i(part(0), part(1), part(2)) * kBlockEdge;
+}
+
 Eigen::Vector3i GlobalOccupancyGrid::blockOf(const Eigen::Vector3i& cell) {
   return Eigen::Vector3i(cell.x() >> kShift, cell.y() >> kShift, cell.z() >> kShift);  // floor (C++20)
 }

@@ -67,6 +67,12 @@ class GlobalOccupancyGrid {
   long long observedCellCount() const;
   /// Copies the cells of `box` into `out` (x fastest, then y, then z), unknown = 0.
   void copyBox(const mapping::CellBox& box, std::vector<std::int16_t>& out) const;
+  /// Calls f(first_cell, cells) for every allocated block, in no fixed order; `cells` holds
+  /// the block's kBlockCells log-odds, x fastest, then y, then z, from global cell first_cell.
+  template <class F>
+  void forEachBlock(F&& f) const {
+    for (const auto& [key, block] : blocks_) f(firstCellOfKey(key), block->cells);
+  }
 
  private:
   struct Block {
@@ -74,6 +80,7 @@ class GlobalOccupancyGrid {
     std::array<std::uint64_t, kBlockCells / 64> hit_marks{};
   };
   static std::uint64_t blockKey(const Eigen::Vector3i& block);
+  static Eigen::Vector3i firstCellOfKey(std::uint64_t key);
   static Eigen::Vector3i blockOf(const Eigen::Vector3i& cell);
   static int indexInBlock(const Eigen::Vector3i& cell);
   Block* blockFor(const Eigen::Vector3i& cell);

@@ -26,23 +26,24 @@ def write_csv(path, header, rows):
         w.writerows(rows)
 
 
-def make_run(root, config, trial, slope, rtf, collisions=0):
+def make_run(root, config, trial, slope, rtf, collisions=0, end=10, events=()):
     d = os.path.join(root, config, "trial_%d" % trial)
     os.makedirs(d)
     write_csv(os.path.join(d, "entropy.csv"), ["sim_s", "entropy_bits", "entropy_reduction_bits", "fraction"],
-              [[t, 1000 - slope * t, slope * t, 0] for t in range(0, 11)])
+              [[t, 1000 - slope * t, slope * t, 0] for t in range(0, end + 1)])
     write_csv(os.path.join(d, "traffic.csv"),
               ["wall_s", "sim_s", "robot", "topic", "samples", "payload_bytes", "samples_per_s", "payload_bytes_per_s"],
-              [[t, t, r, "map_delta", t, per * t, 1, per] for t in range(0, 11) for r, per in ((1, 100), (2, 300))])
+              [[t, t, r, "map_delta", t, per * t, 1, per] for t in range(0, end + 1) for r, per in ((1, 100), (2, 300))])
     write_csv(os.path.join(d, "robots.csv"), ["sim_s", "robot", "raw_depth_bytes", "novel_points_bytes"],
-              [[t, r, 1000 * t, 50 * t] for t in range(0, 11) for r in (1, 2)])
+              [[t, r, 1000 * t, 50 * t] for t in range(0, end + 1) for r in (1, 2)])
     with open(os.path.join(d, "summary.json"), "w") as f:
         json.dump({"collisions": collisions, "wall_s": 100.0 * slope, "robots": 2, "outcome": "duration",
                    "components": {"per_robot": {"1": {"global": 10 * slope, "own": 5, "views": 3},
                                                 "2": {"global": 30 * slope, "own": 5, "views": 5}}},
                    "views": {"known": 8}}, f)
     with open(os.path.join(d, "world_sim.json"), "w") as f:
-        json.dump({"real_time_factor": rtf, "collisions": collisions}, f)
+        json.dump({"real_time_factor": rtf, "collisions": collisions, "simulated_s": float(end),
+                   "events": [{"event": "collision", "robot": r, "time_s": t, "position": p} for r, t, p in events]}, f)
 
 
 class AggregateTest(unittest.TestCase):
@@ -51,10 +52,13 @@ class AggregateTest(unittest.TestCase):
         cls.tmp = tempfile.TemporaryDirectory()
         root = cls.tmp.name
         with open(os.path.join(root, "experiment.json"), "w") as f:
-            json.dump({"configs": ["A", "B"], "robots": 2, "duration_s": 10}, f)
+            json.dump({"configs": ["A", "B", "C"], "robots": 2, "duration_s": 10}, f)
         make_run(root, "A", 1, 10, 0.5)
         make_run(root, "A", 2, 20, 0.7, collisions=1)
         make_run(root, "B", 1, 5, 0.9)
+        # C ends at 5 s (its robots were done), the grid runs to 10 s: rates count its 5 s only.
+        make_run(root, "C", 1, 30, 0.8, collisions=3, end=5,
+                 events=((2, 3.0, [1.0, 0.0, 1.0]), (2, 4.0, [1.2, 0.1, 1.0]), (1, 4.5, [5.0, 5.0, 1.0])))
         os.makedirs(os.path.join(root, "B", "trial_2"))  # unfinished: no summary.json, ignored
         for name in ("trial_1.command", "trial_1.launch.log"):  # the runner's files beside the runs
             open(os.path.join(root, "A", name), "w").close()
@@ -91,6 +95,23 @@ class AggregateTest(unittest.TestCase):
         rates = self.result["traffic"]["A"]["rate_per_robot"]["map_delta"]
         for v in rates[5:]:  # after the first 5 s window the windowed rate is exact
             self.assertAlmostEqual(v, 200.0, delta=1e-6)
+
+    def test_a_run_that_ended_early_is_rated_over_its_own_length(self):
+        t = self.result["traffic"]["C"]
+        self.assertAlmostEqual(t["mean_bytes_per_s_per_robot"]["map_delta"], 200.0, delta=1e-6)
+        self.assertAlmostEqual(t["mean_bytes_per_s_per_robot"]["raw_depth_bytes"], 1000.0, delta=1e-6)
+        self.assertAlmostEqual(t["bytes_per_robot"]["map_delta"], 1000.0, delta=1e-6)  # 200 B/s x 5 s
+        self.assertAlmostEqual(self.result["traffic"]["A"]["bytes_per_robot"]["map_delta"], 2000.0, delta=1e-6)
+        self.assertAlmostEqual(self.result["runs"]["C"]["end_s"]["mean"], 5.0, delta=1e-9)
+        # Its curve is held at the last value after its end: 150 bits from 5 s on.
+        self.assertAlmostEqual(self.result["entropy"]["C"]["mean"][-1], 150.0, delta=TOL)
+
+    def test_collisions_are_grouped_per_robot_and_spot(self):
+        spots = self.result["runs"]["C"]["collision_spots"]["trial_1"]
+        self.assertEqual(len(spots), 2)
+        self.assertEqual((spots[0]["robot"], spots[0]["count"], spots[0]["first_s"], spots[0]["last_s"]), (2, 2, 3.0, 4.0))
+        self.assertEqual((spots[1]["robot"], spots[1]["count"]), (1, 1))
+        self.assertIn("| C | trial_1 | 2 | 2 | 3.0 | 4.0 | (1.00, 0.00, 1.00) |", aggregate.markdown(self.result))
 
     def test_run_table(self):
         a = self.result["runs"]["A"]

@@ -4,3 +4,6 @@ murmur_add_test(test_fulldata
 murmur_add_test(test_point_bus
   SOURCES test_point_bus.cpp
   LINK murmur::point_bus murmur::test_support)
+murmur_add_test(test_global_frontiers
+  SOURCES test_global_frontiers.cpp
+  LINK murmur::fulldata murmur::planning_grid_adapter)
