@@ -138,6 +138,13 @@ void RobotAgentApp::saveCheckpoint() {
   ++checkpoints_;
 }
 
+bool RobotAgentApp::listingIsMine(std::uint32_t tick) const {
+  // A first incarnation has no predecessor that world_sim could still list; a restart is
+  // listed for itself only at a tick world_sim started after it took the restart's hello,
+  // i.e. after the tick that was current when the restart began.
+  return incarnation_ <= 1 || tick > first_tick_seen_;
+}
+
 bool RobotAgentApp::teamAgrees(double window_s) const {
   const auto [count, digest] = mapping_.digest();
   const double now = util::steadySeconds();
@@ -181,6 +188,7 @@ AgentOutcome RobotAgentApp::run() {
   log_->info("robot {} incarnation {} waiting for world_sim", robot_, incarnation_);
   while (!util::Shutdown::requested()) {
     const std::optional<TickEvent> tick = bus_.nextTick(20);
+    if (tick && first_tick_seen_ == 0) first_tick_seen_ = tick->tick;
     if (!tick) {
       if (!joined && util::steadySeconds() - last_hello >= config_.robot.hello_period_s) {
         bus_.sendHello();
@@ -193,6 +201,23 @@ AgentOutcome RobotAgentApp::run() {
       if (joined) log_->warn("world_sim no longer lists robot {} at tick {}; saying hello again", robot_, tick->tick);
       joined = false;
       if (util::steadySeconds() - last_hello >= config_.robot.hello_period_s) {
+        bus_.sendHello();
+        last_hello = util::steadySeconds();
+      }
+      continue;
+    }
+    if (!joined && !listingIsMine(tick->tick)) {
+      // Listed at the tick that was current when this incarnation started: world_sim may be
+      // waiting for the previous incarnation (dead, not yet timed out). Acknowledge it without
+      // a frame (world_sim ignores acks of another incarnation) and say hello until a later
+      // tick lists us: only a hello world_sim took can make it list us again.
+      const bool first = tick->tick == first_tick_seen_;
+      if (first)
+        log_->info("listed at tick {}, the tick current at start: maybe for incarnation {}; saying hello", tick->tick,
+                   incarnation_ - 1);
+      if (tick->camera_tick) bus_.sendFrameMissing(tick->tick);
+      else bus_.sendAck(tick->tick);
+      if (first || util::steadySeconds() - last_hello >= config_.robot.hello_period_s) {
         bus_.sendHello();
         last_hello = util::steadySeconds();
       }

@@ -54,6 +54,8 @@ class RobotAgentApp {
   void logSharingTotals();
   /// Every teammate heard within the last `window_s` wall seconds reports our digest.
   bool teamAgrees(double window_s) const;
+  /// Whether world_sim listing this robot at `tick` can mean this incarnation (not a dead predecessor).
+  bool listingIsMine(std::uint32_t tick) const;
 
   RobotAgentConfig config_;
   std::uint16_t robot_;
@@ -81,6 +83,7 @@ class RobotAgentApp {
   std::uint64_t plans_failed_ = 0;
   double last_reject_log_s_ = -1e9;
   std::uint32_t last_tick_ = 0;
+  std::uint32_t first_tick_seen_ = 0;  ///< the first Clock tick received (0 = none yet)
   std::uint64_t ticks_processed_ = 0;
   double last_telemetry_s_ = -1e9;
   std::uint64_t frames_ = 0;

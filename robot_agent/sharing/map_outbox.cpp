@@ -1,6 +1,7 @@
 #include "robot_agent/sharing/map_outbox.h"
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 
 namespace murmur::sharing {
@@ -28,9 +29,34 @@ void MapOutbox::setOwnSupport(mapping::ComponentId id, float own_total) {
     components_[it->second - popped_components_].support = own_total;
     return;
   }
-  auto [it, inserted] = supports_.try_emplace(id, own_total);
-  if (inserted) support_order_.push_back(id);
-  else it->second = own_total;
+  // Already queued: only the newest value matters.
+  if (auto it = supports_.find(id); it != supports_.end()) {
+    it->second = own_total;
+    return;
+  }
+  // Close to what the team already holds: hold it until the next flush.
+  if (auto sent = last_sent_.find(id); sent != last_sent_.end() && config_.support_min_relative_change > 0.0 &&
+                                       std::abs(own_total - sent->second) <
+                                           config_.support_min_relative_change * std::abs(sent->second)) {
+    auto [held, inserted] = held_.try_emplace(id, own_total);
+    if (inserted) held_order_.push_back(id);
+    else held->second = own_total;
+    ++sent_.supports_held;
+    return;
+  }
+  held_.erase(id);  // superseded by this value (its place in held_order_ is skipped at the flush)
+  supports_.emplace(id, own_total);
+  support_order_.push_back(id);
+}
+
+void MapOutbox::flushHeld() {
+  for (const mapping::ComponentId id : held_order_) {
+    const auto it = held_.find(id);
+    if (it == held_.end()) continue;
+    if (supports_.emplace(id, it->second).second) support_order_.push_back(id);
+  }
+  held_.clear();
+  held_order_.clear();
 }
 
 void MapOutbox::addBulk(std::uint32_t tag, const std::vector<mapping::GaussianComponent>& components,
@@ -103,10 +129,15 @@ void MapOutbox::addBulk(std::uint32_t tag, const std::vector<mapping::GaussianCo
 }
 
 std::size_t MapOutbox::pendingBytes() const {
-  return components_.size() * kComponentBytes + support_order_.size() * kSupportBytes + bulk_bytes_;
+  return components_.size() * kComponentBytes + (support_order_.size() + held_.size()) * kSupportBytes + bulk_bytes_;
 }
 
 std::optional<TeamDelta> MapOutbox::next(double now_s) {
+  if (last_flush_s_ < 0.0) last_flush_s_ = now_s;
+  if (now_s - last_flush_s_ >= config_.support_flush_period_s) {
+    flushHeld();
+    last_flush_s_ = now_s;
+  }
   const bool fresh_waits = !components_.empty() || !support_order_.empty();
   if (!fresh_waits && bulk_.empty()) return std::nullopt;
   const bool unlimited = rate_bytes_per_s_ <= 0.0;
@@ -123,6 +154,9 @@ std::optional<TeamDelta> MapOutbox::next(double now_s) {
     bulk_bytes_ -= static_cast<std::size_t>(chunk.bytes);
     if (!unlimited) tokens_ -= chunk.bytes;
     bulk_turn_ = false;
+    ++sent_.deltas;
+    sent_.overhead_bytes += static_cast<std::uint64_t>(config_.overhead_bytes_per_delta);
+    sent_.bulk_bytes += static_cast<std::uint64_t>(chunk.bytes - config_.overhead_bytes_per_delta);
     return std::move(chunk.delta);
   }
   double bytes = 0.0;
@@ -153,6 +187,8 @@ std::optional<TeamDelta> MapOutbox::nextFresh(double budget, bool unlimited, dou
     if (bytes + cost > limit) break;
     origins += new_origin ? 1 : 0;
     bytes += cost;
+    sent_.component_bytes += static_cast<std::uint64_t>(cost);
+    last_sent_[c.id] = c.support;
     delta.added.push_back(c);
     component_index_.erase(c.id);
     components_.pop_front();
@@ -166,13 +202,20 @@ std::optional<TeamDelta> MapOutbox::nextFresh(double budget, bool unlimited, dou
     if (std::find(owners.begin(), owners.end(), owner) == owners.end()) {
       if (owners.size() == kMaxOwners) break;
       owners.push_back(owner);
+      sent_.support_bytes += kBatchHeaderBytes;
     }
     support_order_.pop_front();
-    delta.supports.push_back({id, supports_[id]});
+    const float value = supports_[id];
+    delta.supports.push_back({id, value});
+    last_sent_[id] = value;
     supports_.erase(id);
     bytes += kSupportBytes;
+    sent_.support_bytes += kSupportBytes;
+    ++sent_.supports;
   }
   if (delta.added.empty() && delta.supports.empty()) return std::nullopt;
+  ++sent_.deltas;
+  sent_.overhead_bytes += static_cast<std::uint64_t>(config_.overhead_bytes_per_delta);
   return delta;
 }
 

@@ -18,7 +18,10 @@ namespace murmur::sharing {
 /// otherwise drop unsent samples). A second lane carries bulk resends (catch-up of a late or
 /// restarted teammate, returns to a restarted owner) in ready-made chunks; when both lanes
 /// wait they take turns, so a catch-up neither starves fresh data nor is starved by it.
-/// Pure: time is passed in.
+/// A support update that changed less than `support_min_relative_change` since the value last
+/// sent is held back (supports are absolute, so intermediate values may be skipped) and sent
+/// at its newest value by the next periodic flush: every held value reaches the team within
+/// `support_flush_period_s`, so digests still converge exactly. Pure: time is passed in.
 class MapOutbox {
  public:
   struct Config {
@@ -26,6 +29,10 @@ class MapOutbox {
     int max_delta_bytes = 16000;         ///< largest delta released at once (also the bucket's burst)
     int overhead_bytes_per_delta = 120;  ///< RTPS/UDP headers and the delta header, estimated
     int bulk_chunk_bytes = 4000;         ///< largest bulk (catch-up) delta
+    /// A sent support's update waits until it differs by this share of the value last sent (0 = send every change).
+    double support_min_relative_change = 0.25;
+    /// Wall seconds between flushes of the held support updates (each sent at its exact newest value).
+    double support_flush_period_s = 2.0;
 
     template <class V>
     void visitFields(V& v) {
@@ -33,6 +40,8 @@ class MapOutbox {
       v("max_delta_bytes", max_delta_bytes);
       v("overhead_bytes_per_delta", overhead_bytes_per_delta);
       v("bulk_chunk_bytes", bulk_chunk_bytes);
+      v("support_min_relative_change", support_min_relative_change);
+      v("support_flush_period_s", support_flush_period_s);
     }
     void validate(config::Issues& issues) const {
       issues.check(budget_fraction > 0.0 && budget_fraction <= 1.0, "budget_fraction", "must be in (0, 1]");
@@ -40,6 +49,9 @@ class MapOutbox {
       issues.check(overhead_bytes_per_delta >= 0, "overhead_bytes_per_delta", "must be >= 0");
       issues.check(bulk_chunk_bytes >= 256 && bulk_chunk_bytes <= max_delta_bytes, "bulk_chunk_bytes",
                    "must be in [256, max_delta_bytes]");
+      issues.check(support_min_relative_change >= 0.0 && support_min_relative_change <= 10.0,
+                   "support_min_relative_change", "must be in [0, 10]");
+      issues.check(support_flush_period_s > 0.0, "support_flush_period_s", "must be > 0");
     }
   };
 
@@ -48,6 +60,17 @@ class MapOutbox {
   static constexpr int kSupportBytes = 8;
   static constexpr int kOriginBytes = 12;
   static constexpr int kBatchHeaderBytes = 8;
+
+  /// Estimated wire bytes handed out so far, by kind (the sender's split of the map traffic).
+  struct SentBytes {
+    std::uint64_t deltas = 0;             ///< deltas released (fresh and bulk)
+    std::uint64_t overhead_bytes = 0;     ///< per-delta headers (overhead_bytes_per_delta each)
+    std::uint64_t component_bytes = 0;    ///< fresh components, their sensor origins included
+    std::uint64_t support_bytes = 0;      ///< fresh support updates, their batch headers included
+    std::uint64_t bulk_bytes = 0;         ///< catch-up re-sends and returns (components and supports)
+    std::uint64_t supports = 0;           ///< fresh support updates sent
+    std::uint64_t supports_held = 0;      ///< support updates held back below the threshold (later superseded or flushed)
+  };
 
   /// `link_bytes_per_s` = 0 means unlimited: everything pending is released at once.
   MapOutbox(Config config, double link_bytes_per_s);
@@ -67,12 +90,16 @@ class MapOutbox {
 
   std::size_t pendingComponents() const { return components_.size(); }
   std::size_t pendingSupports() const { return support_order_.size(); }
+  /// Support updates held back below the relative threshold (sent by the next flush).
+  std::size_t heldSupports() const { return held_.size(); }
   /// Bulk chunks waiting (all tags).
   std::size_t pendingBulk() const { return bulk_.size(); }
   /// True when nothing at all waits.
-  bool empty() const { return components_.empty() && support_order_.empty() && bulk_.empty(); }
+  bool empty() const { return components_.empty() && support_order_.empty() && held_.empty() && bulk_.empty(); }
   /// Estimated wire bytes of everything pending.
   std::size_t pendingBytes() const;
+  /// What was handed out so far, by kind.
+  const SentBytes& sent() const { return sent_; }
 
  private:
   Config config_;
@@ -84,12 +111,19 @@ class MapOutbox {
   std::size_t popped_components_ = 0;
   std::unordered_map<mapping::ComponentId, float> supports_;
   std::deque<mapping::ComponentId> support_order_;
+  std::unordered_map<mapping::ComponentId, float> last_sent_;  ///< support last sent per component (fresh lane)
+  std::unordered_map<mapping::ComponentId, float> held_;       ///< updates below the threshold, newest value
+  std::deque<mapping::ComponentId> held_order_;                ///< flush order (ids no longer held are skipped)
+  double last_flush_s_ = -1.0;
+  SentBytes sent_;
   struct Chunk {
     std::uint32_t tag;
     int bytes;
     TeamDelta delta;
   };
   std::optional<TeamDelta> nextFresh(double budget, bool unlimited, double& bytes);
+  /// Queues every held support update (at its newest value) for sending.
+  void flushHeld();
   std::deque<Chunk> bulk_;
   std::size_t bulk_bytes_ = 0;
   bool bulk_turn_ = false;  ///< when both lanes wait, whose turn it is

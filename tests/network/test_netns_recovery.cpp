@@ -116,11 +116,11 @@ TEST(NetnsRecovery, ALateRobotAndARestartedRobotConvergeUnderLoss) {
     TeamProcesses team(MURMUR_SOURCE_DIR "/deploy/scenarios/netns_lossy.yaml", run_dir,
                        {"dds.sim_domain=" + std::to_string(domains.sim()), "dds.team_domain=" + std::to_string(domains.team()),
                         "duration_s=" + std::to_string(kDurationS), "clock.tick_period_s=" + std::to_string(kTick),
-                        "clock.max_real_time_factor=0", "clock.ack_timeout_s=3.0", "clock.startup_timeout_s=5.0",
+                        "clock.max_real_time_factor=0", "clock.ack_timeout_s=10.0", "clock.startup_timeout_s=5.0",
                         "robot.checkpoint_period_s=1.0",
                         "planning.enabled=false"});
-    auto startRobot = [&](int robot) {
-      std::vector<std::string> extra{"--id", std::to_string(robot)};
+    auto startRobot = [&](int robot, std::vector<std::string> extra = {}) {
+      extra.insert(extra.end(), {"--id", std::to_string(robot)});
       const std::vector<std::string> dds = ddsPlacement(t, emulation, robot);
       extra.insert(extra.end(), dds.begin(), dds.end());
       team.start("robot_" + std::to_string(robot), "robot_agent", extra, inNamespace(t, robot));
@@ -139,13 +139,34 @@ TEST(NetnsRecovery, ALateRobotAndARestartedRobotConvergeUnderLoss) {
     const std::optional<sharing::Checkpoint> before = readCheckpoint(ckpt2);
     ASSERT_TRUE(before) << "robot 2 left no readable checkpoint\n" << team.logs();
     EXPECT_EQ(before->incarnation, 1);
+    // Robot 2 restarts at once, while world_sim still lists its dead incarnation (it waits
+    // clock.ack_timeout_s for it): the restart must not take that listing for its own. Its
+    // first hello is lost: written before discovery matched world_sim's reader, which happened
+    // by itself in about half the runs; what robot 2 sends on SIM is dropped for its first
+    // second to make it certain, and hellos while no tick arrived are 4 s apart, so that the
+    // listing arrives before another hello.
+    const auto holdSim = [&](bool hold) {
+      const std::string nft = netns::findExecutable("nft");
+      const std::vector<std::string> in{netns::findExecutable("ip"), "netns", "exec", t.robotNamespace(2), nft};
+      if (!hold) return netns::runCommand({in[0], in[1], in[2], in[3], in[4], "delete", "table", "inet", "murmur_hold"});
+      return netns::runCommand({in[0], in[1], in[2], in[3], in[4], "-f", "-"},
+                               "table inet murmur_hold {\n chain out {\n type filter hook output priority 0;\n"
+                               " oifname \"sim0\" drop\n }\n}\n");
+    };
+    const netns::CommandResult holding = holdSim(true);
+    ASSERT_TRUE(holding.ok()) << holding.output;
+    startRobot(2, {"--set", "robot.hello_period_s=4"});
+    std::this_thread::sleep_for(std::chrono::seconds(1));
+    const netns::CommandResult released = holdSim(false);
+    ASSERT_TRUE(released.ok()) << released.output;
     startRobot(3);
-    // The restart comes once world_sim has given up on the dead incarnation (ack timeout):
-    // a hello of incarnation 2 while incarnation 1 is still listed live is not taken up
-    // (the restarted robot sees itself listed and never says hello again; reported).
-    EXPECT_TRUE(team.waitForLog("world_sim", "robot 2 (incarnation 1) declared dead", 30.0)) << team.logs();
-    startRobot(2);
     EXPECT_TRUE(team.waitForLog("robot_2", "robot 2 incarnation 2", 30.0)) << team.logs();
+    // It joins through its own hello, taken while world_sim still waits for the dead
+    // incarnation: that incarnation is replaced, never declared dead (a restart that took the
+    // listing for its own said no hello, and world_sim waited out the 10 s ack timeout).
+    EXPECT_TRUE(team.waitForLog("world_sim", "robot 2 (incarnation 2) joined", 30.0)) << team.logs();
+    EXPECT_EQ(team.log("world_sim").find("robot 2 (incarnation 1) declared dead"), std::string::npos)
+        << "the restart joined only after world_sim gave up on its predecessor\n" << team.logs();
     EXPECT_TRUE(team.waitForLog("robot_2", "recovered", 10.0)) << "the restart did not use its checkpoint\n" << team.logs();
     EXPECT_EQ(team.wait("world_sim", 150.0), 0) << team.logs();
     for (const char* r : {"robot_1", "robot_2", "robot_3"}) EXPECT_EQ(team.wait(r, 30.0), 0) << r << "\n" << team.logs();

@@ -157,5 +157,86 @@ TEST(MapOutbox, PendingBytesStayBoundedByTheMapUnderSustainedOverload) {
   for (const auto& [id, support] : newest) EXPECT_EQ(received[id], support) << "component " << id;
 }
 
+// Supports rise a little with almost every frame. With the relative threshold, small rises
+// wait for the periodic flush; the team's values never lag by more than the threshold (in
+// between flushes), and once the robot is quiet every value arrives exactly.
+struct ThresholdRun {
+  std::size_t supports_sent = 0;
+  std::uint64_t support_bytes = 0;
+  bool exact = false;
+  double worst_lag = 0.0;  ///< largest (true - held by the team) / true seen after a release
+};
+
+ThresholdRun runThreshold(double threshold) {
+  constexpr double kTolerance = 1e-6;
+  MapOutbox::Config config;
+  config.support_min_relative_change = threshold;
+  config.support_flush_period_s = 2.0;
+  MapOutbox outbox(config, 0.0);
+  std::unordered_map<ComponentId, float> truth, team;  // the team keeps the max (grow-only)
+  const auto release = [&](double t) {
+    while (auto delta = outbox.next(t)) {
+      for (const GaussianComponent& c : delta->added) team[c.id] = std::max(team[c.id], c.support);
+      for (const SupportChange& u : delta->supports) team[u.id] = std::max(team[u.id], u.support);
+    }
+  };
+  outbox.addComponents(frame(1, 50));
+  for (const GaussianComponent& c : frame(1, 50)) truth[c.id] = c.support;
+  release(0.0);
+  ThresholdRun run;
+  for (int step = 1; step <= 300; ++step) {  // 30 s at 10 Hz: every support rises by 2 per frame
+    const double t = 0.1 * step;
+    for (auto& [id, value] : truth) {
+      value += 2.0F;
+      outbox.setOwnSupport(id, value);
+    }
+    release(t);
+    for (const auto& [id, value] : truth)
+      run.worst_lag = std::max(run.worst_lag, static_cast<double>(value - team[id]) / static_cast<double>(value));
+    EXPECT_LE(run.worst_lag, threshold / (1.0 + threshold) + kTolerance) << "at t = " << t;
+  }
+  for (int step = 1; step <= 25; ++step) release(30.0 + 0.1 * step);  // quiet for 2.5 s: one flush
+  run.exact = outbox.empty() && std::all_of(truth.begin(), truth.end(), [&](const auto& kv) { return team[kv.first] == kv.second; });
+  run.supports_sent = outbox.sent().supports;
+  run.support_bytes = outbox.sent().support_bytes;
+  return run;
+}
+
+TEST(MapOutbox, SupportThresholdCutsUpdatesAndStillConvergesExactly) {
+  const ThresholdRun every = runThreshold(0.0);
+  const ThresholdRun held = runThreshold(0.25);
+  EXPECT_TRUE(every.exact);
+  EXPECT_TRUE(held.exact) << "after a quiet flush period every support is the exact newest value";
+  EXPECT_EQ(every.supports_sent, 50U * 300U) << "threshold 0: every change is sent";
+  EXPECT_LT(held.supports_sent * 5, every.supports_sent) << "supports 160 -> 760: about 7 sends + flushes each";
+  EXPECT_LT(held.support_bytes * 5, every.support_bytes);
+  RecordProperty("supports_sent_every_change", std::to_string(every.supports_sent));
+  RecordProperty("supports_sent_threshold_0_25", std::to_string(held.supports_sent));
+}
+
+TEST(MapOutbox, HeldSupportsKeepTheOutboxBusyUntilFlushed) {
+  MapOutbox::Config config;
+  config.support_flush_period_s = 2.0;
+  MapOutbox outbox(config, 0.0);
+  outbox.addComponents(frame(1, 1));
+  ASSERT_TRUE(outbox.next(0.0));
+  const ComponentId id = ComponentId::make(1, 1, 1);
+  outbox.setOwnSupport(id, 170.0F);  // +6 %: held
+  EXPECT_EQ(outbox.heldSupports(), 1U);
+  EXPECT_FALSE(outbox.empty()) << "a held value still waits (drain and digest snapshots wait for it)";
+  EXPECT_GT(outbox.pendingBytes(), 0U);
+  EXPECT_FALSE(outbox.next(1.0)) << "nothing is released before the flush period";
+  outbox.setOwnSupport(id, 175.0F);
+  const auto flushed = outbox.next(2.0);
+  ASSERT_TRUE(flushed);
+  ASSERT_EQ(flushed->supports.size(), 1U);
+  EXPECT_EQ(flushed->supports[0].support, 175.0F) << "the newest held value";
+  EXPECT_TRUE(outbox.empty());
+  outbox.setOwnSupport(id, 400.0F);  // +129 %: at once
+  const auto urgent = outbox.next(2.1);
+  ASSERT_TRUE(urgent);
+  EXPECT_EQ(urgent->supports[0].support, 400.0F);
+}
+
 }  // namespace
 }  // namespace murmur::sharing
