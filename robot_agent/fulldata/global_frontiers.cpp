@@ -57,23 +57,28 @@ bool GlobalFrontiers::isUnknown(int q) const {
 
 std::vector<Eigen::Vector3i> GlobalFrontiers::cells(const GlobalOccupancyGrid& grid) const {
   constexpr int kEdge = GlobalOccupancyGrid::kBlockEdge;
+  using Cells = std::array<std::int16_t, GlobalOccupancyGrid::kBlockCells>;
   const Eigen::Vector3i offsets[6] = {{-1, 0, 0}, {1, 0, 0}, {0, -1, 0}, {0, 1, 0}, {0, 0, -1}, {0, 0, 1}};
+  const auto at = [](const Cells& c, int x, int y, int z) { return c[static_cast<std::size_t>(x + kEdge * (y + kEdge * z))]; };
   std::vector<Eigen::Vector3i> out;
-  // Only free cells can be frontiers, and free cells live in allocated blocks: scan those.
-  grid.forEachBlock([&](const Eigen::Vector3i& first, const auto& values) {
+  // Only free cells can be frontiers, and free cells live in allocated blocks: scan those,
+  // with the six face neighbours of each block looked up once (nullptr: all unknown).
+  grid.forEachBlock([&](const Eigen::Vector3i& first, const Cells& values) {
+    const Cells* side[6];
+    for (int k = 0; k < 6; ++k) side[k] = grid.findBlockCells(first + offsets[k] * kEdge);
     for (int z = 0; z < kEdge; ++z)
       for (int y = 0; y < kEdge; ++y)
         for (int x = 0; x < kEdge; ++x) {
-          if (!isFree(values[static_cast<std::size_t>(x + kEdge * (y + kEdge * z))])) continue;
+          if (!isFree(at(values, x, y, z))) continue;
           const Eigen::Vector3i cell = first + Eigen::Vector3i(x, y, z);
           if (!region_.contains(cell)) continue;
-          for (const Eigen::Vector3i& o : offsets) {
-            const Eigen::Vector3i local(x + o.x(), y + o.y(), z + o.z());
-            const Eigen::Vector3i nb = cell + o;
-            if (!region_.contains(nb)) continue;
-            const bool inside_block = (local.array() >= 0).all() && (local.array() < kEdge).all();
-            const int q = inside_block ? values[static_cast<std::size_t>(local.x() + kEdge * (local.y() + kEdge * local.z()))]
-                                       : grid.rawLogOdds(nb);
+          for (int k = 0; k < 6; ++k) {
+            const Eigen::Vector3i& o = offsets[k];
+            if (!region_.contains(cell + o)) continue;
+            const int lx = x + o.x(), ly = y + o.y(), lz = z + o.z();
+            const bool inside = lx >= 0 && lx < kEdge && ly >= 0 && ly < kEdge && lz >= 0 && lz < kEdge;
+            const Cells* block = inside ? &values : side[k];
+            const int q = block == nullptr ? 0 : at(*block, (lx + kEdge) % kEdge, (ly + kEdge) % kEdge, (lz + kEdge) % kEdge);
             if (isUnknown(q)) {
               out.push_back(cell);
               break;

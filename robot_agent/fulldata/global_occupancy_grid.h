@@ -67,6 +67,12 @@ class GlobalOccupancyGrid {
   long long observedCellCount() const;
   /// Copies the cells of `box` into `out` (x fastest, then y, then z), unknown = 0.
   void copyBox(const mapping::CellBox& box, std::vector<std::int16_t>& out) const;
+  /// The cells of the block holding global cell `cell` (layout as forEachBlock), or nullptr
+  /// where none is allocated (every cell unknown).
+  const std::array<std::int16_t, kBlockCells>* findBlockCells(const Eigen::Vector3i& cell) const {
+    const Block* b = findBlock(cell);
+    return b == nullptr ? nullptr : &b->cells;
+  }
   /// Calls f(first_cell, cells) for every allocated block, in no fixed order; `cells` holds
   /// the block's kBlockCells log-odds, x fastest, then y, then z, from global cell first_cell.
   template <class F>
