@@ -92,14 +92,26 @@ void DdsNode::AuthListener::onParticipantAuthentication(fdds::DomainParticipant*
                                                         eprosima::fastrtps::rtps::ParticipantAuthenticationInfo&& info) {
   const bool authorized = info.status == eprosima::fastrtps::rtps::ParticipantAuthenticationInfo::AUTHORIZED_PARTICIPANT;
   const std::string who = guidText(info.guid);
+  if (authorized) {
+    std::ostringstream line;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      ++stats_.authorized;
+      refused_.erase(who);
+      stats_.last_authorized_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+      line.setf(std::ios::fixed);
+      line.precision(2);
+      line << "[security] " << self_ << ": authenticated TEAM participant " << who << " " << stats_.last_authorized_s
+           << " s after start (authentication " << stats_.authorized << ")";
+    }
+    // One line per (re-)authentication: when a teammate's handshake completed tells a slow
+    // join, or a slow re-join after a partition, from a slow catch-up (docs/security.md).
+    securityLog(line.str());
+    return;
+  }
   bool first = false;
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    if (authorized) {
-      ++stats_.authorized;
-      refused_.erase(who);
-      return;
-    }
     ++stats_.refusals;
     if (refused_.size() < 4096 && refused_.insert(who).second) {
       ++stats_.refused_participants;

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <atomic>
+#include <chrono>
 #include <cstdint>
 #include <functional>
 #include <map>
@@ -37,6 +38,8 @@ struct AuthenticationStats {
   std::uint64_t authorized = 0;          ///< remote participants authenticated
   std::uint64_t refused_participants = 0;  ///< distinct remote participants refused (each logged once)
   std::uint64_t refusals = 0;            ///< refusal events including Fast DDS's retries
+  /// Seconds from this node's start to its latest authentication of a remote participant (-1: none yet).
+  double last_authorized_s = -1.0;
 };
 
 /// One DomainParticipant on one of the two domains, with its publisher, subscriber and
@@ -77,13 +80,14 @@ class DdsNode {
  private:
   class AuthListener : public eprosima::fastdds::dds::DomainParticipantListener {
    public:
-    explicit AuthListener(std::string self) : self_(std::move(self)) {}
+    explicit AuthListener(std::string self) : self_(std::move(self)), start_(std::chrono::steady_clock::now()) {}
     void onParticipantAuthentication(eprosima::fastdds::dds::DomainParticipant* participant,
                                      eprosima::fastrtps::rtps::ParticipantAuthenticationInfo&& info) override;
     AuthenticationStats stats() const;
 
    private:
     std::string self_;
+    std::chrono::steady_clock::time_point start_;
     mutable std::mutex mutex_;
     std::set<std::string> refused_;
     AuthenticationStats stats_;

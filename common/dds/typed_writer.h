@@ -5,6 +5,7 @@
 #include <string>
 
 #include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/DataWriterListener.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
 
@@ -35,7 +36,7 @@ class TypedWriter {
     eprosima::fastdds::dds::Topic* dds_topic = node.topic(name_, type_);
     eprosima::fastdds::dds::DataWriterQos qos = writerQos(topic, node.config());
     if (!node.config().profiles_file.empty()) node.dataPublisher()->get_datawriter_qos_from_profile(writerProfileName(topic), qos);
-    writer_ = node.dataPublisher()->create_datawriter(dds_topic, qos);
+    writer_ = node.dataPublisher()->create_datawriter(dds_topic, qos, &listener_, eprosima::fastdds::dds::StatusMask::publication_matched());
     if (writer_ == nullptr)
       throw DdsError("cannot create writer for " + name_ +
                      (node.secured() ? " (missing permissions: access control refused publishing it in this member's partition)" : ""));
@@ -77,10 +78,25 @@ class TypedWriter {
     writer_->get_publication_matched_status(status);
     return status.current_count;
   }
+  /// Readers matched so far, counting each new match (an unmatch does not lower it; a
+  /// re-match after a partition counts again). Grows when a path to a reader opens: with
+  /// DDS-Security that is after authentication and the crypto token exchange, separately for
+  /// each direction and seconds after discovery on a lossy link (docs/security.md), so a
+  /// catch-up written before it grew does not reach that reader (thread-safe).
+  std::uint64_t readersMatchedTotal() const { return listener_.matches.load(); }
   const std::string& topicName() const { return name_; }
   eprosima::fastdds::dds::DataWriter* raw() { return writer_; }
 
  private:
+  struct MatchListener : eprosima::fastdds::dds::DataWriterListener {
+    void on_publication_matched(eprosima::fastdds::dds::DataWriter* /*writer*/,
+                                const eprosima::fastdds::dds::PublicationMatchedStatus& status) override {
+      if (status.current_count_change > 0) matches.fetch_add(static_cast<std::uint64_t>(status.current_count_change));
+    }
+    std::atomic<std::uint64_t> matches{0};
+  };
+
+  MatchListener listener_;  ///< outlives writer_ (deleted in the destructor's body)
   DdsNode& node_;
   mutable eprosima::fastdds::dds::TypeSupport type_;
   std::string name_;

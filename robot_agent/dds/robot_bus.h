@@ -93,6 +93,11 @@ class RobotBus {
 
   /// Traffic of the map delta writer so far.
   dds::WriterStats mapDeltaStats() const { return map_writer_.stats(); }
+  /// Readers (teammates', the monitor's, our own) the map delta writer has matched so far,
+  /// re-matches included: when it grows a new path is open and a catch-up sent now reaches it.
+  /// With DDS-Security a teammate's deltas can arrive well before our writer matches its
+  /// reader, so a catch-up timed from hearing it can be lost (docs/security.md).
+  std::uint64_t mapReadersMatched() const { return map_writer_.readersMatchedTotal(); }
 
   /// Waits (bounded) until what was written has left: call before the process exits.
   void flush(int timeout_ms);

@@ -114,6 +114,13 @@ TEST(SecureNode, TeamExchangesThroughPartitionsAndARogueIsRefusedAndLoggedOnce) 
   const AuthenticationStats s1 = robot1.authenticationStats();
   const AuthenticationStats s2 = robot2.authenticationStats();
   EXPECT_GE(s1.authorized + s2.authorized, 1U);
+  // Each authentication is logged once with the time it took; the writer counted its match.
+  EXPECT_EQ(static_cast<std::uint64_t>(log.count("authenticated TEAM participant")),
+            s1.authorized + s2.authorized + impostor.authenticationStats().authorized);
+  EXPECT_GE(s1.last_authorized_s, 0.0);
+  EXPECT_LT(s1.last_authorized_s, std::chrono::duration<double>(kJoinTimeout + kSilenceWindow + kJoinTimeout).count());
+  EXPECT_GE(writer1.readersMatchedTotal(), 1U);
+  EXPECT_GE(writer1.readersMatchedTotal(), static_cast<std::uint64_t>(writer1.matchedReaders()));
   const AuthenticationStats si = impostor.authenticationStats();
   // Which side sees the failed handshake depends on who initiates it (GUID order).
   const std::uint64_t refused = s1.refused_participants + s2.refused_participants + si.refused_participants;
