@@ -1,6 +1,7 @@
 # DDS-Security (docs/security.md): property builder, certificate script, secured participants,
 # credential checks, ingest limits against a flooding teammate.
 murmur_add_test(test_ingest_limiter SOURCES test_ingest_limiter.cpp LINK murmur::sharing)
+murmur_add_test(test_secured_catch_up SOURCES test_secured_catch_up.cpp LINK murmur::sharing)
 murmur_add_test(test_malformed_sample SOURCES test_malformed_sample.cpp LINK murmur::dds murmur::test_support TIMEOUT 60 LABELS dds)
 murmur_add_test(test_flood SOURCES test_flood.cpp LINK murmur::robot_agent_app murmur::test_support TIMEOUT 120 LABELS dds)
 find_program(MURMUR_OPENSSL openssl)
