@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 
 #include "common/cli/process_options.h"
+#include "common/dds/dds_node.h"
 #include "common/logging/logging.h"
 #include "common/util/shutdown.h"
 #include "monitor/app/monitor_app.h"
@@ -23,10 +24,16 @@ int main(int argc, char** argv) {
       return 0;
     }
     auto log = logging::makeProcessLogger("monitor", "monitor", options.log_level);
+    // Security events (refused participants, Fast DDS's deduplicated security messages) into our log:
+    // a refusal is the defence working, so a warning, which the launcher also shows above its table.
+    murmur::dds::setSecurityLogSink([log](const std::string& line) { log->warn("{}", line); });
     log->info("effective configuration:\n{}", config::ScenarioDocument::effective(config));
     util::Shutdown::installSignalHandlers();
-    monitor::MonitorApp monitor(config, options.run_dir, log);
-    monitor.run();  // writes monitor.json and the other outputs into the run folder
+    {
+      monitor::MonitorApp monitor(config, options.run_dir, log);
+      monitor.run();  // writes monitor.json and the other outputs into the run folder
+    }
+    murmur::dds::setSecurityLogSink({});  // the participants are gone with the app
     return 0;
   } catch (const std::exception& e) {
     std::cerr << "monitor: " << e.what() << "\n";

@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 
 #include "common/cli/process_options.h"
+#include "common/dds/dds_node.h"
 #include "common/logging/logging.h"
 #include "common/util/shutdown.h"
 #include "robot_agent/app/incarnation_store.h"
@@ -28,13 +29,19 @@ int main(int argc, char** argv) {
     }
     const std::string tag = "robot " + std::to_string(robot);
     auto log = logging::makeProcessLogger("robot_agent", tag, options.log_level);
+    // Security events (refused participants, Fast DDS's deduplicated security messages) into our log:
+    // a refusal is the defence working, so a warning, which the launcher also shows above its table.
+    murmur::dds::setSecurityLogSink([log](const std::string& line) { log->warn("{}", line); });
     util::Shutdown::installSignalHandlers();
     std::string state_dir = config.robot.state_dir;
     if (state_dir.empty()) state_dir = options.run_dir.empty() ? "murmur_state" : options.run_dir + "/state";
     const std::uint16_t incarnation = robot_agent::IncarnationStore(state_dir, robot).next();
     log->info("effective configuration:\n{}", config::ScenarioDocument::effective(config));
-    robot_agent::RobotAgentApp agent(config, static_cast<std::uint16_t>(robot), incarnation, options.run_dir, log);
-    agent.run();
+    {
+      robot_agent::RobotAgentApp agent(config, static_cast<std::uint16_t>(robot), incarnation, options.run_dir, log);
+      agent.run();
+    }
+    murmur::dds::setSecurityLogSink({});  // the participants are gone with the app
     return 0;
   } catch (const std::exception& e) {
     std::cerr << "robot_agent: " << e.what() << "\n";

@@ -8,7 +8,6 @@
 #include <cstdio>
 
 #include "common/cli/process_options.h"
-#include "common/dds/topics.h"
 #include "common/util/shutdown.h"
 #include "common/util/steady_clock.h"
 #include "monitor/evaluation/grid_file.h"
@@ -94,7 +93,7 @@ void MonitorApp::poll() {
     if (backlog_) backlog_->push(std::move(f));
   // Rates are per simulated second (the robots' time), as in the paper's Fig. 7.
   for (const TeamSample& s : bus_.drainTeam()) {
-    meter_.record(s.robot, dds::topicLabel(s.topic), s.bytes, sim_s_);
+    for (const auto& [kind, bytes] : trafficKindsOf(s)) meter_.record(s.robot, kind, bytes, sim_s_);
     wire_.learnParticipant(s.participant, s.robot);
   }
   for (const WireSample& w : bus_.drainWire()) {
@@ -122,12 +121,8 @@ void MonitorApp::report(double now_s) {
   auto wireColumns = [&](int robot, const std::string& kind) -> std::string {
     auto w = wire.find(robot);
     if (w == wire.end()) return "n/a,n/a";
-    const bool protocol = kind == "protocol";
-    auto total = w->second.total.kinds.find(kind), rate = w->second.rate.kinds.find(kind);
-    const double bytes = protocol ? w->second.total.protocol : total == w->second.total.kinds.end() ? 0.0 : total->second;
-    const double per_s = protocol ? w->second.rate.protocol : rate == w->second.rate.kinds.end() ? 0.0 : rate->second;
     char text[64];
-    std::snprintf(text, sizeof text, "%.0f,%.1f", bytes, per_s);
+    std::snprintf(text, sizeof text, "%.0f,%.1f", kindBytes(w->second.total, kind), kindBytes(w->second.rate, kind));
     return text;
   };
   for (const TrafficRow& r : meter_.rows(sim_s_)) {

@@ -5,6 +5,7 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <tuple>
 
 #include "common/util/steady_clock.h"
 #include "monitor/app/monitor_app.h"
@@ -15,14 +16,15 @@ namespace murmur::monitor {
 
 namespace {
 
-constexpr const char* kKinds[] = {"map_delta", "view_delta", "telemetry", "point_delta"};
+/// The payload kinds of the outputs: map_delta is components + supports (docs/monitor.md).
+constexpr const char* kKinds[] = {"map_delta", kComponentsKind, kSupportsKind, "view_delta", "telemetry", "point_delta"};
 constexpr const char* kStatisticsKind = "statistics";
 
-/// Wire bytes per kind as JSON: the four kinds, statistics, protocol and the total.
+/// Wire bytes per kind as JSON: the payload kinds, statistics, protocol and the total.
 nlohmann::json wireKindsJson(const WireByKind& w, double total) {
   nlohmann::json j = nlohmann::json::object();
-  for (const char* kind : kKinds) j[kind] = w.kinds.count(kind) ? w.kinds.at(kind) : 0.0;
-  j[kStatisticsKind] = w.kinds.count(kStatisticsKind) ? w.kinds.at(kStatisticsKind) : 0.0;
+  for (const char* kind : kKinds) j[kind] = kindBytes(w, kind);
+  j[kStatisticsKind] = kindBytes(w, kStatisticsKind);
   j["protocol"] = w.protocol;
   j["total"] = total;
   return j;
@@ -57,6 +59,18 @@ std::map<int, RobotWire> MonitorApp::wireByKind() {
     totals[r.robot][r.topic] = {static_cast<double>(r.totals.samples), static_cast<double>(r.totals.bytes), copies};
     rates[r.robot][r.topic] = {r.rates.samples_per_s, r.rates.bytes_per_s, copies};
   }
+  // A MapDelta is apportioned as its two kinds (components, supports), never as a third.
+  for (auto* loads : {&totals, &rates}) {
+    for (auto& [robot, kinds] : *loads) {
+      auto map = kinds.find("map_delta");
+      if (map == kinds.end()) continue;
+      const KindLoad whole = map->second;
+      kinds.erase(map);
+      const double components = kinds.count(kComponentsKind) ? kinds.at(kComponentsKind).payload_bytes : 0.0;
+      const double supports = kinds.count(kSupportsKind) ? kinds.at(kSupportsKind).payload_bytes : 0.0;
+      std::tie(kinds[kComponentsKind], kinds[kSupportsKind]) = splitMapDeltaLoad(whole, components, supports);
+    }
+  }
   for (const auto& [robot, w] : measured) {
     const double per_sample = w.statistics_samples > 0 ? static_cast<double>(w.statistics_bytes) / static_cast<double>(w.statistics_samples) : 0.0;
     totals[robot][kStatisticsKind] = {static_cast<double>(w.statistics_samples), static_cast<double>(w.statistics_bytes), 1.0};
@@ -77,12 +91,13 @@ LiveView MonitorApp::liveView() {
   v.frames_evaluated = framesEvaluated();
   v.frames_dropped = framesDropped();
   std::map<int, LiveRobotRow> rows;
-  for (int r = 1; r <= config_.common.team.robots; ++r) rows[r] = LiveRobotRow{r, "?", 0, 0, 0, 0, -1.0, 0, 0};
+  for (int r = 1; r <= config_.common.team.robots; ++r) rows[r] = LiveRobotRow{.robot = r, .state = "?"};
   for (const TrafficRow& t : meter_.rows(sim_s_)) {
     LiveRobotRow& row = rows[t.robot];
     row.robot = t.robot;
     const double kBps = t.rates.bytes_per_s / 1000.0;
-    if (t.topic == "map_delta") row.map_kBps = kBps;
+    if (t.topic == kComponentsKind) row.components_kBps = kBps;
+    else if (t.topic == kSupportsKind) row.supports_kBps = kBps;
     else if (t.topic == "view_delta") row.view_kBps = kBps;
     else if (t.topic == "telemetry") row.telemetry_kBps = kBps;
     else if (t.topic == "point_delta") row.points_kBps = kBps;
@@ -92,7 +107,8 @@ LiveView MonitorApp::liveView() {
     row.robot = robot;
     row.wire_kBps = w.measured.bytes_per_s / 1000.0;
     auto kind = [&](const char* k) { auto it = w.rate.kinds.find(k); return it == w.rate.kinds.end() ? 0.0 : it->second / 1000.0; };
-    row.map_wire_kBps = kind("map_delta");
+    row.components_wire_kBps = kind(kComponentsKind);
+    row.supports_wire_kBps = kind(kSupportsKind);
     row.view_wire_kBps = kind("view_delta");
     row.telemetry_wire_kBps = kind("telemetry");
     row.points_wire_kBps = kind("point_delta");
@@ -130,7 +146,7 @@ nlohmann::json MonitorApp::dashboardState(double now_s) {
     robots[t.robot]["payload_bytes_per_s"][t.topic] = t.rates.bytes_per_s;
     robots[t.robot]["payload_bytes"][t.topic] = t.totals.bytes;
     point.payload_bytes_per_s[t.robot][t.topic] = t.rates.bytes_per_s;
-    point.payload_bytes += static_cast<double>(t.totals.bytes);
+    if (!isMapDeltaPart(t.topic)) point.payload_bytes += static_cast<double>(t.totals.bytes);  // a MapDelta once
   }
   for (const auto& [robot, w] : wire) {
     if (!robots.count(robot)) continue;

@@ -6,7 +6,8 @@ namespace murmur::monitor {
 
 namespace {
 
-constexpr const char* kKinds[] = {"map_delta", "view_delta", "telemetry", "point_delta"};
+/// map_delta is components + supports (docs/monitor.md): the totals count it once.
+constexpr const char* kKinds[] = {"map_delta", kComponentsKind, kSupportsKind, "view_delta", "telemetry", "point_delta"};
 
 nlohmann::json orNull(const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); }
 
@@ -55,7 +56,7 @@ nlohmann::json buildRunSummary(const RunSummaryInputs& in) {
       rates[kind] = perSimS(static_cast<double>(t.bytes));
       bytes[kind] = t.bytes;
       samples[kind] = t.samples;
-      total += static_cast<double>(t.bytes);
+      if (!isMapDeltaPart(kind)) total += static_cast<double>(t.bytes);
       team_rates[kind] = team_rates[kind].get<double>() + perSimS(static_cast<double>(t.bytes));
     }
     rates["total"] = perSimS(total);

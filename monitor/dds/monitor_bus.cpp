@@ -3,6 +3,9 @@
 #include <cstdlib>
 #include <type_traits>
 
+#include "common/dds/topics.h"
+#include "monitor/traffic/traffic_meter.h"
+
 namespace murmur::monitor {
 
 namespace {
@@ -21,6 +24,14 @@ bool withoutStatistics() {
 }
 
 }  // namespace
+
+std::vector<std::pair<std::string, std::uint32_t>> trafficKindsOf(const TeamSample& sample) {
+  std::vector<std::pair<std::string, std::uint32_t>> out{{dds::topicLabel(sample.topic), sample.bytes}};
+  if (sample.topic != dds::Topic::kMapDelta) return out;
+  if (sample.map.components > 0) out.emplace_back(kComponentsKind, sample.map.components);
+  if (sample.map.supports > 0) out.emplace_back(kSupportsKind, sample.map.supports);
+  return out;
+}
 
 MonitorBus::MonitorBus(const dds::DdsConfig& config, int frames_of_robots, std::size_t frame_queue_depth, bool wire_statistics)
     : statistics_off_(withoutStatistics()),
@@ -52,8 +63,9 @@ std::vector<FrameSample> MonitorBus::drainFrames() {
 template <class Reader>
 void MonitorBus::drainCounts(Reader& reader, dds::Topic topic, std::vector<TeamSample>& out) {
   for (auto& received : reader.queue().drain()) {
-    out.push_back({topic, received.message.robot(), received.serialized_bytes, prefixOf(received.writer_guid)});
+    out.push_back({topic, received.message.robot(), received.serialized_bytes, prefixOf(received.writer_guid), {}});
     if constexpr (std::is_same_v<Reader, dds::TypedReader<msg::MapDeltaPubSubType>>) {
+      out.back().map = mapDeltaBytes(received.message);
       for (MapEllipse& e : ellipsesOf(received.message)) ellipses_.push_back(e);
     } else if constexpr (std::is_same_v<Reader, dds::TypedReader<msg::ViewDeltaPubSubType>>) {
       view_changes_.push_back(viewChangesOf(received.message));
@@ -64,7 +76,7 @@ void MonitorBus::drainCounts(Reader& reader, dds::Topic topic, std::vector<TeamS
 std::vector<TeamSample> MonitorBus::drainTeam() {
   std::vector<TeamSample> out;
   for (auto& received : telemetry_reader_.queue().drain()) {
-    out.push_back({dds::Topic::kTelemetry, received.message.robot(), received.serialized_bytes, prefixOf(received.writer_guid)});
+    out.push_back({dds::Topic::kTelemetry, received.message.robot(), received.serialized_bytes, prefixOf(received.writer_guid), {}});
     telemetry_.push_back(std::move(received.message));
   }
   drainCounts(map_reader_, dds::Topic::kMapDelta, out);

@@ -2,6 +2,8 @@
 
 #include <cstdint>
 #include <optional>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include <map>
@@ -30,7 +32,13 @@ struct TeamSample {
   int robot;
   std::uint32_t bytes;  ///< CDR payload size
   ParticipantPrefix participant{};  ///< the writer's participant (attributes wire statistics to robots)
+  MapDeltaBytes map{};  ///< a MapDelta's components / supports split (zeros for other topics)
 };
+
+/// The traffic kinds one overheard sample counts for, with its bytes in each: its topic label
+/// with the whole sample and, for a MapDelta, also "components" and "supports" with their
+/// parts, each only when its part is not empty (docs/monitor.md).
+std::vector<std::pair<std::string, std::uint32_t>> trafficKindsOf(const TeamSample& sample);
 
 /// The latest tick seen on the SIM domain.
 struct ClockSample {

@@ -3,7 +3,43 @@
 #include <cmath>
 #include <cstring>
 
+#include <initializer_list>
+
+#include <fastcdr/Cdr.h>
+
 namespace murmur::monitor {
+
+namespace {
+
+constexpr std::size_t kEncapsulationBytes = 4;
+
+/// Fast CDR's rule: a primitive of `size` bytes starts at a multiple of its size (relative to
+/// the end of the encapsulation).
+std::size_t advance(std::size_t offset, std::size_t size) { return offset + eprosima::fastcdr::Cdr::alignment(offset, size) + size; }
+
+}  // namespace
+
+MapDeltaBytes mapDeltaBytes(const msg::MapDelta& delta) {
+  // Header: robot, incarnation (u16), seq (u32), stamp_ns (u64), owner_robot, owner_incarnation, contributor (u16).
+  std::size_t offset = 0;
+  for (std::size_t size : std::initializer_list<std::size_t>{2, 2, 4, 8, 2, 2, 2}) offset = advance(offset, size);
+  offset = advance(offset, 4);  // origins' length
+  for (const msg::Vec3f& o : delta.origins()) offset += msg::Vec3f::getCdrSerializedSize(o, offset);
+  offset = advance(offset, 4);  // added's length
+  for (const msg::GmmComponent& c : delta.added()) offset += msg::GmmComponent::getCdrSerializedSize(c, offset);
+  const std::size_t supports_from = offset;
+  offset = advance(offset, 4);  // support_batches' length
+  for (const msg::SupportBatch& b : delta.support_batches()) offset += msg::SupportBatch::getCdrSerializedSize(b, offset);
+  MapDeltaBytes out;
+  out.total = static_cast<std::uint32_t>(kEncapsulationBytes + offset);
+  if (delta.added().empty()) out.supports = out.total;
+  else if (delta.support_batches().empty()) out.components = out.total;
+  else {
+    out.supports = static_cast<std::uint32_t>(offset - supports_from);
+    out.components = out.total - out.supports;
+  }
+  return out;
+}
 
 float halfToFloat(std::uint16_t bits) {
   const std::uint32_t sign = static_cast<std::uint32_t>(bits & 0x8000U) << 16;

@@ -17,6 +17,19 @@ struct ViewChanges {
   std::vector<std::uint64_t> removed;
 };
 
+/// An overheard MapDelta's CDR size split exactly into its two kinds (docs/monitor.md, "Map
+/// deltas: components and supports"): with components and support batches, supports = the
+/// `support_batches` member (its alignment, length and batches) and components = the rest
+/// (encapsulation, header, origins, `added`); with components only, all of it is components;
+/// without components, all of it is supports. components + supports = total.
+struct MapDeltaBytes {
+  std::uint32_t total = 0;       ///< CDR size including the 4-byte encapsulation (what the reader reports)
+  std::uint32_t components = 0;
+  std::uint32_t supports = 0;
+};
+
+/// The split of one MapDelta, computed from its fields with Fast CDR's alignment rules. Never throws.
+MapDeltaBytes mapDeltaBytes(const msg::MapDelta& delta);
 /// IEEE 754 half-precision bits to float (the covariance factors of idl/map_delta.idl).
 float halfToFloat(std::uint16_t bits);
 /// The components of an overheard MapDelta, decoded straight from the wire fields (mean from

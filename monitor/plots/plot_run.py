@@ -11,6 +11,9 @@ import os
 import sys
 
 
+MAP_PARTS = ("components", "supports")
+
+
 def read_csv(path):
     if not os.path.exists(path):
         return []
@@ -28,10 +31,13 @@ def plot_traffic(plt, run_dir):
             continue
         streams.setdefault((int(r["robot"]), r["topic"]), []).append(
             (float(r["sim_s"]), float(r["payload_bytes_per_s"]) / 1000.0, float(r["payload_bytes"])))
+    # A MapDelta is components + supports (docs/monitor.md): stacked as its two parts, counted once.
+    split = {robot for (robot, topic) in streams if topic in MAP_PARTS}
+    stacked = {k: v for k, v in streams.items() if not (k[1] == "map_delta" and k[0] in split)}
     if streams:
         times = sorted({t for pts in streams.values() for t, _, _ in pts})
         labels, stacks = [], []
-        for (robot, topic), pts in sorted(streams.items()):
+        for (robot, topic), pts in sorted(stacked.items()):
             by_time = {t: v for t, v, _ in pts}
             labels.append("r%d %s" % (robot, topic))
             stacks.append([by_time.get(t, 0.0) for t in times])
@@ -39,6 +45,8 @@ def plot_traffic(plt, run_dir):
         ax_rate.legend(loc="upper left", fontsize=7, ncol=3)
         team = {}
         for (robot, topic), pts in streams.items():
+            if topic in MAP_PARTS:  # already in map_delta
+                continue
             for t, _, cum in pts:
                 team.setdefault(t, {})[(robot, topic)] = cum
         running, cum_team = {}, []

@@ -44,25 +44,28 @@ double addKnown(double sum, double v) { return v < 0.0 ? sum : std::max(0.0, sum
 std::string formatLiveTable(const LiveView& view) {
   std::string out;
   char line[320];
-  const char* format = "%-5s %-10s %10s %10s %10s %10s %6s %6s %7s %10s %6s\n";
-  std::snprintf(line, sizeof line, format, "robot", "state", "map kB/s", "view kB/s", "tel kB/s", "pts kB/s", "stats", "proto",
-                "wire", "components", "views");
+  const char* format = "%-5s %-10s %10s %10s %10s %10s %10s %6s %6s %7s %10s %6s\n";
+  std::snprintf(line, sizeof line, format, "robot", "state", "comp kB/s", "supp kB/s", "view kB/s", "tel kB/s", "pts kB/s", "stats",
+                "proto", "wire", "components", "views");
   out += line;
   LiveRobotRow total;
-  total.map_wire_kBps = total.view_wire_kBps = total.telemetry_wire_kBps = total.points_wire_kBps = -1.0;
+  total.components_wire_kBps = total.supports_wire_kBps = total.view_wire_kBps = total.telemetry_wire_kBps = total.points_wire_kBps = -1.0;
   total.statistics_wire_kBps = total.protocol_wire_kBps = total.wire_kBps = -1.0;
   for (const LiveRobotRow& r : view.robots) {
-    std::snprintf(line, sizeof line, format, std::to_string(r.robot).c_str(), r.state.c_str(), kindText(r.map_kBps, r.map_wire_kBps).c_str(),
+    std::snprintf(line, sizeof line, format, std::to_string(r.robot).c_str(), r.state.c_str(),
+                  kindText(r.components_kBps, r.components_wire_kBps).c_str(), kindText(r.supports_kBps, r.supports_wire_kBps).c_str(),
                   kindText(r.view_kBps, r.view_wire_kBps).c_str(), kindText(r.telemetry_kBps, r.telemetry_wire_kBps).c_str(),
                   kindText(r.points_kBps, r.points_wire_kBps).c_str(), wireText(r.statistics_wire_kBps).c_str(),
                   wireText(r.protocol_wire_kBps).c_str(), wireText(r.wire_kBps).c_str(), std::to_string(r.components).c_str(),
                   std::to_string(r.views).c_str());
     out += line;
-    total.map_kBps += r.map_kBps;
+    total.components_kBps += r.components_kBps;
+    total.supports_kBps += r.supports_kBps;
     total.view_kBps += r.view_kBps;
     total.telemetry_kBps += r.telemetry_kBps;
     total.points_kBps += r.points_kBps;
-    total.map_wire_kBps = addKnown(total.map_wire_kBps, r.map_wire_kBps);
+    total.components_wire_kBps = addKnown(total.components_wire_kBps, r.components_wire_kBps);
+    total.supports_wire_kBps = addKnown(total.supports_wire_kBps, r.supports_wire_kBps);
     total.view_wire_kBps = addKnown(total.view_wire_kBps, r.view_wire_kBps);
     total.telemetry_wire_kBps = addKnown(total.telemetry_wire_kBps, r.telemetry_wire_kBps);
     total.points_wire_kBps = addKnown(total.points_wire_kBps, r.points_wire_kBps);
@@ -70,7 +73,9 @@ std::string formatLiveTable(const LiveView& view) {
     total.protocol_wire_kBps = addKnown(total.protocol_wire_kBps, r.protocol_wire_kBps);
     total.wire_kBps = addKnown(total.wire_kBps, r.wire_kBps);
   }
-  std::snprintf(line, sizeof line, "%-5s %-10s %10s %10s %10s %10s %6s %6s %7s\n", "team", "", kindText(total.map_kBps, total.map_wire_kBps).c_str(),
+  std::snprintf(line, sizeof line, "%-5s %-10s %10s %10s %10s %10s %10s %6s %6s %7s\n", "team", "",
+                kindText(total.components_kBps, total.components_wire_kBps).c_str(),
+                kindText(total.supports_kBps, total.supports_wire_kBps).c_str(),
                 kindText(total.view_kBps, total.view_wire_kBps).c_str(), kindText(total.telemetry_kBps, total.telemetry_wire_kBps).c_str(),
                 kindText(total.points_kBps, total.points_wire_kBps).c_str(), wireText(total.statistics_wire_kBps).c_str(),
                 wireText(total.protocol_wire_kBps).c_str(), wireText(total.wire_kBps).c_str());
@@ -100,8 +105,9 @@ std::string formatPlainLine(const LiveView& view) {
     out += part;
   }
   for (const LiveRobotRow& r : view.robots) {
-    std::snprintf(part, sizeof part, " | r%d %s map %s view %s tel %s pts %s stats %s proto %s wire %s kB/s, %u comp, %u views", r.robot,
-                  r.state.c_str(), kindText(r.map_kBps, r.map_wire_kBps).c_str(), kindText(r.view_kBps, r.view_wire_kBps).c_str(),
+    std::snprintf(part, sizeof part, " | r%d %s comp %s supp %s view %s tel %s pts %s stats %s proto %s wire %s kB/s, %u comp, %u views", r.robot,
+                  r.state.c_str(), kindText(r.components_kBps, r.components_wire_kBps).c_str(),
+                  kindText(r.supports_kBps, r.supports_wire_kBps).c_str(), kindText(r.view_kBps, r.view_wire_kBps).c_str(),
                   kindText(r.telemetry_kBps, r.telemetry_wire_kBps).c_str(), kindText(r.points_kBps, r.points_wire_kBps).c_str(),
                   wireText(r.statistics_wire_kBps).c_str(), wireText(r.protocol_wire_kBps).c_str(), wireText(r.wire_kBps).c_str(),
                   r.components, r.views);

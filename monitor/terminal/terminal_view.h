@@ -21,14 +21,16 @@ constexpr std::array<std::pair<TerminalMode, const char*>, 3> enumNames(Terminal
 struct LiveRobotRow {
   int robot = 0;
   std::string state;              ///< last telemetry state, "?" before the first
-  double map_kBps = 0.0;          ///< MapDelta payload
+  double components_kBps = 0.0;   ///< MapDelta payload: the components part (docs/monitor.md)
+  double supports_kBps = 0.0;     ///< MapDelta payload: the support-update part
   double view_kBps = 0.0;         ///< ViewDelta payload
   double telemetry_kBps = 0.0;
   double points_kBps = 0.0;       ///< PointDelta payload (baseline E2)
   double wire_kBps = -1.0;        ///< RTPS bytes on the wire, every kind; < 0: not measured
   std::uint32_t components = 0;
   std::uint32_t views = 0;
-  double map_wire_kBps = -1.0;    ///< the wire bytes apportioned to each kind (docs/monitor.md); < 0: not measured
+  double components_wire_kBps = -1.0;  ///< the wire bytes apportioned to each kind (docs/monitor.md); < 0: not measured
+  double supports_wire_kBps = -1.0;
   double view_wire_kBps = -1.0;
   double telemetry_wire_kBps = -1.0;
   double points_wire_kBps = -1.0;

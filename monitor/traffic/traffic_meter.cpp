@@ -49,6 +49,8 @@ StreamTotals TrafficMeter::totals(int robot, const std::string& topic) const {
   return it == streams_.end() ? StreamTotals{} : it->second.totals;
 }
 
+bool isMapDeltaPart(const std::string& kind) { return kind == kComponentsKind || kind == kSupportsKind; }
+
 std::string formatTrafficTable(const std::vector<TrafficRow>& rows, double sim_s) {
   std::string out;
   char line[160];
@@ -62,6 +64,7 @@ std::string formatTrafficTable(const std::vector<TrafficRow>& rows, double sim_s
                   r.rates.samples_per_s, r.rates.bytes_per_s / 1000.0, static_cast<unsigned long long>(r.totals.samples),
                   static_cast<double>(r.totals.bytes) / 1000.0);
     out += line;
+    if (isMapDeltaPart(r.topic)) continue;  // already in its MapDelta's row
     total_rate += r.rates.bytes_per_s;
     total_sps += r.rates.samples_per_s;
     total_samples += r.totals.samples;

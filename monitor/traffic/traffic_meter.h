@@ -9,6 +9,11 @@
 
 namespace murmur::monitor {
 
+/// Traffic kind of the components part of MapDeltas (docs/monitor.md, "Map deltas: components and supports").
+inline constexpr const char* kComponentsKind = "components";
+/// Traffic kind of the support-update part of MapDeltas.
+inline constexpr const char* kSupportsKind = "supports";
+
 /// Counters of one (robot, topic) stream.
 struct StreamTotals {
   std::uint64_t samples = 0;
@@ -59,7 +64,10 @@ class TrafficMeter {
   std::map<std::pair<int, std::string>, Stream> streams_;
 };
 
-/// A plain-text table of the rows (one line per stream, a total line at the end).
+/// True for the kinds that split a MapDelta (their bytes are also in its "map_delta" row).
+bool isMapDeltaPart(const std::string& kind);
+/// A plain-text table of the rows (one line per stream, a total line at the end, which
+/// counts a MapDelta once: without its components and supports rows).
 std::string formatTrafficTable(const std::vector<TrafficRow>& rows, double sim_s);
 
 }  // namespace murmur::monitor

@@ -2,7 +2,26 @@
 
 #include <algorithm>
 
+#include "monitor/traffic/traffic_meter.h"
+
 namespace murmur::monitor {
+
+std::pair<KindLoad, KindLoad> splitMapDeltaLoad(const KindLoad& map_delta, double components_payload_bytes,
+                                                double supports_payload_bytes) {
+  const double parts = std::max(0.0, components_payload_bytes) + std::max(0.0, supports_payload_bytes);
+  const double share = parts > 0.0 ? std::max(0.0, components_payload_bytes) / parts : 1.0;
+  KindLoad components{map_delta.samples * share, std::max(0.0, components_payload_bytes), map_delta.copies};
+  KindLoad supports{map_delta.samples - components.samples, std::max(0.0, supports_payload_bytes), map_delta.copies};
+  return {components, supports};
+}
+
+double kindBytes(const WireByKind& wire, const std::string& kind) {
+  if (kind == "protocol") return wire.protocol;
+  auto it = wire.kinds.find(kind);
+  if (it != wire.kinds.end()) return it->second;
+  if (kind == "map_delta") return kindBytes(wire, kComponentsKind) + kindBytes(wire, kSupportsKind);
+  return 0.0;
+}
 
 WireByKind WireApportioner::apportion(double total_bytes, const std::map<std::string, KindLoad>& loads) const {
   WireByKind out;

@@ -2,6 +2,7 @@
 
 #include <map>
 #include <string>
+#include <utility>
 
 #include "common/config/config_issues.h"
 
@@ -20,6 +21,16 @@ struct WireByKind {
   double protocol = 0.0;        ///< the rest: discovery, heartbeats, acknacks, resends (measured total - kinds)
   double scale = 1.0;           ///< < 1 when the estimate exceeded the bytes measured and was scaled down
 };
+
+/// The MapDelta load split into the components and supports kinds: each part's payload as
+/// measured, the samples (hence their per-sample RTPS overhead) in proportion to the parts'
+/// payload, so that the two add up to the MapDelta load exactly (first: components).
+std::pair<KindLoad, KindLoad> splitMapDeltaLoad(const KindLoad& map_delta, double components_payload_bytes,
+                                                double supports_payload_bytes);
+
+/// One kind's bytes of a split: "protocol" the rest, a kind apportioned its own, "map_delta"
+/// when apportioned as its parts components + supports, else 0.
+double kindBytes(const WireByKind& wire, const std::string& kind);
 
 /// Splits a robot's measured RTPS bytes (Fast DDS RTPS_SENT, per participant and locator, not
 /// per writer) into kinds: each kind is estimated as copies x (payload + samples x per-sample

@@ -1,6 +1,9 @@
 // murmur monitor dashboard: polls /api/state (and /api/components incrementally) once a second.
 'use strict';
-const KINDS = ['map_delta', 'view_delta', 'telemetry', 'point_delta'];
+// Stacked kinds: a MapDelta as its two parts, components and supports (docs/monitor.md); its
+// total (map_delta) only for a state without the parts.
+const KINDS = ['components', 'supports', 'view_delta', 'telemetry', 'point_delta'];
+const KINDS_UNSPLIT = ['map_delta', 'view_delta', 'telemetry', 'point_delta'];
 const haveChart = typeof Chart !== 'undefined';
 const charts = {};
 const ellipses = [];
@@ -8,7 +11,7 @@ let nextEllipse = 0;
 let drawCount = 0;
 
 function robotColor(robot, alpha) { return 'hsla(' + ((robot * 137) % 360) + ', 70%, 45%, ' + alpha + ')'; }
-function kindShade(k) { return [1.0, 0.7, 0.45, 0.25][k]; }
+function kindShade(k) { return [1.0, 0.75, 0.5, 0.3, 0.15][k]; }
 
 function makeCharts() {
   if (!haveChart) { document.getElementById('nochart').style.display = 'block'; return; }
@@ -36,8 +39,10 @@ function drawCharts(s) {
   const h = s.history;
   const traffic = [];
   for (const robot of Object.keys(h.payload_bytes_per_s)) {
-    KINDS.forEach((kind, k) => {
-      const ys = h.payload_bytes_per_s[robot][kind];
+    const streams = h.payload_bytes_per_s[robot];
+    const kinds = (streams.components || streams.supports || !streams.map_delta) ? KINDS : KINDS_UNSPLIT;
+    kinds.forEach((kind, k) => {
+      const ys = streams[kind];
       if (!ys) return;
       traffic.push({ label: 'r' + robot + ' ' + kind, data: series(h.sim_s, ys, 0.001), fill: true,
                      borderColor: robotColor(+robot, 1), backgroundColor: robotColor(+robot, kindShade(k)), borderWidth: 1 });
@@ -52,6 +57,7 @@ function drawCharts(s) {
   const ent = s.entropy ? s.entropy.series.map(p => ({ x: p[0], y: p[1] })) : [];
   charts.entropy.data.datasets = [{ label: 'entropy reduction', data: ent, borderColor: '#9467bd', backgroundColor: '#9467bd', borderWidth: 2 }];
   charts.traffic.update(); charts.cumulative.update(); charts.entropy.update();
+  document.getElementById('drawn').setAttribute('data-traffic-streams', traffic.map(d => d.label).join(','));
   return traffic.reduce((n, d) => n + d.data.length, 0);
 }
 
@@ -108,17 +114,17 @@ function drawTable(s) {
   const kB = v => (v === null || v === undefined) ? 'n/a' : (v / 1000).toFixed(2);
   // Per kind: payload, or payload / wire when RTPS_SENT statistics are measured (wire apportioned, docs/monitor.md).
   const cell = (p, w) => w ? kB(p) + ' / ' + kB(w) : kB(p);
-  let html = '<tr><th>robot</th><th>state</th><th>map kB/s</th><th>view kB/s</th><th>tel kB/s</th><th>pts kB/s</th>' +
+  let html = '<tr><th>robot</th><th>state</th><th>comp kB/s</th><th>supp kB/s</th><th>view kB/s</th><th>tel kB/s</th><th>pts kB/s</th>' +
              '<th>stats kB/s</th><th>proto kB/s</th><th>wire kB/s</th><th>components</th><th>views</th></tr>';
   for (const r of s.robots) {
     const p = r.payload_bytes_per_s, w = r.wire_bytes_per_s_by_kind;
-    html += '<tr class="robot-row"><td>' + r.robot + '</td><td>' + r.state + '</td><td>' + cell(p.map_delta, w && w.map_delta) +
-            '</td><td>' + cell(p.view_delta, w && w.view_delta) + '</td><td>' + cell(p.telemetry, w && w.telemetry) +
+    html += '<tr class="robot-row"><td>' + r.robot + '</td><td>' + r.state + '</td><td>' + cell(p.components, w && w.components) +
+            '</td><td>' + cell(p.supports, w && w.supports) + '</td><td>' + cell(p.view_delta, w && w.view_delta) + '</td><td>' + cell(p.telemetry, w && w.telemetry) +
             '</td><td>' + cell(p.point_delta, w && w.point_delta) + '</td><td>' + kB(w ? w.statistics : null) +
             '</td><td>' + kB(w ? w.protocol : null) + '</td><td>' + kB(r.wire_bytes_per_s) +
             '</td><td>' + r.components + '</td><td>' + r.views + '</td></tr>';
   }
-  html += '<tr><td colspan="11" style="text-align:left">' + (s.wire_measured
+  html += '<tr><td colspan="12" style="text-align:left">' + (s.wire_measured
     ? 'payload / wire kB/s per simulated second; wire per kind apportioned from RTPS_SENT (estimate), proto = discovery, heartbeats, acknacks, resends'
     : 'payload kB/s per simulated second; wire n/a: the robots publish no RTPS_SENT statistics') + '</td></tr>';
   document.getElementById('robots').innerHTML = html;

@@ -24,12 +24,14 @@ RunSummaryInputs inputs(bool with_wire, bool with_evaluation) {
   in.simulated_s = 20.0;
   in.wall_s = 10.0;
   in.payload[1]["map_delta"] = {200, 40000};
+  in.payload[1]["components"] = {200, 30000};  // the MapDeltas' two parts (docs/monitor.md)
+  in.payload[1]["supports"] = {50, 10000};
   in.payload[1]["telemetry"] = {20, 4000};
   in.payload[2]["view_delta"] = {10, 2000};
   if (with_wire) {
     in.wire_measured = true;
     in.wire[1] = {400, 80000, 0.0};
-    in.wire_by_kind[1] = {{"map_delta", 50000.0}, {"view_delta", 0.0}, {"telemetry", 6000.0}, {"point_delta", 0.0},
+    in.wire_by_kind[1] = {{"map_delta", 50000.0}, {"components", 37500.0}, {"supports", 12500.0}, {"view_delta", 0.0}, {"telemetry", 6000.0}, {"point_delta", 0.0},
                           {"statistics", 4000.0}, {"protocol", 20000.0}, {"total", 80000.0}};
   }
   if (with_evaluation) {
@@ -73,8 +75,13 @@ TEST(RunSummary, RatesPerSimulatedSecondAndTotals) {
   EXPECT_NEAR(s["real_time_factor"].get<double>(), 2.0, kRelTol);
   const nlohmann::json& r1 = s["traffic"]["per_robot"]["1"];
   EXPECT_NEAR(r1["payload_bytes_per_s"]["map_delta"].get<double>(), 2000.0, kRelTol);
-  EXPECT_NEAR(r1["payload_bytes_per_s"]["total"].get<double>(), 2200.0, kRelTol);
+  EXPECT_NEAR(r1["payload_bytes_per_s"]["components"].get<double>(), 1500.0, kRelTol);
+  EXPECT_NEAR(r1["payload_bytes_per_s"]["supports"].get<double>(), 500.0, kRelTol);
+  EXPECT_NEAR(r1["payload_bytes_per_s"]["total"].get<double>(), 2200.0, kRelTol);  // a MapDelta counted once
   EXPECT_EQ(r1["samples"]["map_delta"], 200);
+  EXPECT_EQ(r1["samples"]["supports"], 50);
+  EXPECT_EQ(s["traffic"]["per_robot"]["2"]["payload_bytes"]["components"], 0);
+  EXPECT_NEAR(s["traffic"]["team"]["payload_bytes_per_s"]["supports"].get<double>(), 500.0, kRelTol);
   EXPECT_NEAR(r1["wire_bytes_per_s"].get<double>(), 4000.0, kRelTol);
   EXPECT_EQ(s["traffic"]["per_robot"]["2"]["wire_bytes"], 0);  // measured, and it sent nothing we heard
   EXPECT_NEAR(s["traffic"]["team"]["payload_bytes_per_s"]["total"].get<double>(), 2300.0, kRelTol);
@@ -115,6 +122,8 @@ TEST(RunSummary, WireBytesPerKindPerSimulatedSecond) {
   const nlohmann::json& by_kind = s["traffic"]["per_robot"]["1"]["wire_bytes_per_s_by_kind"];
   ASSERT_TRUE(by_kind.is_object()) << s.dump(1);
   EXPECT_NEAR(by_kind["map_delta"].get<double>(), 50000.0 / 20.0, kRelTol);
+  EXPECT_NEAR(by_kind["components"].get<double>(), 37500.0 / 20.0, kRelTol);
+  EXPECT_NEAR(by_kind["supports"].get<double>(), 12500.0 / 20.0, kRelTol);
   EXPECT_NEAR(by_kind["protocol"].get<double>(), 20000.0 / 20.0, kRelTol);
   EXPECT_NEAR(by_kind["total"].get<double>(), s["traffic"]["per_robot"]["1"]["wire_bytes_per_s"].get<double>(), kRelTol);
   EXPECT_EQ(s["traffic"]["wire_by_kind_method"], "apportioned");

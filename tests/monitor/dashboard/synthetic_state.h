@@ -16,9 +16,12 @@ inline nlohmann::json syntheticState(const TeamMapView& map) {
   for (int i = 0; i <= 10; ++i) {
     LivePoint p;
     p.sim_s = i;
-    p.payload_bytes_per_s[1]["map_delta"] = 1500.0;
+    p.payload_bytes_per_s[1]["map_delta"] = 1500.0;  // components + supports
+    p.payload_bytes_per_s[1]["components"] = 1200.0;
+    p.payload_bytes_per_s[1]["supports"] = 300.0;
     p.payload_bytes_per_s[1]["telemetry"] = 200.0;
     p.payload_bytes_per_s[2]["map_delta"] = 900.0;
+    p.payload_bytes_per_s[2]["components"] = 900.0;
     p.payload_bytes = 2600.0 * i;
     p.wire_bytes = 3400.0 * i;
     p.novel_points_bytes = 40000.0 * i;
@@ -32,8 +35,10 @@ inline nlohmann::json syntheticState(const TeamMapView& map) {
     for (int i = 0; i <= 10; ++i) trail.push_back({-10.0 + i * r, -5.0 + 0.5 * i});
     robots.push_back({{"robot", r}, {"state", "exploring"}, {"p_W", {-10.0 + 10 * r, 0.0, 1.0}}, {"yaw_rad", 0.3},
                       {"components", 400 * r}, {"views", 5}, {"trail", trail},
-                      {"payload_bytes_per_s", {{"map_delta", 1500.0}, {"view_delta", 0.0}, {"telemetry", 200.0}, {"point_delta", 0.0}}},
-                      {"payload_bytes", {{"map_delta", 15000}, {"view_delta", 0}, {"telemetry", 2000}, {"point_delta", 0}}},
+                      {"payload_bytes_per_s", {{"map_delta", 1500.0}, {"components", 1200.0}, {"supports", 300.0}, {"view_delta", 0.0},
+                                               {"telemetry", 200.0}, {"point_delta", 0.0}}},
+                      {"payload_bytes", {{"map_delta", 15000}, {"components", 12000}, {"supports", 3000}, {"view_delta", 0},
+                                         {"telemetry", 2000}, {"point_delta", 0}}},
                       {"wire_bytes_per_s", 1700.0}, {"wire_bytes", 17000}, {"novel_points_bytes", 200000}, {"raw_depth_bytes", 4000000}});
   }
   return {{"schema_version", 1}, {"scenario", "synthetic"}, {"config_name", "test"}, {"wall_s", 5.0}, {"sim_s", 10.0},

@@ -46,7 +46,9 @@ TEST(DashboardBrowser, HeadlessChromiumDrawsTheChartsAndTheMap) {
   EXPECT_EQ(attribute(dom, "data-robot-markers"), "2");
   EXPECT_EQ(attribute(dom, "data-ellipses"), std::to_string(kEllipses));
   EXPECT_EQ(attribute(dom, "data-entropy-points"), "11");
-  EXPECT_EQ(attribute(dom, "data-traffic-points"), "33");  // 3 streams x 11 points
+  EXPECT_EQ(attribute(dom, "data-traffic-points"), "44");  // 4 streams x 11 points
+  // Stacked per robot and kind, a MapDelta as its components and supports (never also as map_delta).
+  EXPECT_EQ(attribute(dom, "data-traffic-streams"), "r1 components,r1 supports,r1 telemetry,r2 components");
   EXPECT_NE(dom.find("class=\"robot-row\""), std::string::npos) << "robot table missing";
   // The world box is centred in the map canvas (components are clipped to it): equal margins.
   double x0 = 0, y0 = 0, w = 0, h = 0, cw = 0, ch = 0;

@@ -165,6 +165,15 @@ TEST(DashboardRun, TheStateMatchesTheCsvsAndChromiumDrawsIt) {
     }
   }
   EXPECT_GE(compared, 2) << "no traffic to compare";
+  // Map deltas are split into their two kinds, which add up to the whole (docs/monitor.md).
+  for (int robot : {1, 2}) {
+    const std::uint64_t map = csv_payload[{robot, "map_delta"}];
+    const std::uint64_t components = csv_payload[{robot, "components"}];
+    const std::uint64_t supports = csv_payload[{robot, "supports"}];
+    EXPECT_GT(map, 0U) << "robot " << robot << " sent no map delta";
+    EXPECT_GT(components, 0U) << "robot " << robot;
+    EXPECT_EQ(components + supports, map) << "robot " << robot;
+  }
   // entropy.csv: its last row is the state's reduction.
   const Csv entropy = readCsv(run_dir + "/entropy.csv");
   ASSERT_FALSE(entropy.empty());

@@ -3,7 +3,9 @@
 #include <cmath>
 #include <cstring>
 
+#include "idl/map_deltaPubSubTypes.h"
 #include "monitor/dds/team_decoding.h"
+#include "tests/monitor/dds/map_delta_samples.h"
 
 namespace murmur::monitor {
 namespace {
@@ -67,6 +69,38 @@ TEST(TeamDecoding, ComponentMeanAndCovarianceFromTheWireFields) {
   ASSERT_EQ(returned.size(), 1U);
   EXPECT_EQ(returned[0].id, (5ULL << 48) | (1ULL << 32) | 7ULL);
   EXPECT_EQ(returned[0].robot, 5);
+}
+
+/// Oracle: the bytes Fast DDS's type support really serializes (encapsulation included).
+std::uint32_t serializedLength(msg::MapDelta d) {
+  msg::MapDeltaPubSubType type;
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(1 << 20);
+  EXPECT_TRUE(type.serialize(&d, &payload));
+  return payload.length;
+}
+
+TEST(TeamDecoding, MapDeltaSplitIntoComponentsAndSupportsExactly) {
+  const std::vector<testing::DeltaShape> shapes = {
+      {1, 3, {}}, {2, 5, {4, 1}}, {0, 0, {7}}, {0, 0, {}}, {3, 1, {0}}, {1, 250, {100, 3, 60}}, {0, 0, {2, 2, 2}}};
+  for (const testing::DeltaShape& shape : shapes) {
+    const msg::MapDelta d = testing::makeMapDelta(2, 9, shape);
+    const MapDeltaBytes got = mapDeltaBytes(d);
+    const testing::ExpectedBytes want = testing::expectedBytes(shape);
+    SCOPED_TRACE(::testing::Message() << shape.origins << " origins, " << shape.components << " components, "
+                                      << shape.batch_updates.size() << " batches");
+    EXPECT_EQ(got.total, serializedLength(d));  // the size the monitor's reader reports
+    EXPECT_EQ(got.total, want.total);
+    EXPECT_EQ(got.components, want.components);
+    EXPECT_EQ(got.supports, want.supports);
+    EXPECT_EQ(got.components + got.supports, got.total);
+    if (!d.added().empty() && !d.support_batches().empty()) {
+      // The supports part is what the batches add to an otherwise equal delta, plus the
+      // sequence's 4-byte length (its offset is 4-aligned: no padding).
+      msg::MapDelta without = d;
+      without.support_batches().clear();
+      EXPECT_EQ(got.supports, serializedLength(d) - serializedLength(without) + 4U);
+    }
+  }
 }
 
 TEST(TeamDecoding, ViewsAndTelemetry) {

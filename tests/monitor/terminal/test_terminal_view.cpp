@@ -19,8 +19,10 @@ LiveView sampleView(double sim_s) {
   v.duration_s = 20.0;
   v.explored_fraction = 0.25;
   v.frames_evaluated = 90;
-  v.robots.push_back({1, "exploring", 1.5, 0.2, 0.1, 0.0, 2.5, 812, 12});
-  v.robots.push_back({2, "done", 0.5, 0.1, 0.1, 0.0, -1.0, 640, 3});
+  v.robots.push_back({.robot = 1, .state = "exploring", .components_kBps = 1.25, .supports_kBps = 0.25, .view_kBps = 0.2,
+                      .telemetry_kBps = 0.1, .wire_kBps = 2.5, .components = 812, .views = 12});
+  v.robots.push_back({.robot = 2, .state = "done", .components_kBps = 0.5, .view_kBps = 0.1, .telemetry_kBps = 0.1, .components = 640,
+                      .views = 3});
   return v;
 }
 
@@ -44,6 +46,10 @@ TEST(TerminalView, ProgressBar) {
 TEST(TerminalView, TableHasEveryRobotAndTheProgress) {
   const std::string table = formatLiveTable(sampleView(5.0));
   EXPECT_NE(table.find("components"), std::string::npos);
+  EXPECT_NE(table.find("comp kB/s"), std::string::npos) << table;  // map deltas split into components and supports
+  EXPECT_NE(table.find("supp kB/s"), std::string::npos) << table;
+  EXPECT_NE(table.find("1.25"), std::string::npos) << table;
+  EXPECT_NE(table.find("1.75"), std::string::npos) << table;  // the team's components: 1.25 + 0.5
   EXPECT_NE(table.find("exploring"), std::string::npos);
   EXPECT_NE(table.find("812"), std::string::npos);
   EXPECT_NE(table.find("team"), std::string::npos);

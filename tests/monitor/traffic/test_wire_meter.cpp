@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include "monitor/traffic/traffic_meter.h"
 #include "monitor/traffic/wire_apportion.h"
 #include "monitor/traffic/wire_meter.h"
 
@@ -78,6 +79,45 @@ TEST(WireApportion, KindsByPayloadAndPerSampleOverheadTheRestIsProtocol) {
   EXPECT_NEAR(tight.kinds.at("map_delta") + tight.kinds.at("telemetry"), 60000.0, 1e-6);
   EXPECT_LT(tight.scale, 1.0);
   EXPECT_NEAR(tight.protocol, 0.0, 1e-6);
+}
+
+TEST(WireApportion, AMapDeltaIsApportionedAsItsComponentsAndSupports) {
+  // 100 map deltas (40000 B: 30000 B of components, 10000 B of supports), 3 copies each.
+  const KindLoad map{100, 40000, 3};
+  const auto [components, supports] = splitMapDeltaLoad(map, 30000.0, 10000.0);
+  EXPECT_DOUBLE_EQ(components.payload_bytes, 30000.0);
+  EXPECT_DOUBLE_EQ(supports.payload_bytes, 10000.0);
+  EXPECT_DOUBLE_EQ(components.samples, 75.0);  // the per-sample overhead shared by payload
+  EXPECT_DOUBLE_EQ(supports.samples, 25.0);
+  EXPECT_DOUBLE_EQ(components.copies, 3.0);
+  const WireApportioner apportioner(WireApportioner::Config{56.0});
+  const WireByKind whole = apportioner.apportion(1e6, {{"map_delta", map}});
+  const WireByKind split = apportioner.apportion(1e6, {{kComponentsKind, components}, {kSupportsKind, supports}});
+  EXPECT_DOUBLE_EQ(kindBytes(split, kComponentsKind), 3 * (30000.0 + 75 * 56.0));
+  EXPECT_DOUBLE_EQ(kindBytes(split, kSupportsKind), 3 * (10000.0 + 25 * 56.0));
+  EXPECT_DOUBLE_EQ(kindBytes(split, "map_delta"), whole.kinds.at("map_delta"));  // the parts add up to the whole
+  EXPECT_DOUBLE_EQ(kindBytes(whole, "map_delta"), whole.kinds.at("map_delta"));
+  EXPECT_DOUBLE_EQ(split.protocol, whole.protocol);
+  EXPECT_DOUBLE_EQ(kindBytes(split, "protocol"), split.protocol);
+  EXPECT_DOUBLE_EQ(kindBytes(split, "telemetry"), 0.0);
+  // No payload in either part (cannot happen for a real delta): all of it stays components.
+  const auto [only, none] = splitMapDeltaLoad(KindLoad{4, 0, 1}, 0.0, 0.0);
+  EXPECT_DOUBLE_EQ(only.samples, 4.0);
+  EXPECT_DOUBLE_EQ(none.samples, 0.0);
+}
+
+TEST(TrafficMeter, TableTotalCountsAMapDeltaOnce) {
+  TrafficMeter meter(TrafficMeter::Config{});
+  meter.record(1, "map_delta", 5000, 1.0);
+  meter.record(1, kComponentsKind, 4000, 1.0);
+  meter.record(1, kSupportsKind, 1000, 1.0);
+  meter.record(1, "telemetry", 500, 1.0);
+  const std::string table = formatTrafficTable(meter.rows(1.0), 1.0);
+  const std::string total = table.substr(table.rfind("total"));
+  EXPECT_NE(total.find(" 5.5\n"), std::string::npos) << table;  // 5500 B: the MapDelta once, not 10500 B
+  EXPECT_NE(table.find("supports"), std::string::npos) << table;
+  EXPECT_TRUE(isMapDeltaPart(kSupportsKind));
+  EXPECT_FALSE(isMapDeltaPart("map_delta"));
 }
 
 }  // namespace
