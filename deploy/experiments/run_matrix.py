@@ -56,6 +56,13 @@ def parse(argv):
         if "=" not in s:
             p.error("--set expects KEY=VALUE, got %r" % s)
     args.configs = configs
+    if args.domain_base is not None and 100 <= args.domain_base <= 229:
+        # tests/support/test_domain.cpp reserves 100..229 (flock per test process), not this runner:
+        # a test on the same domains feeds its robots' data into the runs (seen once: E2 runs
+        # merged 6,600 foreign components).
+        print("run_matrix: warning: --domain-base %d lies in the tests' range 100-229; a test running at the "
+              "same time can share these domains (use >= 230 or the scenario's own, unless this process reserved them, as the tests do)" % args.domain_base,
+              file=sys.stderr, flush=True)
     if args.launcher is None:
         args.launcher = os.path.join(os.path.dirname(os.path.dirname(HERE)), "build", "bin", "murmur_launch")
     return args
