@@ -154,7 +154,7 @@ void NetnsSession::place(ProcessSpec& spec, int robot) {
   std::vector<std::string> argv = netns::Topology::inNamespace(ns, spec.argv);
   argv[0] = netns::findExecutable("ip");  // the supervisor execs without a PATH search
   for (const std::string& o : {"dds.sim.interfaces=[" + sim_address + "]", "dds.sim.initial_peers=" + yamlList(sim_peers),
-                               "dds.team.interfaces=[" + team_address + "]", "dds.team.initial_peers=" + yamlList(t.teamAddresses()),
+                               "dds.team.interfaces=[" + team_address + "]", "dds.team.initial_peers=" + yamlList(emulation_.team_initial_peers ? t.teamAddresses() : std::vector<std::string>{}),
                                // One TEAM participant per robot namespace: probing 40 ports per peer
                                // every lease/4 alone would fill a 20 kB/s radio (measured).
                                "dds.max_participants_per_host=" + std::to_string(emulation_.participants_per_namespace),

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <thread>
 
+#include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include "common/util/dump_request.h"
@@ -28,6 +29,25 @@ const char* rejectName(fulldata::PointReject reason) {
 }
 }  // namespace
 
+std::uint64_t ingestDropped(const IngestReport& report) {
+  return report.over_rate_samples + report.too_large_samples + report.untracked_dropped + report.queue_dropped;
+}
+
+void setIngestCounts(msg::Telemetry& telemetry, const IngestReport& report) {
+  std::uint64_t samples = 0;
+  std::uint64_t bytes = 0;
+  for (const auto& [sender, counts] : report.by_sender) {
+    samples += counts.accepted_samples;
+    bytes += counts.accepted_bytes;
+  }
+  telemetry.ingest_accepted_samples(samples);
+  telemetry.ingest_accepted_bytes(bytes);
+  telemetry.ingest_over_rate_samples(report.over_rate_samples);
+  telemetry.ingest_too_large_samples(report.too_large_samples);
+  telemetry.ingest_untracked_dropped(report.untracked_dropped);
+  telemetry.ingest_queue_dropped(report.queue_dropped);
+}
+
 RobotAgentApp::RobotAgentApp(RobotAgentConfig config, std::uint16_t robot, std::uint16_t incarnation, std::string run_dir,
                              std::shared_ptr<spdlog::logger> log)
     : config_(withExperiment(std::move(config))),
@@ -35,7 +55,7 @@ RobotAgentApp::RobotAgentApp(RobotAgentConfig config, std::uint16_t robot, std::
       incarnation_(incarnation),
       run_dir_(std::move(run_dir)),
       log_(std::move(log)),
-      bus_(config_.dds, robot, incarnation),
+      bus_(config_.dds, robot, incarnation, config_.network.ingest),
       mapping_(config_.mapping, config_.network.merge, config_.network.outbox, config_.network.sync,
                static_cast<double>(config_.dds.team.bandwidth_bytes_per_s), robot, incarnation, config_.common.team.robots,
                util::steadySeconds),
@@ -153,6 +173,39 @@ bool RobotAgentApp::teamAgrees(double window_s) const {
   return true;
 }
 
+void RobotAgentApp::traceDigest(const char* event) {
+  if (!config_.robot.digest_trace) return;
+  if (!digest_trace_) {
+    digest_trace_ = std::make_unique<sharing::DigestTrace>();
+    const std::string path = stateDirOf(config_.robot, run_dir_) + "/robot_" + std::to_string(robot_) + ".digests.csv";
+    if (const std::optional<std::string> error = sharing::DigestTrace::open(path, *digest_trace_))
+      log_->error("no digest trace: {}", *error);
+  }
+  const auto [count, digest] = mapping_.digest();
+  const double wall_s = std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+  digest_trace_->record(wall_s, last_tick_, incarnation_, event, count, mapping_.ownComponents(), digest);
+}
+
+void RobotAgentApp::logIngestDrops(bool force) {
+  const double now = util::steadySeconds();
+  if (!force && now - last_ingest_log_s_ < config_.network.ingest_log_period_s) return;
+  const IngestReport report = bus_.ingestReport();
+  const std::uint64_t dropped = ingestDropped(report);
+  if (dropped == ingest_dropped_logged_) return;
+  std::string senders;
+  for (const auto& [sender, c] : report.by_sender) {
+    if (c.over_rate_samples + c.too_large_samples == 0) continue;
+    senders += fmt::format("{}robot {}: {} over rate ({} B), {} too large", senders.empty() ? "" : "; ", c.claimed_robot,
+                           c.over_rate_samples, c.over_rate_bytes, c.too_large_samples);
+  }
+  log_->warn("ingest limits dropped {} TEAM samples since the last report ({} in all: {} over rate, {} too large, {} of "
+             "untracked senders, {} from full queues){}{}",
+             dropped - ingest_dropped_logged_, dropped, report.over_rate_samples, report.too_large_samples,
+             report.untracked_dropped, report.queue_dropped, senders.empty() ? "" : "; by sender: ", senders);
+  ingest_dropped_logged_ = dropped;
+  last_ingest_log_s_ = now;
+}
+
 void RobotAgentApp::logSharingTotals() {
   const MappingTotals& m = mapping_.totals();
   const dds::WriterStats map = bus_.mapDeltaStats();
@@ -162,6 +215,11 @@ void RobotAgentApp::logSharingTotals() {
              "{:016x}",
              map.samples, map.payload_bytes, m.components_sent, m.supports_sent, m.resent_components, m.resent_supports,
              m.resends, m.returns, m.remote_components, m.rejected, count, digest);
+  const sharing::MapOutbox::SentBytes& o = mapping_.outbox().sent();
+  log_->info("map bytes at the sender (estimated wire sizes): {} deltas, {} B headers, {} B components, {} B supports "
+             "({} sent, {} updates held below the threshold), {} B re-sends",
+             o.deltas, o.overhead_bytes, o.component_bytes, o.support_bytes, o.supports, o.supports_held, o.bulk_bytes);
+  logIngestDrops(true);
 }
 
 void RobotAgentApp::drain(const TickEvent& last) {
@@ -170,6 +228,7 @@ void RobotAgentApp::drain(const TickEvent& last) {
   while (!util::Shutdown::requested() && util::steadySeconds() - start < config_.robot.drain_timeout_s) {
     exchangeMaps();
     exchangePoints();
+    traceDigest("change");
     const double now = util::steadySeconds();
     if (now - last_telemetry >= 0.25) {  // teammates compare digests from these
       publishTelemetry(last, msg::STATE_STOPPING);
@@ -186,6 +245,7 @@ AgentOutcome RobotAgentApp::run() {
   bool joined = false;
   double last_hello = -1e9;
   log_->info("robot {} incarnation {} waiting for world_sim", robot_, incarnation_);
+  traceDigest("start");
   while (!util::Shutdown::requested()) {
     const std::optional<TickEvent> tick = bus_.nextTick(20);
     if (tick && first_tick_seen_ == 0) first_tick_seen_ = tick->tick;
@@ -231,7 +291,9 @@ AgentOutcome RobotAgentApp::run() {
     if (util::DumpRequest::take()) dumpMap("request");
     if (tick->final_tick) {
       // Quiescence: deliver what waits and let teammates catch up (bounded by the timeout).
+      traceDigest("final_tick");
       if (config_.network.share_map || full_data_) drain(*tick);
+      traceDigest("drained");
       publishTelemetry(*tick, msg::STATE_STOPPING);
       bus_.flush(2000);
       if (point_bus_) point_bus_->flush(2000);
@@ -271,6 +333,7 @@ bool RobotAgentApp::processTick(const TickEvent& tick) {
   }
   exchangeMaps();
   exchangePoints();
+  traceDigest("change");
   const double sim_s = static_cast<double>(tick.stamp_ns) * 1e-9;
   if (config_.robot.checkpoint_period_s > 0.0 && sim_s - last_checkpoint_s_ >= config_.robot.checkpoint_period_s) {
     saveCheckpoint();
@@ -442,7 +505,9 @@ void RobotAgentApp::publishTelemetry(const TickEvent& tick, msg::RobotState stat
   t.supports_sent(m.supports_sent);
   t.resent_components(m.resent_components);
   t.resent_supports(m.resent_supports);
+  setIngestCounts(t, bus_.ingestReport());
   bus_.publishTelemetry(t);
+  logIngestDrops(false);
 }
 
 }  // namespace murmur::robot_agent

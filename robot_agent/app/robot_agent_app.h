@@ -13,11 +13,17 @@
 #include "robot_agent/dds/point_bus.h"
 #include "robot_agent/dds/robot_bus.h"
 #include "robot_agent/fulldata/full_data_mapper.h"
+#include "robot_agent/sharing/digest_trace.h"
 
 namespace murmur::robot_agent {
 
 /// How a robot's run ended.
 enum class AgentOutcome { kFinished, kInterrupted };
+
+/// Samples the ingest limits dropped, all senders and reasons (over rate, too large, untracked, queue full).
+std::uint64_t ingestDropped(const IngestReport& report);
+/// Fills telemetry's ingest counters (summed over senders) from the bus's report.
+void setIngestCounts(msg::Telemetry& telemetry, const IngestReport& report);
 
 /// One robot: joins the lockstep clock, processes each tick and reports telemetry.
 /// (Mapping and planning plug into `processTick`.)
@@ -54,6 +60,10 @@ class RobotAgentApp {
   void logSharingTotals();
   /// Every teammate heard within the last `window_s` wall seconds reports our digest.
   bool teamAgrees(double window_s) const;
+  /// With robot.digest_trace: appends (wall time, simulated time, store count, own count, digest) when the digest changed.
+  void traceDigest(const char* event);
+  /// Logs what the ingest limits dropped since the last such line, at most once per ingest_log_period_s.
+  void logIngestDrops(bool force);
   /// Whether world_sim listing this robot at `tick` can mean this incarnation (not a dead predecessor).
   bool listingIsMine(std::uint32_t tick) const;
 
@@ -83,7 +93,10 @@ class RobotAgentApp {
   std::uint64_t plans_failed_ = 0;
   double last_reject_log_s_ = -1e9;
   std::uint32_t last_tick_ = 0;
-  std::uint32_t first_tick_seen_ = 0;  ///< the first Clock tick received (0 = none yet)
+  std::uint32_t first_tick_seen_ = 0;
+  double last_ingest_log_s_ = -1e9;
+  std::unique_ptr<sharing::DigestTrace> digest_trace_;  ///< robot.digest_trace only
+  std::uint64_t ingest_dropped_logged_ = 0;  ///< dropped samples already reported in the log  ///< the first Clock tick received (0 = none yet)
   std::uint64_t ticks_processed_ = 0;
   double last_telemetry_s_ = -1e9;
   std::uint64_t frames_ = 0;

@@ -9,6 +9,7 @@
 #include "robot_agent/app/planning_node.h"
 #include "robot_agent/fulldata/full_data_mapper.h"
 #include "robot_agent/mapping/pipeline/frame_mapper.h"
+#include "robot_agent/sharing/ingest_limiter.h"
 #include "robot_agent/sharing/map_outbox.h"
 #include "robot_agent/sharing/team_map_merger.h"
 #include "robot_agent/sharing/team_sync.h"
@@ -23,6 +24,7 @@ struct RobotProcessConfig {
   double frame_wait_s = 5.0;        ///< wall seconds to wait for the depth frame of a camera tick
   double checkpoint_period_s = 5.0; ///< simulated seconds between store checkpoints (0 = only at exit)
   double drain_timeout_s = 5.0;     ///< after the final tick, wall seconds at most to deliver what waits
+  bool digest_trace = false;        ///< append every change of the store digest to <state dir>/robot_K.digests.csv (measurements)
 
   template <class V>
   void visitFields(V& v) {
@@ -32,6 +34,7 @@ struct RobotProcessConfig {
     v("frame_wait_s", frame_wait_s);
     v("checkpoint_period_s", checkpoint_period_s);
     v("drain_timeout_s", drain_timeout_s);
+    v("digest_trace", digest_trace);
   }
   void validate(config::Issues& issues) const {
     issues.check(telemetry_period_s > 0.0, "telemetry_period_s", "must be > 0");
@@ -55,6 +58,8 @@ struct NetworkSection {
   sharing::TeamMapMerger::Config merge;   ///< validation bounds and held updates
   sharing::MapOutbox::Config outbox;      ///< coalescing and the link budget
   sharing::TeamSync::Config sync;         ///< catch-up of late and restarted teammates
+  sharing::IngestLimiter::Config ingest;  ///< per-sender limits on received TEAM samples (flooding teammates)
+  double ingest_log_period_s = 60.0;      ///< wall seconds between log lines about dropped TEAM samples
 
   template <class V>
   void visitFields(V& v) {
@@ -62,8 +67,12 @@ struct NetworkSection {
     v("merge", merge);
     v("outbox", outbox);
     v("sync", sync);
+    v("ingest", ingest);
+    v("ingest_log_period_s", ingest_log_period_s);
   }
-  void validate(config::Issues&) const {}
+  void validate(config::Issues& issues) const {
+    issues.check(ingest_log_period_s > 0.0, "ingest_log_period_s", "must be > 0");
+  }
 };
 
 /// The configurations of the paper's experiments (Sec. VI), each selected by one key.

@@ -27,8 +27,27 @@ void TeamSync::onReport(const PeerReport& report, double now_s) {
   heard(report.robot, report.incarnation, now_s);
   Peer& p = peers_[report.robot];
   if (report.incarnation != p.incarnation) return;  // a stale report of an older incarnation
-  const auto view = std::find_if(report.views.begin(), report.views.end(), [&](const OwnerView& v) { return v.robot == self_; });
-  if (view == report.views.end() || view->incarnation != incarnation_) return;  // it has not heard this incarnation yet
+  const auto found = std::find_if(report.views.begin(), report.views.end(), [&](const OwnerView& v) { return v.robot == self_; });
+  // No view of us at all: it merged nothing of ours (everything we sent before discovery
+  // matched it was lost); judged as stuck behind at seq 0 once we sent something.
+  const OwnerView none{self_, incarnation_, 0, {}, {}};
+  const OwnerView* view = found == report.views.end() ? &none : &*found;
+  if (view->incarnation != incarnation_) return;  // it has not heard this incarnation yet
+  // Stuck behind: it last merged a seq older than the newest snapshot and has not moved on
+  // for grace_s. What came after was lost for good (a partition outlasting the leases ends the
+  // reliable repairs), and it may sit at a seq without a snapshot: judge it as a mismatch.
+  const std::uint32_t latest = snapshots_.empty() ? 0 : snapshots_.back().seq;
+  if (view->last_seq >= latest) {
+    p.behind_since_s = -1.0;
+  } else if (view->last_seq != p.reported_seq || p.behind_since_s < 0.0) {
+    p.behind_since_s = now_s;
+  }
+  p.reported_seq = view->last_seq;
+  const bool stuck = p.behind_since_s >= 0.0 && now_s - p.behind_since_s >= config_.grace_s;
+  if (stuck) {
+    if (p.mismatch_since_s < 0.0) p.mismatch_since_s = p.behind_since_s;
+    return;
+  }
   const auto snap = std::find_if(snapshots_.begin(), snapshots_.end(), [&](const Snapshot& s) { return s.seq == view->last_seq; });
   if (snap == snapshots_.end()) return;  // sent while more waited: nothing exact to compare with
   const bool agree = snap->components == view->components && snap->contributions == view->contributions;

@@ -35,7 +35,9 @@ struct PeerReport {
 /// and contributions, and, if it is a restart, its own older data as this robot holds it;
 /// (2) a teammate whose reported view of this robot's data differs from what this robot had
 /// sent by the same delta seq, for longer than a grace period, triggers a re-send, with
-/// exponential back-off (a peer that never agrees costs bounded traffic). Pure: time is passed in.
+/// exponential back-off (a peer that never agrees costs bounded traffic); so does a teammate
+/// stuck behind the newest snapshot for longer than the grace period (what followed was lost
+/// for good). Pure: time is passed in.
 class TeamSync {
  public:
   struct Config {
@@ -95,6 +97,8 @@ class TeamSync {
     double mismatch_since_s = -1.0;   ///< < 0: views agree (or unknown)
     double interval_s = 0.0;
     double last_resend_s = -1e18;
+    std::uint32_t reported_seq = 0;   ///< last seq of ours it reported merged
+    double behind_since_s = -1.0;     ///< < 0: not behind our newest snapshot
   };
   struct Snapshot {
     std::uint32_t seq;

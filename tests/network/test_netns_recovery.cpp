@@ -51,7 +51,7 @@ std::vector<std::string> ddsPlacement(const netns::Topology& t, const netns::Emu
   const std::vector<std::string> sim_peers = robot == 0 ? t.simAddresses() : std::vector<std::string>{Topology::hostSimAddress()};
   std::vector<std::string> args;
   for (const std::string& o : {"dds.sim.interfaces=[" + sim + "]", "dds.sim.initial_peers=" + yamlList(sim_peers),
-                               "dds.team.interfaces=[" + team + "]", "dds.team.initial_peers=" + yamlList(t.teamAddresses()),
+                               "dds.team.interfaces=[" + team + "]", "dds.team.initial_peers=" + yamlList(e.team_initial_peers ? t.teamAddresses() : std::vector<std::string>{}),
                                "dds.max_participants_per_host=" + std::to_string(e.participants_per_namespace),
                                "dds.team.data_multicast=" + e.team_data_multicast})
     args.insert(args.end(), {"--set", o});
@@ -117,7 +117,7 @@ TEST(NetnsRecovery, ALateRobotAndARestartedRobotConvergeUnderLoss) {
                        {"dds.sim_domain=" + std::to_string(domains.sim()), "dds.team_domain=" + std::to_string(domains.team()),
                         "duration_s=" + std::to_string(kDurationS), "clock.tick_period_s=" + std::to_string(kTick),
                         "clock.max_real_time_factor=0", "clock.ack_timeout_s=10.0", "clock.startup_timeout_s=5.0",
-                        "robot.checkpoint_period_s=1.0",
+                        "robot.checkpoint_period_s=1.0", "robot.digest_trace=true",
                         "planning.enabled=false"});
     auto startRobot = [&](int robot, std::vector<std::string> extra = {}) {
       extra.insert(extra.end(), {"--id", std::to_string(robot)});

@@ -79,6 +79,40 @@ TEST(TeamSync, ALastingMismatchAtAKnownSeqTriggersAResendWithBackOff) {
   EXPECT_FALSE(sync.due(200.0, holdsNothing).resend_own);
 }
 
+TEST(TeamSync, ATeammateStuckBehindTheNewestSnapshotGetsAResend) {
+  TeamSync::Config config;
+  config.grace_s = 3.0;
+  TeamSync sync(config, kSelf, 1);
+  sync.heard(2, 1, 0.0);
+  (void)sync.due(2.0, holdsNothing);
+  sync.recordSent(7, digest(10, 111), digest(12, 222));
+  // It merged seq 5 (no snapshot: more waited then) and never got 6 and 7 (a partition).
+  sync.onReport(reportOf(2, 1, 5, digest(9, 1), digest(12, 2)), 10.0);
+  EXPECT_FALSE(sync.due(11.0, holdsNothing).resend_own);
+  sync.onReport(reportOf(2, 1, 5, digest(9, 1), digest(12, 2)), 12.0);
+  EXPECT_FALSE(sync.due(12.5, holdsNothing).resend_own) << "within the grace period";
+  sync.onReport(reportOf(2, 1, 5, digest(9, 1), digest(12, 2)), 13.5);
+  EXPECT_TRUE(sync.due(13.6, holdsNothing).resend_own) << "stuck behind for the grace period";
+  // A teammate that merged nothing of ours at all (no view of us) is stuck at seq 0.
+  TeamSync blind(config, kSelf, 1);
+  blind.heard(3, 1, 0.0);
+  (void)blind.due(2.0, holdsNothing);
+  blind.recordSent(4, digest(10, 111), digest(12, 222));
+  PeerReport nothing;
+  nothing.robot = 3;
+  nothing.incarnation = 1;
+  blind.onReport(nothing, 10.0);
+  blind.onReport(nothing, 13.5);
+  EXPECT_TRUE(blind.due(13.6, holdsNothing).resend_own);
+  // Moving on (a teammate that is merely slow) is not stuck.
+  TeamSync slow(config, kSelf, 1);
+  slow.heard(2, 1, 0.0);
+  (void)slow.due(2.0, holdsNothing);
+  slow.recordSent(20, digest(10, 111), digest(12, 222));
+  for (int k = 0; k < 10; ++k) slow.onReport(reportOf(2, 1, static_cast<std::uint32_t>(10 + k), digest(1, 1), digest(1, 1)), 10.0 + k);
+  EXPECT_FALSE(slow.due(20.0, holdsNothing).resend_own);
+}
+
 TEST(TeamSync, ReportsAboutAnotherIncarnationAreNotJudged) {
   TeamSync sync(TeamSync::Config{}, kSelf, 2);
   sync.recordSent(1, digest(1, 1), digest(1, 1));
