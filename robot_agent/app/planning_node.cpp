@@ -40,7 +40,8 @@ PlanningNode::PlanningNode(const PlanningSection& config, const mapping::Occupan
       planner_(config.planner),
       escape_planner_(escapeConfig(config)),
       library_(config.planner.view_library, robot, incarnation),
-      seed_(seed) {}
+      seed_(seed),
+      contacts_(config.bumper) {}
 
 PlanningNode::~PlanningNode() {
   if (pending_ && pending_->result.valid()) pending_->result.wait();
@@ -117,6 +118,7 @@ void PlanningNode::prepareSnapshot(const mapping::OccupancyGrid& grid, const Eig
   builder_.fill(grid, snapshot_);
   carveKnownFree(snapshot_);
   fenceOutside(snapshot_);
+  contacts_.apply(snapshot_);
   const Eigen::Vector3i origin = (snapshot_.origin_W / snapshot_.resolution_m).array().round().cast<int>();
   // Only while still uncertain: a settled cell seen free since is free (and only uncertain
   // cells are settled, which the safe set avoids anyway, so safety never changes).
@@ -164,6 +166,8 @@ planning::PlanResult PlanningNode::search(const motion::FlatState& start, double
 
 ReplanOutcome PlanningNode::replan(const mapping::OccupancyGrid& grid, const Eigen::Vector3d& position_W, double yaw_rad,
                                    double now_s) {
+  // Short of its own plan: something stopped the body (docs/planning.md, "Bumper").
+  if (plan_) contacts_.observe(*plan_, position_W, now_s);
   if (pending_) {
     planning::PlanResult result = pending_->result.get();
     const double start_s = pending_->start_s;

@@ -9,6 +9,7 @@
 
 #include "common/motion/poly_trajectory.h"
 #include "robot_agent/mapping/grid/occupancy_grid.h"
+#include "robot_agent/planning/contact_map.h"
 #include "robot_agent/planning/exploration_planner.h"
 #include "robot_agent/planning/grid_snapshot_builder.h"
 #include "robot_agent/planning/view_library.h"
@@ -38,6 +39,9 @@ struct PlanningSection {
   /// replan searches again with this smaller radius (still above the body's), to move away.
   /// 0: off.
   double escape_collision_radius_m = 0.35;
+  /// Obstacles the robot ran into without its map holding them are marked ahead of where it
+  /// stopped (planning::ContactMap), so it never presses into them again.
+  planning::ContactMap::Config bumper;
   Eigen::Vector3d geofence_min_m{1.0, 1.0, 1.0};
   Eigen::Vector3d geofence_max_m{-1.0, -1.0, -1.0};
 
@@ -51,6 +55,7 @@ struct PlanningSection {
     v("plan_ahead_s", plan_ahead_s);
     v("settle_unresolved", settle_unresolved);
     v("escape_collision_radius_m", escape_collision_radius_m);
+    v("bumper", bumper);
     v("geofence_min_m", geofence_min_m);
     v("geofence_max_m", geofence_max_m);
   }
@@ -61,6 +66,7 @@ struct PlanningSection {
     issues.check(trail_free_radius_m >= 0.0, "trail_free_radius_m", "must be >= 0");
     issues.check(trail_length >= 0, "trail_length", "must be >= 0");
     issues.check(plan_ahead_s >= 0.0, "plan_ahead_s", "must be >= 0");
+    issues.nested("bumper", bumper);
     issues.check(escape_collision_radius_m >= 0.0 && escape_collision_radius_m < planner.safe_set.collision_radius_m,
                  "escape_collision_radius_m", "must be in [0, planner.safe_set.collision_radius_m)");
     const bool off = (geofence_min_m.array() > geofence_max_m.array()).all();
@@ -104,6 +110,8 @@ class PlanningNode {
   /// Merges a teammate's view delta (held while a search runs, merged when it ends).
   void mergeViews(const planning::ViewLibraryDelta& delta);
 
+  /// What the robot ran into so far.
+  const planning::ContactMap& contacts() const { return contacts_; }
   /// Live views of the library (as of the last finished replan).
   std::size_t views() const { return views_; }
   const std::optional<motion::PolyTrajectory>& currentPlan() const { return plan_; }
@@ -152,6 +160,7 @@ class PlanningNode {
   double visits_checked_s_ = -1.0;  ///< consumeVisitedViews covered the flight up to here
   std::optional<Pending> pending_;
   std::vector<planning::ViewLibraryDelta> held_views_;
+  planning::ContactMap contacts_;                ///< what the robot ran into
   std::unordered_set<std::int64_t> unresolved_;  ///< cells (packed world indices) settled as occupied
   std::vector<std::int64_t> scratch_cells_;  ///< teammates' deltas that came during a search
 };

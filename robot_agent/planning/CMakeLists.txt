@@ -13,6 +13,7 @@ murmur_add_library(murmur_planning ALIAS murmur::planning
     exploration_problem.cpp
     view_library.cpp
     exploration_planner.cpp
+    contact_map.cpp
   PUBLIC_LINK murmur::motion Eigen3::Eigen)
 
 # Adapter from the mapping's sliding grid to the planner's GridSnapshot (kept out of

@@ -13,7 +13,26 @@ void BeamCsqmi::Config::validate(config::Issues& issues) const {
 BeamCsqmi::BeamCsqmi(Config config)
     : config_(config),
       inv_four_sigma2_(1.0 / (4.0 * config.range_noise_sigma_m * config.range_noise_sigma_m)),
-      cutoff_m_(config.kernel_cutoff_sigmas * std::sqrt(2.0) * config.range_noise_sigma_m) {}
+      cutoff_m_(config.kernel_cutoff_sigmas * std::sqrt(2.0) * config.range_noise_sigma_m) {
+  if (!config.tabulated_kernel || config.kernel_cutoff_sigmas > Config::kTabulatedUpToSigmas) return;
+  // u = d^2 / (4 sigma^2) <= cutoff_sigmas^2 / 2; 128 entries per unit of u keep the linear
+  // interpolation error below (1/128)^2 / 8 = 7.6e-6 (|exp''| <= 1).
+  constexpr double kEntriesPerUnit = 128.0;
+  const double u_max = cutoff_m_ * cutoff_m_ * inv_four_sigma2_;
+  const auto entries = static_cast<std::size_t>(std::ceil(u_max * kEntriesPerUnit)) + 2;
+  table_scale_ = kEntriesPerUnit;
+  table_.resize(entries);
+  for (std::size_t k = 0; k < entries; ++k) table_[k] = std::exp(-static_cast<double>(k) / kEntriesPerUnit);
+}
+
+double BeamCsqmi::kernel(double d_m) const {
+  const double u = d_m * d_m * inv_four_sigma2_;
+  if (table_.empty()) return std::exp(-u);
+  const double x = u * table_scale_;
+  const auto k = static_cast<std::size_t>(x);  // d_m <= cutoff_m_: k + 1 < table_.size()
+  const double f = x - static_cast<double>(k);
+  return table_[k] + f * (table_[k + 1] - table_[k]);
+}
 
 double BeamCsqmi::evaluate(std::span<const double> ranges_m, std::span<const double> occupancy, double max_range_m) {
   assert(ranges_m.size() == occupancy.size());
@@ -45,6 +64,9 @@ double BeamCsqmi::evaluate(std::span<const double> ranges_m, std::span<const dou
   // Double sums over pairs within the kernel cutoff; ranges are sorted, so a forward window.
   double s1 = 0.0, s2 = 0.0, s3 = 0.0;
   const std::size_t m = n + 1;
+  const double* const table = table_.empty() ? nullptr : table_.data();
+  const double scale = inv_four_sigma2_ * table_scale_;
+  const double cutoff = cutoff_m_;
   for (std::size_t l = 0; l < m; ++l) {
     const double pl = p_[l], wl = w_[l], rl = range_[l];
     s1 += wl;
@@ -54,8 +76,15 @@ double BeamCsqmi::evaluate(std::span<const double> ranges_m, std::span<const dou
     double s2_pairs = 0.0, s3_pairs = 0.0;
     for (std::size_t j = l + 1; j < m; ++j) {
       const double dr = range_[j] - rl;
-      if (dr > cutoff_m_) break;
-      const double g = std::exp(-dr * dr * inv_four_sigma2_);
+      if (dr > cutoff) break;
+      double g;
+      if (table) {  // kernel(), inlined by hand: a call would spill the accumulators
+        const double x = dr * dr * scale;
+        const auto k = static_cast<std::size_t>(x);
+        g = table[k] + (x - static_cast<double>(k)) * (table[k + 1] - table[k]);
+      } else {
+        g = kernel(dr);
+      }
       s2_pairs += p_[j] * g;
       s3_pairs += (pl * w_[j] + p_[j] * wl) * g;
     }

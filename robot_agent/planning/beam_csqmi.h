@@ -15,11 +15,16 @@ class BeamCsqmi {
   struct Config {
     double range_noise_sigma_m = 0.05;  ///< standard deviation of the range reading
     double kernel_cutoff_sigmas = 4.0;  ///< pairs of events farther apart than this x sqrt(2) sigma are ignored
+    /// Read the kernel from a table (linear interpolation, absolute error below 1e-5) instead
+    /// of calling std::exp; only used for cutoffs up to kTabulatedUpToSigmas.
+    bool tabulated_kernel = true;
+    static constexpr double kTabulatedUpToSigmas = 8.0;
 
     template <class V>
     void visitFields(V& v) {
       v("range_noise_sigma_m", range_noise_sigma_m);
       v("kernel_cutoff_sigmas", kernel_cutoff_sigmas);
+      v("tabulated_kernel", tabulated_kernel);
     }
     void validate(config::Issues& issues) const;
   };
@@ -35,9 +40,14 @@ class BeamCsqmi {
   double evaluate(std::span<const double> ranges_m, std::span<const double> occupancy, double max_range_m);
 
  private:
+  /// g(d) / g(0) = exp(-d^2 / (4 sigma^2)) for 0 <= d <= cutoff_m_.
+  double kernel(double d_m) const;
+
   Config config_;
-  double inv_four_sigma2_ = 0.0;  // g(d) / g(0) = exp(-d^2 / (4 sigma^2))
+  double inv_four_sigma2_ = 0.0;
   double cutoff_m_ = 0.0;
+  std::vector<double> table_;  // exp(-u) at u = k / table_scale_, k = 0..size-1; empty: std::exp
+  double table_scale_ = 0.0;
   std::vector<double> range_, p_, w_;
 };
 

@@ -30,8 +30,10 @@ double InformationReward::traceBeam(const GridSnapshot& grid, const Eigen::Vecto
   traverseRay(grid, origin_W, dir_W, config_.camera.max_range_m, [&](std::int64_t index, double t_in, double t_out) {
     // Known cells cannot become more certain (docs/planning.md, "Known cells").
     double o = rewardOccupancy(grid.occupancy[static_cast<std::size_t>(index)]);
-    if (o > 0.0 && o < 1.0 && claims && claim_epoch_[static_cast<std::size_t>(index)] == epoch_) o = o < 0.5 ? 0.0 : 1.0;
-    if (record) pending_.push_back(index);
+    const bool uncertain = o > 0.0 && o < 1.0;
+    if (uncertain && claims && claim_epoch_[static_cast<std::size_t>(index)] == epoch_) o = o < 0.5 ? 0.0 : 1.0;
+    // Claims only change uncertain cells, so only those are recorded for the later views.
+    if (record && uncertain) pending_.push_back(index);
     if (o > 0.0) {  // known free cells change nothing (docs/planning.md)
       ranges_.push_back(0.5 * (t_in + t_out));
       occupancy_.push_back(o);

@@ -75,7 +75,7 @@ class InformationReward {
   std::vector<std::uint32_t> claim_epoch_;  // == epoch_: cell claimed by an earlier view
   std::uint32_t epoch_ = 0;
   bool claims_active_ = false;
-  std::vector<std::int64_t> pending_;       // cells crossed by the current view
+  std::vector<std::int64_t> pending_;       // uncertain cells crossed by the current view
   std::vector<double> ranges_, occupancy_;
 };
 

@@ -52,9 +52,10 @@ void beamInputs(std::vector<double>& mu, std::vector<double>& o, std::uint32_t s
   }
 }
 
-void csqmiBeam(benchmark::State& state, double cutoff_sigmas) {
+void csqmiBeam(benchmark::State& state, double cutoff_sigmas, bool tabulated) {
   BeamCsqmi::Config c;
   c.kernel_cutoff_sigmas = cutoff_sigmas;
+  c.tabulated_kernel = tabulated;
   BeamCsqmi csqmi(c);
   std::vector<std::vector<double>> mus(64), os(64);
   for (std::uint32_t i = 0; i < 64; ++i) beamInputs(mus[i], os[i], i);
@@ -65,9 +66,13 @@ void csqmiBeam(benchmark::State& state, double cutoff_sigmas) {
   }
   state.SetItemsProcessed(state.iterations());  // beams
 }
-void BM_CsqmiBeam50Cells(benchmark::State& state) { csqmiBeam(state, 5.0); }
-void BM_CsqmiBeam50CellsFullKernel(benchmark::State& state) { csqmiBeam(state, 1e6); }
+// The default configuration (cutoff 4 sqrt(2) sigma, tabulated kernel), the same cutoff with
+// std::exp (the baseline for the table), and the untruncated O(n^2) kernel.
+void BM_CsqmiBeam50Cells(benchmark::State& state) { csqmiBeam(state, BeamCsqmi::Config{}.kernel_cutoff_sigmas, true); }
+void BM_CsqmiBeam50CellsStdExp(benchmark::State& state) { csqmiBeam(state, BeamCsqmi::Config{}.kernel_cutoff_sigmas, false); }
+void BM_CsqmiBeam50CellsFullKernel(benchmark::State& state) { csqmiBeam(state, 1e6, false); }
 BENCHMARK(BM_CsqmiBeam50Cells);
+BENCHMARK(BM_CsqmiBeam50CellsStdExp);
 BENCHMARK(BM_CsqmiBeam50CellsFullKernel);
 
 void BM_ViewReward(benchmark::State& state) {

@@ -134,3 +134,39 @@ TEST(PlanningNode, CellsItsOwnViewLeavesUncertainAreSettledUntilSeenFree) {
 
 }  // namespace
 }  // namespace murmur::robot_agent
+
+namespace murmur::robot_agent {
+namespace {
+
+constexpr double kCellHalfDiagonalM = 0.0867;  // 0.1 m cells: the safe set's discretisation
+
+TEST(PlanningNode, ARobotStoppedShortOfItsPlanNeverPlansIntoWhatStoppedIt) {
+  const Eigen::Vector3f center(0.0F, 0.0F, 1.5F);
+  mapping::OccupancyGrid grid(gridConfig(), center);
+  integrateMisses(grid, center, 3.0F, 3);  // known free all around: the map holds no obstacle
+  PlanningSection s = section(0.0);
+  PlanningNode node(s, gridConfig(), 1, 1, 7);
+  const ReplanOutcome first = node.replan(grid, center.cast<double>(), 0.0, 0.0);
+  ASSERT_TRUE(first.command);
+  const motion::PolyTrajectory& plan = *first.command;
+  const double action_end_s = plan.startTime() + plan.segments().front().duration_s;
+  // The body stopped half-way through the first action (an unseen obstacle).
+  const motion::FlatState stop = *plan.evaluate(0.5 * (plan.startTime() + action_end_s));
+  ASSERT_GT(stop.velocity_mps.norm(), s.bumper.min_speed_mps);
+  ASSERT_GT((plan.evaluate(action_end_s)->position_m - stop.position_m).norm(), 2.0 * s.bumper.stale_m);
+
+  const ReplanOutcome next = node.replan(grid, stop.position_m, stop.yaw_rad, action_end_s);
+  ASSERT_EQ(node.contacts().centres_W().size(), 1U);
+  const Eigen::Vector3d obstacle = stop.position_m + stop.velocity_mps.normalized() * s.bumper.offset_m;
+  EXPECT_LT((node.contacts().centres_W()[0] - obstacle).norm(), 1e-6);
+  const planning::GridSnapshot& snap = node.snapshot();
+  EXPECT_EQ(snap.occupancy[static_cast<std::size_t>(snap.linear(snap.cellOf(obstacle)))], 1.0F);
+  ASSERT_TRUE(next.command) << planning::toString(next.status);
+  // The new plan (the escape radius at worst) keeps its clearance from what stopped the robot.
+  const double clearance_m = s.bumper.radius_m + s.escape_collision_radius_m - kCellHalfDiagonalM;
+  for (double t = next.command->startTime(); t <= next.command->endTime(); t += 0.05)
+    EXPECT_GE((next.command->evaluate(t)->position_m - obstacle).norm(), clearance_m) << "t " << t;
+}
+
+}  // namespace
+}  // namespace murmur::robot_agent

@@ -11,3 +11,4 @@ murmur_add_test(test_planning_view_library SOURCES test_view_library.cpp LINK mu
 murmur_add_test(test_planning_exploration_planner SOURCES test_exploration_planner.cpp LINK murmur::planning)
 murmur_add_test(test_planning_exploration_loop SOURCES test_exploration_loop.cpp LINK murmur::planning)
 murmur_add_test(test_planning_solo_exploration SOURCES test_solo_exploration.cpp LINK murmur::test_solo LABELS integration)
+murmur_add_test(test_planning_contact_map SOURCES test_contact_map.cpp LINK murmur::planning)

@@ -11,6 +11,7 @@ namespace {
 
 constexpr double kBruteForceTol = 1e-9;  // closed form vs enumeration + quadrature, nats
 constexpr double kTruncationTol = 1e-3;  // default kernel cutoff (4 sqrt(2) sigma) vs untruncated, relative
+constexpr double kTableTol = 1e-4;     // tabulated kernel vs std::exp at the same cutoff, relative
 constexpr double kSigma = 0.05;
 
 // Brute force: enumerate all 2^n maps m with p(m) = prod p(m_i); the reading given m is
@@ -107,6 +108,28 @@ TEST(BeamCsqmi, DefaultTruncationIsCloseToTheFullKernel) {
     }
     const double exact = full.evaluate(mu, o, 5.5);
     EXPECT_NEAR(truncated.evaluate(mu, o, 5.5), exact, kTruncationTol * exact);
+  }
+}
+
+TEST(BeamCsqmi, TabulatedKernelMatchesStdExpAtTheSameCutoff) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  BeamCsqmi::Config c;
+  c.range_noise_sigma_m = kSigma;
+  c.tabulated_kernel = false;
+  BeamCsqmi exact(c);
+  c.tabulated_kernel = true;
+  BeamCsqmi tabulated(c);
+  for (int trial = 0; trial < 50; ++trial) {
+    std::vector<double> mu, o;
+    double r = 0.2;
+    for (int i = 0; i < 50; ++i) {
+      r += 0.01 + 0.12 * u(rng);  // irregular spacing: every part of the table is read
+      mu.push_back(r);
+      o.push_back(u(rng) < 0.6 ? 0.1 : 0.2 + 0.75 * u(rng));
+    }
+    const double reference = exact.evaluate(mu, o, r + 0.2);
+    EXPECT_NEAR(tabulated.evaluate(mu, o, r + 0.2), reference, kTableTol * reference) << "trial " << trial;
   }
 }
 
