@@ -201,6 +201,7 @@ void BM_MctsReplan(benchmark::State& state) {
   safe.update(g);
   InformationReward::Config ic;
   ic.camera.beam_stride_px = static_cast<int>(state.range(1));
+  ic.csqmi.tabulated_kernel = state.range(3) != 0;
   InformationReward info(ic);
   DistanceField field(DistanceField::Config{});
   field.compute(g, safe.safeMask(), someViews());
@@ -222,13 +223,14 @@ void BM_MctsReplan(benchmark::State& state) {
   state.counters["beams"] = info.camera().beamCount();
 }
 // Arguments: horizon, beam stride (32 = the default 80 beams, 16 = 300 beams), prefix cache
-// entries (0 = no cache: the baseline for the memo).
+// entries (0 = no cache: the baseline for the memo), tabulated CSQMI kernel (0 = std::exp).
 BENCHMARK(BM_MctsReplan)
-    ->Args({3, 32, 1024})
-    ->Args({3, 32, 0})
-    ->Args({3, 16, 1024})
-    ->Args({5, 32, 1024})
-    ->Args({5, 32, 4096})
+    ->Args({3, 32, 1024, 1})
+    ->Args({3, 32, 1024, 0})
+    ->Args({3, 32, 0, 1})
+    ->Args({3, 16, 1024, 1})
+    ->Args({5, 32, 1024, 1})
+    ->Args({5, 32, 4096, 1})
     ->Unit(benchmark::kMillisecond);
 
 }  // namespace
