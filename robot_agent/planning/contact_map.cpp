@@ -13,7 +13,6 @@ void ContactMap::Config::validate(config::Issues& issues) const {
   issues.check(offset_m >= 0.0, "offset_m", "must be >= 0");
   issues.check(radius_m >= 0.0, "radius_m", "must be >= 0 (0: off)");
   issues.check(stale_m > 0.0, "stale_m", "must be > 0");
-  issues.check(min_speed_mps > 0.0, "min_speed_mps", "must be > 0");
   issues.check(search_back_s > 0.0, "search_back_s", "must be > 0");
 }
 
@@ -26,6 +25,7 @@ bool ContactMap::observe(const motion::PolyTrajectory& plan, const Eigen::Vector
   // Where along the plan the robot stopped: the plan's sample nearest to it.
   double best = std::numeric_limits<double>::infinity();
   std::optional<motion::FlatState> stop;
+  double t_stop = 0.0;
   const double t_end = std::min(now_s, plan.endTime());
   for (double t = std::max(plan.startTime(), t_end - config_.search_back_s); t <= t_end + 1e-9; t += kSampleS) {
     const std::optional<motion::FlatState> s = plan.evaluate(t);
@@ -33,10 +33,18 @@ bool ContactMap::observe(const motion::PolyTrajectory& plan, const Eigen::Vector
     if (const double d = (s->position_m - position_W).norm(); d < best) {
       best = d;
       stop = s;
+      t_stop = t;
     }
   }
-  if (!stop || stop->velocity_mps.norm() < config_.min_speed_mps) return false;
-  const Eigen::Vector3d centre = position_W + stop->velocity_mps.normalized() * config_.offset_m;
+  if (!stop || best > config_.stale_m) return false;  // not on its plan at all: no contact to place
+  // The direction the body tried to move in: towards the first later plan sample that left the
+  // stop (a plan from rest has no velocity at its start, where such contacts happen).
+  std::optional<Eigen::Vector3d> direction;
+  for (double t = t_stop; t <= t_end + 1e-9 && !direction; t += kSampleS)
+    if (const std::optional<motion::FlatState> s = plan.evaluate(t); s && (s->position_m - position_W).norm() > config_.stale_m)
+      direction = (s->position_m - position_W).normalized();
+  if (!direction) return false;
+  const Eigen::Vector3d centre = position_W + *direction * config_.offset_m;
   ++contacts_;
   for (const Eigen::Vector3d& known : centres_W_)
     if ((known - centre).norm() < config_.radius_m) return true;

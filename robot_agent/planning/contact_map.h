@@ -14,7 +14,9 @@ namespace murmur::planning {
 /// the GMM-refilled grid misses). A kinematic body tracks its command exactly unless the world
 /// stops it, so a robot found short of its own plan has hit something: the obstacle lies just
 /// ahead along the plan's direction of travel at the point where it stopped. Those cells count
-/// as occupied from then on, so the planner never presses into the same obstacle again.
+/// as occupied from then on, so the planner never presses into the same obstacle again. The
+/// direction is the one the body tried to move in: from where it stopped to the first later
+/// sample of the plan that left that point (a plan from rest has no velocity at its start).
 /// Kept for the whole run as balls in frame W; pure (no clocks, no I/O).
 class ContactMap {
  public:
@@ -22,7 +24,6 @@ class ContactMap {
     double offset_m = 0.55;   ///< centre of the marked ball ahead of the robot's centre (its nearest cells stay beyond the escape radius)
     double radius_m = 0.1;    ///< radius of the marked ball (0: off)
     double stale_m = 0.05;    ///< a robot this far from its plan was stopped
-    double min_speed_mps = 0.05;  ///< slower than this at the stop: no direction, nothing marked
     double search_back_s = 3.0;   ///< how far back along the plan the stop is looked for
 
     template <class V>
@@ -30,7 +31,6 @@ class ContactMap {
       v("offset_m", offset_m);
       v("radius_m", radius_m);
       v("stale_m", stale_m);
-      v("min_speed_mps", min_speed_mps);
       v("search_back_s", search_back_s);
     }
     void validate(config::Issues& issues) const;

@@ -152,13 +152,15 @@ TEST(PlanningNode, ARobotStoppedShortOfItsPlanNeverPlansIntoWhatStoppedIt) {
   const double action_end_s = plan.startTime() + plan.segments().front().duration_s;
   // The body stopped half-way through the first action (an unseen obstacle).
   const motion::FlatState stop = *plan.evaluate(0.5 * (plan.startTime() + action_end_s));
-  ASSERT_GT(stop.velocity_mps.norm(), s.bumper.min_speed_mps);
+  ASSERT_GT(stop.velocity_mps.norm(), 0.1);
   ASSERT_GT((plan.evaluate(action_end_s)->position_m - stop.position_m).norm(), 2.0 * s.bumper.stale_m);
 
   const ReplanOutcome next = node.replan(grid, stop.position_m, stop.yaw_rad, action_end_s);
   ASSERT_EQ(node.contacts().centres_W().size(), 1U);
-  const Eigen::Vector3d obstacle = stop.position_m + stop.velocity_mps.normalized() * s.bumper.offset_m;
-  EXPECT_LT((node.contacts().centres_W()[0] - obstacle).norm(), 1e-6);
+  // Ahead along the direction of travel (the plan's chord over a few centimetres).
+  const Eigen::Vector3d obstacle = node.contacts().centres_W()[0];
+  EXPECT_NEAR((obstacle - stop.position_m).norm(), s.bumper.offset_m, 1e-9);
+  EXPECT_GT((obstacle - stop.position_m).normalized().dot(stop.velocity_mps.normalized()), 0.99);
   const planning::GridSnapshot& snap = node.snapshot();
   EXPECT_EQ(snap.occupancy[static_cast<std::size_t>(snap.linear(snap.cellOf(obstacle)))], 1.0F);
   ASSERT_TRUE(next.command) << planning::toString(next.status);

@@ -37,7 +37,7 @@ TEST(ContactMap, ARobotStoppedShortMarksTheBallAheadAlongTheDirectionOfTravel) {
   ASSERT_TRUE(contacts.observe(straightLine(), stopped, 2.0));
   ASSERT_EQ(contacts.centres_W().size(), 1U);
   const Eigen::Vector3d expected = stopped + Eigen::Vector3d::UnitX() * config.offset_m;
-  EXPECT_LT((contacts.centres_W()[0] - expected).norm(), 1e-9);
+  EXPECT_LT((contacts.centres_W()[0] - expected).norm(), 1e-9);  // the plan is a straight line
 
   GridSnapshot grid = freeGrid();
   contacts.apply(grid);
@@ -55,6 +55,25 @@ TEST(ContactMap, ARobotStoppedShortMarksTheBallAheadAlongTheDirectionOfTravel) {
   EXPECT_GT(marked, 0);
 }
 
+// A plan from rest that is blocked at once: the robot never left the plan's start, where the
+// plan's velocity is zero; the direction is the plan's way out of that point.
+TEST(ContactMap, AContactAtThePlansStartFromRestIsMarkedAlongTheWayItTriedToGo) {
+  motion::PolySegment s;
+  s.duration_s = 2.0;
+  // Starts at rest (no t, t^2 terms) and moves along (1, -1, 0): x(t) > 0 on (0, 2], y = -x.
+  s.coeffs[0] = {0.0, 0.0, 0.0, 2.5, -3.75, 1.5};
+  s.coeffs[1] = {0.0, 0.0, 0.0, -2.5, 3.75, -1.5};
+  s.coeffs[2] = {1.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+  const motion::PolyTrajectory from_rest(0.0, {s});
+  ASSERT_LT(from_rest.evaluate(0.0)->velocity_mps.norm(), 1e-12);
+  ContactMap contacts(ContactMap::Config{});
+  const Eigen::Vector3d start(0.0, 0.0, 1.0);
+  ASSERT_TRUE(contacts.observe(from_rest, start, 1.5));
+  ASSERT_EQ(contacts.centres_W().size(), 1U);
+  const Eigen::Vector3d way = Eigen::Vector3d(1.0, -1.0, 0.0).normalized();
+  EXPECT_LT((contacts.centres_W()[0] - (start + way * ContactMap::Config{}.offset_m)).norm(), 1e-9);
+}
+
 TEST(ContactMap, RepeatedContactsWithTheSameObstacleAddNoBall) {
   ContactMap contacts(ContactMap::Config{});
   ASSERT_TRUE(contacts.observe(straightLine(), {1.0, 0.0, 1.0}, 2.0));
@@ -65,7 +84,7 @@ TEST(ContactMap, RepeatedContactsWithTheSameObstacleAddNoBall) {
 
 TEST(ContactMap, NoDirectionNoMark) {
   ContactMap contacts(ContactMap::Config{});
-  // Off a plan that does not move: no direction of travel to mark along.
+  // Off a plan that does not move: it never stopped on that plan, nothing to mark.
   EXPECT_FALSE(contacts.observe(hovering(), {0.0, 0.0, 1.0}, 2.0));
   ContactMap::Config off;
   off.radius_m = 0.0;
