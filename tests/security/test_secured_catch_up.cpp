@@ -4,8 +4,8 @@
 // time as the teammate's path back: the first delta and the join re-send (timed from hearing
 // the teammate) can both be written before our path exists and never arrive. The teammate's
 // reports then hold no view of us at all, and TeamSync ignores such reports, so nothing is
-// re-sent again. The disabled case below is the behaviour the fix must give; it fails on the
-// current TeamSync (run with --gtest_also_run_disabled_tests) and is enabled with the fix.
+// re-sent again. The first case below is the behaviour the fix must give: it failed on the
+// TeamSync of 639fadc and passes since TeamSync re-sends to a teammate that holds no view of us.
 #include <gtest/gtest.h>
 
 #include "robot_agent/sharing/team_sync.h"
@@ -31,7 +31,7 @@ PeerReport reportWithoutUs() {
   return r;
 }
 
-TEST(SecuredCatchUp, DISABLED_ATeammateThatNeverGotOurDeltasGetsAnotherResend) {
+TEST(SecuredCatchUp, ATeammateThatNeverGotOurDeltasGetsAnotherResend) {
   const TeamSync::Config config;
   TeamSync sync(config, kSelf, 1);
   sync.recordSent(1, StoreDigest::fromParts(120, 0x1234), StoreDigest::fromParts(120, 0x5678));
