@@ -172,7 +172,7 @@ TEST(ExplorationPlanner, EveryConfigFieldHasAKey) {
   KeyCollector all;
   ExplorationPlanner::Config{}.visitFields(all);
   // primitives 9, safe_set 5, information 11, distance 1, mcts 4, problem 2, view_library 9, own 4
-  EXPECT_EQ(all.keys.size(), 45U);
+  EXPECT_EQ(all.keys.size(), 46U);
   for (const char* key : {"problem.alpha", "mcts.horizon", "information.camera.beam_stride_px",
                           "view_library.eps_novelty_nats", "distance_source", "nothing_to_gain_nats"})
     EXPECT_NE(std::find(all.keys.begin(), all.keys.end(), key), all.keys.end()) << key;

@@ -55,7 +55,7 @@ TEST(PlanningConfigs, DefaultsAreValidAndEveryFieldHasAKey) {
   EXPECT_EQ(keysOf(Mcts::Config{}).size(), 4U);
   EXPECT_EQ(keysOf(ExplorationProblem::Config{}).size(), 2U);
   const std::vector<std::string> info = keysOf(InformationReward::Config{});
-  ASSERT_EQ(info.size(), 5U + 2U + 4U);
+  ASSERT_EQ(info.size(), 5U + 3U + 4U);  // camera, csqmi, own fields
   EXPECT_EQ(info.front(), "camera.width_px");
   EXPECT_EQ(info.back(), "observed_free_below");
 }
