@@ -10,6 +10,7 @@ namespace {
 constexpr std::size_t kMaxComponents = 8192;  // IDL bounds: 8192 components, 255 origins,
 constexpr int kMaxOrigins = 255;              // 64 support batches of at most 16384 updates
 constexpr std::size_t kMaxOwners = 64;
+constexpr std::size_t kMaxUpdatesPerOwner = 16384;
 constexpr std::size_t kMaxSupports = 65536;
 }  // namespace
 
@@ -17,6 +18,10 @@ MapOutbox::MapOutbox(Config config, double link_bytes_per_s)
     : config_(config), rate_bytes_per_s_(link_bytes_per_s * config.budget_fraction), tokens_(config.max_delta_bytes) {}
 
 void MapOutbox::addComponents(const std::vector<mapping::GaussianComponent>& components) {
+  // A batch counts its frames from the first one that finds the fresh lane empty.
+  if (components_.empty() && support_order_.empty() && !releasing_) frames_in_batch_ = 0;
+  ++frames_in_batch_;
+  frame_unseen_ = true;
   for (const mapping::GaussianComponent& c : components) {
     component_index_[c.id] = popped_components_ + components_.size();
     components_.push_back(c);
@@ -132,13 +137,29 @@ std::size_t MapOutbox::pendingBytes() const {
   return components_.size() * kComponentBytes + (support_order_.size() + held_.size()) * kSupportBytes + bulk_bytes_;
 }
 
+bool MapOutbox::freshDue(double now_s) const {
+  if (components_.empty() && support_order_.empty()) return false;
+  if (releasing_ || frames_in_batch_ >= config_.batch_frames) return true;
+  // A batch that fills a delta (or an IDL bound) is worth its header now.
+  const std::size_t bytes = components_.size() * kComponentBytes + support_order_.size() * kSupportBytes;
+  if (bytes + static_cast<std::size_t>(config_.overhead_bytes_per_delta) >= static_cast<std::size_t>(config_.max_delta_bytes) ||
+      components_.size() >= kMaxComponents || support_order_.size() >= kMaxUpdatesPerOwner)
+    return true;
+  // No frame for a while (or none ever): the robot is quiet, send what it has.
+  return last_frame_s_ < 0.0 || now_s - last_frame_s_ >= config_.batch_idle_s;
+}
+
 std::optional<TeamDelta> MapOutbox::next(double now_s) {
   if (last_flush_s_ < 0.0) last_flush_s_ = now_s;
   if (now_s - last_flush_s_ >= config_.support_flush_period_s) {
     flushHeld();
     last_flush_s_ = now_s;
   }
-  const bool fresh_waits = !components_.empty() || !support_order_.empty();
+  if (frame_unseen_) {
+    last_frame_s_ = now_s;
+    frame_unseen_ = false;
+  }
+  const bool fresh_waits = freshDue(now_s);
   if (!fresh_waits && bulk_.empty()) return std::nullopt;
   const bool unlimited = rate_bytes_per_s_ <= 0.0;
   if (!unlimited) {
@@ -159,11 +180,14 @@ std::optional<TeamDelta> MapOutbox::next(double now_s) {
     sent_.bulk_bytes += static_cast<std::uint64_t>(chunk.bytes - config_.overhead_bytes_per_delta);
     return std::move(chunk.delta);
   }
+  if (!fresh_waits) return std::nullopt;
   double bytes = 0.0;
   std::optional<TeamDelta> delta = nextFresh(budget, unlimited, bytes);
   if (delta) {
     if (!unlimited) tokens_ -= bytes;
     bulk_turn_ = true;
+    if (!releasing_) frames_in_batch_ = 0;  // frames from now on make the next batch
+    releasing_ = !components_.empty() || !support_order_.empty();
   }
   return delta;
 }
@@ -194,16 +218,21 @@ std::optional<TeamDelta> MapOutbox::nextFresh(double budget, bool unlimited, dou
     components_.pop_front();
     ++popped_components_;
   }
-  std::vector<std::uint32_t> owners;  // (robot, incarnation) groups: at most 64 per delta (IDL bound)
+  // (robot, incarnation) groups and their sizes: IDL bounds of 64 batches of 16384 updates.
+  std::vector<std::pair<std::uint32_t, std::size_t>> owners;
   while (!support_order_.empty() && delta.supports.size() < kMaxSupports) {
     if (bytes + kSupportBytes > limit) break;
     const mapping::ComponentId id = support_order_.front();
     const auto owner = static_cast<std::uint32_t>(id.value >> 32);
-    if (std::find(owners.begin(), owners.end(), owner) == owners.end()) {
+    auto group = std::find_if(owners.begin(), owners.end(), [&](const auto& o) { return o.first == owner; });
+    if (group == owners.end()) {
       if (owners.size() == kMaxOwners) break;
-      owners.push_back(owner);
+      owners.emplace_back(owner, 0);
+      group = owners.end() - 1;
       sent_.support_bytes += kBatchHeaderBytes;
     }
+    if (group->second == kMaxUpdatesPerOwner) break;
+    ++group->second;
     support_order_.pop_front();
     const float value = supports_[id];
     delta.supports.push_back({id, value});

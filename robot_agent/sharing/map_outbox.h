@@ -21,7 +21,11 @@ namespace murmur::sharing {
 /// A support update that changed less than `support_min_relative_change` since the value last
 /// sent is held back (supports are absolute, so intermediate values may be skipped) and sent
 /// at its newest value by the next periodic flush: every held value reaches the team within
-/// `support_flush_period_s`, so digests still converge exactly. Pure: time is passed in.
+/// `support_flush_period_s`, so digests still converge exactly. Fresh data is batched over
+/// `batch_frames` frames (each RTPS sample costs about 150 B of headers per reader on the wire):
+/// components accumulate and support updates coalesce, and the batch goes out early when it
+/// fills a delta or no frame came for `batch_idle_s` (quiescence, the end of a run). Pure:
+/// time is passed in.
 class MapOutbox {
  public:
   struct Config {
@@ -33,6 +37,10 @@ class MapOutbox {
     double support_min_relative_change = 0.25;
     /// Wall seconds between flushes of the held support updates (each sent at its exact newest value).
     double support_flush_period_s = 2.0;
+    /// Frames whose fresh components and support updates go out in one delta (1 = a delta per frame).
+    int batch_frames = 10;
+    /// Wall seconds without a new frame after which a partial batch goes out (quiescence, end of run).
+    double batch_idle_s = 1.0;
 
     template <class V>
     void visitFields(V& v) {
@@ -42,6 +50,8 @@ class MapOutbox {
       v("bulk_chunk_bytes", bulk_chunk_bytes);
       v("support_min_relative_change", support_min_relative_change);
       v("support_flush_period_s", support_flush_period_s);
+      v("batch_frames", batch_frames);
+      v("batch_idle_s", batch_idle_s);
     }
     void validate(config::Issues& issues) const {
       issues.check(budget_fraction > 0.0 && budget_fraction <= 1.0, "budget_fraction", "must be in (0, 1]");
@@ -52,6 +62,9 @@ class MapOutbox {
       issues.check(support_min_relative_change >= 0.0 && support_min_relative_change <= 10.0,
                    "support_min_relative_change", "must be in [0, 10]");
       issues.check(support_flush_period_s > 0.0, "support_flush_period_s", "must be > 0");
+      // One origin per frame: at most 255 frames keep a batch within MapDelta's 255 origins.
+      issues.check(batch_frames >= 1 && batch_frames <= 255, "batch_frames", "must be in [1, 255]");
+      issues.check(batch_idle_s > 0.0 && batch_idle_s <= 60.0, "batch_idle_s", "must be in (0, 60]");
     }
   };
 
@@ -75,7 +88,8 @@ class MapOutbox {
   /// `link_bytes_per_s` = 0 means unlimited: everything pending is released at once.
   MapOutbox(Config config, double link_bytes_per_s);
 
-  /// Queues the robot's new components (their support is its own contribution).
+  /// Queues the robot's new components of one frame (their support is its own contribution);
+  /// call once per mapped frame, also with none: frames count towards `batch_frames`.
   void addComponents(const std::vector<mapping::GaussianComponent>& components);
   /// Queues the robot's absolute contribution to a component's support (replaces an older one).
   void setOwnSupport(mapping::ComponentId id, float own_total);
@@ -90,6 +104,8 @@ class MapOutbox {
 
   std::size_t pendingComponents() const { return components_.size(); }
   std::size_t pendingSupports() const { return support_order_.size(); }
+  /// Frames queued since the last fresh batch started going out.
+  int framesInBatch() const { return frames_in_batch_; }
   /// Support updates held back below the relative threshold (sent by the next flush).
   std::size_t heldSupports() const { return held_.size(); }
   /// Bulk chunks waiting (all tags).
@@ -122,6 +138,12 @@ class MapOutbox {
     TeamDelta delta;
   };
   std::optional<TeamDelta> nextFresh(double budget, bool unlimited, double& bytes);
+  /// True when fresh data waits and its batch may go out at `now_s`.
+  bool freshDue(double now_s) const;
+  int frames_in_batch_ = 0;     ///< frames added since the current batch started
+  bool frame_unseen_ = false;   ///< a frame was added since the last next()
+  double last_frame_s_ = -1.0;  ///< wall time at which next() first saw the newest frame
+  bool releasing_ = false;      ///< a batch is going out (under a cap it may take several deltas)
   /// Queues every held support update (at its newest value) for sending.
   void flushHeld();
   std::deque<Chunk> bulk_;

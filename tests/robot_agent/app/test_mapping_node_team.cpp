@@ -130,8 +130,11 @@ TEST(MappingNodeTeam, ARestartedRobotRecoversFromItsCheckpointWithoutReusingIds)
   for (std::uint16_t r = 1; r <= kTeam; ++r) team.start(r, 1);
   for (std::uint16_t r = 1; r <= kTeam; ++r) mapSome(team, r, 2);
   const std::string saved = sharing::StoreCheckpoint::encode(team.node(2).checkpoint());
-  // Robot 2 maps more after its last checkpoint (teammates get it), then dies (SIGKILL).
+  // Robot 2 maps more after its last checkpoint (teammates get it: its batch goes out once
+  // its frames stop for batch_idle_s), then dies (SIGKILL). A batch not sent yet would be
+  // lost with it (docs/sharing.md, "What can be lost").
   mapSome(team, 2, 2, 2);
+  team.quiesce(1.5);
   const std::set<mapping::ComponentId> before_crash = team.ownIds(2);
   team.crash(2);
   mapSome(team, 1, 1, 2);

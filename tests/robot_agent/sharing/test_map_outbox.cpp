@@ -23,8 +23,16 @@ std::vector<GaussianComponent> frame(std::uint32_t first, int n) {
   return out;
 }
 
+// A delta per frame (batch_frames = 1, the behaviour before batching; batching itself is
+// test_map_outbox_batching's).
+MapOutbox::Config perFrame() {
+  MapOutbox::Config config;
+  config.batch_frames = 1;
+  return config;
+}
+
 TEST(MapOutbox, UnlimitedLinkReleasesEverythingAtOnce) {
-  MapOutbox outbox(MapOutbox::Config{}, 0.0);
+  MapOutbox outbox(perFrame(), 0.0);
   outbox.addComponents(frame(1, 100));
   outbox.setOwnSupport(ComponentId::make(2, 1, 5), 12.0F);
   const auto delta = outbox.next(0.0);
@@ -169,7 +177,7 @@ struct ThresholdRun {
 
 ThresholdRun runThreshold(double threshold) {
   constexpr double kTolerance = 1e-6;
-  MapOutbox::Config config;
+  MapOutbox::Config config = perFrame();
   config.support_min_relative_change = threshold;
   config.support_flush_period_s = 2.0;
   MapOutbox outbox(config, 0.0);
@@ -186,6 +194,7 @@ ThresholdRun runThreshold(double threshold) {
   ThresholdRun run;
   for (int step = 1; step <= 300; ++step) {  // 30 s at 10 Hz: every support rises by 2 per frame
     const double t = 0.1 * step;
+    outbox.addComponents({});  // a frame that made no component
     for (auto& [id, value] : truth) {
       value += 2.0F;
       outbox.setOwnSupport(id, value);
@@ -215,7 +224,7 @@ TEST(MapOutbox, SupportThresholdCutsUpdatesAndStillConvergesExactly) {
 }
 
 TEST(MapOutbox, HeldSupportsKeepTheOutboxBusyUntilFlushed) {
-  MapOutbox::Config config;
+  MapOutbox::Config config = perFrame();
   config.support_flush_period_s = 2.0;
   MapOutbox outbox(config, 0.0);
   outbox.addComponents(frame(1, 1));
