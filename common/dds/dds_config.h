@@ -44,6 +44,10 @@ struct TeamTransportConfig {
   /// (the namespace TEAM bridge) one datagram then reaches every reader, so the flow
   /// controller's budget is what goes on the wire, not one copy per reader.
   std::string data_multicast;
+  /// Map delta writers keep their KEEP_LAST history for a robot's reader whose path opens
+  /// late (TRANSIENT_LOCAL; readers that do not ask, like the monitor's, get nothing old).
+  /// With DDS-Security a path opens seconds after discovery (docs/security.md); false: volatile.
+  bool map_history = true;
 
   template <class V>
   void visitFields(V& v) {
@@ -55,6 +59,7 @@ struct TeamTransportConfig {
     v("heartbeat_period_ms", heartbeat_period_ms);
     v("lease_duration_s", lease_duration_s);
     v("data_multicast", data_multicast);
+    v("map_history", map_history);
   }
   void validate(config::Issues& issues) const;
 };

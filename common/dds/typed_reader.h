@@ -42,6 +42,17 @@ class GuardedType : public PubSubType {
   std::atomic<std::uint64_t> failures_{0};
 };
 
+/// Topics whose writers keep their history (the preset's KEEP_LAST depth) for readers that
+/// match late, when `TeamTransportConfig::map_history` is on: map deltas, the only TEAM data a
+/// teammate cannot rebuild from later samples (docs/security.md, "Late paths").
+constexpr bool offersHistory(Topic topic) { return topic == Topic::kMapDelta; }
+
+/// What a reader asks of the samples a writer published before the two matched.
+enum class Durability {
+  kVolatile,  ///< nothing old (the presets)
+  kHistory,   ///< what the writer still holds, if its topic offersHistory() (TRANSIENT_LOCAL)
+};
+
 /// A sample as the reader's owner sees it.
 template <class Message>
 struct Received {
@@ -64,14 +75,19 @@ class TypedReader : private eprosima::fastdds::dds::DataReaderListener {
   using Admission = std::function<bool(const Received<Message>&)>;
 
   /// Creates the DataReader with the topic's preset QoS (or its XML profile); `admit`, if
-  /// set, filters samples before they are queued (refusals counted). Throws DdsError.
-  TypedReader(DdsNode& node, Topic topic, std::size_t queue_capacity, int robot = 0, Admission admit = {})
+  /// set, filters samples before they are queued (refusals counted); `durability` kHistory
+  /// also takes what matched writers published before the match. Throws DdsError.
+  TypedReader(DdsNode& node, Topic topic, std::size_t queue_capacity, int robot = 0, Admission admit = {},
+              Durability durability = Durability::kVolatile)
       : node_(node), type_(new GuardedType<PubSubType>()), name_(dds::topicName(topic, robot)), queue_(queue_capacity), admit_(std::move(admit)) {
     eprosima::fastdds::dds::Topic* dds_topic = node.topic(name_, type_);
     // The participant deserializes with the type registered first under this name (ours, a
     // TypedWriter's, or someone else's): count through it when it is a guarded one.
     registered_ = dynamic_cast<const GuardedType<PubSubType>*>(node.participant()->find_type(type_.get_type_name()).get());
     eprosima::fastdds::dds::DataReaderQos qos = readerQos(topic, node.config());
+    // Only a writer offering TRANSIENT_LOCAL matches such a reader: ask only where they all do.
+    if (durability == Durability::kHistory && offersHistory(topic) && node.config().team.map_history)
+      qos.durability().kind = eprosima::fastdds::dds::TRANSIENT_LOCAL_DURABILITY_QOS;
     if (!node.config().profiles_file.empty()) node.dataSubscriber()->get_datareader_qos_from_profile(readerProfileName(topic), qos);
     reader_ = node.dataSubscriber()->create_datareader(dds_topic, qos, this);
     if (reader_ == nullptr)

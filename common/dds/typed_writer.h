@@ -30,11 +30,16 @@ class TypedWriter {
  public:
   using Message = typename PubSubType::type;
 
-  /// Creates the DataWriter with the topic's preset QoS (or its XML profile). Throws DdsError.
+  /// Creates the DataWriter with the topic's preset QoS (TRANSIENT_LOCAL where the topic
+  /// offersHistory()) or its XML profile. Throws DdsError.
   TypedWriter(DdsNode& node, Topic topic, int robot = 0)
       : node_(node), type_(new GuardedType<PubSubType>()), name_(dds::topicName(topic, robot)) {
     eprosima::fastdds::dds::Topic* dds_topic = node.topic(name_, type_);
     eprosima::fastdds::dds::DataWriterQos qos = writerQos(topic, node.config());
+    // Offered to every reader; only those asking (Durability::kHistory) get the history when
+    // their path opens, e.g. seconds after discovery under DDS-Security or after a partition.
+    if (offersHistory(topic) && node.config().team.map_history)
+      qos.durability().kind = eprosima::fastdds::dds::TRANSIENT_LOCAL_DURABILITY_QOS;
     if (!node.config().profiles_file.empty()) node.dataPublisher()->get_datawriter_qos_from_profile(writerProfileName(topic), qos);
     writer_ = node.dataPublisher()->create_datawriter(dds_topic, qos, &listener_, eprosima::fastdds::dds::StatusMask::publication_matched());
     if (writer_ == nullptr)

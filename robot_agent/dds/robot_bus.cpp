@@ -25,7 +25,7 @@ RobotBus::RobotBus(const dds::DdsConfig& config, std::uint16_t robot, std::uint1
       telemetry_writer_(team_, dds::Topic::kTelemetry),
       telemetry_reader_(team_, dds::Topic::kTelemetry, 256, 0, admission<msg::TelemetryPubSubType>()),
       map_writer_(team_, dds::Topic::kMapDelta),
-      map_reader_(team_, dds::Topic::kMapDelta, 4096, 0, admission<msg::MapDeltaPubSubType>()),
+      map_reader_(team_, dds::Topic::kMapDelta, 4096, 0, admission<msg::MapDeltaPubSubType>(), dds::Durability::kHistory),
       cmd_writer_(sim_, dds::Topic::kTrajectoryCmd, robot),
       view_writer_(team_, dds::Topic::kViewDelta),
       view_reader_(team_, dds::Topic::kViewDelta, 1024, 0, admission<msg::ViewDeltaPubSubType>()) {}

@@ -96,7 +96,8 @@ class RobotBus {
   /// Readers (teammates', the monitor's, our own) the map delta writer has matched so far,
   /// re-matches included: when it grows a new path is open and a catch-up sent now reaches it.
   /// With DDS-Security a teammate's deltas can arrive well before our writer matches its
-  /// reader, so a catch-up timed from hearing it can be lost (docs/security.md).
+  /// reader; what was written before is then delivered from the writer's history (the map
+  /// reader asks for it: dds.team.map_history, docs/security.md "Late paths").
   std::uint64_t mapReadersMatched() const { return map_writer_.readersMatchedTotal(); }
 
   /// Waits (bounded) until what was written has left: call before the process exits.

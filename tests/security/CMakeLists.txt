@@ -15,6 +15,9 @@ murmur_add_test(test_secure_team SOURCES test_secure_team.cpp LINK murmur::dds m
   TIMEOUT 180 LABELS dds)
 murmur_add_test(test_secure_node SOURCES test_secure_node.cpp LINK murmur::dds murmur::test_support
   TIMEOUT 120 LABELS dds)
+# A robot whose secured path opens late gets the map deltas written before (TRANSIENT_LOCAL history).
+murmur_add_test(test_late_path SOURCES test_late_path.cpp LINK murmur::robot_agent_dds murmur::test_support
+  TIMEOUT 120 LABELS dds)
 # Needs dumpcap (Debian package tshark) and capture rights on loopback; skips otherwise.
 murmur_add_test(test_capture SOURCES test_capture.cpp LINK murmur::dds murmur::test_support
   TIMEOUT 120 LABELS dds RUN_SERIAL)
