@@ -1,9 +1,14 @@
 #include "deploy/launcher/launcher.h"
 
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <poll.h>
 #include <signal.h>
+#include <sys/socket.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <ctime>
 #include <filesystem>
@@ -19,6 +24,46 @@ namespace murmur::launch {
 namespace fs = std::filesystem;
 namespace {
 
+/// Does a datagram sent to `group` out of 127.0.0.1 (TTL 0: it never leaves the host) come back
+/// to a socket that joined the group on 127.0.0.1? Needs no privileges and changes nothing.
+bool loopbackMulticastWorks(const std::string& group) {
+  in_addr group_addr{}, lo{};
+  if (inet_pton(AF_INET, group.c_str(), &group_addr) != 1 || inet_pton(AF_INET, "127.0.0.1", &lo) != 1) return false;
+  const int rx = ::socket(AF_INET, SOCK_DGRAM, 0);
+  const int tx = ::socket(AF_INET, SOCK_DGRAM, 0);
+  bool ok = rx >= 0 && tx >= 0;
+  sockaddr_in at{};
+  at.sin_family = AF_INET;
+  at.sin_addr.s_addr = htonl(INADDR_ANY);
+  socklen_t length = sizeof at;
+  ip_mreq join{group_addr, lo};
+  const unsigned char ttl = 0;
+  ok = ok && ::bind(rx, reinterpret_cast<sockaddr*>(&at), sizeof at) == 0 &&
+       ::getsockname(rx, reinterpret_cast<sockaddr*>(&at), &length) == 0 &&
+       ::setsockopt(rx, IPPROTO_IP, IP_ADD_MEMBERSHIP, &join, sizeof join) == 0 &&
+       ::setsockopt(tx, IPPROTO_IP, IP_MULTICAST_IF, &lo, sizeof lo) == 0 &&
+       ::setsockopt(tx, IPPROTO_IP, IP_MULTICAST_TTL, &ttl, sizeof ttl) == 0;
+  bool delivered = false;
+  at.sin_addr = group_addr;  // same (ephemeral) port, the group's address
+  for (int attempt = 0; ok && !delivered && attempt < 3; ++attempt) {
+    const char probe[] = "murmur-loopback-multicast-probe";
+    if (::sendto(tx, probe, sizeof probe, 0, reinterpret_cast<sockaddr*>(&at), sizeof at) < 0) break;
+    pollfd p{rx, POLLIN, 0};
+    if (::poll(&p, 1, 200) == 1) {
+      char buf[64];
+      delivered = ::recv(rx, buf, sizeof buf, 0) == static_cast<ssize_t>(sizeof probe);
+    }
+  }
+  if (rx >= 0) ::close(rx);
+  if (tx >= 0) ::close(tx);
+  return delivered;
+}
+
+/// True if every TEAM interface is a loopback address (the on-host default).
+bool loopbackOnly(const std::vector<std::string>& interfaces) {
+  return !interfaces.empty() &&
+         std::all_of(interfaces.begin(), interfaces.end(), [](const std::string& a) { return a.rfind("127.", 0) == 0; });
+}
 
 std::string timestamp() {
   const std::time_t t = std::time(nullptr);
@@ -51,10 +96,27 @@ void Launcher::prepare() {
     overrides.push_back("dds.sim_domain=" + std::to_string(options_.domain_base));
     overrides.push_back("dds.team_domain=" + std::to_string(options_.domain_base + 1));
   }
-  const config::ScenarioDocument doc =
-      options_.scenario_path.empty() ? config::ScenarioDocument::parse("{}", overrides)
-                                     : config::ScenarioDocument::loadFile(options_.scenario_path, overrides);
+  auto load = [&] {
+    return options_.scenario_path.empty() ? config::ScenarioDocument::parse("{}", overrides)
+                                          : config::ScenarioDocument::loadFile(options_.scenario_path, overrides);
+  };
+  config::ScenarioDocument doc = load();
   doc.read(config_);
+  // On the host, TEAM user data by loopback multicast: one datagram per sample reaches every
+  // reader (as on a radio or the namespace bridge) instead of one unicast copy per reader.
+  const netns::EmulationConfig& network = config_.launch.network;
+  if (network.mode != netns::NetworkMode::kNetns && network.loopback_data_multicast && config_.dds.team.data_multicast.empty() &&
+      loopbackOnly(config_.dds.team.interfaces)) {
+    if (loopbackMulticastWorks(network.team_data_multicast)) {
+      overrides.push_back("dds.team.data_multicast=" + network.team_data_multicast);
+      doc = load();
+      doc.read(config_);
+      std::cout << "[launch] TEAM user data by loopback multicast (" << network.team_data_multicast
+                << "; --set launch.network.loopback_data_multicast=false sends one copy per reader)\n" << std::flush;
+    } else {
+      std::cout << "[launch] loopback multicast does not work here: TEAM user data goes once per reader (unicast)\n" << std::flush;
+    }
+  }
   // The monitor owns its section; the launcher only needs the dashboard's port to print its URL.
   try {
     const YAML::Node monitor = doc.root()["monitor"];

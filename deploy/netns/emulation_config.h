@@ -90,6 +90,9 @@ struct EmulationConfig {
   int participants_per_namespace = 2;
   /// dds.team.data_multicast in netns mode: user data reaches every TEAM reader in one datagram.
   std::string team_data_multicast = "239.255.77.1";
+  /// On the host (mode host, TEAM on loopback, dds.team.data_multicast unset): use
+  /// team_data_multicast on loopback too when a probe at start shows it is delivered there.
+  bool loopback_data_multicast = true;
   /// List every TEAM address as a unicast initial peer (SPDP to each, 7 datagrams per
   /// announcement with 3 robots). false: multicast discovery only, which the TEAM bridge floods
   /// to every namespace (1 datagram per announcement; docs/network.md, "Discovery cost").
@@ -112,6 +115,7 @@ struct EmulationConfig {
     v("rate_queue_ms", rate_queue_ms);
     v("participants_per_namespace", participants_per_namespace);
     v("team_data_multicast", team_data_multicast);
+    v("loopback_data_multicast", loopback_data_multicast);
     v("team_initial_peers", team_initial_peers);
     v("secure", secure);
     v("certs_dir", certs_dir);
