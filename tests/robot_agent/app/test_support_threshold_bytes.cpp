@@ -71,10 +71,11 @@ struct Measured {
   bool exact = false;
 };
 
-Measured run(double threshold) {
+Measured run(double threshold, int batch_frames) {
   const Frames& f = frames();
   sharing::MapOutbox::Config outbox;
   outbox.support_min_relative_change = threshold;
+  outbox.batch_frames = batch_frames;
   double now_s = 0.0;  // wall time of the robot: 10 Hz frames
   MappingNode node(mapping::FrameMapper::Config{}, sharing::TeamMapMerger::Config{}, outbox, sharing::TeamSync::Config{}, 0.0,
                    1, 1, 3, [&] { return now_s; });
@@ -112,14 +113,20 @@ std::uint64_t mapBytes(const Measured& m) { return m.sent.overhead_bytes + m.sen
 
 TEST(SupportThreshold, CutsMapBytesOnRenderedFramesAndConvergesExactly) {
   if (frames().frames.empty()) GTEST_SKIP() << "AWS small warehouse not found under " << testing::sharedDataDir();
-  const Measured every = run(0.0);
-  const Measured held = run(sharing::MapOutbox::Config{}.support_min_relative_change);
+  const sharing::MapOutbox::Config defaults;
+  const Measured every = run(0.0, 1);                                   // session 3: every change, a delta per frame
+  const Measured held = run(defaults.support_min_relative_change, 1);   // session 4: the threshold
+  const Measured batched = run(defaults.support_min_relative_change, defaults.batch_frames);  // now
+  EXPECT_TRUE(batched.exact) << "batched: the teammate still ends with every contribution exactly";
+  EXPECT_EQ(batched.components, every.components);
+  EXPECT_LE(batched.sent.deltas * 8, held.sent.deltas) << "about a delta per 10 frames";
+  EXPECT_LT(mapBytes(batched), mapBytes(held));
   EXPECT_TRUE(every.exact);
   EXPECT_TRUE(held.exact) << "after a quiet flush period the teammate holds every contribution exactly";
   EXPECT_EQ(held.components, every.components) << "the threshold changes what is sent, not the map";
   EXPECT_LT(held.sent.supports * 4, every.sent.supports * 3) << "at least a quarter of the support updates are skipped";
   EXPECT_LT(mapBytes(held), mapBytes(every));
-  for (const auto& [name, m] : {std::pair{"every_change", every}, std::pair{"threshold", held}}) {
+  for (const auto& [name, m] : {std::pair{"every_change", every}, std::pair{"threshold", held}, std::pair{"batched", batched}}) {
     const std::string p = std::string(name) + "_";
     RecordProperty(p + "deltas", std::to_string(m.sent.deltas));
     RecordProperty(p + "header_bytes", std::to_string(m.sent.overhead_bytes));
