@@ -4,6 +4,7 @@
 #include <cassert>
 #include <cmath>
 #include <cstdlib>
+#include <limits>
 #include <sstream>
 
 #include <octomap/OcTree.h>
@@ -39,6 +40,8 @@ const EvaluationGrid::Config& checked(const EvaluationGrid::Config& config, cons
   murmur::config::Issues issues;
   config.validate(issues);
   if (!issues.empty() || bounds_W.isEmpty()) std::abort();  // contract: callers validate first
+  // Too many cells for 32-bit change lists (and ~4 GB per byte per cell): not an evaluation grid.
+  if ((bounds_W.sizes() / config.resolution_m).prod() > 0.5 * std::numeric_limits<std::uint32_t>::max()) std::abort();
   return config;
 }
 
@@ -68,6 +71,8 @@ EvaluationGrid::EvaluationGrid(const Eigen::AlignedBox3d& bounds_W, const Config
   entropy_bits_ = static_cast<double>(cell_count_);
   clamp_min_log_ = tree_->getClampingThresMinLog();
   clamp_max_log_ = tree_->getClampingThresMaxLog();
+  hit_log_ = tree_->getProbHitLog();
+  miss_log_ = tree_->getProbMissLog();
   log_odds_.assign(cell_count_, 0.0F);
   clamp_state_.assign(cell_count_, kNotClamped);
   frame_mark_.assign(cell_count_, 0);
@@ -86,7 +91,7 @@ octomap::OcTreeKey EvaluationGrid::keyOf(std::size_t index) const {
 void EvaluationGrid::markFree(std::size_t index) {
   // A free-clamped cell stays as it is under a miss (OctoMap's own early exit): skip it first, it
   // is most cells of most beams, and the one-byte state keeps the walk in cache.
-  if (clamp_state_[index] == kAtMin) return;
+  if ((clamp_state_[index] & kClampBits) == kAtMin) return;
   std::uint16_t& mark = frame_mark_[index];
   if (mark == free_tag_ || mark == free_tag_ + 1) return;  // already listed this frame
   mark = free_tag_;
@@ -97,7 +102,7 @@ void EvaluationGrid::markOccupied(std::size_t index) {
   std::uint16_t& mark = frame_mark_[index];
   if (mark == free_tag_ + 1) return;
   mark = static_cast<std::uint16_t>(free_tag_ + 1);  // wins over a free listing of the same frame
-  if (clamp_state_[index] == kAtMax) return;
+  if ((clamp_state_[index] & kClampBits) == kAtMax) return;
   scratch_->occupied_cells.push_back(index);
 }
 
@@ -139,12 +144,44 @@ void EvaluationGrid::collectBeam(const Eigen::Vector3d& origin_W, const Eigen::V
 void EvaluationGrid::applyUpdate(std::size_t index, bool occupied, FrameIntegrationStats& stats) {
   float& log_odds = log_odds_[index];
   const double before_bits = cellEntropyBits(log_odds);  // unknown: log-odds 0, one bit
-  log_odds = tree_->updateNode(keyOf(index), occupied)->getLogOdds();
-  clamp_state_[index] = log_odds <= clamp_min_log_ ? kAtMin : (log_odds >= clamp_max_log_ ? kAtMax : kNotClamped);
+  std::uint8_t& state = clamp_state_[index];
+  if (config_.live_tree) {
+    log_odds = tree_->updateNode(keyOf(index), occupied)->getLogOdds();
+  } else {
+    // OctoMap's updateNode on the mirror: its early exit (already clamped in the update's
+    // direction) was taken by markFree/markOccupied; then updateNodeLogOdds: add in float, clamp.
+    // A new leaf starts at 0, an expanded pruned leaf at its parent's value: the mirror's value.
+    float v = log_odds + (occupied ? hit_log_ : miss_log_);
+    if (v < clamp_min_log_) v = clamp_min_log_;
+    else if (v > clamp_max_log_) v = clamp_max_log_;
+    log_odds = v;
+    if ((state & kPendingBit) == 0) pending_.push_back(static_cast<std::uint32_t>(index));
+    state = static_cast<std::uint8_t>(state | kPendingBit);
+  }
+  const std::uint8_t clamp = log_odds <= clamp_min_log_ ? kAtMin : (log_odds >= clamp_max_log_ ? kAtMax : kNotClamped);
+  state = static_cast<std::uint8_t>((state & kPendingBit) | clamp);
   const double change_bits = cellEntropyBits(log_odds) - before_bits;
   entropy_bits_ += change_bits;
   stats.entropy_change_bits += change_bits;
   ++stats.updated_cells;
+}
+
+void EvaluationGrid::syncTree() const {
+  if (pending_.empty()) return;
+  // Lazy writes, then inner nodes and a full prune: the same leaves and the same fully pruned
+  // tree as non-lazy per-frame updates (which prune along every updated path).
+  for (const std::uint32_t index : pending_) {
+    tree_->setNodeValue(keyOf(index), log_odds_[index], /*lazy_eval=*/true);
+    clamp_state_[index] = static_cast<std::uint8_t>(clamp_state_[index] & kClampBits);
+  }
+  pending_.clear();
+  tree_->updateInnerOccupancy();
+  tree_->prune();
+}
+
+const octomap::OcTree& EvaluationGrid::tree() const {
+  syncTree();
+  return *tree_;
 }
 
 FrameIntegrationStats EvaluationGrid::integrate(const DepthFrameView& frame) {
@@ -199,6 +236,7 @@ FrameIntegrationStats EvaluationGrid::integrate(const DepthFrameView& frame) {
 }
 
 double EvaluationGrid::entropyBitsByLeafScan() const {
+  syncTree();
   const unsigned depth = tree_->getTreeDepth();
   double bits = 0.0;
   std::size_t known = 0;
@@ -213,6 +251,7 @@ double EvaluationGrid::entropyBitsByLeafScan() const {
 }
 
 std::size_t EvaluationGrid::knownCellCount() const {
+  syncTree();
   const unsigned depth = tree_->getTreeDepth();
   std::size_t known = 0;
   for (auto it = tree_->begin_leafs(), end = tree_->end_leafs(); it != end; ++it) {
@@ -224,6 +263,7 @@ std::size_t EvaluationGrid::knownCellCount() const {
 
 std::string EvaluationGrid::toBinaryBt() const {
   std::ostringstream out(std::ios::binary);
+  syncTree();
   tree_->writeBinaryConst(out);
   return out.str();
 }

@@ -49,9 +49,12 @@ struct FrameIntegrationStats {
 /// Independent evaluation occupancy grid (paper Sec. VI): an OctoMap OcTree restricted to the
 /// world's bounding box, fed with depth frames and their true poses, never with the robots' maps.
 /// Keeps the Shannon entropy of every box cell as a running sum updated from the changed cells, so
-/// entropyBits() is O(1). Memory: the tree plus 7 bytes per box cell (a dense mirror of the
-/// log-odds and a per-frame tag; 50 MB for 100 x 60 x 12 m at 0.1 m). Not thread-safe: one
-/// instance per monitor, called from one thread.
+/// entropyBits() is O(1). The log-odds live in a dense mirror updated with OctoMap's own float
+/// arithmetic; the tree is brought up to date from the cells changed since it was last read
+/// (bit-identical to updating it per frame, Config::live_tree, which costs ~40 % of a frame).
+/// Memory: the tree plus 11 bytes per box cell (the mirror, a per-frame tag, a change list; 80 MB
+/// for 100 x 60 x 12 m at 0.1 m). Not thread-safe, not even the const readers (the tree is
+/// built lazily): one instance per monitor, called from one thread.
 class EvaluationGrid {
  public:
   struct Config {
@@ -64,12 +67,14 @@ class EvaluationGrid {
     double clamp_min = 0.12;         ///< lower clamping threshold of the occupancy probability
     double clamp_max = 0.97;         ///< upper clamping threshold
     bool clamped_cells_certain = true;  ///< cells at a clamping threshold count 0 bits (else their binary entropy)
+    bool live_tree = false;  ///< update the OcTree cell by cell per frame (the reference); false: from the dense mirror when read
 
     template <class V>
     void visitFields(V& v) {
       v("resolution_m", resolution_m); v("pixel_stride", pixel_stride); v("max_depth_m", max_depth_m);
       v("integrate_no_return", integrate_no_return); v("prob_hit", prob_hit); v("prob_miss", prob_miss);
       v("clamp_min", clamp_min); v("clamp_max", clamp_max); v("clamped_cells_certain", clamped_cells_certain);
+      v("live_tree", live_tree);
     }
     void validate(murmur::config::Issues& issues) const;
   };
@@ -103,8 +108,9 @@ class EvaluationGrid {
 
   /// Cell-aligned region actually covered: the box rounded outwards to whole cells, frame W.
   const Eigen::AlignedBox3d& cellBounds_W() const { return cell_bounds_W_; }
-  /// The underlying OcTree (read-only; cells outside the box are never created).
-  const octomap::OcTree& tree() const { return *tree_; }
+  /// The underlying OcTree (read-only; cells outside the box are never created), brought up to
+  /// date with the mirror first: O(cells changed since the last read) plus a prune of the tree.
+  const octomap::OcTree& tree() const;
   /// The grid in OctoMap's .bt format (maximum-likelihood binary tree, for octovis).
   std::string toBinaryBt() const;
   /// The config the grid was made with.
@@ -118,23 +124,29 @@ class EvaluationGrid {
   void markFree(std::size_t index);
   void markOccupied(std::size_t index);
   void applyUpdate(std::size_t index, bool occupied, FrameIntegrationStats& stats);
+  void syncTree() const;
 
   Config config_;
-  std::unique_ptr<octomap::OcTree> tree_;
+  std::unique_ptr<octomap::OcTree> tree_;  // mutable content: synced from the mirror by tree()
   Eigen::AlignedBox3d cell_bounds_W_;
   octomap::OcTreeKey key_lo_;  // first and last cell key of the box, per axis
   octomap::OcTreeKey key_hi_;
   std::array<long, 3> dims_{};  // cells per axis
   float clamp_min_log_ = 0.0F;   // the tree's clamping thresholds, log-odds
   float clamp_max_log_ = 0.0F;
+  float hit_log_ = 0.0F;   // the tree's log-odds updates of a hit and of a miss
+  float miss_log_ = 0.0F;
   std::size_t cell_count_ = 0;
   double entropy_bits_ = 0.0;
   // Dense mirror of the tree's log-odds per box cell (0 = unknown), x fastest. It lets a frame skip,
   // without a tree descent, the many updates that cannot change a cell (already clamped in the
   // update's direction), and gives the entropy before an update. 5 bytes per cell.
   enum ClampState : std::uint8_t { kNotClamped = 0, kAtMin = 1, kAtMax = 2 };
+  static constexpr std::uint8_t kClampBits = 3;    // clamp_state_ & kClampBits: a ClampState
+  static constexpr std::uint8_t kPendingBit = 4;   // changed since the tree was last synced
   std::vector<float> log_odds_;
-  std::vector<std::uint8_t> clamp_state_;  // log_odds_ at a clamping threshold, checked first
+  mutable std::vector<std::uint8_t> clamp_state_;  // log_odds_ at a clamping threshold, checked first; kPendingBit
+  mutable std::vector<std::uint32_t> pending_;  // cells with kPendingBit, to write into the tree
   // Per-cell tag of the frame that last listed it (dedup within a frame without hashing). 2 bytes per cell.
   std::vector<std::uint16_t> frame_mark_;
   std::uint16_t free_tag_ = 0;  // this frame's tags: free_tag_ listed as free, free_tag_ + 1 as occupied

@@ -193,15 +193,16 @@ void GmmStore::collect(const Aabb& query_W, bool beam, std::vector<const Entry*>
   const long long cells =
       static_cast<long long>(r.max.x() - r.min.x() + 1) * (r.max.y() - r.min.y() + 1) * (r.max.z() - r.min.z() + 1);
   if (cells > static_cast<long long>(cells_.size())) {
-    // A query larger than the occupied index: walk the occupied cells instead of the range.
-    for (const auto& [k, ids] : cells_) {
-      const int x = static_cast<int>((k >> (2 * kKeyBits)) & kKeyMask) - kKeyBias;
-      const int y = static_cast<int>((k >> kKeyBits) & kKeyMask) - kKeyBias;
-      const int z = static_cast<int>(k & kKeyMask) - kKeyBias;
-      if (x < r.min.x() || x > r.max.x() || y < r.min.y() || y > r.max.y() || z < r.min.z() || z > r.max.z()) continue;
-      for (const ComponentId id : ids) consider(id);
-    }
-  } else {
+    // A query larger than the occupied index (every beam query of a slab: the search box grows by
+    // the longest beam, ~10 m): test every entry once. The same result as walking the index, whose
+    // cells hold each entry once per cell it spans (several id lookups per entry, then duplicates
+    // to sort away): an entry meeting the query has a cell inside the search range.
+    for (const auto& [id, e] : entries_)
+      if ((beam ? e.beam_box_W : e.box_W).intersects(query_W)) out.push_back(&e);
+    sortById(out);
+    return;
+  }
+  {
     for (int z = r.min.z(); z <= r.max.z(); ++z)
       for (int y = r.min.y(); y <= r.max.y(); ++y)
         for (int x = r.min.x(); x <= r.max.x(); ++x) {

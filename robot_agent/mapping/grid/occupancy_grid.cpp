@@ -79,6 +79,47 @@ struct EntropyReduction {
   }
 };
 
+constexpr std::uint8_t kHitMark = 1;      // the cell holds one of the frame's returns
+constexpr std::uint8_t kTouchedMark = 2;  // changed by the frame; before_ holds its value before it
+
+// UpdateHitsFirst and EntropyReduction in one visit: the change this beam alone would cause on
+// the cell as it was before the frame (before_ once the frame changed it), then the update.
+struct UpdateAndMeasure {
+  std::int16_t* cells;
+  std::uint8_t* marks;
+  std::int16_t* before;
+  std::vector<std::size_t>* marked;
+  const float* entropy;  // binary entropy per fixed-point log-odds, entropy[q - lo]
+  int miss;
+  int end_delta;
+  bool end_is_hit;
+  int lo;
+  int hi;
+  BeamEntropyChange change;
+
+  void operator()(int /*x*/, int /*y*/, int /*z*/, std::size_t index, bool at_end) {
+    const std::uint8_t m = marks[index];
+    const int now = cells[index];
+    const int pre = (m & kTouchedMark) != 0 ? before[index] : now;
+    const int step = at_end ? end_delta : miss;
+    const int sum = pre + step;
+    const int pre_after = sum < lo ? lo : (sum > hi ? hi : sum);
+    const float delta = entropy[pre - lo] - entropy[pre_after - lo];
+    change.total_bits += delta;
+    if (!at_end || end_delta == miss) change.free_space_bits += delta;
+    if (!(at_end && end_is_hit) && (m & kHitMark) != 0) return;
+    const int v = now + step;
+    const int after = v < lo ? lo : (v > hi ? hi : v);
+    if (after == now) return;
+    if ((m & kTouchedMark) == 0) {
+      before[index] = static_cast<std::int16_t>(now);
+      marks[index] = static_cast<std::uint8_t>(m | kTouchedMark);
+      if (m == 0) marked->push_back(index);  // hit cells are listed already
+    }
+    cells[index] = static_cast<std::int16_t>(after);
+  }
+};
+
 }  // namespace
 
 void OccupancyGrid::Config::validate(config::Issues& issues) const {
@@ -199,10 +240,7 @@ bool OccupancyGrid::integrateClipped(const Eigen::Vector3f& origin_W, const Eige
   return traverseSegment(origin_W, end_W, config_.resolution_m, clip, size_, update);
 }
 
-void OccupancyGrid::integrate(const BeamBatch& beams) {
-  assert(beams.in_range.size() == beams.ends_W.size());
-  // Pass 1 marks the cells holding this frame's returns; pass 2 walks every beam, misses
-  // skipping the marked cells; then the marks are cleared (only the cells set).
+void OccupancyGrid::markHits(const BeamBatch& beams) {
   if (hit_marks_.size() != cells_.size()) hit_marks_.assign(cells_.size(), 0);
   marked_.clear();
   for (std::size_t i = 0; i < beams.ends_W.size(); ++i) {
@@ -211,17 +249,46 @@ void OccupancyGrid::integrate(const BeamBatch& beams) {
     if (!box_.contains(cell)) continue;
     const std::size_t index = storageIndex(cell);
     if (hit_marks_[index] == 0) {
-      hit_marks_[index] = 1;
+      hit_marks_[index] = kHitMark;
       marked_.push_back(index);
     }
   }
+}
+
+void OccupancyGrid::clearMarks() {
+  for (const std::size_t index : marked_) hit_marks_[index] = 0;
+  marked_.clear();
+}
+
+void OccupancyGrid::integrate(const BeamBatch& beams) {
+  assert(beams.in_range.size() == beams.ends_W.size());
+  // Pass 1 marks the cells holding this frame's returns; pass 2 walks every beam, misses
+  // skipping the marked cells; then the marks are cleared (only the cells set).
+  markHits(beams);
   for (std::size_t i = 0; i < beams.ends_W.size(); ++i) {
     const bool in_range = beams.in_range[i] != 0;
     const UpdateHitsFirst update{cells_.data(), hit_marks_.data(), miss_q_, in_range ? hit_q_ : miss_q_, in_range,
                                  min_q_, max_q_};
     traverseSegment(beams.origin_W, beams.ends_W[i], config_.resolution_m, box_, size_, update);
   }
-  for (const std::size_t index : marked_) hit_marks_[index] = 0;
+  clearMarks();
+}
+
+void OccupancyGrid::integrateWithChanges(const BeamBatch& beams, std::vector<BeamEntropyChange>& changes) {
+  assert(beams.in_range.size() == beams.ends_W.size());
+  // As integrate(), with the same walk (same segment, box and buffer: the same cells) measuring
+  // each beam against the pre-frame grid: a cell's first change of the frame saves its old value.
+  markHits(beams);
+  if (before_.size() != cells_.size()) before_.assign(cells_.size(), 0);
+  changes.resize(beams.ends_W.size());
+  for (std::size_t i = 0; i < beams.ends_W.size(); ++i) {
+    const bool in_range = beams.in_range[i] != 0;
+    UpdateAndMeasure visit{cells_.data(), hit_marks_.data(), before_.data(), &marked_, entropy_bits_.data(),
+                           miss_q_, in_range ? hit_q_ : miss_q_, in_range, min_q_, max_q_, {}};
+    traverseSegment(beams.origin_W, beams.ends_W[i], config_.resolution_m, box_, size_, visit);
+    changes[i] = visit.change;
+  }
+  clearMarks();
 }
 
 BeamEntropyChange OccupancyGrid::beamEntropyChange(const Eigen::Vector3f& origin_W, const Eigen::Vector3f& end_W,

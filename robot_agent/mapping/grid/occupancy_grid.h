@@ -92,6 +92,10 @@ class OccupancyGrid {
   /// returns take no misses from it (hits first, as OctoMap's insertPointCloud), so beams
   /// grazing a thin surface do not erase it.
   void integrate(const BeamBatch& beams);
+  /// integrate(beams), also writing into `changes` (resized to the batch) what beamEntropyChange
+  /// gives for each beam against the grid before the frame, in one walk per beam instead of
+  /// two: bit-identical to beamEntropyChange on every beam first, then integrate.
+  void integrateWithChanges(const BeamBatch& beams, std::vector<BeamEntropyChange>& changes);
   /// Entropy reduction the beam alone would cause, against the current contents (no update).
   BeamEntropyChange beamEntropyChange(const Eigen::Vector3f& origin_W, const Eigen::Vector3f& end_W,
                                       bool in_range) const;
@@ -129,8 +133,12 @@ class OccupancyGrid {
   int max_q_;
   std::vector<std::int16_t> cells_;  // x fastest, then y, then z; storage index of g = g mod size_
   std::vector<float> entropy_bits_;  // binary entropy per fixed-point log-odds in [min_q_, max_q_]
-  std::vector<std::uint8_t> hit_marks_;  // integrate(): 1 on cells holding a return of the frame
+  void markHits(const BeamBatch& beams);
+  void clearMarks();
+
+  std::vector<std::uint8_t> hit_marks_;  // integrate(): kHitMark on cells holding a return of the frame, kTouchedMark
   std::vector<std::size_t> marked_;      // integrate(): the cells set in hit_marks_
+  std::vector<std::int16_t> before_;     // integrateWithChanges(): a touched cell's value before the frame
 };
 
 }  // namespace murmur::mapping

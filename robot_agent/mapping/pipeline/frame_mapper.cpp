@@ -86,13 +86,23 @@ FrameResult FrameMapper::process(const DepthFrameView& frame, const Eigen::Isome
   stats.points_in_range = cloud_.countInRange();
   const BeamBatch beams{cloud_.origin_W, cloud_.points_W, cloud_.in_range};
 
-  // 3. Point novelty against the pre-frame grid, then the whole frame into the grid.
-  const NoveltyFilter::Result novel = novelty_.evaluate(grid_, beams);
+  // 3. Point novelty against the pre-frame grid and the whole frame into the grid, by default in
+  //    one walk per beam (the same as NoveltyFilter::evaluate, then OccupancyGrid::integrate, bit
+  //    for bit, at about 60 % of the cost: tests/robot_agent/mapping/update, docs/performance.md).
+  NoveltyFilter::Result novel;
+  if (config_.one_walk) {
+    grid_.integrateWithChanges(beams, changes_);
+    lap(t.integrate_s);
+    novel = novelty_.select(changes_);
+    lap(t.novelty_s);
+  } else {
+    novel = novelty_.evaluate(grid_, beams);
+    lap(t.novelty_s);
+    grid_.integrate(beams);
+    lap(t.integrate_s);
+  }
   stats.novel = novel.novel.size();
   stats.novel_points_bytes = stats.novel == 0 ? 0 : kBytesPerPoint * stats.novel + kBytesPerOrigin;
-  lap(t.novelty_s);
-  grid_.integrate(beams);
-  lap(t.integrate_s);
 
   // 4. Component updates: novel points the GMM already models raise supports (Sec. IV-B3).
   const ComponentUpdater::Result updated = updater_.apply(beams, novel.novel, novel.free_space, store_);

@@ -27,8 +27,8 @@ namespace murmur::mapping {
 struct FrameTimings {
   double points_s = 0.0;     ///< depth image -> points
   double slide_s = 0.0;      ///< grid move and MC ray tracing of the exposed slabs (Sec. IV-B1)
-  double novelty_s = 0.0;    ///< point novelty (Sec. IV-B2)
-  double integrate_s = 0.0;  ///< whole frame into the grid
+  double novelty_s = 0.0;    ///< point novelty (Sec. IV-B2); with one_walk only the threshold on the measured changes
+  double integrate_s = 0.0;  ///< whole frame into the grid; with one_walk also measuring each beam's novelty
   double update_s = 0.0;     ///< component updates (Sec. IV-B3)
   double em_s = 0.0;         ///< EM on the unmatched novel points (Sec. IV-A)
   double insert_s = 0.0;     ///< snapping, ids, store inserts
@@ -103,6 +103,7 @@ class FrameMapper {
     NoveltyFilter::Config novelty;
     ComponentUpdater::Config updater;
     GmmFitter::Config em;
+    bool one_walk = true;  ///< novelty and integration in one walk per beam (false: two walks, the bit-identical reference)
 
     /// Lists every field with its YAML key.
     template <class V>
@@ -114,6 +115,7 @@ class FrameMapper {
       v("novelty", novelty);
       v("updater", updater);
       v("em", em);
+      v("one_walk", one_walk);
     }
     /// Reports bad values of every sub-config and the cross-checks between them.
     void validate(config::Issues& issues) const;
@@ -167,6 +169,7 @@ class FrameMapper {
   PointCloud cloud_;                       // the frame's points
   PointCloud unmatched_;                   // novel points left for EM
   std::vector<GaussianComponent> fitted_;  // EM output before snapping
+  std::vector<BeamEntropyChange> changes_;  // per beam of the frame: its novelty measure
 };
 
 }  // namespace murmur::mapping

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "common/config/config_issues.h"
@@ -42,8 +43,13 @@ class NoveltyFilter {
 
   /// Novelty of every beam of `beams` against the current `grid` (call before integrating it).
   Result evaluate(const OccupancyGrid& grid, const BeamBatch& beams) const;
+  /// The same result from the beams' changes already measured against the pre-frame grid
+  /// (OccupancyGrid::integrateWithChanges), one per beam in batch order.
+  Result select(std::span<const BeamEntropyChange> changes) const;
 
  private:
+  void add(const BeamEntropyChange& change, std::size_t i, Result& result) const;
+
   Config config_;
 };
 

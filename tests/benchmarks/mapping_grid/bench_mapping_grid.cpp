@@ -230,6 +230,43 @@ void BM_NoveltyAndComponentUpdate(benchmark::State& state) {
 }
 BENCHMARK(BM_NoveltyAndComponentUpdate)->Unit(benchmark::kMillisecond);
 
+// The pipeline's step 3 (Sec. IV-B2 novelty against the pre-frame grid, then the frame into the
+// grid) on a 160x120 frame into a grid that has seen a neighbouring frame: two walks per beam
+// (NoveltyFilter::evaluate, then OccupancyGrid::integrate; session 4) against one
+// (integrateWithChanges + select; bit-identical, tests/robot_agent/mapping/update). The grid is
+// restored before each iteration (untimed).
+void noveltyAndIntegrate(benchmark::State& state, bool one_walk) {
+  const test::Room room;
+  const Eigen::Vector3f p(0.0F, 0.0F, 1.5F);
+  const test::Frame seen = test::renderFrame(room, p, 0.0F);
+  const test::Frame frame = test::renderFrame(room, p + Eigen::Vector3f(0.02F, 0.01F, 0.0F), 0.2F);
+  OccupancyGrid before(OccupancyGrid::Config{}, p);
+  before.integrate(seen.batch());
+  OccupancyGrid grid = before;
+  const NoveltyFilter novelty;
+  std::vector<BeamEntropyChange> changes;
+  std::size_t novel = 0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    grid = before;
+    state.ResumeTiming();
+    if (one_walk) {
+      grid.integrateWithChanges(frame.batch(), changes);
+      novel = novelty.select(changes).novel.size();
+    } else {
+      novel = novelty.evaluate(grid, frame.batch()).novel.size();
+      grid.integrate(frame.batch());
+    }
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(frame.ends_W.size()));
+  state.counters["novel"] = static_cast<double>(novel);
+}
+void BM_NoveltyThenIntegrate(benchmark::State& state) { noveltyAndIntegrate(state, false); }
+void BM_NoveltyAndIntegrateOneWalk(benchmark::State& state) { noveltyAndIntegrate(state, true); }
+BENCHMARK(BM_NoveltyThenIntegrate)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_NoveltyAndIntegrateOneWalk)->Unit(benchmark::kMillisecond);
+
 }  // namespace
 }  // namespace murmur::mapping
 

@@ -1,5 +1,7 @@
 // Evaluation grid ingest rate (frames/s) in the AWS small warehouse at 160x120 for pixel strides
-// 1, 2, 4, 8, and the cost of the entropy query (running sum) against a full leaf scan.
+// 1, 2, 4, 8, with the OcTree built from the dense mirror when read (default) and updated per frame
+// (live_tree, the session-4 path), the cost of that build, and the cost of the entropy query
+// (running sum) against a full leaf scan.
 // Target (issue 7): 3 robots at 10 Hz within 25 % of one core, i.e. <= 8.3 ms per frame.
 #include <cmath>
 #include <filesystem>
@@ -77,7 +79,7 @@ Frames* awsFrames() {
 /// One iteration = one frame integrated, in flight order from an empty grid: the first frames see
 /// only new space (the expensive case), later ones overlap what was seen before, as in a run.
 /// Should the iterations outrun the flight, the grid restarts (untimed).
-void ingest(benchmark::State& state, int stride) {
+void ingest(benchmark::State& state, int stride, bool live_tree) {
   const Frames* frames = awsFrames();
   if (frames == nullptr) {
     state.SkipWithError("AWS warehouse data not found");
@@ -85,6 +87,7 @@ void ingest(benchmark::State& state, int stride) {
   }
   EvaluationGrid::Config config;
   config.pixel_stride = stride;
+  config.live_tree = live_tree;
   auto grid = std::make_unique<EvaluationGrid>(frames->bounds_W, config);
   std::size_t i = 0;
   std::size_t cells = 0;
@@ -149,6 +152,28 @@ void octomapBaseline(benchmark::State& state, int stride) {
   state.counters["frames_per_s"] = benchmark::Counter(1.0, benchmark::Counter::kIsIterationInvariantRate);
 }
 
+/// The tree built from the mirror after the whole flight (what the monitor pays once, at the end,
+/// for evaluation_grid.bt); the flight itself is not timed.
+void treeBuild(benchmark::State& state, int stride) {
+  const Frames* frames = awsFrames();
+  if (frames == nullptr) {
+    state.SkipWithError("AWS warehouse data not found");
+    return;
+  }
+  EvaluationGrid::Config config;
+  config.pixel_stride = stride;
+  for (auto _ : state) {
+    state.PauseTiming();
+    auto grid = std::make_unique<EvaluationGrid>(frames->bounds_W, config);
+    for (std::size_t i = 0; i < frames->poses_W_C.size(); ++i) grid->integrate(frames->view(i));
+    state.ResumeTiming();
+    benchmark::DoNotOptimize(grid->tree().getNumLeafNodes());
+    state.PauseTiming();
+    grid.reset();
+    state.ResumeTiming();
+  }
+}
+
 /// Entropy query after a full pass: the O(1) running sum and the O(leaves) scan it replaces.
 void entropyQuery(benchmark::State& state, bool scan) {
   const Frames* frames = awsFrames();
@@ -175,10 +200,15 @@ int main(int argc, char** argv) {
   const Frames* frames = awsFrames();
   const auto flight = static_cast<benchmark::IterationCount>(frames != nullptr ? frames->poses_W_C.size() : 1);
   for (const int stride : {1, 2, 4, 8}) {
-    benchmark::RegisterBenchmark(("Ingest/aws/160x120/stride:" + std::to_string(stride)).c_str(), ingest, stride)
-        ->Iterations(flight)
-        ->Unit(benchmark::kMillisecond);
+    for (const bool live : {false, true}) {
+      if (live && stride != 2 && stride != 4) continue;
+      benchmark::RegisterBenchmark(
+          ("Ingest/aws/160x120/stride:" + std::to_string(stride) + (live ? "/live_tree" : "")).c_str(), ingest, stride, live)
+          ->Iterations(flight)
+          ->Unit(benchmark::kMillisecond);
+    }
   }
+  benchmark::RegisterBenchmark("TreeBuildAtEnd/aws/160x120/stride:2", treeBuild, 2)->Iterations(1)->Unit(benchmark::kMillisecond);
   for (const int stride : {2, 4}) {
     benchmark::RegisterBenchmark(("OctomapInsertPointCloud/aws/160x120/stride:" + std::to_string(stride)).c_str(),
                                  octomapBaseline, stride)

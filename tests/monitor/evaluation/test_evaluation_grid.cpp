@@ -4,6 +4,7 @@
 #include <sstream>
 #include <optional>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include <unistd.h>
@@ -257,6 +258,53 @@ TEST(EvaluationGrid, ConfigValidation) {
   bad.validate(issues);
   ASSERT_EQ(issues.all().size(), 3u);
   EXPECT_EQ(issues.all()[0].key, "resolution_m");
+}
+
+using Leaf = std::tuple<int, int, int, unsigned, float>;  // key x, y, z, depth, log-odds
+
+/// Leaves of a tree in the tree's iteration order.
+std::vector<Leaf> leavesOf(const octomap::OcTree& tree) {
+  std::vector<Leaf> out;
+  for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {
+    const octomap::OcTreeKey k = it.getKey();
+    out.emplace_back(k[0], k[1], k[2], it.getDepth(), it->getLogOdds());
+  }
+  return out;
+}
+
+// The tree built from the dense mirror when read equals the tree updated cell by cell per frame
+// (OctoMap's updateNode, the reference path): the same leaves with the same log-odds bit for bit,
+// the same .bt bytes and the same running entropy, with reads in between (incremental syncs), for
+// the decisive default sensor model and for OctoMap's default one (cells moving between clamps).
+TEST(EvaluationGrid, TreeFromTheMirrorEqualsTheLiveTree) {
+  for (const bool decisive : {true, false}) {
+    EvaluationGrid::Config c = strideOne();
+    if (!decisive) {
+      c.prob_hit = 0.7;
+      c.prob_miss = 0.4;
+      c.clamped_cells_certain = false;
+    }
+    EvaluationGrid::Config live_config = c;
+    live_config.live_tree = true;
+    c.live_tree = false;
+    EvaluationGrid live(roomBox(), live_config);
+    EvaluationGrid mirror(roomBox(), c);
+    for (int pass = 0; pass < 2; ++pass) {  // the second pass revisits every cell
+      for (std::size_t i = 0; i < frames().size(); ++i) {
+        live.integrate(frames()[i].view());
+        mirror.integrate(frames()[i].view());
+        if (i % 7 == 3) {
+          ASSERT_EQ(leavesOf(mirror.tree()), leavesOf(live.tree())) << "frame " << i << " pass " << pass;
+        }
+      }
+    }
+    EXPECT_EQ(mirror.entropyBits(), live.entropyBits());
+    EXPECT_EQ(leavesOf(mirror.tree()), leavesOf(live.tree()));
+    EXPECT_EQ(mirror.tree().size(), live.tree().size());
+    EXPECT_EQ(mirror.knownCellCount(), live.knownCellCount());
+    EXPECT_EQ(mirror.toBinaryBt(), live.toBinaryBt());
+    EXPECT_GT(mirror.knownCellCount(), 0u);
+  }
 }
 
 TEST(EvaluationGrid, BtExportRoundTrips) {

@@ -227,7 +227,7 @@ TEST(FrameMapperConfig, ValidatesSubConfigsAndCrossChecks) {
   EXPECT_TRUE(keys.count("em.points_per_component"));
   KeyCounter counter;
   c.visitFields(counter);
-  EXPECT_EQ(counter.n, 7);
+  EXPECT_EQ(counter.n, 8);
 }
 
 }  // namespace

@@ -44,6 +44,47 @@ TEST(NoveltyFilter, SameFrameTwiceIsNotNovelANewAreaIs) {
   ASSERT_EQ(first.novel.size(), first.free_space.size());
 }
 
+// The one-walk path of the pipeline (OccupancyGrid::integrateWithChanges + select) against the
+// two-walk reference (evaluate on the pre-frame grid, then integrate): the same novel points,
+// free-space flags and total bits, and the same cells after every frame, bit for bit. Frames from
+// several places and headings, some repeated, a 3 m sensor (no-return beams) among them, on a
+// grid that slides, so cells are hit, freed, clamped and contradicted within and across frames.
+TEST(NoveltyFilter, OneWalkEqualsNoveltyThenIntegrate) {
+  const test::Room room;
+  const NoveltyFilter filter;
+  const Eigen::Vector3f start(0.013F, 0.027F, 1.531F);
+  OccupancyGrid two_walks(roomGridConfig(), start);
+  OccupancyGrid one_walk(roomGridConfig(), start);
+  std::vector<BeamEntropyChange> changes;
+  std::size_t novel_total = 0;
+  for (int k = 0; k < 10; ++k) {
+    const Eigen::Vector3f origin = start + Eigen::Vector3f(0.31F * static_cast<float>(k % 4), -0.17F * static_cast<float>(k % 3), 0.0F);
+    const float yaw = 0.7F * static_cast<float>(k / 2);  // each heading twice: the repeat is mostly not novel
+    const test::Frame f = test::renderFrame(room, origin, yaw, 80, 60, k % 3 == 2 ? 3.0F : 5.0F);
+    two_walks.moveTo(origin);
+    one_walk.moveTo(origin);
+    const NoveltyFilter::Result expected = filter.evaluate(two_walks, f.batch());
+    two_walks.integrate(f.batch());
+    one_walk.integrateWithChanges(f.batch(), changes);
+    const NoveltyFilter::Result got = filter.select(changes);
+    ASSERT_EQ(changes.size(), f.ends_W.size());
+    EXPECT_EQ(got.novel, expected.novel) << "frame " << k;
+    EXPECT_EQ(got.free_space, expected.free_space) << "frame " << k;
+    EXPECT_EQ(got.total_bits, expected.total_bits) << "frame " << k;
+    novel_total += got.novel.size();
+    const CellBox& b = two_walks.box();
+    ASSERT_EQ(b.min, one_walk.box().min);
+    std::size_t differing = 0;
+    for (int z = b.min.z(); z < b.max.z(); ++z)
+      for (int y = b.min.y(); y < b.max.y(); ++y)
+        for (int x = b.min.x(); x < b.max.x(); ++x)
+          differing += two_walks.rawLogOdds({x, y, z}) != one_walk.rawLogOdds({x, y, z}) ? 1 : 0;
+    EXPECT_EQ(differing, 0U) << "frame " << k;
+  }
+  EXPECT_GT(novel_total, 0U);
+  EXPECT_GT(one_walk.observedCellCount(), 0);
+}
+
 TEST(NoveltyFilter, EntropyChangeOfOneBeamIsTheSumOverItsCells) {
   OccupancyGrid grid(roomGridConfig(), Eigen::Vector3f::Zero());
   const Eigen::Vector3f o(0.05F, 0.05F, 0.05F);
