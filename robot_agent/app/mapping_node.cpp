@@ -37,9 +37,17 @@ void MappingNode::touch(mapping::ComponentId id) {
   }
 }
 
-void MappingNode::keepTotal(mapping::ComponentId id, float total) {
+void MappingNode::keepTotal(mapping::ComponentId id, float total, bool raised_by_teammates) {
   const mapping::GmmStore::Entry* entry = mapper_.store().find(id);
-  if (entry != nullptr && entry->component.support != total) mapper_.applySupport(id, total);
+  if (entry != nullptr && entry->component.support != total) {
+    // Teammates' raises carry evidence the grid has not seen (their frames): trace it, or the
+    // cells they observed stay unknown here and draw views (docs/planning.md).
+    if (raised_by_teammates) {
+      mapper_.raiseRemoteSupport(id, total, kMcSeed);
+    } else {
+      mapper_.applySupport(id, total);
+    }
+  }
   touch(id);
 }
 
@@ -108,7 +116,7 @@ sharing::MergeResult MappingNode::onRemote(const sharing::TeamDelta& delta, std:
     totals_.rejected += r.invalid;
     for (const mapping::GaussianComponent& c : merged.new_components) touch(c.id);
   }
-  for (const sharing::SupportChange& s : merged.support_totals) keepTotal(s.id, s.support);
+  for (const sharing::SupportChange& s : merged.support_totals) keepTotal(s.id, s.support, true);
   return merged;
 }
 

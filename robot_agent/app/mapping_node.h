@@ -91,7 +91,7 @@ class MappingNode {
   std::pair<std::uint64_t, std::uint64_t> scanDigest() const;
 
  private:
-  void keepTotal(mapping::ComponentId id, float total);
+  void keepTotal(mapping::ComponentId id, float total, bool raised_by_teammates = false);
   /// Brings the digests up to date with the store's entry for `id`.
   void touch(mapping::ComponentId id);
   /// Components of `owner` with their support set to `owner`'s own contribution.

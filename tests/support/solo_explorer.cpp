@@ -25,6 +25,14 @@ SoloResult runSolo(const scene::World& world, const SoloConfig& config,
 
   std::vector<std::uint16_t> depth(camera.pixelCount());
   Eigen::Vector3d last_W = config.start_W;
+  if (!config.prior_components.empty()) {
+    mapper.slideTo(config.start_W, 1);
+    std::vector<mapping::GaussianComponent> first = config.prior_components;
+    if (config.prior_initial_support > 0.0F)
+      for (mapping::GaussianComponent& c : first) c.support = std::min(c.support, config.prior_initial_support);
+    mapper.integrateRemote(first, 1);
+    for (const mapping::GaussianComponent& c : config.prior_components) mapper.raiseRemoteSupport(c.id, c.support, 1);
+  }
   const int ticks = static_cast<int>(config.duration_s / config.tick_s + 0.5);
   for (int tick = 0; tick <= ticks; ++tick) {
     const double t_s = tick * config.tick_s;

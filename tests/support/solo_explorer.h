@@ -31,6 +31,10 @@ struct SoloConfig {
   double tick_s = 0.1;          ///< simulated time per frame
   double duration_s = 120.0;    ///< stop here at the latest
   bool stop_when_done = true;   ///< stop at the first "nothing to gain"
+  /// Teammates' components the robot holds from the start (ray traced like remote ones).
+  std::vector<mapping::GaussianComponent> prior_components;
+  /// If > 0: the prior arrives with supports capped here, then its true supports as updates.
+  float prior_initial_support = 0.0F;
 };
 
 /// One replan of the run.

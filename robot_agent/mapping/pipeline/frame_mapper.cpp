@@ -200,4 +200,17 @@ RemoteResult FrameMapper::integrateRemote(std::span<const GaussianComponent> com
   return result;
 }
 
+bool FrameMapper::raiseRemoteSupport(ComponentId id, float support, std::uint64_t seed) {
+  const GmmStore::Entry* before = store_.find(id);
+  if (before == nullptr) return false;
+  const float from = before->component.support;
+  if (!store_.setSupport(id, support)) return false;
+  const GmmStore::Entry* e = store_.find(id);
+  const CellBox& box = grid_.box();
+  const float res = grid_.config().resolution_m;
+  if (support > from && e->beam_box_W.intersects(Aabb{box.min.cast<float>() * res, box.max.cast<float>() * res}))
+    tracer_.traceSupportRaise(e->component, from, seed, grid_);
+  return true;
+}
+
 }  // namespace murmur::mapping

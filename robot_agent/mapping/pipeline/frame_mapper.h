@@ -140,6 +140,12 @@ class FrameMapper {
   RemoteResult integrateRemote(std::span<const GaussianComponent> components, std::uint64_t seed);
   /// Sets a teammate-reported absolute support of a stored component; false if unknown.
   bool applySupport(ComponentId id, float support) { return store_.setSupport(id, support); }
+  /// Sets a stored component's support to a team total that teammates raised, and ray traces
+  /// the beams the raise adds into the grid when the component's beams meet the local box
+  /// (McRayTracer::traceSupportRaise), so that the grid holds what teammates' supports say, as a
+  /// fresh rebuild would. For raises by teammates only: one's own frames are in the grid already.
+  /// False if unknown or invalid.
+  bool raiseRemoteSupport(ComponentId id, float support, std::uint64_t seed);
 
   /// The global GMM.
   const GmmStore& store() const { return store_; }

@@ -169,4 +169,19 @@ McRayTracer::Stats McRayTracer::traceComponents(std::span<const GaussianComponen
   return stats;
 }
 
+McRayTracer::Stats McRayTracer::traceSupportRaise(const GaussianComponent& c, float from_support, std::uint64_t seed,
+                                                  OccupancyGrid& grid) const {
+  Stats stats;
+  const auto first = static_cast<std::size_t>(sampleCount(from_support));
+  if (static_cast<std::size_t>(sampleCount(c.support)) <= first) return stats;
+  std::vector<Eigen::Vector3f> samples;
+  sample(c, seed, samples);  // the whole stream: rejection sampling makes the k-th sample depend on all before it
+  ++stats.components;
+  for (std::size_t k = first; k < samples.size(); ++k) {
+    ++stats.beams;
+    stats.beams_hitting += grid.integrateBeam(c.origin_W, samples[k], c.in_range) ? 1 : 0;
+  }
+  return stats;
+}
+
 }  // namespace murmur::mapping

@@ -55,6 +55,12 @@ class McRayTracer {
   Stats traceCells(const GmmStore& store, const CellBox& cells, std::uint64_t seed, OccupancyGrid& grid) const;
   /// Traces the given components (e.g. teammates' new ones) into the whole current box.
   Stats traceComponents(std::span<const GaussianComponent> components, std::uint64_t seed, OccupancyGrid& grid) const;
+  /// Traces, into the whole current box, the beams that a raise of `component`'s support from
+  /// `from_support` to its current support adds: its samples past the first
+  /// sampleCount(from_support). A component's samples are a prefix-stable stream, so the grid
+  /// then holds the beams a fresh trace at the new support casts.
+  Stats traceSupportRaise(const GaussianComponent& component, float from_support, std::uint64_t seed,
+                          OccupancyGrid& grid) const;
 
   /// Number of beams cast for a component of this support (>= 1 for positive support).
   int sampleCount(float support) const;

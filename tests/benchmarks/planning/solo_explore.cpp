@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "common/config/scenario_document.h"
+#include "robot_agent/mapping/gmm/gmm_file.h"
 #include "tests/support/solo_explorer.h"
 #include "world_sim/app/world_sim_config.h"
 #include "world_sim/motion/start_pose_sampler.h"
@@ -96,11 +97,19 @@ int main(int argc, char** argv) {
   int robot = 1;
   bool quiet = false;
   bool diagnose = false;
+  std::string prior_gmm;
+  float config_prior_initial_support = 0.0F;
   app.add_option("-s,--scenario", scenario_path, "Scenario YAML (default: built-in defaults)")->check(CLI::ExistingFile);
   app.add_option("--set", overrides, "Override a scenario key (repeatable)");
   app.add_option("--robot", robot, "Whose start pose to use (1-based)")->check(CLI::Range(1, 64));
   app.add_flag("-q,--quiet", quiet, "No per-replan lines");
   app.add_flag("--diagnose", diagnose, "At the end: what the planner still counts as unknown, and the views left");
+  app.add_option("--prior-gmm", prior_gmm,
+                 "A team map (.gmm, e.g. a run's maps/robot_K.gmm) the robot holds from the start, as teammates' "
+                 "components (their ids moved to robots 1001+)")
+      ->check(CLI::ExistingFile);
+  app.add_option("--prior-initial-support", config_prior_initial_support,
+                 "The prior arrives with supports capped at this, then its true supports as updates (0: off)");
   CLI11_PARSE(app, argc, argv);
 
   SoloScenario scenario;
@@ -121,6 +130,20 @@ int main(int argc, char** argv) {
   config.mapping = scenario.mapping;
   config.planning = scenario.planning;
   config.duration_s = scenario.duration_s;
+  config.prior_initial_support = config_prior_initial_support;
+  if (!prior_gmm.empty()) {
+    murmur::mapping::GmmStore prior;
+    if (const auto r = murmur::mapping::GmmFile::load(prior_gmm, prior); !r.ok) {
+      std::cerr << "solo_explore: " << r.message << "\n";
+      return 4;
+    }
+    for (const auto* e : prior.all()) {
+      murmur::mapping::GaussianComponent c = e->component;
+      c.id = murmur::mapping::ComponentId::make(static_cast<std::uint16_t>(1000 + c.id.robot()), c.id.incarnation(),
+                                                c.id.counter());
+      config.prior_components.push_back(c);
+    }
+  }
   if (static_cast<int>(scenario.sim.start_poses.size()) >= robot) {
     const std::vector<double>& p = scenario.sim.start_poses[static_cast<std::size_t>(robot - 1)];
     config.start_W = {p.at(0), p.at(1), p.at(2)};
