@@ -213,13 +213,17 @@ ReplanOutcome PlanningNode::replan(const mapping::OccupancyGrid& grid, const Eig
 
 ReplanOutcome PlanningNode::finish(planning::PlanResult result, double now_s) {
   views_ = library_.size();
+  if (last_plan_s_ < 0.0) last_plan_s_ = now_s;
   ReplanOutcome out{result.status,         std::nullopt,           std::move(result.view_delta), result.reward,
                     result.information_nats, result.distance_gain_m, result.actions,                result.iterations};
   if (result.status == planning::PlannerStatus::kPlanned && !result.trajectory.empty()) {
     plan_ = result.trajectory;
     replan_at_s_ = result.execute_until_s;
+    last_plan_s_ = now_s;
     out.command = plan_;
   } else {
+    out.stuck = result.status != planning::PlannerStatus::kNothingToGain && config_.give_up_after_s > 0.0 &&
+                now_s - last_plan_s_ >= config_.give_up_after_s;
     // No new plan: keep executing the last safe one (it ends at rest) and try again soon.
     replan_at_s_ = now_s + (result.status == planning::PlannerStatus::kNothingToGain ? kDoneRecheckS : kRetryS);
   }

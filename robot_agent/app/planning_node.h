@@ -42,6 +42,10 @@ struct PlanningSection {
   /// Obstacles the robot ran into without its map holding them are marked ahead of where it
   /// stopped (planning::ContactMap), so it never presses into them again.
   planning::ContactMap::Config bumper;
+  /// A robot whose every replan has failed (no safe plan, escape included) for this long,
+  /// simulated s, cannot move on: ReplanOutcome::stuck tells the robot to report that it is
+  /// done rather than keep the whole team's run waiting. A later plan clears it. 0: never.
+  double give_up_after_s = 30.0;
   Eigen::Vector3d geofence_min_m{1.0, 1.0, 1.0};
   Eigen::Vector3d geofence_max_m{-1.0, -1.0, -1.0};
 
@@ -56,6 +60,7 @@ struct PlanningSection {
     v("settle_unresolved", settle_unresolved);
     v("escape_collision_radius_m", escape_collision_radius_m);
     v("bumper", bumper);
+    v("give_up_after_s", give_up_after_s);
     v("geofence_min_m", geofence_min_m);
     v("geofence_max_m", geofence_max_m);
   }
@@ -67,6 +72,7 @@ struct PlanningSection {
     issues.check(trail_length >= 0, "trail_length", "must be >= 0");
     issues.check(plan_ahead_s >= 0.0, "plan_ahead_s", "must be >= 0");
     issues.nested("bumper", bumper);
+    issues.check(give_up_after_s >= 0.0, "give_up_after_s", "must be >= 0");
     issues.check(escape_collision_radius_m >= 0.0 && escape_collision_radius_m < planner.safe_set.collision_radius_m,
                  "escape_collision_radius_m", "must be in [0, planner.safe_set.collision_radius_m)");
     const bool off = (geofence_min_m.array() > geofence_max_m.array()).all();
@@ -85,6 +91,7 @@ struct ReplanOutcome {
   std::vector<int> actions;       ///< primitive indices of the plan
   std::int64_t iterations = 0;
   bool pending = false;  ///< a replan started on the worker: its outcome comes from a later call
+  bool stuck = false;    ///< no new plan for PlanningSection::give_up_after_s: the robot cannot move on
 };
 
 /// One robot's planner side (Sec. V): turns the local grid into the planner's snapshot (the
@@ -152,6 +159,7 @@ class PlanningNode {
   planning::GridSnapshot snapshot_;
   std::optional<motion::PolyTrajectory> plan_;
   double replan_at_s_ = -1.0;
+  double last_plan_s_ = -1.0;  ///< when the last new plan was found (or the first replan)
   std::deque<Eigen::Vector3d> trail_W_;
   std::optional<Eigen::Vector3d> start_W_;
   std::uint64_t seed_;

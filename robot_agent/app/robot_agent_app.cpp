@@ -379,6 +379,13 @@ void RobotAgentApp::plan(std::uint32_t tick, double now_s) {
   } else if (outcome.status == planning::PlannerStatus::kNothingToGain) {
     if (state_ != msg::STATE_DONE) log_->info("nothing left worth exploring within reach at t = {:.1f} s", now_s);
     state_ = msg::STATE_DONE;
+  } else if (outcome.stuck) {
+    ++plans_failed_;
+    if (state_ != msg::STATE_DONE)
+      log_->warn("no safe plan for {:.0f} s at ({:.2f}, {:.2f}, {:.2f}), last: {}; cannot move on: reporting done",
+                 config_.planning.give_up_after_s, position_W_.x(), position_W_.y(), position_W_.z(),
+                 planning::toString(outcome.status));
+    state_ = msg::STATE_DONE;
   } else if (!outcome.pending) {  // pending: the search started ahead runs on the worker
     ++plans_failed_;
     log_->debug("replan at t = {:.1f} s: {}; keeping the last safe plan", now_s, planning::toString(outcome.status));

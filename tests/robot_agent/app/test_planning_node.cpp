@@ -170,5 +170,49 @@ TEST(PlanningNode, ARobotStoppedShortOfItsPlanNeverPlansIntoWhatStoppedIt) {
     EXPECT_GE((next.command->evaluate(t)->position_m - obstacle).norm(), clearance_m) << "t " << t;
 }
 
+// Boxed in by unknown space (nothing known free, not even its own volume), every replan fails;
+// after give_up_after_s of that the robot is told it cannot move on, and a plan clears it.
+TEST(PlanningNode, ARobotWithoutAPlanForGiveUpAfterSIsStuckUntilItFindsOne) {
+  constexpr double kGiveUpS = 8.0;
+  const Eigen::Vector3f center(0.0F, 0.0F, 1.5F);
+  mapping::OccupancyGrid unknown(gridConfig(), center);
+  PlanningSection s = section(0.0);
+  s.start_free_radius_m = 0.0;
+  s.give_up_after_s = kGiveUpS;
+  PlanningNode node(s, gridConfig(), 1, 1, 42);
+  const Eigen::Vector3d start = center.cast<double>();
+  int failed = 0;
+  int stuck = 0;
+  for (int tick = 0; tick < 160; ++tick) {  // 16 s at 10 Hz
+    const double t = tick / 10.0;
+    if (!node.dueAt(t)) continue;
+    const ReplanOutcome out = node.replan(unknown, start, 0.0, t);
+    ASSERT_EQ(out.status, planning::PlannerStatus::kNoSafePlan) << "t " << t;
+    EXPECT_EQ(out.stuck, t >= kGiveUpS) << "t " << t;  // failing since the first replan, at t = 0
+    ++failed;
+    stuck += out.stuck ? 1 : 0;
+  }
+  EXPECT_GE(failed, 3);
+  EXPECT_GE(stuck, 1);
+  // Space around it turns out free (e.g. a teammate's map): it plans again and is no longer stuck.
+  mapping::OccupancyGrid free_ball(gridConfig(), center);
+  integrateMisses(free_ball, center, 3.0F, 3);
+  int tick = 160;
+  while (!node.dueAt(tick / 10.0)) ++tick;
+  const double t = tick / 10.0;
+  const ReplanOutcome planned = node.replan(free_ball, start, 0.0, t);
+  ASSERT_TRUE(planned.command);
+  EXPECT_FALSE(planned.stuck);
+  // give_up_after_s 0: never stuck.
+  PlanningSection never = s;
+  never.give_up_after_s = 0.0;
+  PlanningNode patient(never, gridConfig(), 1, 1, 42);
+  for (int k = 0; k < 160; ++k) {
+    if (const double u = k / 10.0; patient.dueAt(u)) {
+      EXPECT_FALSE(patient.replan(unknown, start, 0.0, u).stuck);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace murmur::robot_agent
