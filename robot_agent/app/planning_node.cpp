@@ -1,5 +1,7 @@
 #include "robot_agent/app/planning_node.h"
 
+#include "robot_agent/planning/trail_retreat.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -166,6 +168,8 @@ planning::PlanResult PlanningNode::search(const motion::FlatState& start, double
 
 ReplanOutcome PlanningNode::replan(const mapping::OccupancyGrid& grid, const Eigen::Vector3d& position_W, double yaw_rad,
                                    double now_s) {
+  position_W_ = position_W;
+  yaw_rad_ = yaw_rad;
   // Short of its own plan: something stopped the body (docs/planning.md, "Bumper").
   if (plan_) contacts_.observe(*plan_, position_W, now_s);
   if (pending_) {
@@ -224,6 +228,20 @@ ReplanOutcome PlanningNode::finish(planning::PlanResult result, double now_s) {
   } else {
     out.stuck = result.status != planning::PlannerStatus::kNothingToGain && config_.give_up_after_s > 0.0 &&
                 now_s - last_plan_s_ >= config_.give_up_after_s;
+    // Nothing safe ahead and not flying (or knocked off) a plan: back off along the trail.
+    const std::optional<motion::FlatState> on_plan = plan_ ? plan_->evaluate(now_s) : std::nullopt;
+    const bool flying = on_plan && now_s < plan_->endTime() && (on_plan->position_m - position_W_).norm() < kStalePlanM;
+    if (result.status == planning::PlannerStatus::kNoSafePlan && config_.retreat_m > 0.0 && !flying && !out.stuck) {
+      if (const std::optional<Eigen::Vector3d> target = planning::trailRetreatTarget(
+              trail_W_, position_W_, snapshot_, config_.retreat_m,
+              static_cast<float>(config_.planner.safe_set.free_max_probability))) {
+        plan_ = planning::restToRest(position_W_, *target, yaw_rad_, now_s, config_.retreat_duration_s);
+        replan_at_s_ = plan_->endTime();
+        out.command = plan_;
+        out.retreat = true;
+        return out;
+      }
+    }
     // No new plan: keep executing the last safe one (it ends at rest) and try again soon.
     replan_at_s_ = now_s + (result.status == planning::PlannerStatus::kNothingToGain ? kDoneRecheckS : kRetryS);
   }

@@ -46,6 +46,11 @@ struct PlanningSection {
   /// simulated s, cannot move on: ReplanOutcome::stuck tells the robot to report that it is
   /// done rather than keep the whole team's run waiting. A later plan clears it. 0: never.
   double give_up_after_s = 30.0;
+  /// When nothing is safe (escape included) and the robot is not flying a plan, e.g. pressed
+  /// against what it ran into: fly straight back this far along its own trail (known free), at
+  /// rest at both ends, in retreat_duration_s, then plan again from there. 0: off.
+  double retreat_m = 0.5;
+  double retreat_duration_s = 3.0;
   Eigen::Vector3d geofence_min_m{1.0, 1.0, 1.0};
   Eigen::Vector3d geofence_max_m{-1.0, -1.0, -1.0};
 
@@ -61,6 +66,8 @@ struct PlanningSection {
     v("escape_collision_radius_m", escape_collision_radius_m);
     v("bumper", bumper);
     v("give_up_after_s", give_up_after_s);
+    v("retreat_m", retreat_m);
+    v("retreat_duration_s", retreat_duration_s);
     v("geofence_min_m", geofence_min_m);
     v("geofence_max_m", geofence_max_m);
   }
@@ -73,6 +80,8 @@ struct PlanningSection {
     issues.check(plan_ahead_s >= 0.0, "plan_ahead_s", "must be >= 0");
     issues.nested("bumper", bumper);
     issues.check(give_up_after_s >= 0.0, "give_up_after_s", "must be >= 0");
+    issues.check(retreat_m >= 0.0, "retreat_m", "must be >= 0");
+    issues.check(retreat_duration_s > 0.0, "retreat_duration_s", "must be > 0");
     issues.check(escape_collision_radius_m >= 0.0 && escape_collision_radius_m < planner.safe_set.collision_radius_m,
                  "escape_collision_radius_m", "must be in [0, planner.safe_set.collision_radius_m)");
     const bool off = (geofence_min_m.array() > geofence_max_m.array()).all();
@@ -92,6 +101,7 @@ struct ReplanOutcome {
   std::int64_t iterations = 0;
   bool pending = false;  ///< a replan started on the worker: its outcome comes from a later call
   bool stuck = false;    ///< no new plan for PlanningSection::give_up_after_s: the robot cannot move on
+  bool retreat = false;  ///< `command` is a retreat along the trail (no safe plan ahead)
 };
 
 /// One robot's planner side (Sec. V): turns the local grid into the planner's snapshot (the
@@ -160,6 +170,8 @@ class PlanningNode {
   std::optional<motion::PolyTrajectory> plan_;
   double replan_at_s_ = -1.0;
   double last_plan_s_ = -1.0;  ///< when the last new plan was found (or the first replan)
+  Eigen::Vector3d position_W_ = Eigen::Vector3d::Zero();  ///< true pose at the last replan
+  double yaw_rad_ = 0.0;
   std::deque<Eigen::Vector3d> trail_W_;
   std::optional<Eigen::Vector3d> start_W_;
   std::uint64_t seed_;

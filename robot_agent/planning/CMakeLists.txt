@@ -14,6 +14,7 @@ murmur_add_library(murmur_planning ALIAS murmur::planning
     view_library.cpp
     exploration_planner.cpp
     contact_map.cpp
+    trail_retreat.cpp
   PUBLIC_LINK murmur::motion Eigen3::Eigen)
 
 # Adapter from the mapping's sliding grid to the planner's GridSnapshot (kept out of

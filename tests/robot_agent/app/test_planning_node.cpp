@@ -214,5 +214,43 @@ TEST(PlanningNode, ARobotWithoutAPlanForGiveUpAfterSIsStuckUntilItFindsOne) {
   }
 }
 
+// Pressed into a tube of known free space (its own trail) with nothing safe ahead, it flies
+// back along the trail, rest to rest, once the trail is long enough.
+TEST(PlanningNode, WithNothingSafeItBacksOffAlongItsOwnTrail) {
+  const Eigen::Vector3f center(0.0F, 0.0F, 1.5F);
+  mapping::OccupancyGrid unknown(gridConfig(), center);
+  PlanningSection s = section(0.0);
+  s.start_free_radius_m = 0.0;
+  s.trail_free_radius_m = 0.3;  // a tube thinner than the escape radius: nothing is safe in it
+  PlanningNode node(s, gridConfig(), 1, 1, 42);
+  std::optional<ReplanOutcome> retreat;
+  Eigen::Vector3d at = center.cast<double>();
+  double retreat_s = 0.0;
+  for (int tick = 0, step = 0; tick < 300 && !retreat; ++tick) {
+    const double t = tick / 10.0;
+    if (!node.dueAt(t)) continue;
+    at = center.cast<double>() + Eigen::Vector3d(0.1 * step++, 0.0, 0.0);  // the body crept along +x
+    ReplanOutcome out = node.replan(unknown, at, 0.0, t);
+    ASSERT_EQ(out.status, planning::PlannerStatus::kNoSafePlan);
+    if (out.retreat) {
+      retreat = std::move(out);
+      retreat_s = t;
+    } else {
+      EXPECT_FALSE(out.command);
+      EXPECT_LT(at.x() - center.x(), s.retreat_m + 1e-9);  // no retreat while the trail is shorter
+    }
+  }
+  ASSERT_TRUE(retreat && retreat->command);
+  const motion::PolyTrajectory& back = *retreat->command;
+  const motion::FlatState first = *back.evaluate(retreat_s), last = *back.evaluate(back.endTime());
+  EXPECT_LE((first.position_m - at).norm(), 1e-9);
+  EXPECT_LE(first.velocity_mps.norm() + last.velocity_mps.norm(), 1e-9);
+  EXPECT_GE(at.x() - last.position_m.x(), s.retreat_m - 1e-9);  // back along the trail
+  EXPECT_GE(last.position_m.x(), center.x() - 1e-9);
+  for (double t = back.startTime(); t <= back.endTime(); t += 0.05)
+    EXPECT_LE(std::hypot(back.evaluate(t)->position_m.y(), back.evaluate(t)->position_m.z() - center.z()), 1e-6);
+  EXPECT_DOUBLE_EQ(back.endTime() - back.startTime(), s.retreat_duration_s);
+}
+
 }  // namespace
 }  // namespace murmur::robot_agent

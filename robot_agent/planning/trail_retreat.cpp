@@ -1,0 +1,53 @@
+#include "robot_agent/planning/trail_retreat.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace murmur::planning {
+namespace {
+
+/// Tries this many trail points (newest first, past distance_m) before giving up.
+constexpr int kMaxCandidates = 20;
+
+bool chordFree(const GridSnapshot& grid, const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W, float free_max) {
+  const double length_m = (b_W - a_W).norm();
+  const int steps = std::max(1, static_cast<int>(std::ceil(length_m / (0.5 * grid.resolution_m))));
+  for (int k = 0; k <= steps; ++k) {
+    const Eigen::Vector3i c = grid.cellOf(a_W + (b_W - a_W) * (static_cast<double>(k) / steps));
+    if (!grid.contains(c) || grid.occupancy[static_cast<std::size_t>(grid.linear(c))] > free_max) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+motion::PolyTrajectory restToRest(const Eigen::Vector3d& from_W, const Eigen::Vector3d& to_W, double yaw_rad,
+                                  double start_s, double duration_s) {
+  motion::PolySegment segment;
+  segment.duration_s = duration_s;
+  const double T = duration_s;
+  for (int axis = 0; axis < 3; ++axis) {
+    const double d = to_W[axis] - from_W[axis];
+    auto& c = segment.coeffs[static_cast<std::size_t>(axis)];
+    c[0] = from_W[axis];
+    c[3] = 10.0 * d / (T * T * T);
+    c[4] = -15.0 * d / (T * T * T * T);
+    c[5] = 6.0 * d / (T * T * T * T * T);
+  }
+  segment.coeffs[3][0] = yaw_rad;
+  return motion::PolyTrajectory(start_s, {segment});
+}
+
+std::optional<Eigen::Vector3d> trailRetreatTarget(const std::deque<Eigen::Vector3d>& trail_W,
+                                                  const Eigen::Vector3d& position_W, const GridSnapshot& grid,
+                                                  double distance_m, float free_max_probability) {
+  int tried = 0;
+  for (auto it = trail_W.rbegin(); it != trail_W.rend() && tried < kMaxCandidates; ++it) {
+    if ((*it - position_W).norm() < distance_m) continue;
+    ++tried;
+    if (chordFree(grid, position_W, *it, free_max_probability)) return *it;
+  }
+  return std::nullopt;
+}
+
+}  // namespace murmur::planning

@@ -1,0 +1,27 @@
+#pragma once
+
+#include <deque>
+#include <optional>
+
+#include <Eigen/Core>
+
+#include "common/motion/poly_trajectory.h"
+#include "robot_agent/planning/grid_snapshot.h"
+
+namespace murmur::planning {
+
+/// Straight rest-to-rest flight from `from_W` to `to_W` in `duration_s` (quintic blend, zero
+/// velocity and acceleration at both ends, yaw held), starting at start_s. Peak speed
+/// 1.875 d / T, peak acceleration 5.774 d / T^2 for a distance d.
+motion::PolyTrajectory restToRest(const Eigen::Vector3d& from_W, const Eigen::Vector3d& to_W, double yaw_rad,
+                                  double start_s, double duration_s);
+
+/// Where to back off to when nothing ahead is safe (docs/planning.md, "Retreat"): the newest
+/// point of the robot's own trail (oldest first) at least `distance_m` from `position_W` whose
+/// straight chord from there crosses only cells of `grid` at or below free_max_probability
+/// (sampled every half cell; the trail itself is carved free). nullopt if there is none.
+std::optional<Eigen::Vector3d> trailRetreatTarget(const std::deque<Eigen::Vector3d>& trail_W,
+                                                  const Eigen::Vector3d& position_W, const GridSnapshot& grid,
+                                                  double distance_m, float free_max_probability);
+
+}  // namespace murmur::planning

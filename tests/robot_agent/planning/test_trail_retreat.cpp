@@ -1,0 +1,73 @@
+// The way back along the robot's own trail when nothing ahead is safe.
+#include <deque>
+
+#include <gtest/gtest.h>
+
+#include "robot_agent/planning/trail_retreat.h"
+
+namespace murmur::planning {
+namespace {
+
+constexpr double kTolM = 1e-9;
+
+GridSnapshot freeGrid() { return GridSnapshot::filled(Eigen::Vector3d(-2.0, -2.0, -1.0), 0.1, {60, 40, 40}, 0.1F); }
+
+TEST(TrailRetreat, RestToRestEndsAtTheTargetAtRestWithinTheAnalyticPeaks) {
+  const Eigen::Vector3d a(1.0, 2.0, 1.5), b(0.6, 2.3, 1.2);
+  const double T = 3.0, d = (b - a).norm();
+  const motion::PolyTrajectory traj = restToRest(a, b, 0.7, 10.0, T);
+  ASSERT_DOUBLE_EQ(traj.startTime(), 10.0);
+  ASSERT_DOUBLE_EQ(traj.endTime(), 13.0);
+  const motion::FlatState s0 = *traj.evaluate(10.0), s1 = *traj.evaluate(13.0);
+  EXPECT_LE((s0.position_m - a).norm(), kTolM);
+  EXPECT_LE((s1.position_m - b).norm(), kTolM);
+  EXPECT_LE(s0.velocity_mps.norm() + s1.velocity_mps.norm(), kTolM);
+  EXPECT_LE(s0.acceleration_mps2.norm() + s1.acceleration_mps2.norm(), kTolM);
+  double peak_v = 0.0, peak_a = 0.0;
+  for (double t = 10.0; t <= 13.0; t += 0.001) {
+    const motion::FlatState s = *traj.evaluate(t);
+    EXPECT_DOUBLE_EQ(s.yaw_rad, 0.7);
+    // On the chord all the way.
+    const Eigen::Vector3d off = (s.position_m - a) - (s.position_m - a).dot((b - a) / d) * (b - a) / d;
+    EXPECT_LE(off.norm(), 1e-9);
+    peak_v = std::max(peak_v, s.velocity_mps.norm());
+    peak_a = std::max(peak_a, s.acceleration_mps2.norm());
+  }
+  EXPECT_NEAR(peak_v, 1.875 * d / T, 1e-4);
+  EXPECT_NEAR(peak_a, 5.7735 * d / (T * T), 1e-3);
+}
+
+TEST(TrailRetreat, PicksTheNewestTrailPointFarEnoughWithAFreeChord) {
+  GridSnapshot g = freeGrid();
+  std::deque<Eigen::Vector3d> trail;
+  for (int k = 0; k <= 20; ++k) trail.emplace_back(-1.0 + 0.1 * k, 0.0, 1.0);  // flew +x to (1, 0, 1)
+  const Eigen::Vector3d here = trail.back();
+  const auto target = trailRetreatTarget(trail, here, g, 0.5, 0.35F);
+  ASSERT_TRUE(target);
+  EXPECT_NEAR((*target - here).norm(), 0.5, 1e-9);  // (0.5, 0, 1): the newest point 0.5 m back
+  // An obstacle on that chord: the next point further back whose chord is clear is not found
+  // either (the chords share the blocked cell), so nothing.
+  g.occupancy[static_cast<std::size_t>(g.linear(g.cellOf({0.75, 0.0, 1.0})))] = 0.9F;
+  EXPECT_FALSE(trailRetreatTarget(trail, here, g, 0.5, 0.35F));
+  // Too short a trail: nothing.
+  const std::deque<Eigen::Vector3d> short_trail(trail.end() - 3, trail.end());
+  EXPECT_FALSE(trailRetreatTarget(short_trail, here, freeGrid(), 0.5, 0.35F));
+}
+
+TEST(TrailRetreat, SkipsAPointWhoseChordCutsThroughAnObstacle) {
+  GridSnapshot g = freeGrid();
+  // Flew +x then turned +y around a corner: the newest far point's chord cuts the corner.
+  std::deque<Eigen::Vector3d> trail;
+  for (int k = 0; k <= 10; ++k) trail.emplace_back(0.1 * k, 0.0, 1.0);
+  for (int k = 1; k <= 4; ++k) trail.emplace_back(1.0, 0.1 * k, 1.0);
+  const Eigen::Vector3d here = trail.back();  // (1, 0.4, 1)
+  g.occupancy[static_cast<std::size_t>(g.linear(g.cellOf({0.75, 0.25, 1.0})))] = 0.9F;  // the corner
+  const auto target = trailRetreatTarget(trail, here, g, 0.5, 0.35F);
+  ASSERT_TRUE(target);
+  EXPECT_GE((*target - here).norm(), 0.5);
+  const Eigen::Vector3i blocked = g.cellOf({0.75, 0.25, 1.0});
+  for (int k = 0; k <= 100; ++k) EXPECT_NE(g.cellOf(here + (*target - here) * (k / 100.0)), blocked);
+}
+
+}  // namespace
+}  // namespace murmur::planning
