@@ -224,6 +224,7 @@ ReplanOutcome PlanningNode::finish(planning::PlanResult result, double now_s) {
     plan_ = result.trajectory;
     replan_at_s_ = result.execute_until_s;
     last_plan_s_ = now_s;
+    retreat_starts_W_.clear();
     out.command = plan_;
   } else {
     out.stuck = result.status != planning::PlannerStatus::kNothingToGain && config_.give_up_after_s > 0.0 &&
@@ -234,7 +235,8 @@ ReplanOutcome PlanningNode::finish(planning::PlanResult result, double now_s) {
     if (result.status == planning::PlannerStatus::kNoSafePlan && config_.retreat_m > 0.0 && !flying && !out.stuck) {
       if (const std::optional<Eigen::Vector3d> target = planning::trailRetreatTarget(
               trail_W_, position_W_, snapshot_, config_.retreat_m,
-              static_cast<float>(config_.planner.safe_set.free_max_probability))) {
+              static_cast<float>(config_.planner.safe_set.free_max_probability), retreat_starts_W_)) {
+        retreat_starts_W_.push_back(position_W_);
         plan_ = planning::restToRest(position_W_, *target, yaw_rad_, now_s, config_.retreat_duration_s);
         replan_at_s_ = plan_->endTime();
         out.command = plan_;

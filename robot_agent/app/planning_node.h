@@ -172,6 +172,7 @@ class PlanningNode {
   double last_plan_s_ = -1.0;  ///< when the last new plan was found (or the first replan)
   Eigen::Vector3d position_W_ = Eigen::Vector3d::Zero();  ///< true pose at the last replan
   double yaw_rad_ = 0.0;
+  std::vector<Eigen::Vector3d> retreat_starts_W_;  ///< where retreats started since the last plan
   std::deque<Eigen::Vector3d> trail_W_;
   std::optional<Eigen::Vector3d> start_W_;
   std::uint64_t seed_;

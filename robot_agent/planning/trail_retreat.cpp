@@ -40,10 +40,13 @@ motion::PolyTrajectory restToRest(const Eigen::Vector3d& from_W, const Eigen::Ve
 
 std::optional<Eigen::Vector3d> trailRetreatTarget(const std::deque<Eigen::Vector3d>& trail_W,
                                                   const Eigen::Vector3d& position_W, const GridSnapshot& grid,
-                                                  double distance_m, float free_max_probability) {
+                                                  double distance_m, float free_max_probability,
+                                                  const std::vector<Eigen::Vector3d>& avoid_W) {
   int tried = 0;
   for (auto it = trail_W.rbegin(); it != trail_W.rend() && tried < kMaxCandidates; ++it) {
     if ((*it - position_W).norm() < distance_m) continue;
+    if (std::any_of(avoid_W.begin(), avoid_W.end(), [&](const Eigen::Vector3d& a) { return (*it - a).norm() < distance_m; }))
+      continue;
     ++tried;
     if (chordFree(grid, position_W, *it, free_max_probability)) return *it;
   }

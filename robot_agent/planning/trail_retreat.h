@@ -2,6 +2,7 @@
 
 #include <deque>
 #include <optional>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -17,11 +18,14 @@ motion::PolyTrajectory restToRest(const Eigen::Vector3d& from_W, const Eigen::Ve
                                   double start_s, double duration_s);
 
 /// Where to back off to when nothing ahead is safe (docs/planning.md, "Retreat"): the newest
-/// point of the robot's own trail (oldest first) at least `distance_m` from `position_W` whose
-/// straight chord from there crosses only cells of `grid` at or below free_max_probability
-/// (sampled every half cell; the trail itself is carved free). nullopt if there is none.
+/// point of the robot's own trail (oldest first) at least `distance_m` from `position_W` and
+/// from every point of `avoid_W` (where earlier retreats started: never back to where it was
+/// stuck) whose straight chord from there crosses only cells of `grid` at or below
+/// free_max_probability (sampled every half cell; the trail itself is carved free). nullopt if
+/// there is none.
 std::optional<Eigen::Vector3d> trailRetreatTarget(const std::deque<Eigen::Vector3d>& trail_W,
                                                   const Eigen::Vector3d& position_W, const GridSnapshot& grid,
-                                                  double distance_m, float free_max_probability);
+                                                  double distance_m, float free_max_probability,
+                                                  const std::vector<Eigen::Vector3d>& avoid_W = {});
 
 }  // namespace murmur::planning

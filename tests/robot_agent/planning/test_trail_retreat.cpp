@@ -69,5 +69,21 @@ TEST(TrailRetreat, SkipsAPointWhoseChordCutsThroughAnObstacle) {
   for (int k = 0; k <= 100; ++k) EXPECT_NE(g.cellOf(here + (*target - here) * (k / 100.0)), blocked);
 }
 
+TEST(TrailRetreat, NeverBacksOffToWhereAnEarlierRetreatStarted) {
+  // Flew +x to A = (1, 0, 1), stuck there, retreated to B = (0.5, 0, 1), stuck again.
+  std::deque<Eigen::Vector3d> trail;
+  for (int k = 0; k <= 20; ++k) trail.emplace_back(-1.0 + 0.1 * k, 0.0, 1.0);
+  for (int k = 1; k <= 5; ++k) trail.emplace_back(1.0 - 0.1 * k, 0.0, 1.0);
+  const Eigen::Vector3d a(1.0, 0.0, 1.0), b = trail.back();
+  const auto without = trailRetreatTarget(trail, b, freeGrid(), 0.5, 0.35F);
+  ASSERT_TRUE(without);
+  EXPECT_LE((*without - a).norm(), 1e-9);  // the newest point 0.5 m away is A itself
+  const auto with = trailRetreatTarget(trail, b, freeGrid(), 0.5, 0.35F, {a});
+  ASSERT_TRUE(with);
+  EXPECT_GE((*with - a).norm(), 0.5);
+  EXPECT_GE((*with - b).norm(), 0.5);
+  EXPECT_NEAR(with->x(), 0.0, 1e-9);  // further back along the way it came
+}
+
 }  // namespace
 }  // namespace murmur::planning
