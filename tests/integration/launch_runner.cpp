@@ -61,6 +61,15 @@ nlohmann::json readJson(const std::string& path) {
   }
 }
 
+nlohmann::json jsonAt(const nlohmann::json& doc, const std::string& pointer) {
+  try {
+    const nlohmann::json::json_pointer at(pointer);
+    return doc.contains(at) ? doc.at(at) : nlohmann::json();
+  } catch (const nlohmann::json::exception&) {
+    return nlohmann::json();
+  }
+}
+
 std::string freshDir(const std::string& name) {
   const std::string dir = std::string(MURMUR_BINARY_DIR) + "/Testing/runs/" + name + "-" + std::to_string(getpid());
   std::filesystem::remove_all(dir);

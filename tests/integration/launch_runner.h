@@ -29,6 +29,11 @@ class LaunchRunner {
 /// Reads a JSON file; an empty object when it is missing or unreadable.
 nlohmann::json readJson(const std::string& path);
 
+/// The value at a JSON pointer ("/monitor/robots/1/last_telemetry"); null when any part of the
+/// path is missing or not an object, so a test asserts on it instead of reading past the end
+/// (nlohmann's const operator[] on a missing key is undefined behaviour).
+nlohmann::json jsonAt(const nlohmann::json& doc, const std::string& pointer);
+
 /// A fresh empty folder under the build tree's Testing area.
 std::string freshDir(const std::string& name);
 

@@ -70,7 +70,7 @@ TEST(Launch, TwoRobotsRunFiftyLockstepTicks) {
   EXPECT_TRUE(fs::exists(run_dir + "/entropy.csv"));
   EXPECT_TRUE(fs::exists(run_dir + "/evaluation_grid.bt"));
   // The independent evaluation saw the robots' frames.
-  EXPECT_GT(summary["monitor"]["exploration"]["final_reduction_bits"].get<double>(), 0.0) << logsOf(run_dir);
+  EXPECT_GT(jsonAt(summary, "/monitor/exploration/final_reduction_bits").get<double>(), 0.0) << logsOf(run_dir);
 
   const nlohmann::json& world = summary["world_sim"];
   EXPECT_EQ(world["outcome"], "completed");
@@ -82,13 +82,15 @@ TEST(Launch, TwoRobotsRunFiftyLockstepTicks) {
     EXPECT_EQ((*r)["last_acked_tick"], 50) << "robot " << robot;
     EXPECT_EQ((*r)["out_of_order_acks"], 0) << "robot " << robot;
     EXPECT_EQ((*r)["joined_tick"], 1) << "robot " << robot;
-    const nlohmann::json& telemetry = summary["monitor"]["robots"][std::to_string(robot)]["topics"]["telemetry"];
+    const nlohmann::json telemetry = jsonAt(summary, "/monitor/robots/" + std::to_string(robot) + "/topics/telemetry");
+    ASSERT_TRUE(telemetry.is_object()) << "the monitor heard no telemetry from robot " << robot << logsOf(run_dir);
     // One telemetry sample per simulated second plus the final one; best effort on
     // loopback may drop one.
     EXPECT_GE(telemetry["samples"].get<int>(), 4) << "robot " << robot;
     EXPECT_GT(telemetry["payload_bytes"].get<int>(), 0);
     // Each robot mapped its frames, shared its components and dumped its map at exit.
-    const nlohmann::json& last = summary["monitor"]["robots"][std::to_string(robot)]["last_telemetry"];
+    const nlohmann::json last = jsonAt(summary, "/monitor/robots/" + std::to_string(robot) + "/last_telemetry");
+    ASSERT_TRUE(last.is_object()) << "the monitor holds no telemetry from robot " << robot << logsOf(run_dir);
     EXPECT_GT(last["own_components"].get<int>(), 0) << "robot " << robot;
     EXPECT_GT(last["components"].get<int>(), last["own_components"].get<int>()) << "robot " << robot << " has teammates' components";
     EXPECT_TRUE(fs::exists(run_dir + "/maps/robot_" + std::to_string(robot) + ".gmm"));

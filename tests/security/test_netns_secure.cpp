@@ -8,6 +8,7 @@
 
 #include <fstream>
 #include <sstream>
+#include <vector>
 
 #include "deploy/netns/netns_host.h"
 #include "tests/integration/launch_runner.h"
@@ -35,7 +36,10 @@ TEST(NetnsSecure, ANamespaceRunIsSecuredByDefaultAndTheTeamConverges) {
   LaunchRunner launcher({"--scenario", std::string(MURMUR_SOURCE_DIR) + "/deploy/scenarios/netns_lossy.yaml", "--run-dir", run_dir,
                          "--domain-base", std::to_string(domains.sim()), "--set", "duration_s=" + std::to_string(kRunS), "--set",
                          "launch.network.prefix=" + prefix, "--set", "planning.enabled=false", "--set", "launch.network.link.loss_percent=0",
-                         "--set", "launch.network.link.delay_ms=5", "--set", "launch.network.link.jitter_ms=0"},
+                         "--set", "launch.network.link.delay_ms=5", "--set", "launch.network.link.jitter_ms=0",
+                         // At most real time: the 8 s run leaves time for discovery and the
+                         // handshakes even when a first announcement is lost on a loaded machine.
+                         "--set", "clock.max_real_time_factor=1.0"},
                         run_dir + ".out");
   const int status = launcher.wait(kLaunchTimeoutS);
   const std::string out = readText(run_dir + ".out");
@@ -56,18 +60,19 @@ TEST(NetnsSecure, ANamespaceRunIsSecuredByDefaultAndTheTeamConverges) {
   // The team worked through DDS-Security: the monitor (a secured subscriber) heard every robot
   // and every robot holds exactly the union of what the three created.
   const nlohmann::json summary = readJson(run_dir + "/summary.json");
+  std::vector<nlohmann::json> last(4);
   std::int64_t created = 0;
   for (int robot = 1; robot <= 3; ++robot) {
-    const nlohmann::json& last = summary["monitor"]["robots"][std::to_string(robot)]["last_telemetry"];
-    ASSERT_TRUE(last.is_object()) << "no telemetry from robot " << robot << "\n" << out;
-    created += last["own_components"].get<std::int64_t>();
+    last[robot] = jsonAt(summary, "/monitor/robots/" + std::to_string(robot) + "/last_telemetry");
+    ASSERT_TRUE(last[robot].is_object()) << "the monitor holds no telemetry from robot " << robot << "\n"
+                                         << out << readText(run_dir + "/logs/monitor.log");
+    created += last[robot].value("own_components", std::int64_t{0});
   }
-  const nlohmann::json& first = summary["monitor"]["robots"]["1"]["last_telemetry"];
   for (int robot = 1; robot <= 3; ++robot) {
-    const nlohmann::json& last = summary["monitor"]["robots"][std::to_string(robot)]["last_telemetry"];
-    EXPECT_GT(last["components"].get<std::int64_t>(), last["own_components"].get<std::int64_t>()) << "robot " << robot;
-    EXPECT_EQ(last["components"].get<std::int64_t>(), created) << "robot " << robot;
-    EXPECT_EQ(last["map_digest"], first["map_digest"]) << "robot " << robot;
+    const std::int64_t components = last[robot].value("components", std::int64_t{0});
+    EXPECT_GT(components, last[robot].value("own_components", std::int64_t{0})) << "robot " << robot;
+    EXPECT_EQ(components, created) << "robot " << robot;
+    EXPECT_EQ(last[robot]["map_digest"], last[1]["map_digest"]) << "robot " << robot;
   }
   RecordProperty("components_created", std::to_string(created));
 }
