@@ -18,10 +18,12 @@ constexpr double kVisitSampleS = 0.1;
 constexpr double kRetryS = 0.5;
 constexpr double kDoneRecheckS = 2.0;
 /// World cell (i, j, k) of a snapshot cell, packed 21 bits per axis (+-1e6 cells).
-std::int64_t packWorldCell(const planning::GridSnapshot& g, const Eigen::Vector3i& ijk) {
+std::int64_t packCell(const Eigen::Vector3i& w) {
   constexpr std::int64_t kBias = 1 << 20;
-  const Eigen::Vector3i w = ijk + (g.origin_W / g.resolution_m).array().round().cast<int>().matrix();
   return ((w.x() + kBias) << 42) | ((w.y() + kBias) << 21) | (w.z() + kBias);
+}
+std::int64_t packWorldCell(const planning::GridSnapshot& g, const Eigen::Vector3i& ijk) {
+  return packCell(ijk + (g.origin_W / g.resolution_m).array().round().cast<int>().matrix());
 }
 Eigen::Vector3i unpackWorldCell(std::int64_t key) {
   constexpr std::int64_t kBias = 1 << 20, kMask = (1 << 21) - 1;
@@ -154,9 +156,9 @@ planning::ViewLibraryDelta PlanningNode::consumeVisitedViews(const Eigen::Vector
 }
 
 planning::PlanResult PlanningNode::search(const motion::FlatState& start, double t_s, std::uint64_t seed) {
-  planning::PlanResult result = planner_.plan(snapshot_, start, t_s, library_, seed);
+  planning::PlanResult result = planner_.plan(snapshot_, start, t_s, library_, seed, outside_frontiers_W_);
   if (result.status != planning::PlannerStatus::kNoSafePlan || config_.escape_collision_radius_m <= 0.0) return result;
-  planning::PlanResult escape = escape_planner_.plan(snapshot_, start, t_s, library_, seed);
+  planning::PlanResult escape = escape_planner_.plan(snapshot_, start, t_s, library_, seed, outside_frontiers_W_);
   // One delta for both library updates (same stamp; the second saw the first's changes).
   planning::ViewLibraryDelta& d = escape.view_delta;
   d.upsert.insert(d.upsert.begin(), result.view_delta.upsert.begin(), result.view_delta.upsert.end());
@@ -166,8 +168,10 @@ planning::PlanResult PlanningNode::search(const motion::FlatState& start, double
   return escape;
 }
 
+bool PlanningNode::settled(const Eigen::Vector3i& cell) const { return unresolved_.contains(packCell(cell)); }
+
 ReplanOutcome PlanningNode::replan(const mapping::OccupancyGrid& grid, const Eigen::Vector3d& position_W, double yaw_rad,
-                                   double now_s) {
+                                   double now_s, std::vector<Eigen::Vector3d> outside_frontiers_W) {
   position_W_ = position_W;
   yaw_rad_ = yaw_rad;
   // Short of its own plan: something stopped the body (docs/planning.md, "Bumper").
@@ -188,6 +192,7 @@ ReplanOutcome PlanningNode::replan(const mapping::OccupancyGrid& grid, const Eig
     return ReplanOutcome{result.status, std::nullopt, std::move(result.view_delta), 0.0, 0.0, 0.0, {}, result.iterations};
   }
   prepareSnapshot(grid, position_W);
+  outside_frontiers_W_ = std::move(outside_frontiers_W);
   planning::ViewLibraryDelta taken = consumeVisitedViews(position_W, yaw_rad, now_s);
   views_ = library_.size();  // before a search starts: from then on the worker owns the library
   settleUnresolved({position_W, yaw_rad});

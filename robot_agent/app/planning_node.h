@@ -120,10 +120,18 @@ class PlanningNode {
   /// True when replan() has work at now_s: start the next replan (plan_ahead_s before the
   /// current action ends, or at its end), or take the one running on the worker.
   bool dueAt(double now_s) const;
+  /// True while a search runs on the worker (the next replan() takes its outcome).
+  bool searching() const { return pending_.has_value(); }
   /// Replans from the robot's state (true position; velocity from the last plan). Ahead of the
   /// action's end it only starts the search from the state the plan reaches then (`pending`);
   /// at the end it returns that search's outcome, waiting for the worker if needed.
-  ReplanOutcome replan(const mapping::OccupancyGrid& grid, const Eigen::Vector3d& position_W, double yaw_rad, double now_s);
+  /// `outside_frontiers_W`: the team map's frontiers for a search this call starts (E4 over the
+  /// global grid; ExplorationPlanner::plan).
+  ReplanOutcome replan(const mapping::OccupancyGrid& grid, const Eigen::Vector3d& position_W, double yaw_rad, double now_s,
+                       std::vector<Eigen::Vector3d> outside_frontiers_W = {});
+  /// True when the planner settled world cell `cell` (cell centre (cell + 0.5) x resolution) as
+  /// unresolvable (settle_unresolved): it counts as known, also for the team map's frontiers.
+  bool settled(const Eigen::Vector3i& cell) const;
   /// Merges a teammate's view delta (held while a search runs, merged when it ends).
   void mergeViews(const planning::ViewLibraryDelta& delta);
 
@@ -183,6 +191,7 @@ class PlanningNode {
   std::vector<planning::ViewLibraryDelta> held_views_;
   planning::ContactMap contacts_;                ///< what the robot ran into
   std::unordered_set<std::int64_t> unresolved_;  ///< cells (packed world indices) settled as occupied
+  std::vector<Eigen::Vector3d> outside_frontiers_W_;  ///< of the search in progress (the worker's while pending)
   std::vector<std::int64_t> scratch_cells_;  ///< teammates' deltas that came during a search
 };
 

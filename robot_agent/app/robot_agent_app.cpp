@@ -67,6 +67,8 @@ RobotAgentApp::RobotAgentApp(RobotAgentConfig config, std::uint16_t robot, std::
         config_.experiment.full_data, config_.mapping.points, config_.mapping.grid, config_.mapping.novelty, robot,
         incarnation, config_.common.team.robots, static_cast<double>(config_.dds.team.bandwidth_bytes_per_s));
     point_bus_ = std::make_unique<PointBus>(config_.dds, robot);
+    if (config_.planning.planner.distance_source == planning::DistanceSource::kFrontiers)
+      team_frontiers_ = std::make_unique<TeamFrontiers>(config_.mapping.grid, config_.planning, config_.experiment.full_data.global);
     log_->info("full-data mapping (baseline E2/E4): global occupancy grid, novel points shared as PointDelta");
     return;  // no GMM map to recover
   }
@@ -371,7 +373,10 @@ void RobotAgentApp::processFrame(const SensorFrame& frame) {
 void RobotAgentApp::plan(std::uint32_t tick, double now_s) {
   if (!planning_.dueAt(now_s)) return;
   const double start = util::steadySeconds();
-  const ReplanOutcome outcome = planning_.replan(localGrid(), position_W_, yaw_rad_, now_s);
+  // E4 over the global grid: the team map's frontiers, for a search this replan starts.
+  std::vector<Eigen::Vector3d> frontiers_W;
+  if (team_frontiers_ && !planning_.searching()) frontiers_W = team_frontiers_->centroids(full_data_->globalGrid(), planning_);
+  const ReplanOutcome outcome = planning_.replan(localGrid(), position_W_, yaw_rad_, now_s, std::move(frontiers_W));
   last_planning_ms_ = 1000.0 * (util::steadySeconds() - start);
   if (outcome.command) {
     if (bus_.publishTrajectory(*outcome.command, tick) == 0) log_->error("could not send the trajectory of tick {}", tick);

@@ -10,6 +10,7 @@
 #include "robot_agent/app/mapping_node.h"
 #include "robot_agent/app/planning_node.h"
 #include "robot_agent/app/robot_agent_config.h"
+#include "robot_agent/app/team_frontiers.h"
 #include "robot_agent/dds/point_bus.h"
 #include "robot_agent/dds/robot_bus.h"
 #include "robot_agent/fulldata/full_data_mapper.h"
@@ -86,6 +87,7 @@ class RobotAgentApp {
   PlanningNode planning_;
   std::unique_ptr<fulldata::FullDataMapper> full_data_;  ///< E2/E4 only
   std::unique_ptr<PointBus> point_bus_;                  ///< E2/E4 only
+  std::unique_ptr<TeamFrontiers> team_frontiers_;        ///< E4 only
   double last_point_reject_log_s_ = -1e9;
   msg::RobotState state_ = msg::STATE_STARTING;
   double last_planning_ms_ = 0.0;

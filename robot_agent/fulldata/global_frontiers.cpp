@@ -55,7 +55,7 @@ bool GlobalFrontiers::isUnknown(int q) const {
   return std::abs(probabilityOfFixed(q) - 0.5) <= config_.unknown_band;
 }
 
-std::vector<Eigen::Vector3i> GlobalFrontiers::cells(const GlobalOccupancyGrid& grid) const {
+std::vector<Eigen::Vector3i> GlobalFrontiers::cells(const GlobalOccupancyGrid& grid, const Settled& settled) const {
   constexpr int kEdge = GlobalOccupancyGrid::kBlockEdge;
   using Cells = std::array<std::int16_t, GlobalOccupancyGrid::kBlockCells>;
   const Eigen::Vector3i offsets[6] = {{-1, 0, 0}, {1, 0, 0}, {0, -1, 0}, {0, 1, 0}, {0, 0, -1}, {0, 0, 1}};
@@ -79,7 +79,7 @@ std::vector<Eigen::Vector3i> GlobalFrontiers::cells(const GlobalOccupancyGrid& g
             const bool inside = lx >= 0 && lx < kEdge && ly >= 0 && ly < kEdge && lz >= 0 && lz < kEdge;
             const Cells* block = inside ? &values : side[k];
             const int q = block == nullptr ? 0 : at(*block, (lx + kEdge) % kEdge, (ly + kEdge) % kEdge, (lz + kEdge) % kEdge);
-            if (isUnknown(q)) {
+            if (isUnknown(q) && !(settled && settled(cell + o))) {
               out.push_back(cell);
               break;
             }
@@ -90,10 +90,10 @@ std::vector<Eigen::Vector3i> GlobalFrontiers::cells(const GlobalOccupancyGrid& g
   return out;
 }
 
-std::vector<FrontierCluster> GlobalFrontiers::clusters(const GlobalOccupancyGrid& grid) const {
+std::vector<FrontierCluster> GlobalFrontiers::clusters(const GlobalOccupancyGrid& grid, const Settled& settled) const {
   const double res = static_cast<double>(cells_.resolution_m);
   std::map<std::tuple<int, int, int>, std::pair<Eigen::Vector3d, int>> bins;
-  for (const Eigen::Vector3i& c : cells(grid)) {
+  for (const Eigen::Vector3i& c : cells(grid, settled)) {
     const Eigen::Vector3d center_W = (c.cast<double>().array() + 0.5).matrix() * res;
     const Eigen::Vector3i cube = (center_W / config_.cluster_edge_m).array().floor().cast<int>();
     auto& [sum, n] = bins[zyx(cube)];

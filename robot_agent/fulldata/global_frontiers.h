@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include <Eigen/Core>
@@ -49,11 +50,15 @@ class GlobalFrontiers {
   /// Frontier extraction with the cell arithmetic of `cells` (resolution, clamps).
   GlobalFrontiers(const mapping::OccupancyGrid::Config& cells, const Config& config);
 
+  /// Unknown cells the robot has given up on (the planner's settled cells, global cells): they
+  /// count as known, so a free cell whose only unknown neighbours are settled is no frontier.
+  using Settled = std::function<bool(const Eigen::Vector3i&)>;
+
   /// Frontier cells in global cells, sorted ascending by (z, y, x).
-  std::vector<Eigen::Vector3i> cells(const GlobalOccupancyGrid& grid) const;
+  std::vector<Eigen::Vector3i> cells(const GlobalOccupancyGrid& grid, const Settled& settled = {}) const;
   /// The frontier cells binned in cubes of cluster_edge_m (aligned at the world origin),
   /// sorted by cube (z, y, x).
-  std::vector<FrontierCluster> clusters(const GlobalOccupancyGrid& grid) const;
+  std::vector<FrontierCluster> clusters(const GlobalOccupancyGrid& grid, const Settled& settled = {}) const;
   /// The region in global cells (cells whose centres lie in [region_min_m, region_max_m]).
   const mapping::CellBox& region() const { return region_; }
 

@@ -151,27 +151,33 @@ DistanceField::Stats DistanceField::compute(const GridSnapshot& geometry, const 
     }
   }
   stats.outside_views = static_cast<int>(outside.size());
-  if (!outside.empty()) {
-    const int nx = geometry.dims.x(), ny = geometry.dims.y(), nz = geometry.dims.z();
-    for (int k = 0; k < nz; ++k) {
-      for (int j = 0; j < ny; ++j) {
-        const bool face_jk = k == 0 || k == nz - 1 || j == 0 || j == ny - 1;
-        const int i_step = face_jk ? 1 : std::max(1, nx - 1);
-        for (int i = 0; i < nx; i += i_step) {
-          const Eigen::Vector3i ijk(i, j, k);
-          const std::int64_t idx = geometry.linear(ijk);
-          if (!traversable[static_cast<std::size_t>(idx)]) continue;
-          const Eigen::Vector3d c = geometry.cellCenter_W(ijk);
-          double best2 = std::numeric_limits<double>::infinity();
-          for (const Eigen::Vector3d& v : outside) best2 = std::min(best2, (v - c).squaredNorm());
-          seeds.push_back({idx, config_.boundary_distance_scale * std::sqrt(best2)});
-          ++stats.boundary_seeds;
-        }
+  stats.boundary_seeds = appendBoundarySeeds(geometry, traversable, outside, seeds);
+  stats.accepted_cells = solve(geometry, traversable, seeds);
+  return stats;
+}
+
+std::int64_t DistanceField::appendBoundarySeeds(const GridSnapshot& geometry, const std::vector<std::uint8_t>& traversable,
+                                               std::span<const Eigen::Vector3d> outside_W, std::vector<Seed>& seeds) const {
+  if (outside_W.empty()) return 0;
+  std::int64_t appended = 0;
+  const int nx = geometry.dims.x(), ny = geometry.dims.y(), nz = geometry.dims.z();
+  for (int k = 0; k < nz; ++k) {
+    for (int j = 0; j < ny; ++j) {
+      const bool face_jk = k == 0 || k == nz - 1 || j == 0 || j == ny - 1;
+      const int i_step = face_jk ? 1 : std::max(1, nx - 1);
+      for (int i = 0; i < nx; i += i_step) {
+        const Eigen::Vector3i ijk(i, j, k);
+        const std::int64_t idx = geometry.linear(ijk);
+        if (!traversable[static_cast<std::size_t>(idx)]) continue;
+        const Eigen::Vector3d c = geometry.cellCenter_W(ijk);
+        double best2 = std::numeric_limits<double>::infinity();
+        for (const Eigen::Vector3d& v : outside_W) best2 = std::min(best2, (v - c).squaredNorm());
+        seeds.push_back({idx, config_.boundary_distance_scale * std::sqrt(best2)});
+        ++appended;
       }
     }
   }
-  stats.accepted_cells = solve(geometry, traversable, seeds);
-  return stats;
+  return appended;
 }
 
 double DistanceField::distance_m(const Eigen::Vector3d& p_W) const {

@@ -51,6 +51,12 @@ class DistanceField {
   /// one entry per cell of `geometry` (1 = safe); its occupancy is not read.
   Stats compute(const GridSnapshot& geometry, const std::vector<std::uint8_t>& traversable,
                 std::span<const Eigen::Vector3d> views_W);
+  /// Seeds (appended to `seeds`) for targets outside the grid: every traversable cell on the
+  /// grid's faces at boundary_distance_scale x the Euclidean distance to the nearest of
+  /// `outside_W` (compute()'s boundary seeding). Returns the number appended;
+  /// none when `outside_W` is empty.
+  std::int64_t appendBoundarySeeds(const GridSnapshot& geometry, const std::vector<std::uint8_t>& traversable,
+                                   std::span<const Eigen::Vector3d> outside_W, std::vector<Seed>& seeds) const;
   /// Fast marching from arbitrary seeds (e.g. frontier cells); returns the accepted cells.
   std::int64_t solve(const GridSnapshot& geometry, const std::vector<std::uint8_t>& traversable,
                      std::span<const Seed> seeds);

@@ -1,5 +1,6 @@
 #include "robot_agent/planning/exploration_planner.h"
 
+#include <algorithm>
 #include <cassert>
 #include <cmath>
 #include <limits>
@@ -17,6 +18,25 @@ PlannerStatus fromMcts(PlanStatus s) {
     case PlanStatus::kNoPlanInBudget: return PlannerStatus::kNoPlanInBudget;
   }
   return PlannerStatus::kNoPlanInBudget;
+}
+
+// The at most `n` of `points_W` outside the grid's box nearest to it (inside points dropped).
+std::vector<Eigen::Vector3d> nearestOutside(const GridSnapshot& grid, std::span<const Eigen::Vector3d> points_W,
+                                            std::size_t n) {
+  const Eigen::Vector3d lo = grid.origin_W;
+  const Eigen::Vector3d hi = grid.origin_W + grid.dims.cast<double>() * grid.resolution_m;
+  std::vector<std::pair<double, Eigen::Vector3d>> outside;
+  for (const Eigen::Vector3d& p : points_W) {
+    if (grid.indexOf(p)) continue;
+    const Eigen::Vector3d gap = (lo - p).cwiseMax(p - hi).cwiseMax(0.0);
+    outside.emplace_back(gap.squaredNorm(), p);
+  }
+  const std::size_t keep = std::min(n, outside.size());
+  std::partial_sort(outside.begin(), outside.begin() + static_cast<std::ptrdiff_t>(keep), outside.end(),
+                    [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::vector<Eigen::Vector3d> out;
+  for (std::size_t i = 0; i < keep; ++i) out.push_back(outside[i].second);
+  return out;
 }
 
 }  // namespace
@@ -87,12 +107,15 @@ DistanceField::Stats ExplorationPlanner::computeViewDistances(const GridSnapshot
   return distance_.compute(grid, safe_.safeMask(), sources_W);
 }
 
-std::int64_t ExplorationPlanner::computeFrontierDistances(const GridSnapshot& grid, DistanceField::Stats& stats) {
+std::int64_t ExplorationPlanner::computeFrontierDistances(const GridSnapshot& grid,
+                                                          std::span<const Eigen::Vector3d> outside_frontiers_W,
+                                                          DistanceField::Stats& stats) {
   // Frontier cells (free next to unknown) are never safe: they lie within the collision radius
   // of unknown space. Pass 1 marches from them over all free cells; pass 2 marches over the
   // safe set from the safe cells that pass 1 reached within about a collision radius, each
   // starting at its pass-1 distance. So d(x) = safe travel to a frontier's approach point plus
-  // the short free-space leg to the frontier.
+  // the short free-space leg to the frontier. Frontiers of the team's map beyond the grid (E4
+  // over the global grid) seed the safe cells on the grid's faces as outside views do.
   std::vector<std::uint8_t> free_mask(static_cast<std::size_t>(grid.size()));
   for (std::size_t i = 0; i < free_mask.size(); ++i)
     free_mask[i] = grid.occupancy[i] <= config_.safe_set.free_max_probability ? 1 : 0;
@@ -109,12 +132,18 @@ std::int64_t ExplorationPlanner::computeFrontierDistances(const GridSnapshot& gr
   }
   stats = DistanceField::Stats{};
   stats.interior_sources = static_cast<int>(seeds.size());
+  const std::vector<Eigen::Vector3d> outside =
+      nearestOutside(grid, outside_frontiers_W, static_cast<std::size_t>(config_.boundary_views));
+  stats.outside_views = static_cast<int>(outside.size());
+  stats.boundary_seeds = distance_.appendBoundarySeeds(grid, safe_mask, outside, seeds);
   stats.accepted_cells = distance_.solve(grid, safe_mask, seeds);
   return static_cast<std::int64_t>(frontier.size());
 }
 
 PlanResult ExplorationPlanner::plan(const GridSnapshot& grid, const motion::FlatState& start, double now_s,
-                                    ViewLibrary& library, std::uint64_t seed, const std::function<bool()>& stop_early) {
+                                    ViewLibrary& library, std::uint64_t seed,
+                                    std::span<const Eigen::Vector3d> outside_frontiers_W,
+                                    const std::function<bool()>& stop_early) {
   PlanResult result;
   safe_.update(grid);
 
@@ -131,8 +160,8 @@ PlanResult ExplorationPlanner::plan(const GridSnapshot& grid, const motion::Flat
       break;
     }
     case DistanceSource::kFrontiers:
-      result.frontier_cells = computeFrontierDistances(grid, result.distance_stats);
-      has_target = result.frontier_cells > 0;
+      result.frontier_cells = computeFrontierDistances(grid, outside_frontiers_W, result.distance_stats);
+      has_target = result.frontier_cells > 0 || result.distance_stats.outside_views > 0;
       distance = &distance_;
       break;
     case DistanceSource::kNone:

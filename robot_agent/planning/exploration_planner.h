@@ -3,6 +3,7 @@
 #include <array>
 #include <cstdint>
 #include <functional>
+#include <span>
 #include <utility>
 #include <vector>
 
@@ -58,7 +59,7 @@ struct PlanResult {
   ViewLibraryDelta view_delta;        ///< library changes of this replan, to publish
   ViewLibrary::UpdateStats view_stats;  ///< Algorithm 1 counters (kViewLibrary only)
   DistanceField::Stats distance_stats;  ///< sources and marched cells
-  std::int64_t frontier_cells = 0;    ///< frontier sources (kFrontiers only)
+  std::int64_t frontier_cells = 0;    ///< frontier sources in the grid (kFrontiers only; outside ones: distance_stats.outside_views)
 };
 
 /// The planner of Sec. V for one robot: per replan, the safe set, Algorithm 1 on the view
@@ -106,10 +107,14 @@ class ExplorationPlanner {
   /// The configuration in use.
   const Config& config() const { return config_; }
   /// One replan from `start` at simulated time now_s on the local grid; updates `library`
-  /// (Algorithm 1) and returns its delta in the result. `stop_early` (optional) may end MCTS
+  /// (Algorithm 1) and returns its delta in the result. With DistanceSource::kFrontiers,
+  /// `outside_frontiers_W` are frontiers of the team's map (cluster centroids of the global
+  /// grid, E4): those outside the grid's box, the boundary_views nearest, set the boundary
+  /// values as outside views do; ignored otherwise. `stop_early` (optional) may end MCTS
   /// before its iteration budget. Deterministic for a given seed.
   PlanResult plan(const GridSnapshot& grid, const motion::FlatState& start, double now_s, ViewLibrary& library,
-                  std::uint64_t seed, const std::function<bool()>& stop_early = {});
+                  std::uint64_t seed, std::span<const Eigen::Vector3d> outside_frontiers_W = {},
+                  const std::function<bool()>& stop_early = {});
 
   /// Safe set of the last replan.
   const SafeSet& safeSet() const { return safe_; }
@@ -122,7 +127,8 @@ class ExplorationPlanner {
 
  private:
   DistanceField::Stats computeViewDistances(const GridSnapshot& grid, const ViewLibrary& library);
-  std::int64_t computeFrontierDistances(const GridSnapshot& grid, DistanceField::Stats& stats);
+  std::int64_t computeFrontierDistances(const GridSnapshot& grid, std::span<const Eigen::Vector3d> outside_frontiers_W,
+                                        DistanceField::Stats& stats);
 
   Config config_;
   MotionPrimitiveLibrary primitives_;

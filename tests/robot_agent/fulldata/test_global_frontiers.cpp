@@ -47,7 +47,7 @@ auto zyx(const Eigen::Vector3i& c) { return std::make_tuple(c.z(), c.y(), c.x())
 
 // The obvious scan: every region cell through rawLogOdds, the planner's float thresholds.
 std::vector<Eigen::Vector3i> bruteForce(const GlobalOccupancyGrid& grid, const mapping::CellBox& region,
-                                        const GlobalFrontiers::Config& config) {
+                                        const GlobalFrontiers::Config& config, const GlobalFrontiers::Settled& settled = {}) {
   const auto p = [&](const Eigen::Vector3i& c) {
     return 1.0F / (1.0F + std::exp(-static_cast<float>(grid.rawLogOdds(c)) / mapping::OccupancyGrid::kLogOddsScale));
   };
@@ -59,7 +59,7 @@ std::vector<Eigen::Vector3i> bruteForce(const GlobalOccupancyGrid& grid, const m
       for (c.x() = region.min.x(); c.x() < region.max.x(); ++c.x()) {
         if (!(p(c) <= config.free_max_probability)) continue;
         for (const Eigen::Vector3i& o : offsets)
-          if (region.contains(c + o) && std::abs(p(c + o) - 0.5) <= config.unknown_band) {
+          if (region.contains(c + o) && std::abs(p(c + o) - 0.5) <= config.unknown_band && !(settled && settled(c + o))) {
             out.push_back(c);
             break;
           }
@@ -90,6 +90,30 @@ TEST(GlobalFrontiers, EqualTheBruteForceScanOfTheRegion) {
     EXPECT_LE((frontiers.region().max[i] - 0.5) * res, config.region_max_m[i]);
     EXPECT_GT((frontiers.region().max[i] + 0.5) * res, config.region_max_m[i]);
   }
+}
+
+// The planner's settled cells (unknown cells it gave up on) count as known: a free cell whose
+// only unknown neighbours are settled is no frontier, so E4 is not drawn back to them.
+TEST(GlobalFrontiers, SettledUnknownCellsMakeNoFrontier) {
+  const mapping::OccupancyGrid::Config cells = smallGrid();
+  GlobalOccupancyGrid global(cells, GlobalOccupancyGrid::Config{});
+  std::mt19937 rng(22);
+  integrateRandomFrames(rng, 30, global, nullptr);
+  GlobalFrontiers::Config config;
+  config.region_min_m = Eigen::Vector3d(-4.0, -4.0, -2.0);  // around every beam
+  config.region_max_m = Eigen::Vector3d(4.0, 4.0, 2.0);
+  const GlobalFrontiers frontiers(cells, config);
+  const GlobalFrontiers::Settled settled = [](const Eigen::Vector3i& c) { return (c.x() + c.y() + c.z()) % 3 == 0; };
+  const std::vector<Eigen::Vector3i> all = frontiers.cells(global);
+  const std::vector<Eigen::Vector3i> got = frontiers.cells(global, settled);
+  std::vector<Eigen::Vector3i> expected = bruteForce(global, frontiers.region(), config, settled);
+  std::sort(expected.begin(), expected.end(), [](const Eigen::Vector3i& a, const Eigen::Vector3i& b) { return zyx(a) < zyx(b); });
+  ASSERT_EQ(got.size(), expected.size());
+  for (std::size_t i = 0; i < got.size(); ++i) EXPECT_EQ(got[i], expected[i]) << i;
+  EXPECT_LT(got.size(), all.size());
+  EXPECT_GT(got.size(), 0U);
+  const GlobalFrontiers::Settled everything = [](const Eigen::Vector3i&) { return true; };
+  EXPECT_TRUE(frontiers.clusters(global, everything).empty());
 }
 
 TEST(GlobalFrontiers, EqualThePlannersFrontiersOnTheLocalSnapshot) {

@@ -99,6 +99,51 @@ TEST(ExplorationPlanner, FrontierAndNoDistanceBaselinesAlsoHeadForTheUnknown) {
   }
 }
 
+// E4 over the global grid: the local grid holds no frontier, the team's map has one beyond the
+// grid's open +x end. It sets the boundary values (scaled Euclidean distance from the face
+// cells), so the robot heads there instead of declaring itself done; a frontier inside the
+// box is not taken from the list (the grid's own frontiers are exact there).
+TEST(ExplorationPlanner, FrontierBaselineFollowsTheTeamsFrontiersBeyondTheGrid) {
+  GridSnapshot grid = corridor(true);
+  for (std::int64_t i = 0; i < grid.size(); ++i) {
+    const Eigen::Vector3i c = grid.unlinear(i);
+    const bool side_wall = c.z() <= 1 || c.z() >= grid.dims.z() - 2 || c.y() <= 1 || c.y() >= grid.dims.y() - 2;
+    if (c.x() >= grid.dims.x() - 2 && !side_wall) grid.occupancy[static_cast<std::size_t>(i)] = kFree;
+  }
+  ExplorationPlanner::Config c = smallConfig();
+  c.distance_source = DistanceSource::kFrontiers;
+  const motion::FlatState start = restState({3.0, 2.0, 1.5}, 0.0);
+  ViewLibrary library(ViewLibrary::Config{}, 1, 0);
+
+  ExplorationPlanner alone(c);
+  const PlanResult none = alone.plan(grid, start, 0.0, library, 4);
+  EXPECT_EQ(none.frontier_cells, 0);
+  EXPECT_EQ(none.status, PlannerStatus::kNothingToGain) << toString(none.status);
+  const std::vector<Eigen::Vector3d> inside_only{{5.0, 2.0, 1.5}};
+  EXPECT_EQ(alone.plan(grid, start, 0.0, library, 4, inside_only).status, PlannerStatus::kNothingToGain);
+
+  ExplorationPlanner planner(c);
+  const Eigen::Vector3d target_W(20.0, 2.0, 1.5);
+  const std::vector<Eigen::Vector3d> team{{5.0, 2.0, 1.5}, target_W, {40.0, 2.0, 1.5}};
+  const PlanResult r = planner.plan(grid, start, 0.0, library, 4, team);
+  ASSERT_EQ(r.status, PlannerStatus::kPlanned) << toString(r.status);
+  expectSafeAndAtRest(r, grid, 0.0);
+  EXPECT_EQ(r.frontier_cells, 0);
+  EXPECT_EQ(r.distance_stats.outside_views, 2);
+  EXPECT_GT(r.distance_stats.boundary_seeds, 0);
+  // A face cell starts at its Euclidean distance to the nearest outside frontier.
+  const Eigen::Vector3d face_W = grid.cellCenter_W({grid.dims.x() - 1, 20, 15});
+  EXPECT_NEAR(planner.distanceField().distance_m(face_W), (target_W - face_W).norm(), 1e-4);
+  const double d_start = planner.distanceField().distance_m(start.position_m);
+  ASSERT_TRUE(std::isfinite(d_start));
+  // Along the corridor's axis: straight travel to the face plus the face's Euclidean value.
+  const Eigen::Vector3d start_cell_W = grid.cellCenter_W(grid.cellOf(start.position_m));
+  EXPECT_NEAR(d_start, (target_W - start_cell_W).norm(), 0.01);
+  EXPECT_LT(planner.distanceField().distance_m({8.0, 2.0, 1.5}), d_start);
+  EXPECT_GT(r.distance_gain_m, 0.0);
+  EXPECT_GT(r.states.back().position_m.x(), start.position_m.x() + 0.3);
+}
+
 TEST(ExplorationPlanner, NothingToGainWhenEverythingIsExploredAndNoViewRemains) {
   const GridSnapshot grid = corridor(true);
   ExplorationPlanner planner(smallConfig());
