@@ -79,16 +79,7 @@ motion::FlatState PlanningNode::startState(const Eigen::Vector3d& position_W, do
 }
 
 void PlanningNode::carveSphere(planning::GridSnapshot& snapshot, const Eigen::Vector3d& center_W, double radius_m) {
-  const int cells = static_cast<int>(std::ceil(radius_m / snapshot.resolution_m));
-  const Eigen::Vector3i c = snapshot.cellOf(center_W);
-  for (int dz = -cells; dz <= cells; ++dz)
-    for (int dy = -cells; dy <= cells; ++dy)
-      for (int dx = -cells; dx <= cells; ++dx) {
-        const Eigen::Vector3i ijk = c + Eigen::Vector3i(dx, dy, dz);
-        if (!snapshot.contains(ijk) || (snapshot.cellCenter_W(ijk) - center_W).norm() > radius_m) continue;
-        float& occ = snapshot.occupancy[static_cast<std::size_t>(snapshot.linear(ijk))];
-        occ = std::min(occ, kKnownFreeProbability);
-      }
+  snapshot.forEachCellInBall(center_W, radius_m, [](float& p) { p = std::min(p, kKnownFreeProbability); });
 }
 
 void PlanningNode::carveKnownFree(planning::GridSnapshot& snapshot) const {

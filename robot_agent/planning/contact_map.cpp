@@ -53,18 +53,8 @@ bool ContactMap::observe(const motion::PolyTrajectory& plan, const Eigen::Vector
 }
 
 void ContactMap::apply(GridSnapshot& snapshot) const {
-  const double h = snapshot.resolution_m;
-  const int reach = static_cast<int>(std::ceil(config_.radius_m / h)) + 1;
-  for (const Eigen::Vector3d& centre : centres_W_) {
-    const Eigen::Vector3i c = snapshot.cellOf(centre);
-    for (int dz = -reach; dz <= reach; ++dz)
-      for (int dy = -reach; dy <= reach; ++dy)
-        for (int dx = -reach; dx <= reach; ++dx) {
-          const Eigen::Vector3i ijk = c + Eigen::Vector3i(dx, dy, dz);
-          if (snapshot.contains(ijk) && (snapshot.cellCenter_W(ijk) - centre).norm() <= config_.radius_m)
-            snapshot.occupancy[static_cast<std::size_t>(snapshot.linear(ijk))] = 1.0F;
-        }
-  }
+  for (const Eigen::Vector3d& centre : centres_W_)
+    snapshot.forEachCellInBall(centre, config_.radius_m, [](float& p) { p = 1.0F; });
 }
 
 }  // namespace murmur::planning

@@ -2,6 +2,8 @@
 
 #include <Eigen/Core>
 
+#include "robot_agent/mapping/grid/cell_box.h"
+
 namespace murmur::mapping {
 
 /// Closed axis-aligned box in W, metres.
@@ -18,6 +20,10 @@ struct Aabb {
   /// The box grown by `margin_m` on every side.
   Aabb inflated(float margin_m) const {
     return Aabb{(min_W.array() - margin_m).matrix(), (max_W.array() + margin_m).matrix()};
+  }
+  /// The region of W a box of cells of `resolution_m` covers.
+  static Aabb ofCells(const CellBox& cells, float resolution_m) {
+    return Aabb{cells.min.cast<float>() * resolution_m, cells.max.cast<float>() * resolution_m};
   }
 };
 

@@ -173,9 +173,7 @@ void FrameMapper::gatherUnmatched(std::span<const std::uint32_t> unmatched) {
 
 RemoteResult FrameMapper::integrateRemote(std::span<const GaussianComponent> components, std::uint64_t seed) {
   RemoteResult result;
-  const CellBox& box = grid_.box();
-  const float res = grid_.config().resolution_m;
-  const Aabb box_W{box.min.cast<float>() * res, box.max.cast<float>() * res};
+  const Aabb box_W = Aabb::ofCells(grid_.box(), grid_.config().resolution_m);
   std::vector<GaussianComponent> to_trace;
   for (const GaussianComponent& c : components) {
     const GmmStore::Status s = store_.insert(c);
@@ -206,9 +204,7 @@ bool FrameMapper::raiseRemoteSupport(ComponentId id, float support, std::uint64_
   const float from = before->component.support;
   if (!store_.setSupport(id, support)) return false;
   const GmmStore::Entry* e = store_.find(id);
-  const CellBox& box = grid_.box();
-  const float res = grid_.config().resolution_m;
-  if (support > from && e->beam_box_W.intersects(Aabb{box.min.cast<float>() * res, box.max.cast<float>() * res}))
+  if (support > from && e->beam_box_W.intersects(Aabb::ofCells(grid_.box(), grid_.config().resolution_m)))
     tracer_.traceSupportRaise(e->component, from, seed, grid_);
   return true;
 }

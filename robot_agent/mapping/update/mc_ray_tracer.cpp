@@ -77,10 +77,6 @@ class NormalStream {
   bool has_spare_ = false;
 };
 
-Aabb worldBox(const CellBox& cells, float resolution_m) {
-  return Aabb{cells.min.cast<float>() * resolution_m, cells.max.cast<float>() * resolution_m};
-}
-
 }  // namespace
 
 void McRayTracer::Config::validate(config::Issues& issues) const {
@@ -143,7 +139,7 @@ McRayTracer::Stats McRayTracer::traceCells(const GmmStore& store, const CellBox&
   if (target.empty()) return stats;
   assert(config_.truncate_sigma <= store.config().sigma_extent * 1.0001F);
   std::vector<const GmmStore::Entry*> entries;
-  store.queryBeamBox(worldBox(target, grid.config().resolution_m), entries);
+  store.queryBeamBox(Aabb::ofCells(target, grid.config().resolution_m), entries);
   std::vector<Eigen::Vector3f> scratch;
   for (const GmmStore::Entry* e : entries) traceOne(e->component, seed, target, grid, scratch, stats);
   return stats;
