@@ -3,11 +3,9 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <thread>
 
 #include <fmt/format.h>
-#include <nlohmann/json.hpp>
 
 #include "common/util/dump_request.h"
 #include "common/util/shutdown.h"
@@ -20,12 +18,6 @@ namespace {
 RobotAgentConfig withExperiment(RobotAgentConfig config) {
   config.planning = planningFor(config.planning, config.experiment.config);
   return config;
-}
-
-const char* rejectName(fulldata::PointReject reason) {
-  for (const auto& [value, name] : fulldata::enumNames(fulldata::PointReject{}))
-    if (value == reason) return name;
-  return "unknown";
 }
 }  // namespace
 
@@ -63,13 +55,7 @@ RobotAgentApp::RobotAgentApp(RobotAgentConfig config, std::uint16_t robot, std::
       planning_(config_.planning, config_.mapping.grid, robot, incarnation, 0x9e3779b97f4a7c15ULL ^ robot) {
   util::DumpRequest::install();
   if (config_.experiment.fullData()) {
-    full_data_ = std::make_unique<fulldata::FullDataMapper>(
-        config_.experiment.full_data, config_.mapping.points, config_.mapping.grid, config_.mapping.novelty, robot,
-        incarnation, config_.common.team.robots, static_cast<double>(config_.dds.team.bandwidth_bytes_per_s));
-    point_bus_ = std::make_unique<PointBus>(config_.dds, robot);
-    if (config_.planning.planner.distance_source == planning::DistanceSource::kFrontiers)
-      team_frontiers_ = std::make_unique<TeamFrontiers>(config_.mapping.grid, config_.planning, config_.experiment.full_data.global);
-    log_->info("full-data mapping (baseline E2/E4): global occupancy grid, novel points shared as PointDelta");
+    full_data_ = std::make_unique<FullDataNode>(config_, robot, incarnation, log_);
     return;  // no GMM map to recover
   }
   recover();
@@ -77,61 +63,6 @@ RobotAgentApp::RobotAgentApp(RobotAgentConfig config, std::uint16_t robot, std::
 
 const mapping::OccupancyGrid& RobotAgentApp::localGrid() const {
   return full_data_ ? full_data_->localGrid() : mapping_.mapper().grid();
-}
-
-void RobotAgentApp::exchangePoints() {
-  if (!full_data_) return;
-  for (const fulldata::PointBatch& batch : point_bus_->drain()) {
-    const std::optional<fulldata::PointReject> reject = full_data_->onRemote(batch);
-    // Rejects are counted in telemetry; the log says so at most once a minute.
-    if (reject && util::steadySeconds() - last_point_reject_log_s_ > 60.0) {
-      log_->warn("rejected point batch {} from robot {} ({} total so far): {}", batch.seq, batch.robot,
-                 full_data_->totals().rejected, rejectName(*reject));
-      last_point_reject_log_s_ = util::steadySeconds();
-    }
-  }
-  while (std::optional<fulldata::PointBatch> batch = full_data_->nextOutgoing(util::steadySeconds())) {
-    if (!point_bus_->publish(*batch)) log_->error("could not publish point batch {} ({} points)", batch->seq, batch->size());
-  }
-}
-
-void RobotAgentApp::reportFullData() {
-  if (!full_data_) return;
-  const fulldata::FullDataTotals& t = full_data_->totals();
-  const dds::WriterStats sent = point_bus_->stats();
-  nlohmann::json j;
-  j["robot"] = robot_;
-  j["frames"] = t.frames;
-  j["points_in"] = t.points_in;
-  j["points_shared"] = t.points_novel;
-  j["batches_queued"] = t.batches_queued;
-  j["batches_sent"] = sent.samples;
-  j["payload_bytes_sent"] = sent.payload_bytes;
-  j["batches_dropped"] = full_data_->outbox().dropped();
-  j["remote_batches"] = t.remote_batches;
-  j["remote_points"] = t.remote_points;
-  nlohmann::json by_sender = nlohmann::json::object();
-  for (const auto& [sender, points] : full_data_->remotePointsBySender()) by_sender[std::to_string(sender)] = points;
-  j["remote_points_by_sender"] = by_sender;
-  nlohmann::json rejects = nlohmann::json::object();
-  for (const auto& [reason, name] : fulldata::enumNames(fulldata::PointReject{}))
-    rejects[name] = full_data_->rejects()[static_cast<std::size_t>(reason)];
-  j["rejected"] = t.rejected;
-  j["rejects"] = rejects;
-  j["unreachable_cells"] = t.unreachable_cells;
-  j["global_blocks"] = full_data_->globalGrid().blockCount();
-  j["global_bytes"] = full_data_->globalGrid().sizeBytes();
-  j["global_known_cells"] = full_data_->globalGrid().observedCellCount();
-  log_->info("full data: {} frames, {} own points shared in {} batches ({} B), {} teammates' points merged from {} batches, "
-             "{} rejected; global grid {} known cells in {} blocks",
-             t.frames, t.points_novel, sent.samples, sent.payload_bytes, t.remote_points, t.remote_batches, t.rejected,
-             j["global_known_cells"].get<long long>(), j["global_blocks"].get<std::size_t>());
-  if (run_dir_.empty()) return;
-  std::error_code ec;
-  std::filesystem::create_directories(run_dir_ + "/fulldata", ec);
-  std::ofstream out(run_dir_ + "/fulldata/robot_" + std::to_string(robot_) + ".json");
-  out << j.dump(2) << "\n";
-  if (!out) log_->error("could not write {}/fulldata/robot_{}.json", run_dir_, robot_);
 }
 
 void RobotAgentApp::recover() {
@@ -229,7 +160,7 @@ void RobotAgentApp::drain(const TickEvent& last) {
   double last_telemetry = -1e9;
   while (!util::Shutdown::requested() && util::steadySeconds() - start < config_.robot.drain_timeout_s) {
     exchangeMaps();
-    exchangePoints();
+    if (full_data_) full_data_->exchange();
     traceDigest("change");
     const double now = util::steadySeconds();
     if (now - last_telemetry >= 0.25) {  // teammates compare digests from these
@@ -237,7 +168,7 @@ void RobotAgentApp::drain(const TickEvent& last) {
       last_telemetry = now;
     }
     // Give teammates half a second of reports before trusting an agreement.
-    const bool points_sent = !full_data_ || full_data_->outbox().empty();
+    const bool points_sent = !full_data_ || full_data_->allSent();
     if (mapping_.outbox().empty() && points_sent && now - start >= 0.5 && teamAgrees(0.6)) break;
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
@@ -298,8 +229,10 @@ AgentOutcome RobotAgentApp::run() {
       traceDigest("drained");
       publishTelemetry(*tick, msg::STATE_STOPPING);
       bus_.flush(2000);
-      if (point_bus_) point_bus_->flush(2000);
-      reportFullData();
+      if (full_data_) {
+        full_data_->flush(2000);
+        full_data_->report(run_dir_);
+      }
       saveCheckpoint();
       dumpMap("final");
       log_->info("final tick {} processed ({} ticks, {} frames, {} frames missing)", tick->tick, ticks_processed_, frames_,
@@ -310,7 +243,7 @@ AgentOutcome RobotAgentApp::run() {
   }
   bus_.sendBye(last_tick_);
   bus_.flush(1000);
-  reportFullData();
+  if (full_data_) full_data_->report(run_dir_);
   saveCheckpoint();
   dumpMap("final");
   log_->info("stopping on request after tick {}", last_tick_);
@@ -334,7 +267,7 @@ bool RobotAgentApp::processTick(const TickEvent& tick) {
     }
   }
   exchangeMaps();
-  exchangePoints();
+  if (full_data_) full_data_->exchange();
   traceDigest("change");
   const double sim_s = static_cast<double>(tick.stamp_ns) * 1e-9;
   if (config_.robot.checkpoint_period_s > 0.0 && sim_s - last_checkpoint_s_ >= config_.robot.checkpoint_period_s) {
@@ -360,9 +293,7 @@ void RobotAgentApp::processFrame(const SensorFrame& frame) {
   view.max_range_m = frame.max_range_m;
   view.depth_mm = frame.depth_mm;
   if (full_data_) {
-    const fulldata::FullDataFrameStats stats = full_data_->onFrame(view, frame.T_W_C, position_W_, frame.stamp_ns);
-    log_->debug("frame {}: {} points, {} novel hits and {} novel misses shared in {} batches", frame.tick, stats.points_in,
-                stats.novel_hits, stats.novel_misses, stats.batches);
+    full_data_->onFrame(view, frame.T_W_C, position_W_, frame.stamp_ns, frame.tick);
     return;
   }
   const mapping::FrameStats stats = mapping_.onFrame(view, frame.T_W_C, position_W_, frame.stamp_ns);
@@ -374,8 +305,7 @@ void RobotAgentApp::plan(std::uint32_t tick, double now_s) {
   if (!planning_.dueAt(now_s)) return;
   const double start = util::steadySeconds();
   // E4 over the global grid: the team map's frontiers, for a search this replan starts.
-  std::vector<Eigen::Vector3d> frontiers_W;
-  if (team_frontiers_ && !planning_.searching()) frontiers_W = team_frontiers_->centroids(full_data_->globalGrid(), planning_);
+  std::vector<Eigen::Vector3d> frontiers_W = full_data_ ? full_data_->frontiers(planning_) : std::vector<Eigen::Vector3d>{};
   const ReplanOutcome outcome = planning_.replan(localGrid(), position_W_, yaw_rad_, now_s, std::move(frontiers_W));
   last_planning_ms_ = 1000.0 * (util::steadySeconds() - start);
   if (outcome.command) {
@@ -480,16 +410,7 @@ void RobotAgentApp::publishTelemetry(const TickEvent& tick, msg::RobotState stat
   t.novel_points_bytes(m.novel_points_bytes);
   t.raw_depth_bytes(m.raw_depth_bytes);
   t.rejected_messages(static_cast<std::uint32_t>(m.rejected + view_rejects_));
-  if (full_data_) {
-    // E2/E4: the point pipeline's counters take the GMM pipeline's places.
-    const fulldata::FullDataTotals& f = full_data_->totals();
-    t.frames(f.frames);
-    t.points_in(f.points_in);
-    t.points_novel(f.points_novel);
-    t.novel_points_bytes(f.novel_points_bytes);
-    t.raw_depth_bytes(f.raw_depth_bytes);
-    t.rejected_messages(static_cast<std::uint32_t>(m.rejected + view_rejects_ + f.rejected));
-  }
+  if (full_data_) full_data_->fillTelemetry(t, m.rejected + view_rejects_);  // E2/E4: the point pipeline's counters
   for (const auto& [sender, counts] : mapping_.rejectsBySender()) {
     for (std::size_t reason = 0; reason < counts.size(); ++reason) {
       if (counts[reason] == 0 || t.rejects().size() == 256) continue;

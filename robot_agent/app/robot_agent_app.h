@@ -7,13 +7,11 @@
 #include <spdlog/logger.h>
 
 #include "robot_agent/app/checkpoint_file.h"
+#include "robot_agent/app/full_data_node.h"
 #include "robot_agent/app/mapping_node.h"
 #include "robot_agent/app/planning_node.h"
 #include "robot_agent/app/robot_agent_config.h"
-#include "robot_agent/app/team_frontiers.h"
-#include "robot_agent/dds/point_bus.h"
 #include "robot_agent/dds/robot_bus.h"
-#include "robot_agent/fulldata/full_data_mapper.h"
 #include "robot_agent/sharing/digest_trace.h"
 
 namespace murmur::robot_agent {
@@ -42,10 +40,6 @@ class RobotAgentApp {
   bool processTick(const TickEvent& tick);
   void processFrame(const SensorFrame& frame);
   void exchangeMaps();
-  /// E2/E4: integrates the teammates' point batches and publishes the own ones.
-  void exchangePoints();
-  /// E2/E4: writes `<run>/fulldata/robot_K.json` (what the global grid received) and logs it.
-  void reportFullData();
   /// The local grid the planner reads: the GMM pipeline's, or the cut of the global grid.
   const mapping::OccupancyGrid& localGrid() const;
   void plan(std::uint32_t tick, double now_s);
@@ -85,10 +79,7 @@ class RobotAgentApp {
   };
   std::map<std::uint16_t, PeerDigest> peer_digests_;
   PlanningNode planning_;
-  std::unique_ptr<fulldata::FullDataMapper> full_data_;  ///< E2/E4 only
-  std::unique_ptr<PointBus> point_bus_;                  ///< E2/E4 only
-  std::unique_ptr<TeamFrontiers> team_frontiers_;        ///< E4 only
-  double last_point_reject_log_s_ = -1e9;
+  std::unique_ptr<FullDataNode> full_data_;  ///< E2/E4 only
   msg::RobotState state_ = msg::STATE_STARTING;
   double last_planning_ms_ = 0.0;
   std::uint32_t view_rejects_ = 0;

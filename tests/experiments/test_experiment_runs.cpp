@@ -1,4 +1,4 @@
-// Experiments on the launcher: a 2-robot E2 run in which each robot's global grid receives
+// Experiments on the launcher: 2-robot E2 and E4 runs in which each robot's global grid receives
 // the teammate's points over TEAM and the monitor counts the point_delta traffic; and the
 // quick matrix (deploy/experiments/run_matrix.py, E1 and E2, 2 trials) end to end.
 #include <gtest/gtest.h>
@@ -33,31 +33,38 @@ std::string logsOf(const std::string& run_dir) {
   return text + "--- launcher ---\n" + tail(readText(run_dir + ".out"));
 }
 
-TEST(ExperimentRuns, TwoRobotsInE2ShareTheirPointsOverTheTeamDomain) {
-  TestDomains domains;
-  const std::string run_dir = freshDir("e2");
-  LaunchRunner launcher({"--scenario", MURMUR_SOURCE_DIR "/deploy/scenarios/experiment_quick.yaml", "--run-dir", run_dir,
-                         "--domain-base", std::to_string(domains.sim()), "--set", "experiment.config=E2", "--set",
-                         "monitor.config_name=E2", "--set", "duration_s=6.0", "--set", "monitor.dashboard.port=0", "--set",
-                         "monitor.dashboard.screenshot=false"},
-                        run_dir + ".out");
-  ASSERT_EQ(launcher.wait(300.0), 0) << logsOf(run_dir);
-  for (int robot : {1, 2}) {
-    const nlohmann::json report = readJson(run_dir + "/fulldata/robot_" + std::to_string(robot) + ".json");
-    ASSERT_FALSE(report.empty()) << "no full-data report of robot " << robot << "\n" << logsOf(run_dir);
-    const std::string teammate = std::to_string(3 - robot);
-    EXPECT_GT(report.value("points_shared", 0), 0) << report.dump();
-    EXPECT_GT(report["remote_points_by_sender"].value(teammate, 0), 0) << report.dump();
-    EXPECT_EQ(report.value("rejected", -1), 0) << report.dump();
-    EXPECT_EQ(report.value("unreachable_cells", -1), 0) << report.dump();
-    EXPECT_GT(report.value("global_known_cells", 0), 1000) << report.dump();
+// E2 and E4 both map with the full-data global grid; E4 also plans towards its frontiers.
+TEST(ExperimentRuns, TwoRobotsInE2AndE4ShareTheirPointsOverTheTeamDomain) {
+  for (const std::string config : {"E2", "E4"}) {
+    SCOPED_TRACE(config);
+    TestDomains domains;
+    const std::string run_dir = freshDir(config == "E2" ? "e2" : "e4");
+    LaunchRunner launcher({"--scenario", MURMUR_SOURCE_DIR "/deploy/scenarios/experiment_quick.yaml", "--run-dir", run_dir,
+                           "--domain-base", std::to_string(domains.sim()), "--set", "experiment.config=" + config, "--set",
+                           "monitor.config_name=" + config, "--set", "duration_s=6.0", "--set", "monitor.dashboard.port=0",
+                           "--set", "monitor.dashboard.screenshot=false"},
+                          run_dir + ".out");
+    ASSERT_EQ(launcher.wait(300.0), 0) << logsOf(run_dir);
+    for (int robot : {1, 2}) {
+      const nlohmann::json report = readJson(run_dir + "/fulldata/robot_" + std::to_string(robot) + ".json");
+      ASSERT_FALSE(report.empty()) << "no full-data report of robot " << robot << "\n" << logsOf(run_dir);
+      const std::string teammate = std::to_string(3 - robot);
+      EXPECT_GT(report.value("points_shared", 0), 0) << report.dump();
+      EXPECT_GT(report["remote_points_by_sender"].value(teammate, 0), 0) << report.dump();
+      EXPECT_EQ(report.value("rejected", -1), 0) << report.dump();
+      EXPECT_EQ(report.value("unreachable_cells", -1), 0) << report.dump();
+      EXPECT_GT(report.value("global_known_cells", 0), 1000) << report.dump();
+      const bool e4_said = readText(run_dir + "/logs/robot_" + std::to_string(robot) + ".log")
+                               .find("frontiers of the team's map beyond the local grid (E4)") != std::string::npos;
+      EXPECT_EQ(e4_said, config == "E4") << "robot " << robot;
+    }
+    const nlohmann::json summary = readJson(run_dir + "/summary.json");
+    const nlohmann::json team = jsonAt(summary, "/traffic/team/payload_bytes_per_s");
+    ASSERT_TRUE(team.is_object()) << summary.dump(1);
+    EXPECT_GT(team.value("point_delta", 0.0), 0.0) << team.dump();
+    EXPECT_EQ(team.value("map_delta", 0.0), 0.0) << team.dump();  // the full-data baselines send no GMM
+    EXPECT_EQ(summary.value("config_name", ""), config);
   }
-  const nlohmann::json summary = readJson(run_dir + "/summary.json");
-  const nlohmann::json team = summary["traffic"]["team"]["payload_bytes_per_s"];
-  ASSERT_TRUE(team.is_object()) << summary.dump(1);
-  EXPECT_GT(team.value("point_delta", 0.0), 0.0) << team.dump();
-  EXPECT_EQ(team.value("map_delta", 0.0), 0.0) << team.dump();  // E2 sends no GMM
-  EXPECT_EQ(summary.value("config_name", ""), "E2");
 }
 
 TEST(ExperimentRuns, TheQuickMatrixProducesEveryFile) {
