@@ -1,4 +1,9 @@
+#include <unistd.h>
+
 #include <algorithm>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -127,6 +132,30 @@ TEST(MeshFileLoader, ColladaUnitsAppliedAndUpAxisIgnored) {
     for (const Eigen::Vector3d& e : expected) found = found || (p - e).norm() < kVertexTolM;
     EXPECT_TRUE(found) << p.transpose();
   }
+}
+
+// Debian's assimp 5.2 reads address 0 on this malformed Collada file (found by fuzzing,
+// tests/fuzz/regressions/mesh_file/collada_importer_null_read; its first byte picks the
+// format). The importer runs in a child process, so this is an error naming the file.
+TEST(MeshFileLoader, AFileThatCrashesTheImporterIsAnErrorNamingTheFile) {
+  std::ifstream in(MURMUR_SOURCE_DIR "/tests/fuzz/regressions/mesh_file/collada_importer_null_read", std::ios::binary);
+  std::stringstream read;
+  read << in.rdbuf();
+  const std::string bytes = read.str();
+  ASSERT_GT(bytes.size(), 1U);
+  const std::string path = ::testing::TempDir() + "importer_crash_" + std::to_string(::getpid()) + ".dae";
+  std::ofstream(path, std::ios::binary) << bytes.substr(1);
+  try {
+    (void)loadMeshFile(path);
+    FAIL() << "expected WorldLoadError";
+  } catch (const WorldLoadError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find(path), std::string::npos) << what;
+    EXPECT_NE(what.find("crashed"), std::string::npos) << what;
+  }
+  std::remove(path.c_str());
+  // The loader still works after it (the crash was the child's).
+  EXPECT_EQ(loadMeshFile(kData + "meshes/z_up_centimetres.dae").triangleCount(), 1U);
 }
 
 TEST(LoadWorld, SingleMeshFileIsAWorld) {
