@@ -9,8 +9,10 @@ launcher's --run-dir), OUT/results.* and figures (aggregate.py). Trial k uses
 sim.start_seed = seed_base + k in every configuration, so the start poses (sampled near the
 floor by world_sim's start sampler) are the same across configurations; the scenario must not
 list sim.start_poses. Runs go one after another (lockstep: results do not depend on the load,
-only the wall time does). Resumable: a run whose folder holds summary.json is not repeated;
-an unfinished folder is cleared and run again. Exit status: 0 all runs finished and aggregated,
+only the wall time does). Resumable: a run whose folder holds run_matrix.json (written here
+once the launcher has ended by itself, or at the timeout, with summary.json in place) is not
+repeated; any other folder is cleared and run again. An interrupted run's folder holds
+summary.json too (the monitor writes it on shutdown), so summary.json alone does not count. Exit status: 0 all runs finished and aggregated,
 1 some run failed (the others still ran), 2 bad arguments, 130 interrupted.
 """
 import argparse
@@ -68,8 +70,19 @@ def parse(argv):
     return args
 
 
+MARKER = "run_matrix.json"
+
+
 def finished(run_dir):
-    return os.path.exists(os.path.join(run_dir, "summary.json"))
+    return os.path.exists(os.path.join(run_dir, MARKER))
+
+
+def mark_finished(run_dir, code, wall_s, outcome):
+    """Records that the run ended without an interruption (its summary.json is then complete)."""
+    if not os.path.exists(os.path.join(run_dir, "summary.json")):
+        return
+    with open(os.path.join(run_dir, MARKER), "w") as f:
+        json.dump({"exit": code, "wall_s": wall_s, "outcome": outcome}, f)
 
 
 def overrides(args, config, trial):
@@ -101,12 +114,15 @@ def run_one(args, config, trial, run_dir, stop):
     start = time.monotonic()
     proc = subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT)
     limit = args.timeout_factor * (args.duration or 0) if args.timeout_factor > 0 else None
+    outcome = "ended"
     while proc.poll() is None:
         if stop["requested"]:
             proc.send_signal(signal.SIGINT)
             proc.wait()
+            outcome = "interrupted"
             break
         if limit and time.monotonic() - start > limit:
+            outcome = "timeout"
             proc.send_signal(signal.SIGINT)
             try:
                 proc.wait(timeout=60)
@@ -116,7 +132,10 @@ def run_one(args, config, trial, run_dir, stop):
             break
         time.sleep(0.5)
     log.close()
-    return proc.returncode, time.monotonic() - start
+    wall = time.monotonic() - start
+    if outcome != "interrupted":
+        mark_finished(run_dir, proc.returncode, wall, outcome)
+    return proc.returncode, wall
 
 
 def main(argv):
