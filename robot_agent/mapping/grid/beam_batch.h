@@ -14,6 +14,9 @@ struct BeamBatch {
   Eigen::Vector3f origin_W = Eigen::Vector3f::Zero();  ///< sensor origin of every beam
   std::span<const Eigen::Vector3f> ends_W;              ///< beam endpoints
   std::span<const std::uint8_t> in_range;               ///< 1 = surface return, 0 = no return; size of ends_W
+  /// Per beam, 1 if its return takes precedence over the batch's misses (hits first); empty:
+  /// every return does (a sensor frame).
+  std::span<const std::uint8_t> protects;
 
   /// Number of beams.
   std::size_t size() const { return ends_W.size(); }

@@ -244,7 +244,7 @@ void OccupancyGrid::markHits(const BeamBatch& beams) {
   if (hit_marks_.size() != cells_.size()) hit_marks_.assign(cells_.size(), 0);
   marked_.clear();
   for (std::size_t i = 0; i < beams.ends_W.size(); ++i) {
-    if (beams.in_range[i] == 0) continue;
+    if (beams.in_range[i] == 0 || (!beams.protects.empty() && beams.protects[i] == 0)) continue;
     const Eigen::Vector3i cell = cellOf(beams.ends_W[i]);
     if (!box_.contains(cell)) continue;
     const std::size_t index = storageIndex(cell);
@@ -260,18 +260,25 @@ void OccupancyGrid::clearMarks() {
   marked_.clear();
 }
 
-void OccupancyGrid::integrate(const BeamBatch& beams) {
+void OccupancyGrid::integrate(const BeamBatch& beams) { integrate(beams, box_); }
+
+std::size_t OccupancyGrid::integrate(const BeamBatch& beams, const CellBox& restrict_to, std::size_t walk_from) {
   assert(beams.in_range.size() == beams.ends_W.size());
-  // Pass 1 marks the cells holding this frame's returns; pass 2 walks every beam, misses
-  // skipping the marked cells; then the marks are cleared (only the cells set).
+  const CellBox keep = restrict_to.intersect(box_);
+  if (keep.empty() || walk_from >= beams.size()) return 0;
+  // Pass 1 marks the cells holding the batch's returns; pass 2 walks the beams (only the part
+  // inside `keep`, as integrateBeam), misses skipping the marked cells; then the marks are
+  // cleared (only the cells set).
   markHits(beams);
-  for (std::size_t i = 0; i < beams.ends_W.size(); ++i) {
+  std::size_t met = 0;
+  for (std::size_t i = walk_from; i < beams.ends_W.size(); ++i) {
     const bool in_range = beams.in_range[i] != 0;
     const UpdateHitsFirst update{cells_.data(), hit_marks_.data(), miss_q_, in_range ? hit_q_ : miss_q_, in_range,
                                  min_q_, max_q_};
-    traverseSegment(beams.origin_W, beams.ends_W[i], config_.resolution_m, box_, size_, update);
+    met += traverseSegment(beams.origin_W, beams.ends_W[i], config_.resolution_m, keep, size_, update) ? 1 : 0;
   }
   clearMarks();
+  return met;
 }
 
 void OccupancyGrid::integrateWithChanges(const BeamBatch& beams, std::vector<BeamEntropyChange>& changes) {

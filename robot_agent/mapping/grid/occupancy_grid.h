@@ -92,6 +92,11 @@ class OccupancyGrid {
   /// returns take no misses from it (hits first, as OctoMap's insertPointCloud), so beams
   /// grazing a thin surface do not erase it.
   void integrate(const BeamBatch& beams);
+  /// As integrate(beams), but only cells inside `restrict_to` (global cells) are updated, and
+  /// only beams from index `walk_from` on are walked: the returns of the earlier ones still
+  /// take precedence over the walked beams' misses. Returns the number of walked beams that
+  /// met those cells.
+  std::size_t integrate(const BeamBatch& beams, const CellBox& restrict_to, std::size_t walk_from = 0);
   /// integrate(beams), also writing into `changes` (resized to the batch) what beamEntropyChange
   /// gives for each beam against the grid before the frame, in one walk per beam instead of
   /// two: bit-identical to beamEntropyChange on every beam first, then integrate.

@@ -7,6 +7,7 @@
 #include <numbers>
 
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 
 namespace murmur::mapping {
 namespace {
@@ -51,6 +52,17 @@ class NormalQuantiles {
   std::array<float, kSize + 1> q_{};
 };
 
+// Marks the samples within core_sigma of the component's surface, along its thinnest axis
+// (the normal of a flat component): only those protect their cells from the batch's misses.
+// A sample in the Gaussian's tail in front of a surface lies in free space.
+void appendSurfaceCore(const GaussianComponent& c, std::span<const Eigen::Vector3f> samples, float core_sigma,
+                       std::vector<std::uint8_t>& protects) {
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3f> eig(c.covariance);
+  const Eigen::Vector3f normal = eig.eigenvectors().col(0);
+  const float limit = core_sigma * std::sqrt(std::max(eig.eigenvalues()(0), 0.0F));
+  for (const Eigen::Vector3f& p : samples) protects.push_back(std::abs(normal.dot(p - c.mean_W)) <= limit ? 1 : 0);
+}
+
 const NormalQuantiles& normalQuantiles() {
   static const NormalQuantiles table;
   return table;
@@ -83,6 +95,8 @@ void McRayTracer::Config::validate(config::Issues& issues) const {
   issues.check(samples_per_support > 0.0F && std::isfinite(samples_per_support), "samples_per_support", "must be > 0");
   issues.check(max_samples_per_component >= 1, "max_samples_per_component", "must be >= 1");
   issues.check(truncate_sigma >= 1.0F && std::isfinite(truncate_sigma), "truncate_sigma", "must be >= 1");
+  issues.check(surface_core_sigma >= 0.0F && std::isfinite(surface_core_sigma), "surface_core_sigma",
+               "must be >= 0 (0: every beam alone)");
 }
 
 McRayTracer::McRayTracer() : McRayTracer(Config{}) {}
@@ -115,20 +129,39 @@ void McRayTracer::sample(const GaussianComponent& c, std::uint64_t seed, std::ve
   }
 }
 
-void McRayTracer::traceOne(const GaussianComponent& c, std::uint64_t seed, const CellBox& cells, OccupancyGrid& grid,
-                           std::vector<Eigen::Vector3f>& scratch, Stats& stats) const {
-  scratch.clear();
-  sample(c, seed, scratch);
-  const CellBox target = cells.intersect(grid.box());
-  const bool whole_box = target.min == grid.box().min && target.max == grid.box().max;
-  ++stats.components;
-  for (const Eigen::Vector3f& end_W : scratch) {
-    ++stats.beams;
-    // Out-of-range components model no-return beams: free space only (Sec. IV-A). Only the
-    // part of the beam inside `target` is walked (Fig. 3).
-    const bool hit = whole_box ? grid.integrateBeam(c.origin_W, end_W, c.in_range)
-                               : grid.integrateBeam(c.origin_W, end_W, c.in_range, target);
-    stats.beams_hitting += hit ? 1 : 0;
+void McRayTracer::traceFrames(std::span<const GaussianComponent* const> components, std::uint64_t seed,
+                              const CellBox& cells, OccupancyGrid& grid, Stats& stats) const {
+  // Out-of-range components model no-return beams: free space only (Sec. IV-A). Only the
+  // part of each beam inside `cells` is walked (Fig. 3).
+  std::vector<Eigen::Vector3f> samples;
+  if (config_.surface_core_sigma <= 0.0F) {  // every beam alone, in order (the paper's)
+    for (const GaussianComponent* c : components) {
+      samples.clear();
+      sample(*c, seed, samples);
+      ++stats.components;
+      stats.beams += samples.size();
+      for (const Eigen::Vector3f& end_W : samples) stats.beams_hitting += grid.integrateBeam(c->origin_W, end_W, c->in_range, cells) ? 1 : 0;
+    }
+    return;
+  }
+  std::vector<std::uint8_t> in_range;
+  std::vector<std::uint8_t> protects;
+  for (std::size_t i = 0; i < components.size();) {
+    // One run of components with the same origin (one frame's, as ids follow frames) is one
+    // batch of beams, hits first.
+    const Eigen::Vector3f origin_W = components[i]->origin_W;
+    samples.clear();
+    in_range.clear();
+    protects.clear();
+    for (; i < components.size() && components[i]->origin_W == origin_W; ++i) {
+      const std::size_t first = samples.size();
+      sample(*components[i], seed, samples);
+      in_range.resize(samples.size(), components[i]->in_range ? 1 : 0);
+      appendSurfaceCore(*components[i], std::span(samples).subspan(first), config_.surface_core_sigma, protects);
+      ++stats.components;
+    }
+    stats.beams += samples.size();
+    stats.beams_hitting += grid.integrate(BeamBatch{origin_W, samples, in_range, protects}, cells);
   }
 }
 
@@ -140,8 +173,10 @@ McRayTracer::Stats McRayTracer::traceCells(const GmmStore& store, const CellBox&
   assert(config_.truncate_sigma <= store.config().sigma_extent * 1.0001F);
   std::vector<const GmmStore::Entry*> entries;
   store.queryBeamBox(Aabb::ofCells(target, grid.config().resolution_m), entries);
-  std::vector<Eigen::Vector3f> scratch;
-  for (const GmmStore::Entry* e : entries) traceOne(e->component, seed, target, grid, scratch, stats);
+  std::vector<const GaussianComponent*> components;
+  components.reserve(entries.size());
+  for (const GmmStore::Entry* e : entries) components.push_back(&e->component);
+  traceFrames(components, seed, target, grid, stats);
   return stats;
 }
 
@@ -160,8 +195,10 @@ McRayTracer::Stats McRayTracer::traceExposed(const GmmStore& store, const Expose
 McRayTracer::Stats McRayTracer::traceComponents(std::span<const GaussianComponent> components, std::uint64_t seed,
                                                 OccupancyGrid& grid) const {
   Stats stats;
-  std::vector<Eigen::Vector3f> scratch;
-  for (const GaussianComponent& c : components) traceOne(c, seed, grid.box(), grid, scratch, stats);
+  std::vector<const GaussianComponent*> pointers;
+  pointers.reserve(components.size());
+  for (const GaussianComponent& c : components) pointers.push_back(&c);
+  traceFrames(pointers, seed, grid.box(), grid, stats);
   return stats;
 }
 
@@ -173,10 +210,16 @@ McRayTracer::Stats McRayTracer::traceSupportRaise(const GaussianComponent& c, fl
   std::vector<Eigen::Vector3f> samples;
   sample(c, seed, samples);  // the whole stream: rejection sampling makes the k-th sample depend on all before it
   ++stats.components;
-  for (std::size_t k = first; k < samples.size(); ++k) {
-    ++stats.beams;
-    stats.beams_hitting += grid.integrateBeam(c.origin_W, samples[k], c.in_range) ? 1 : 0;
+  stats.beams += samples.size() - first;
+  if (config_.surface_core_sigma <= 0.0F) {
+    for (std::size_t k = first; k < samples.size(); ++k)
+      stats.beams_hitting += grid.integrateBeam(c.origin_W, samples[k], c.in_range) ? 1 : 0;
+    return stats;
   }
+  const std::vector<std::uint8_t> in_range(samples.size(), c.in_range ? 1 : 0);
+  std::vector<std::uint8_t> protects;
+  appendSurfaceCore(c, samples, config_.surface_core_sigma, protects);
+  stats.beams_hitting += grid.integrate(BeamBatch{c.origin_W, samples, in_range, protects}, grid.box(), first);
   return stats;
 }
 

@@ -16,7 +16,13 @@ namespace murmur::mapping {
 /// Monte Carlo ray tracing from the GMM into the local grid (Sec. IV-B1, Fig. 3).
 /// A component's samples are a pure function of (seed, id, support): the same component
 /// always casts the same beams, so refilling a slab reproduces what a fresh rebuild of the
-/// box would give. Components are traced in id order. Stateless apart from its config.
+/// box would give. Components are traced in id order. With surface_core_sigma > 0, each run of
+/// components with the same origin (one frame's: ids follow frames) is one batch of beams,
+/// hits first, as the frame itself was integrated (OccupancyGrid::integrate): a cell holding
+/// a sample of the batch's surface cores takes no misses from its other beams, so the beams
+/// of a surface seen at a grazing angle, which pass through the surface's own cells before
+/// they end, do not erase it. The grouping depends on the components alone, so a slab refill
+/// still reproduces a rebuild. Stateless apart from its config.
 class McRayTracer {
  public:
   /// Parameters, with working defaults (docs/mapping.md).
@@ -24,6 +30,10 @@ class McRayTracer {
     float samples_per_support = 1.0F;     ///< beams cast per point of support (1: as many as it models)
     int max_samples_per_component = 4096;  ///< cap per component
     float truncate_sigma = 3.0F;  ///< samples beyond this Mahalanobis radius are redrawn; <= store sigma_extent
+    /// 0: every beam is integrated alone, in order (the paper's). > 0: one frame's beams are one
+    /// batch, hits first, and the samples within this many standard deviations of their
+    /// component's surface (along its thinnest axis) protect their cells from the batch's misses.
+    float surface_core_sigma = 0.0F;
 
     /// Lists every field with its YAML key.
     template <class V>
@@ -31,6 +41,7 @@ class McRayTracer {
       v("samples_per_support", samples_per_support);
       v("max_samples_per_component", max_samples_per_component);
       v("truncate_sigma", truncate_sigma);
+      v("surface_core_sigma", surface_core_sigma);
     }
     /// Reports out-of-range values.
     void validate(config::Issues& issues) const;
@@ -58,7 +69,9 @@ class McRayTracer {
   /// Traces, into the whole current box, the beams that a raise of `component`'s support from
   /// `from_support` to its current support adds: its samples past the first
   /// sampleCount(from_support). A component's samples are a prefix-stable stream, so the grid
-  /// then holds the beams a fresh trace at the new support casts.
+  /// then holds the beams a fresh trace at the new support casts (with surface_core_sigma > 0:
+  /// the added beams' misses skip every cell a core sample of the new count hits, and misses
+  /// the earlier beams gave to cells that only the added samples hit stay).
   Stats traceSupportRaise(const GaussianComponent& component, float from_support, std::uint64_t seed,
                           OccupancyGrid& grid) const;
 
@@ -69,8 +82,8 @@ class McRayTracer {
   void sample(const GaussianComponent& component, std::uint64_t seed, std::vector<Eigen::Vector3f>& out) const;
 
  private:
-  void traceOne(const GaussianComponent& component, std::uint64_t seed, const CellBox& cells, OccupancyGrid& grid,
-                std::vector<Eigen::Vector3f>& scratch, Stats& stats) const;
+  void traceFrames(std::span<const GaussianComponent* const> components, std::uint64_t seed, const CellBox& cells,
+                   OccupancyGrid& grid, Stats& stats) const;
 
   Config config_;
 };

@@ -48,6 +48,12 @@ long long countDifferences(const OccupancyGrid& a, const OccupancyGrid& b, const
   return n;
 }
 
+McRayTracer::Config hitsFirst() {
+  McRayTracer::Config c;
+  c.surface_core_sigma = 1.0F;
+  return c;
+}
+
 // Metric: over the cells observed (log-odds != 0) in either grid, the fraction whose state
 // (occupied l > 0, free l < 0, unknown l = 0) is the same in both.
 TEST(McRayTracer, OccupancyFromGmmAgreesWithDirectIntegration) {
@@ -83,11 +89,10 @@ TEST(McRayTracer, OccupancyFromGmmAgreesWithDirectIntegration) {
 // Fig. 3: a slab refilled after a move gets only the beam parts inside it, so a move and a
 // move back leave exactly the grid a fresh rebuild of the box gives (same samples per
 // component); so does the moved box itself.
-TEST(McRayTracer, MoveAndMoveBackEqualsFreshRebuild) {
+void expectMoveAndMoveBackEqualsFreshRebuild(const McRayTracer& tracer) {
   constexpr long long kMaxBoundaryCells = 0;  // measure-zero entry cases only; none expected
   const test::Room room;
   const GmmStore store = storeFrom(roomFrames(room));
-  const McRayTracer tracer;
   const Eigen::Vector3f center(0.0F, 0.0F, 1.5F);
   OccupancyGrid grid(roomGridConfig(), center);
   tracer.traceCells(store, grid.box(), kSeed, grid);
@@ -114,6 +119,65 @@ TEST(McRayTracer, MoveAndMoveBackEqualsFreshRebuild) {
   untrimmed.shiftTo(b1_min);
   tracer.traceCells(store, untrimmed.box(), kSeed, untrimmed);
   EXPECT_GT(countDifferences(untrimmed, fresh1, untrimmed.box()), 1000);
+}
+
+TEST(McRayTracer, MoveAndMoveBackEqualsFreshRebuild) { expectMoveAndMoveBackEqualsFreshRebuild(McRayTracer()); }
+
+TEST(McRayTracer, MoveAndMoveBackEqualsFreshRebuildHitsFirst) {
+  expectMoveAndMoveBackEqualsFreshRebuild(McRayTracer(hitsFirst()));
+}
+
+// A floor seen from 0.25 m above it at a grazing angle: the beam to a floor point 3 m away
+// runs 0.5 m inside the floor's cell layer before it ends, through the cells of nearer
+// points. Direct integration of the frame (hits first) keeps those cells occupied; so does
+// the GMM's beams with surface_core_sigma > 0. The default traces beam by beam (the oracle
+// below, the paper's) and erases most of the floor.
+TEST(McRayTracer, ASurfaceSeenAtAGrazingAngleStaysOccupiedHitsFirst) {
+  constexpr double kMinKept = 0.8;  // measured 0.82 (direct integration: 1 by definition)
+  const test::Room room;
+  std::vector<test::Frame> frames;
+  for (const float yaw : {-0.4F, 0.0F, 0.4F}) frames.push_back(test::renderFrame(room, {-3.5F, 0.0F, 0.25F}, yaw));
+  const Eigen::Vector3f center(0.0F, 0.0F, 1.5F);
+  OccupancyGrid direct(roomGridConfig(), center);
+  for (const auto& f : frames) direct.integrate(f.batch());
+  std::vector<GaussianComponent> components;
+  std::uint32_t counter = 0;
+  for (const auto& f : frames) {
+    for (const auto& c : test::tileComponents(f, 13, 1, counter)) components.push_back(c);
+  }
+  const McRayTracer tracer;
+  OccupancyGrid by_default(roomGridConfig(), center);
+  tracer.traceComponents(components, kSeed, by_default);
+  OccupancyGrid hits_first(roomGridConfig(), center);
+  McRayTracer(hitsFirst()).traceComponents(components, kSeed, hits_first);
+  OccupancyGrid beam_by_beam(roomGridConfig(), center);
+  std::vector<Eigen::Vector3f> samples;
+  for (const auto& c : components) {
+    samples.clear();
+    tracer.sample(c, kSeed, samples);
+    for (const auto& end : samples) beam_by_beam.integrateBeam(c.origin_W, end, c.in_range);
+  }
+  // The floor's cells: the layer z in [-0.1, 0) m, where direct integration says occupied.
+  long long floor = 0;
+  long long kept = 0;
+  long long kept_beam_by_beam = 0;
+  const CellBox b = direct.box();
+  for (int y = b.min.y(); y < b.max.y(); ++y)
+    for (int x = b.min.x(); x < b.max.x(); ++x) {
+      const Eigen::Vector3i cell(x, y, -1);
+      if (direct.rawLogOdds(cell) <= 0) continue;
+      ++floor;
+      kept += hits_first.rawLogOdds(cell) > 0;
+      kept_beam_by_beam += beam_by_beam.rawLogOdds(cell) > 0;
+    }
+  ASSERT_GT(floor, 300);
+  EXPECT_EQ(countDifferences(by_default, beam_by_beam, b), 0);
+  const double fraction = static_cast<double>(kept) / static_cast<double>(floor);
+  const double fraction_beam_by_beam = static_cast<double>(kept_beam_by_beam) / static_cast<double>(floor);
+  RecordProperty("kept", std::to_string(fraction));
+  RecordProperty("kept_beam_by_beam", std::to_string(fraction_beam_by_beam));
+  EXPECT_GE(fraction, kMinKept) << kept << " of " << floor << " floor cells";
+  EXPECT_LT(fraction_beam_by_beam, fraction - 0.2) << kept_beam_by_beam << " of " << floor;
 }
 
 TEST(McRayTracer, TraceComponentsMatchesStoreTraceAndSamplesAreDeterministic) {
