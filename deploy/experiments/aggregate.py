@@ -14,7 +14,9 @@ fig7_traffic.png (when python3-matplotlib is installed).
 * Fig. 7 analogue: team data rate per robot over time: map deltas (components + supports),
   view deltas, point deltas (measured payload, from traffic.csv) and the raw-depth and
   novel-point counterfactuals (robots.csv), mean over trials.
-* Run table: collisions, real-time factor, wall time, components and views per configuration.
+* Run table: collisions, real-time factor, wall time, robot CPU seconds per simulated second
+  (mean over the robot processes, from the launcher's summary), components and views per
+  configuration.
 
 Usage: /usr/bin/python3 deploy/experiments/aggregate.py EXP [--levels 0.1,0.3,0.6,0.9] [--step 1.0]
 Pure functions (no matplotlib) are tested by tests/experiments/test_aggregate.py.
@@ -200,6 +202,16 @@ def collision_spots(events, radius_m=0.5):
     return groups
 
 
+def robot_cpu_per_sim_s(summary, simulated_s):
+    """Mean over the robot processes of their CPU seconds (the launcher's wait4) per simulated
+    second; None without CPU times or simulated time."""
+    cpu = [p.get("cpu_s") for p in summary.get("processes") or []
+           if isinstance(p, dict) and p.get("role") == "robot" and isinstance(p.get("cpu_s"), (int, float))]
+    if not cpu or not isinstance(simulated_s, (int, float)) or simulated_s <= 0:
+        return None
+    return sum(cpu) / len(cpu) / simulated_s
+
+
 def run_facts(run_dir):
     """Collisions, real-time factor, wall time, components, views and outcome of one run."""
     s = read_json(os.path.join(run_dir, "summary.json"))
@@ -225,6 +237,7 @@ def run_facts(run_dir):
         "outcome": s.get("outcome", w.get("outcome")),
         "status": s.get("status"),
         "end_s": run_end_s(run_dir),
+        "robot_cpu_s_per_sim_s": robot_cpu_per_sim_s(s, run_end_s(run_dir)),
     }
 
 
@@ -291,7 +304,7 @@ def aggregate(exp_dir, levels=LEVELS, step_s=1.0, window_s=5.0, only=None):
         per_run = [run_facts(d) for d in dirs]
         summary = {}
         for key in ("collisions", "real_time_factor", "wall_s", "components_per_robot", "views_known", "views_per_robot",
-                    "end_s"):
+                    "end_s", "robot_cpu_s_per_sim_s"):
             vals = [r[key] for r in per_run if isinstance(r.get(key), (int, float))]
             m, se = mean_se(vals)
             summary[key] = {"mean": m, "se": se, "n": len(vals)}
@@ -358,14 +371,15 @@ def markdown(result):
     lines.append("")
     lines.append("Bytes per robot over the whole run, mean over trials.")
     lines.append("")
-    lines.append("| config | collisions (total) | simulated end s | real-time factor | wall s | components per robot | views known | outcomes |")
-    lines.append("|---|---|---|---|---|---|---|---|")
+    lines.append("| config | collisions (total) | simulated end s | real-time factor | wall s | robot CPU s per sim s | components per robot | views known | outcomes |")
+    lines.append("|---|---|---|---|---|---|---|---|---|")
     for c in result["configs"]:
         r = result["runs"][c]
         pm = lambda k, d=1: "%s +- %s" % (fmt(r[k]["mean"], d), fmt(r[k]["se"], d)) if r.get(k, {}).get("mean") is not None else "-"  # noqa: E731
-        lines.append("| %s | %d | %s | %s | %s | %s | %s | %s |" % (
+        lines.append("| %s | %d | %s | %s | %s | %s | %s | %s | %s |" % (
             c, r["collisions_total"], pm("end_s", 1), pm("real_time_factor", 2), pm("wall_s", 0),
-            pm("components_per_robot", 0), pm("views_known", 0), ", ".join(str(o) for o in r["outcomes"])))
+            pm("robot_cpu_s_per_sim_s", 2), pm("components_per_robot", 0), pm("views_known", 0),
+            ", ".join(str(o) for o in r["outcomes"])))
     spots = [(c, trial, g) for c in result["configs"] for trial, gs in sorted(result["runs"][c].get("collision_spots", {}).items())
              for g in gs]
     if spots:

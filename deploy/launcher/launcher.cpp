@@ -232,7 +232,8 @@ void Launcher::writeSummary(RunStatus status, double wall_s) {
   nlohmann::json processes = nlohmann::json::array();
   for (const auto& c : supervisor_.children()) {
     processes.push_back({{"name", c.spec.name}, {"role", c.spec.role}, {"pid", c.pid},
-                         {"exit_code", c.exit ? c.exit->exit_code : -1}, {"signal", c.exit ? c.exit->signal : 0}});
+                         {"exit_code", c.exit ? c.exit->exit_code : -1}, {"signal", c.exit ? c.exit->signal : 0},
+                         {"cpu_s", c.exit && c.exit->cpu_s >= 0.0 ? nlohmann::json(c.exit->cpu_s) : nlohmann::json(nullptr)}});
   }
   nlohmann::json summary = {{"scenario", config_.common.name},
                             {"run_dir", run_dir_},

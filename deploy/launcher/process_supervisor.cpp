@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -194,10 +195,13 @@ void ProcessSupervisor::pump(int timeout_ms, const std::function<void(const Chil
     copyOutput(c, false);
     if (c.exit) continue;
     int status = 0;
-    if (waitpid(c.pid, &status, WNOHANG) == c.pid) {
+    rusage usage{};
+    if (wait4(c.pid, &status, WNOHANG, &usage) == c.pid) {
       ProcessExit e;
       if (WIFEXITED(status)) e.exit_code = WEXITSTATUS(status);
       if (WIFSIGNALED(status)) e.signal = WTERMSIG(status);
+      e.cpu_s = static_cast<double>(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) +
+                1e-6 * static_cast<double>(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
       c.exit = e;
       if (c.view_fd >= 0) {
         copyView(c);

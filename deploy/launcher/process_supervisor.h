@@ -22,6 +22,7 @@ struct ProcessSpec {
 struct ProcessExit {
   int exit_code = -1;  ///< exit status, -1 if killed by a signal
   int signal = 0;      ///< the killing signal, 0 if it exited
+  double cpu_s = -1.0;  ///< user + system CPU time of the process (wait4's rusage), s; -1 unknown
   bool success() const { return exit_code == 0 && signal == 0; }
   std::string describe() const;
 };

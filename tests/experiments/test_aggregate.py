@@ -40,7 +40,12 @@ def make_run(root, config, trial, slope, rtf, collisions=0, end=10, events=()):
         json.dump({"collisions": collisions, "wall_s": 100.0 * slope, "robots": 2, "outcome": "duration",
                    "components": {"per_robot": {"1": {"global": 10 * slope, "own": 5, "views": 3},
                                                 "2": {"global": 30 * slope, "own": 5, "views": 5}}},
-                   "views": {"known": 8}}, f)
+                   "views": {"known": 8},
+                   # robot CPU seconds: slope and 3 slope (mean 2 slope); other roles do not count
+                   "processes": [{"name": "world_sim", "role": "world_sim", "cpu_s": 1000.0},
+                                 {"name": "robot_1", "role": "robot", "cpu_s": 1.0 * slope},
+                                 {"name": "robot_2", "role": "robot", "cpu_s": 3.0 * slope},
+                                 {"name": "monitor", "role": "monitor", "cpu_s": None}]}, f)
     with open(os.path.join(d, "world_sim.json"), "w") as f:
         json.dump({"real_time_factor": rtf, "collisions": collisions, "simulated_s": float(end),
                    "events": [{"event": "collision", "robot": r, "time_s": t, "position": p} for r, t, p in events]}, f)
@@ -122,6 +127,10 @@ class AggregateTest(unittest.TestCase):
         self.assertAlmostEqual(a["wall_s"]["mean"], 1500.0, delta=1e-9)
         self.assertAlmostEqual(a["components_per_robot"]["mean"], 300.0, delta=1e-9)
         self.assertEqual(self.result["runs"]["B"]["trials"], 1)
+        # Robot CPU per simulated second: 2 slope / 10 s = 2 and 4 (mean 3); C: 60 / its own 5 s.
+        self.assertAlmostEqual(a["robot_cpu_s_per_sim_s"]["mean"], 3.0, delta=1e-9)
+        self.assertAlmostEqual(self.result["runs"]["C"]["robot_cpu_s_per_sim_s"]["mean"], 12.0, delta=1e-9)
+        self.assertIsNone(aggregate.robot_cpu_per_sim_s({"processes": [{"role": "robot", "cpu_s": None}]}, 10.0))
 
     def test_a_subset_of_trials(self):
         only_first = aggregate.aggregate(self.tmp.name, only={1})

@@ -2,10 +2,11 @@
 
 #include <signal.h>
 
+#include <algorithm>
 #include <chrono>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
-#include <filesystem>
 #include <thread>
 
 #include "tests/integration/launch_runner.h"
@@ -72,6 +73,14 @@ TEST(Launch, TwoRobotsRunFiftyLockstepTicks) {
   // The independent evaluation saw the robots' frames.
   EXPECT_GT(jsonAt(summary, "/monitor/exploration/final_reduction_bits").get<double>(), 0.0) << logsOf(run_dir);
 
+  // Every process's CPU time, from wait4: spent (> 0) and within what the machine's cores give.
+  const double cores = std::max(1U, std::thread::hardware_concurrency());
+  for (const nlohmann::json& p : summary["processes"]) {
+    ASSERT_TRUE(p["cpu_s"].is_number()) << p.dump();
+    EXPECT_GT(p["cpu_s"].get<double>(), 0.0) << p.dump();
+    EXPECT_LE(p["cpu_s"].get<double>(), cores * summary["wall_s"].get<double>()) << p.dump();
+  }
+
   const nlohmann::json& world = summary["world_sim"];
   EXPECT_EQ(world["outcome"], "completed");
   EXPECT_EQ(world["ticks_done"], 50);
@@ -128,6 +137,14 @@ TEST(Launch, AKilledRobotIsDeclaredDeadAndTheOtherFinishes) {
   ASSERT_EQ(summary["deaths"].size(), 1U);
   EXPECT_EQ(summary["deaths"][0]["process"], "robot_2");
   EXPECT_EQ(summary["deaths"][0]["signal"], SIGKILL);
+
+  // Every process's CPU time, from wait4: spent (> 0) and within what the machine's cores give.
+  const double cores = std::max(1U, std::thread::hardware_concurrency());
+  for (const nlohmann::json& p : summary["processes"]) {
+    ASSERT_TRUE(p["cpu_s"].is_number()) << p.dump();
+    EXPECT_GT(p["cpu_s"].get<double>(), 0.0) << p.dump();
+    EXPECT_LE(p["cpu_s"].get<double>(), cores * summary["wall_s"].get<double>()) << p.dump();
+  }
 
   const nlohmann::json& world = summary["world_sim"];
   EXPECT_EQ(world["outcome"], "completed");
