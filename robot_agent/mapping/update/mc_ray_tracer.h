@@ -16,13 +16,14 @@ namespace murmur::mapping {
 /// Monte Carlo ray tracing from the GMM into the local grid (Sec. IV-B1, Fig. 3).
 /// A component's samples are a pure function of (seed, id, support): the same component
 /// always casts the same beams, so refilling a slab reproduces what a fresh rebuild of the
-/// box would give. Components are traced in id order. With surface_core_sigma > 0, each run of
-/// components with the same origin (one frame's: ids follow frames) is one batch of beams,
-/// hits first, as the frame itself was integrated (OccupancyGrid::integrate): a cell holding
-/// a sample of the batch's surface cores takes no misses from its other beams, so the beams
-/// of a surface seen at a grazing angle, which pass through the surface's own cells before
-/// they end, do not erase it. The grouping depends on the components alone, so a slab refill
-/// still reproduces a rebuild. Stateless apart from its config.
+/// box would give. Components are traced in id order. With surface_core_sigma > 0 (the
+/// default), each run of components with the same origin (one frame's: ids follow frames) is
+/// one batch of beams, hits first, as the frame itself was integrated
+/// (OccupancyGrid::integrate): a cell holding a sample of the batch's surface cores takes no
+/// misses from its other beams, so the beams of a surface seen at a grazing angle, which pass
+/// through the surface's own cells before they end, do not erase it. The grouping depends on
+/// the components alone, so a slab refill still reproduces a rebuild. Stateless apart from its
+/// config.
 class McRayTracer {
  public:
   /// Parameters, with working defaults (docs/mapping.md).
@@ -30,10 +31,10 @@ class McRayTracer {
     float samples_per_support = 1.0F;     ///< beams cast per point of support (1: as many as it models)
     int max_samples_per_component = 4096;  ///< cap per component
     float truncate_sigma = 3.0F;  ///< samples beyond this Mahalanobis radius are redrawn; <= store sigma_extent
-    /// 0: every beam is integrated alone, in order (the paper's). > 0: one frame's beams are one
-    /// batch, hits first, and the samples within this many standard deviations of their
-    /// component's surface (along its thinnest axis) protect their cells from the batch's misses.
-    float surface_core_sigma = 0.0F;
+    /// > 0: one frame's beams are one batch, hits first, and the samples within this many
+    /// standard deviations of their component's surface (along its thinnest axis) protect their
+    /// cells from the batch's misses. 0: every beam is integrated alone, in order (the paper's).
+    float surface_core_sigma = 1.0F;
 
     /// Lists every field with its YAML key.
     template <class V>

@@ -9,7 +9,7 @@
 namespace murmur::testing {
 namespace {
 
-constexpr double kDurationS = 120.0;         // an upper bound: it stops when done (measured: 65 s)
+constexpr double kDurationS = 240.0;  // an upper bound: it stops when done (measured 157.5 s; 65 s with beam-by-beam MC tracing)
 constexpr double kMinReducedFraction = 0.8;  // of the room box's entropy (measured 0.887 when done; the rest is inside solids)
 constexpr double kMinPathM = 5.0;            // it flies (measured 18.8 m)
 constexpr int kMaxNoSafePlan = 3;  // a search ahead from the plan's future state may find it unsafe on newer cells (measured 1)
@@ -35,6 +35,7 @@ TEST(SoloExploration, OneRobotExploresASmallRoomUntilDoneWithoutCollision) {
   config.planning.geofence_min_m = {-5.0, -5.0, 0.0};
   config.planning.geofence_max_m = {5.0, 5.0, 3.2};
   const SoloResult result = runSolo(world, config);
+  RecordProperty("end_s", std::to_string(result.end_s));
 
   EXPECT_TRUE(result.done) << "still exploring at t = " << result.end_s << " s";
   EXPECT_EQ(result.collisions, 0);

@@ -1,5 +1,7 @@
 // A teammate's support raise carries evidence the receiver's grid has not seen: tracing the
-// beams the raise adds must leave the grid exactly as a fresh trace at the new support.
+// beams the raise adds must leave the grid as a fresh trace at the new support: exactly when
+// beams are traced one by one (mc.surface_core_sigma 0), and up to the cells whose misses came
+// before the raise's new hits with hits-first tracing (the default; McRayTracer).
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -11,8 +13,9 @@ namespace {
 
 constexpr std::uint64_t kSeed = 7;
 
-FrameMapper::Config smallGrid() {
+FrameMapper::Config smallGrid(float surface_core_sigma) {
   FrameMapper::Config c;
+  c.mc.surface_core_sigma = surface_core_sigma;
   c.grid.size_x_cells = 80;
   c.grid.size_y_cells = 60;
   c.grid.size_z_cells = 30;
@@ -40,13 +43,13 @@ long long differingCells(const OccupancyGrid& a, const OccupancyGrid& b) {
   return n;
 }
 
-FrameMapper receiverAt(const Eigen::Vector3d& centre_W) {
-  FrameMapper m(smallGrid(), 1, 1);
+FrameMapper receiverAt(const Eigen::Vector3d& centre_W, float surface_core_sigma = 0.0F) {
+  FrameMapper m(smallGrid(surface_core_sigma), 1, 1);
   m.slideTo(centre_W, kSeed);
   return m;
 }
 
-TEST(RemoteSupportRaise, TracesTheBeamsTheRaiseAddsSoTheGridEqualsAFreshTrace) {
+TEST(RemoteSupportRaise, BeamByBeamTracesTheBeamsTheRaiseAddsSoTheGridEqualsAFreshTrace) {
   const Eigen::Vector3d centre(1.0, 0.0, 1.5);
   const std::vector<GaussianComponent> final_supports{wallPatch(1, -0.5F, 300.0F), wallPatch(2, 0.6F, 180.0F)};
   std::vector<GaussianComponent> first_supports = final_supports;
@@ -71,7 +74,7 @@ TEST(RemoteSupportRaise, TracesTheBeamsTheRaiseAddsSoTheGridEqualsAFreshTrace) {
   for (const GaussianComponent& c : final_supports) EXPECT_EQ(raised.store().find(c.id)->component.support, c.support);
 }
 
-TEST(RemoteSupportRaise, StepwiseRaisesEqualOneRaise) {
+TEST(RemoteSupportRaise, BeamByBeamStepwiseRaisesEqualOneRaise) {
   const Eigen::Vector3d centre(1.0, 0.0, 1.5);
   const GaussianComponent c = wallPatch(3, 0.0F, 5.0F);
   FrameMapper once = receiverAt(centre);
@@ -81,6 +84,39 @@ TEST(RemoteSupportRaise, StepwiseRaisesEqualOneRaise) {
   ASSERT_TRUE(once.raiseRemoteSupport(c.id, 240.0F, kSeed));
   for (const float s : {17.5F, 60.0F, 60.0F, 239.2F, 240.0F}) ASSERT_TRUE(steps.raiseRemoteSupport(c.id, s, kSeed));
   EXPECT_EQ(differingCells(steps.grid(), once.grid()), 0);
+}
+
+// Hits first: the misses the first beams gave to cells that only the raise's samples hit stay,
+// so a few cells differ from a fresh trace (measured 6 of the box and 12 for the stepwise
+// raises), against hundreds when the raise traces nothing.
+TEST(RemoteSupportRaise, HitsFirstRaisesComeCloseToAFreshTrace) {
+  constexpr long long kMaxDiffering = 30;
+  constexpr float kHitsFirst = 1.0F;
+  const Eigen::Vector3d centre(1.0, 0.0, 1.5);
+  const std::vector<GaussianComponent> final_supports{wallPatch(1, -0.5F, 300.0F), wallPatch(2, 0.6F, 180.0F)};
+  std::vector<GaussianComponent> first_supports = final_supports;
+  for (GaussianComponent& c : first_supports) c.support = 12.0F;
+  FrameMapper fresh = receiverAt(centre, kHitsFirst);
+  fresh.integrateRemote(final_supports, kSeed);
+  FrameMapper raised = receiverAt(centre, kHitsFirst);
+  raised.integrateRemote(first_supports, kSeed);
+  FrameMapper set_only = receiverAt(centre, kHitsFirst);
+  set_only.integrateRemote(first_supports, kSeed);
+  for (const GaussianComponent& c : final_supports) {
+    ASSERT_TRUE(raised.raiseRemoteSupport(c.id, c.support, kSeed));
+    ASSERT_TRUE(set_only.applySupport(c.id, c.support));
+  }
+  EXPECT_LE(differingCells(raised.grid(), fresh.grid()), kMaxDiffering);
+  EXPECT_GT(differingCells(set_only.grid(), fresh.grid()), 100);
+
+  const GaussianComponent c = wallPatch(3, 0.0F, 5.0F);
+  FrameMapper once = receiverAt(centre, kHitsFirst);
+  once.integrateRemote(std::vector<GaussianComponent>{c}, kSeed);
+  FrameMapper steps = receiverAt(centre, kHitsFirst);
+  steps.integrateRemote(std::vector<GaussianComponent>{c}, kSeed);
+  ASSERT_TRUE(once.raiseRemoteSupport(c.id, 240.0F, kSeed));
+  for (const float s : {17.5F, 60.0F, 60.0F, 239.2F, 240.0F}) ASSERT_TRUE(steps.raiseRemoteSupport(c.id, s, kSeed));
+  EXPECT_LE(differingCells(steps.grid(), once.grid()), kMaxDiffering);
 }
 
 TEST(RemoteSupportRaise, LowerSupportsAndComponentsAwayFromTheBoxTraceNothing) {

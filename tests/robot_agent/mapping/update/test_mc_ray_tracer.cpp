@@ -48,9 +48,9 @@ long long countDifferences(const OccupancyGrid& a, const OccupancyGrid& b, const
   return n;
 }
 
-McRayTracer::Config hitsFirst() {
+McRayTracer::Config beamByBeam() {
   McRayTracer::Config c;
-  c.surface_core_sigma = 1.0F;
+  c.surface_core_sigma = 0.0F;
   return c;
 }
 
@@ -123,16 +123,16 @@ void expectMoveAndMoveBackEqualsFreshRebuild(const McRayTracer& tracer) {
 
 TEST(McRayTracer, MoveAndMoveBackEqualsFreshRebuild) { expectMoveAndMoveBackEqualsFreshRebuild(McRayTracer()); }
 
-TEST(McRayTracer, MoveAndMoveBackEqualsFreshRebuildHitsFirst) {
-  expectMoveAndMoveBackEqualsFreshRebuild(McRayTracer(hitsFirst()));
+TEST(McRayTracer, MoveAndMoveBackEqualsFreshRebuildBeamByBeam) {
+  expectMoveAndMoveBackEqualsFreshRebuild(McRayTracer(beamByBeam()));
 }
 
 // A floor seen from 0.25 m above it at a grazing angle: the beam to a floor point 3 m away
 // runs 0.5 m inside the floor's cell layer before it ends, through the cells of nearer
-// points. Direct integration of the frame (hits first) keeps those cells occupied; so does
-// the GMM's beams with surface_core_sigma > 0. The default traces beam by beam (the oracle
-// below, the paper's) and erases most of the floor.
-TEST(McRayTracer, ASurfaceSeenAtAGrazingAngleStaysOccupiedHitsFirst) {
+// points. Direct integration of the frame (hits first) keeps those cells occupied; so do the
+// GMM's beams by default (surface_core_sigma 1). Tracing beam by beam (surface_core_sigma 0,
+// the paper's; equal to the oracle loop below) erases most of the floor.
+TEST(McRayTracer, ASurfaceSeenAtAGrazingAngleStaysOccupied) {
   constexpr double kMinKept = 0.8;  // measured 0.82 (direct integration: 1 by definition)
   const test::Room room;
   std::vector<test::Frame> frames;
@@ -146,10 +146,10 @@ TEST(McRayTracer, ASurfaceSeenAtAGrazingAngleStaysOccupiedHitsFirst) {
     for (const auto& c : test::tileComponents(f, 13, 1, counter)) components.push_back(c);
   }
   const McRayTracer tracer;
-  OccupancyGrid by_default(roomGridConfig(), center);
-  tracer.traceComponents(components, kSeed, by_default);
   OccupancyGrid hits_first(roomGridConfig(), center);
-  McRayTracer(hitsFirst()).traceComponents(components, kSeed, hits_first);
+  tracer.traceComponents(components, kSeed, hits_first);
+  OccupancyGrid by_option(roomGridConfig(), center);
+  McRayTracer(beamByBeam()).traceComponents(components, kSeed, by_option);
   OccupancyGrid beam_by_beam(roomGridConfig(), center);
   std::vector<Eigen::Vector3f> samples;
   for (const auto& c : components) {
@@ -171,7 +171,7 @@ TEST(McRayTracer, ASurfaceSeenAtAGrazingAngleStaysOccupiedHitsFirst) {
       kept_beam_by_beam += beam_by_beam.rawLogOdds(cell) > 0;
     }
   ASSERT_GT(floor, 300);
-  EXPECT_EQ(countDifferences(by_default, beam_by_beam, b), 0);
+  EXPECT_EQ(countDifferences(by_option, beam_by_beam, b), 0);
   const double fraction = static_cast<double>(kept) / static_cast<double>(floor);
   const double fraction_beam_by_beam = static_cast<double>(kept_beam_by_beam) / static_cast<double>(floor);
   RecordProperty("kept", std::to_string(fraction));
