@@ -135,12 +135,19 @@ const GmmStore& hallStore() {
   return store;
 }
 
+// Argument: mc.surface_core_sigma x 10 (0: beam by beam, 10: hits first, the default).
+McRayTracer tracerWithCoreSigma(const benchmark::State& state) {
+  McRayTracer::Config c;
+  c.surface_core_sigma = static_cast<float>(state.range(0)) / 10.0F;
+  return McRayTracer(c);
+}
+
 // One 0.1 m step of the robot (1 m/s at 30 Hz moves a cell every third frame): the box slides
 // one cell in x, and the 1 x 160 x 64 slab that enters is filled from the GMM.
 void BM_McRayTraceNewSlab(benchmark::State& state) {
   const GmmStore& store = hallStore();
   OccupancyGrid grid(OccupancyGrid::Config{}, Eigen::Vector3f(0.0F, 0.0F, 1.5F));
-  const McRayTracer tracer;
+  const McRayTracer tracer = tracerWithCoreSigma(state);
   tracer.traceCells(store, grid.box(), 1, grid);
   const Eigen::Vector3i home = grid.box().min;
   int k = 0;
@@ -154,12 +161,12 @@ void BM_McRayTraceNewSlab(benchmark::State& state) {
   state.counters["beams_in_slab"] = static_cast<double>(stats.beams_hitting);
   state.counters["store"] = static_cast<double>(store.size());
 }
-BENCHMARK(BM_McRayTraceNewSlab)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_McRayTraceNewSlab)->Arg(0)->Arg(10)->Unit(benchmark::kMillisecond);
 
 void BM_McRayTraceWholeBox(benchmark::State& state) {
   const GmmStore& store = hallStore();
   OccupancyGrid grid(OccupancyGrid::Config{}, Eigen::Vector3f(0.0F, 0.0F, 1.5F));
-  const McRayTracer tracer;
+  const McRayTracer tracer = tracerWithCoreSigma(state);
   McRayTracer::Stats stats;
   for (auto _ : state) {
     grid.clear();
@@ -168,7 +175,7 @@ void BM_McRayTraceWholeBox(benchmark::State& state) {
   state.counters["beams"] = static_cast<double>(stats.beams);
   state.counters["components"] = static_cast<double>(stats.components);
 }
-BENCHMARK(BM_McRayTraceWholeBox)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_McRayTraceWholeBox)->Arg(0)->Arg(10)->Unit(benchmark::kMillisecond);
 
 // Standard deviations up to 0.25 m: the size of components fitted to ~160 depth points.
 constexpr float kBenchMaxSdM = 0.25F;
