@@ -242,8 +242,9 @@ def run_facts(run_dir):
 
 
 def trial_dirs(exp_dir, config, only=None):
-    """Finished trial folders of a configuration (holding summary.json), ascending trial; `only`:
-    a set of trial numbers to keep (None = all)."""
+    """Finished trial folders of a configuration (holding summary.json whose outcome is not
+    "interrupted": an interrupted run's monitor writes one too), ascending trial; `only`: a set
+    of trial numbers to keep (None = all)."""
     d = os.path.join(exp_dir, config)
     if not os.path.isdir(d):
         return []
@@ -251,7 +252,8 @@ def trial_dirs(exp_dir, config, only=None):
                     and os.path.isdir(os.path.join(d, n))), key=lambda n: int(n[6:]))
     if only is not None:
         names = [n for n in names if int(n[6:]) in only]
-    return [os.path.join(d, n) for n in names if os.path.exists(os.path.join(d, n, "summary.json"))]
+    return [os.path.join(d, n) for n in names if os.path.exists(os.path.join(d, n, "summary.json"))
+            and read_json(os.path.join(d, n, "summary.json")).get("outcome") != "interrupted"]
 
 
 def configs_in(exp_dir):

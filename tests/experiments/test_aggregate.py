@@ -65,6 +65,12 @@ class AggregateTest(unittest.TestCase):
         make_run(root, "C", 1, 30, 0.8, collisions=3, end=5,
                  events=((2, 3.0, [1.0, 0.0, 1.0]), (2, 4.0, [1.2, 0.1, 1.0]), (1, 4.5, [5.0, 5.0, 1.0])))
         os.makedirs(os.path.join(root, "B", "trial_2"))  # unfinished: no summary.json, ignored
+        make_run(root, "B", 3, 1000, 0.1, collisions=50, end=2)  # interrupted: ignored
+        with open(os.path.join(root, "B", "trial_3", "summary.json")) as f:
+            interrupted = json.load(f)
+        interrupted["outcome"] = "interrupted"
+        with open(os.path.join(root, "B", "trial_3", "summary.json"), "w") as f:
+            json.dump(interrupted, f)
         for name in ("trial_1.command", "trial_1.launch.log"):  # the runner's files beside the runs
             open(os.path.join(root, "A", name), "w").close()
         cls.result = aggregate.aggregate(root)
