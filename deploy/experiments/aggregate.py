@@ -241,10 +241,11 @@ def run_facts(run_dir):
     }
 
 
-def trial_dirs(exp_dir, config, only=None):
+def trial_dirs(exp_dir, config, only=None, include_interrupted=False):
     """Finished trial folders of a configuration (holding summary.json whose outcome is not
     "interrupted": an interrupted run's monitor writes one too), ascending trial; `only`: a set
-    of trial numbers to keep (None = all)."""
+    of trial numbers to keep (None = all); include_interrupted keeps those too (a run cut short
+    on purpose: its curves end where it stopped)."""
     d = os.path.join(exp_dir, config)
     if not os.path.isdir(d):
         return []
@@ -253,7 +254,7 @@ def trial_dirs(exp_dir, config, only=None):
     if only is not None:
         names = [n for n in names if int(n[6:]) in only]
     return [os.path.join(d, n) for n in names if os.path.exists(os.path.join(d, n, "summary.json"))
-            and read_json(os.path.join(d, n, "summary.json")).get("outcome") != "interrupted"]
+            and (include_interrupted or read_json(os.path.join(d, n, "summary.json")).get("outcome") != "interrupted")]
 
 
 def configs_in(exp_dir):
@@ -263,10 +264,10 @@ def configs_in(exp_dir):
     return sorted(n for n in os.listdir(exp_dir) if os.path.isdir(os.path.join(exp_dir, n)) and trial_dirs(exp_dir, n))
 
 
-def aggregate(exp_dir, levels=LEVELS, step_s=1.0, window_s=5.0, only=None):
+def aggregate(exp_dir, levels=LEVELS, step_s=1.0, window_s=5.0, only=None, include_interrupted=False):
     manifest = read_json(os.path.join(exp_dir, "experiment.json"))
     robots = int(manifest.get("robots", 0)) or None
-    runs_of = lambda c: trial_dirs(exp_dir, c, only)  # noqa: E731
+    runs_of = lambda c: trial_dirs(exp_dir, c, only, include_interrupted)  # noqa: E731
     configs = [c for c in configs_in(exp_dir) if runs_of(c)]
     end_s = 0.0
     series = {}
@@ -450,6 +451,8 @@ def main(argv):
     p.add_argument("--step", type=float, default=1.0, help="resampling step, simulated seconds")
     p.add_argument("--trials", default=None, help="comma-separated trial numbers to include (default: all)")
     p.add_argument("--tag", default="", help="suffix of the output files (results_<tag>.json, ...)")
+    p.add_argument("--include-interrupted", action="store_true",
+                   help="also aggregate runs stopped before their end (outcome interrupted)")
     args = p.parse_args(argv)
     if not os.path.isdir(args.exp_dir):
         print("aggregate: no such folder: %s" % args.exp_dir, file=sys.stderr)
@@ -464,7 +467,7 @@ def main(argv):
     except ValueError:
         print("aggregate: --trials must be comma-separated integers", file=sys.stderr)
         return 2
-    result = aggregate(args.exp_dir, levels, args.step, only=only)
+    result = aggregate(args.exp_dir, levels, args.step, only=only, include_interrupted=args.include_interrupted)
     if not result["configs"]:
         print("aggregate: no finished runs in %s" % args.exp_dir, file=sys.stderr)
         return 3

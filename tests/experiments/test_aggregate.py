@@ -138,6 +138,12 @@ class AggregateTest(unittest.TestCase):
         self.assertAlmostEqual(self.result["runs"]["C"]["robot_cpu_s_per_sim_s"]["mean"], 12.0, delta=1e-9)
         self.assertIsNone(aggregate.robot_cpu_per_sim_s({"processes": [{"role": "robot", "cpu_s": None}]}, 10.0))
 
+    def test_an_interrupted_run_counts_only_when_asked(self):
+        self.assertEqual(self.result["entropy"]["B"]["trials"], 1)
+        with_it = aggregate.aggregate(self.tmp.name, include_interrupted=True)
+        self.assertEqual(with_it["entropy"]["B"]["trials"], 2)
+        self.assertEqual(with_it["runs"]["B"]["collisions_total"], 50)
+
     def test_a_subset_of_trials(self):
         only_first = aggregate.aggregate(self.tmp.name, only={1})
         self.assertEqual(only_first["entropy"]["A"]["trials"], 1)
