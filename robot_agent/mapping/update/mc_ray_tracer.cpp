@@ -140,7 +140,8 @@ void McRayTracer::traceFrames(std::span<const GaussianComponent* const> componen
       sample(*c, seed, samples);
       ++stats.components;
       stats.beams += samples.size();
-      for (const Eigen::Vector3f& end_W : samples) stats.beams_hitting += grid.integrateBeam(c->origin_W, end_W, c->in_range, cells) ? 1 : 0;
+      for (const Eigen::Vector3f& end_W : samples)
+        stats.beams_hitting += grid.integrateBeam(c->origin_W, end_W, c->in_range, cells) ? 1 : 0;
     }
     return;
   }
