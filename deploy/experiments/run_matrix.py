@@ -8,12 +8,14 @@ Layout: OUT/experiment.json (the matrix), OUT/<config>/trial_<k>/ (one run folde
 launcher's --run-dir), OUT/results.* and figures (aggregate.py). Trial k uses
 sim.start_seed = seed_base + k in every configuration, so the start poses (sampled near the
 floor by world_sim's start sampler) are the same across configurations; the scenario must not
-list sim.start_poses. Runs go one after another (lockstep: results do not depend on the load,
-only the wall time does). Resumable: a run whose folder holds run_matrix.json (written here
-once the launcher has ended by itself, or at the timeout, with summary.json in place) is not
-repeated; any other folder is cleared and run again. An interrupted run's folder holds
-summary.json too (the monitor writes it on shutdown), so summary.json alone does not count. Exit status: 0 all runs finished and aggregated,
-1 some run failed (the others still ran), 2 bad arguments, 130 interrupted.
+list sim.start_poses. Runs go one after another (lockstep: simulated time waits for every
+robot, so the load changes the wall time; thread timing inside a robot still varies, so a
+repeated run is close but not bit-identical). Resumable: a run whose folder holds
+run_matrix.json (written here once the launcher has ended by itself, or at the timeout, with
+summary.json in place) is not repeated; any other folder is cleared and run again. An
+interrupted run's folder holds summary.json too (the monitor writes it on shutdown), so
+summary.json alone does not count. Exit status: 0 all runs finished and aggregated, 1 some run
+failed (the others still ran), 2 bad arguments, 130 interrupted.
 """
 import argparse
 import json
