@@ -80,6 +80,14 @@ void ExplorationPlanner::Config::validate(config::Issues& issues) const {
   issues.check(frontier_unknown_band >= 0.0 && frontier_unknown_band < 0.5, "frontier_unknown_band",
                "must be in [0, 0.5)");
   issues.check(nothing_to_gain_nats >= 0.0, "nothing_to_gain_nats", "must be >= 0");
+  // The primitives may climb only inside the camera's vertical field of view (square pixels).
+  const CameraModel::Config& cam = information.camera;
+  if (cam.width_px > 0 && cam.height_px > 0) {
+    const double tan_half_vfov = std::tan(0.5 * cam.horizontal_fov_rad) * cam.height_px / cam.width_px;
+    issues.check(primitives.max_climb_slope <= tan_half_vfov, "primitives.max_climb_slope",
+                 "must be <= tan(half the camera's vertical field of view) = " + std::to_string(tan_half_vfov) +
+                     ", or the robot climbs and descends into cells its camera does not see");
+  }
 }
 
 ExplorationPlanner::ExplorationPlanner(Config config)

@@ -8,6 +8,7 @@ namespace murmur::planning {
 namespace {
 
 constexpr int kNominalIntervals = 16;  // Simpson intervals for the nominal displacement (even)
+constexpr double kSlopeTolerance = 1e-9;  // m/s: a climb exactly at the slope is allowed
 
 double evalPoly(const motion::PolySegment::Coeffs& c, double t) {
   double p = 0.0;
@@ -25,6 +26,12 @@ void MotionPrimitiveLibrary::Config::validate(config::Issues& issues) const {
   for (double s : forward_speeds_mps) issues.check(s >= 0.0 && s <= max_speed_mps, "forward_speeds_mps", "each must be in [0, max_speed_mps]");
   for (double w : yaw_rates_radps) issues.check(std::abs(w) <= max_yaw_rate_radps, "yaw_rates_radps", "each must be within +-max_yaw_rate_radps");
   for (double c : climb_rates_mps) issues.check(std::abs(c) <= max_speed_mps, "climb_rates_mps", "each must be within +-max_speed_mps");
+  issues.check(max_climb_slope >= 0.0, "max_climb_slope", "must be >= 0");
+  bool any_action = false;
+  for (double s : forward_speeds_mps)
+    for (double c : climb_rates_mps) any_action = any_action || std::abs(c) <= max_climb_slope * s + kSlopeTolerance;
+  issues.check(any_action, "climb_rates_mps",
+               "no climb rate is within max_climb_slope x a forward speed: include 0 or a faster forward speed");
   issues.check(max_speed_mps > 0.0, "max_speed_mps", "must be > 0");
   issues.check(max_acceleration_mps2 > 0.0, "max_acceleration_mps2", "must be > 0");
   issues.check(max_yaw_rate_radps > 0.0, "max_yaw_rate_radps", "must be > 0");
@@ -35,7 +42,8 @@ void MotionPrimitiveLibrary::Config::validate(config::Issues& issues) const {
 MotionPrimitiveLibrary::MotionPrimitiveLibrary(Config config) : config_(std::move(config)) {
   for (double s : config_.forward_speeds_mps)
     for (double w : config_.yaw_rates_radps)
-      for (double c : config_.climb_rates_mps) actions_.push_back({s, w, c});
+      for (double c : config_.climb_rates_mps)
+        if (std::abs(c) <= config_.max_climb_slope * s + kSlopeTolerance) actions_.push_back({s, w, c});
 }
 
 std::optional<motion::PolySegment> MotionPrimitiveLibrary::segment(const motion::FlatState& start, int a,

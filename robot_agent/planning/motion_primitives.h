@@ -30,6 +30,12 @@ class MotionPrimitiveLibrary {
     std::vector<double> forward_speeds_mps{0.0, 0.5, 1.0};
     std::vector<double> yaw_rates_radps{-0.5, 0.0, 0.5};
     std::vector<double> climb_rates_mps{-0.3, 0.0, 0.3};
+    /// Fly where the camera looks: an action may climb or descend only while moving forward,
+    /// |climb rate| <= max_climb_slope x forward speed (0.6: 31 deg, inside the default camera's
+    /// +-36.9 deg vertical field of view). A robot that rises or sinks in place flies into cells
+    /// its forward camera has never seen from that side (every collision of the session-7
+    /// experiments followed such a move). The planner checks it against its camera.
+    double max_climb_slope = 0.6;
     double max_speed_mps = 1.5;          ///< bound on |velocity| (3D) along every segment
     double max_acceleration_mps2 = 2.0;  ///< bound on |acceleration| (3D)
     double max_yaw_rate_radps = 1.0;     ///< bound on |yaw rate|
@@ -42,6 +48,7 @@ class MotionPrimitiveLibrary {
       v("forward_speeds_mps", forward_speeds_mps);
       v("yaw_rates_radps", yaw_rates_radps);
       v("climb_rates_mps", climb_rates_mps);
+      v("max_climb_slope", max_climb_slope);
       v("max_speed_mps", max_speed_mps);
       v("max_acceleration_mps2", max_acceleration_mps2);
       v("max_yaw_rate_radps", max_yaw_rate_radps);
@@ -51,7 +58,8 @@ class MotionPrimitiveLibrary {
     void validate(config::Issues& issues) const;
   };
 
-  /// Builds the action set (the cartesian product, climb fastest). Config must be valid.
+  /// Builds the action set: the cartesian product (climb fastest) less the actions whose climb
+  /// rate is steeper than max_climb_slope allows at their forward speed. Config must be valid.
   explicit MotionPrimitiveLibrary(Config config);
 
   /// The configuration in use.

@@ -193,6 +193,21 @@ TEST(ExplorationPlanner, ConfigDefaultsAreValidAndNestedKeysArePrefixed) {
   EXPECT_EQ(issues.all()[1].key, "boundary_views");
 }
 
+// The primitives may climb only inside the camera's vertical field of view: a camera half as
+// tall (tan of its vertical half fov 0.375) no longer covers the default slope of 0.6.
+TEST(ExplorationPlanner, AClimbSlopeOutsideTheCameraViewIsReported) {
+  ExplorationPlanner::Config c;
+  c.information.camera.height_px = 120;
+  config::Issues issues;
+  c.validate(issues);
+  ASSERT_EQ(issues.all().size(), 1U);
+  EXPECT_EQ(issues.all()[0].key, "primitives.max_climb_slope");
+  c.primitives.max_climb_slope = 0.37;
+  config::Issues fixed;
+  c.validate(fixed);
+  EXPECT_TRUE(fixed.empty());
+}
+
 // Collects the YAML keys of a Config through visitFields, recursing into nested structs.
 struct KeyCollector {
   std::vector<std::string> keys;
@@ -216,8 +231,8 @@ TEST(ExplorationPlanner, EveryConfigFieldHasAKey) {
   EXPECT_EQ(library.keys.size(), 9U);
   KeyCollector all;
   ExplorationPlanner::Config{}.visitFields(all);
-  // primitives 9, safe_set 5, information 11, distance 1, mcts 4, problem 2, view_library 9, own 4
-  EXPECT_EQ(all.keys.size(), 46U);
+  // primitives 10, safe_set 5, information 11, distance 1, mcts 4, problem 2, view_library 9, own 4
+  EXPECT_EQ(all.keys.size(), 47U);
   for (const char* key : {"problem.alpha", "mcts.horizon", "information.camera.beam_stride_px",
                           "view_library.eps_novelty_nats", "distance_source", "nothing_to_gain_nats"})
     EXPECT_NE(std::find(all.keys.begin(), all.keys.end(), key), all.keys.end()) << key;

@@ -35,7 +35,7 @@ TEST(MotionPrimitives, DefaultConfigIsValidAndBadValuesAreReported) {
 
 TEST(MotionPrimitives, EveryActionIsFeasibleFromRestAndStopsAtRest) {
   const MotionPrimitiveLibrary lib{MotionPrimitiveLibrary::Config{}};
-  EXPECT_EQ(lib.size(), 27);
+  EXPECT_EQ(lib.size(), 21);  // 27 less the 6 that climb or descend in place
   const motion::FlatState start = restState({1.0, 2.0, 1.5}, 0.3);
   for (int a = 0; a < lib.size(); ++a) {
     for (PrimitiveEnding e : {PrimitiveEnding::kMoving, PrimitiveEnding::kStop}) {
@@ -51,6 +51,40 @@ TEST(MotionPrimitives, EveryActionIsFeasibleFromRestAndStopsAtRest) {
       }
     }
   }
+}
+
+// Fly where the camera looks: along every segment of every two-action chain (from rest, then
+// moving or stopping), the robot climbs or descends no steeper than max_climb_slope allows
+// against its speed along the heading, so the forward camera covers the direction of travel.
+TEST(MotionPrimitives, NoSegmentClimbsOrDescendsOutsideTheSlope) {
+  const MotionPrimitiveLibrary lib{MotionPrimitiveLibrary::Config{}};
+  const double slope = lib.config().max_climb_slope;
+  for (int a = 0; a < lib.size(); ++a) {
+    EXPECT_LE(std::abs(lib.action(a).climb_rate_mps), slope * lib.action(a).forward_speed_mps + 1e-9);
+  }
+  double worst_excess = 0.0;
+  int checked = 0;
+  for (int a = 0; a < lib.size(); ++a) {
+    const auto first = lib.segment(restState({0.0, 0.0, 2.0}, 0.4), a, PrimitiveEnding::kMoving);
+    ASSERT_TRUE(first);
+    const motion::FlatState mid = first->evaluate(first->duration_s);
+    for (int b = 0; b < lib.size(); ++b) {
+      for (PrimitiveEnding e : {PrimitiveEnding::kMoving, PrimitiveEnding::kStop}) {
+        const auto second = lib.segment(mid, b, e);
+        if (!second) continue;
+        for (const motion::PolySegment* seg : {&*first, &*second}) {
+          for (int i = 0; i <= 100; ++i) {
+            const motion::FlatState q = seg->evaluate(seg->duration_s * i / 100);
+            const double along = q.velocity_mps.x() * std::cos(q.yaw_rad) + q.velocity_mps.y() * std::sin(q.yaw_rad);
+            worst_excess = std::max(worst_excess, std::abs(q.velocity_mps.z()) - slope * along);
+          }
+        }
+        ++checked;
+      }
+    }
+  }
+  EXPECT_GT(checked, lib.size() * lib.size());  // most pairs are feasible
+  EXPECT_LE(worst_excess, 0.01);                // m/s
 }
 
 // Random chains: continuity in position, velocity, acceleration, yaw and yaw rate at every

@@ -49,7 +49,7 @@ TEST(PlanningConfigs, DefaultsAreValidAndEveryFieldHasAKey) {
   EXPECT_TRUE(validByDefault<DistanceField::Config>());
   EXPECT_TRUE(validByDefault<Mcts::Config>());
   EXPECT_TRUE(validByDefault<ExplorationProblem::Config>());
-  EXPECT_EQ(keysOf(MotionPrimitiveLibrary::Config{}).size(), 9U);
+  EXPECT_EQ(keysOf(MotionPrimitiveLibrary::Config{}).size(), 10U);
   EXPECT_EQ(keysOf(SafeSet::Config{}).size(), 5U);
   EXPECT_EQ(keysOf(DistanceField::Config{}).size(), 1U);
   EXPECT_EQ(keysOf(Mcts::Config{}).size(), 4U);
