@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "robot_agent/planning/exploration_planner.h"
+#include "tests/support/config_keys.h"
 
 namespace murmur::planning {
 namespace {
@@ -208,34 +209,14 @@ TEST(ExplorationPlanner, AClimbSlopeOutsideTheCameraViewIsReported) {
   EXPECT_TRUE(fixed.empty());
 }
 
-// Collects the YAML keys of a Config through visitFields, recursing into nested structs.
-struct KeyCollector {
-  std::vector<std::string> keys;
-  std::string prefix;
-  template <class T>
-  void operator()(const char* key, T& value) {
-    if constexpr (requires { value.visitFields(*this); }) {
-      const std::string saved = prefix;
-      prefix += std::string(key) + ".";
-      value.visitFields(*this);
-      prefix = saved;
-    } else {
-      keys.push_back(prefix + key);
-    }
-  }
-};
-
 TEST(ExplorationPlanner, EveryConfigFieldHasAKey) {
-  KeyCollector library;
-  ViewLibrary::Config{}.visitFields(library);
-  EXPECT_EQ(library.keys.size(), 9U);
-  KeyCollector all;
-  ExplorationPlanner::Config{}.visitFields(all);
+  EXPECT_EQ(testing::keysOf(ViewLibrary::Config{}).size(), 9U);
+  const std::vector<std::string> keys = testing::keysOf(ExplorationPlanner::Config{});
   // primitives 10, safe_set 5, information 11, distance 1, mcts 4, problem 2, view_library 9, own 4
-  EXPECT_EQ(all.keys.size(), 47U);
+  EXPECT_EQ(keys.size(), 47U);
   for (const char* key : {"problem.alpha", "mcts.horizon", "information.camera.beam_stride_px",
                           "view_library.eps_novelty_nats", "distance_source", "nothing_to_gain_nats"})
-    EXPECT_NE(std::find(all.keys.begin(), all.keys.end(), key), all.keys.end()) << key;
+    EXPECT_NE(std::find(keys.begin(), keys.end(), key), keys.end()) << key;
   EXPECT_STREQ(enumNames(DistanceSource{})[1].second, "frontiers");
 }
 

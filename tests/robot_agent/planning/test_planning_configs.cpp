@@ -5,33 +5,12 @@
 
 #include "robot_agent/planning/exploration_problem.h"
 #include "robot_agent/planning/mcts.h"
+#include "tests/support/config_keys.h"
 
 namespace murmur::planning {
 namespace {
 
-// Collects the YAML keys of a Config through visitFields, recursing into nested structs.
-struct KeyCollector {
-  std::vector<std::string> keys;
-  std::string prefix;
-  template <class T>
-  void operator()(const char* key, T& value) {
-    if constexpr (requires { value.visitFields(*this); }) {
-      const std::string saved = prefix;
-      prefix += std::string(key) + ".";
-      value.visitFields(*this);
-      prefix = saved;
-    } else {
-      keys.push_back(prefix + key);
-    }
-  }
-};
-
-template <class C>
-std::vector<std::string> keysOf(C config) {
-  KeyCollector collector;
-  config.visitFields(collector);
-  return collector.keys;
-}
+using testing::keysOf;
 
 template <class C>
 bool validByDefault() {
