@@ -89,6 +89,19 @@ class NormalStream {
   bool has_spare_ = false;
 };
 
+// Beam by beam, in order (the paper's tracing): the number of beams that met the grid, or
+// `cells` when given (only cells inside it are updated).
+std::uint64_t integrateOneByOne(OccupancyGrid& grid, const Eigen::Vector3f& origin_W,
+                                std::span<const Eigen::Vector3f> ends_W, bool in_range, const CellBox* cells) {
+  std::uint64_t hitting = 0;
+  for (const Eigen::Vector3f& end_W : ends_W) {
+    const bool met = cells ? grid.integrateBeam(origin_W, end_W, in_range, *cells)
+                           : grid.integrateBeam(origin_W, end_W, in_range);
+    hitting += met ? 1 : 0;
+  }
+  return hitting;
+}
+
 }  // namespace
 
 void McRayTracer::Config::validate(config::Issues& issues) const {
@@ -140,8 +153,7 @@ void McRayTracer::traceFrames(std::span<const GaussianComponent* const> componen
       sample(*c, seed, samples);
       ++stats.components;
       stats.beams += samples.size();
-      for (const Eigen::Vector3f& end_W : samples)
-        stats.beams_hitting += grid.integrateBeam(c->origin_W, end_W, c->in_range, cells) ? 1 : 0;
+      stats.beams_hitting += integrateOneByOne(grid, c->origin_W, samples, c->in_range, &cells);
     }
     return;
   }
@@ -213,8 +225,7 @@ McRayTracer::Stats McRayTracer::traceSupportRaise(const GaussianComponent& c, fl
   ++stats.components;
   stats.beams += samples.size() - first;
   if (config_.surface_core_sigma <= 0.0F) {
-    for (std::size_t k = first; k < samples.size(); ++k)
-      stats.beams_hitting += grid.integrateBeam(c.origin_W, samples[k], c.in_range) ? 1 : 0;
+    stats.beams_hitting += integrateOneByOne(grid, c.origin_W, std::span(samples).subspan(first), c.in_range, nullptr);
     return stats;
   }
   const std::vector<std::uint8_t> in_range(samples.size(), c.in_range ? 1 : 0);
