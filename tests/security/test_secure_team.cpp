@@ -215,11 +215,10 @@ TEST_F(SecureTeam, MembersExchangeAndStrangersGetNothing) {
   }
   ASSERT_GT(matched.current_count, 0) << "robot_1 and robot_2 never matched with security on";
 
-  // Strangers write robot ids 7, 8, 9; the team writes robot 1.
-  std::vector<int> team_counts;
+  // Strangers write robot ids 7, 8, 9; the team writes robot 1. One round: every writer
+  // writes once, then a pause.
   std::uint32_t seq = 0;
-  const auto exchange_deadline = Clock::now() + kJoinTimeout;
-  while (Clock::now() < exchange_deadline && (team_counts.size() < 2 || team_counts[1] == 0)) {
+  const auto write_round = [&] {
     ++seq;
     auto m1 = delta(1, seq);
     auto m7 = delta(7, seq);
@@ -230,6 +229,11 @@ TEST_F(SecureTeam, MembersExchangeAndStrangersGetNothing) {
     writer_other_ca->write(&m8);
     writer_other_permissions->write(&m9);
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  };
+  std::vector<int> team_counts;
+  const auto exchange_deadline = Clock::now() + kJoinTimeout;
+  while (Clock::now() < exchange_deadline && (team_counts.size() < 2 || team_counts[1] == 0)) {
+    write_round();
     team_counts = takeAll(reader2, team_counts);
   }
   ASSERT_GE(team_counts.size(), 2U);
@@ -241,16 +245,7 @@ TEST_F(SecureTeam, MembersExchangeAndStrangersGetNothing) {
   std::vector<int> other_ca_counts;
   std::vector<int> other_permissions_counts;
   while (Clock::now() < silence_end) {
-    ++seq;
-    auto m1 = delta(1, seq);
-    auto m7 = delta(7, seq);
-    auto m8 = delta(8, seq);
-    auto m9 = delta(9, seq);
-    writer1->write(&m1);
-    writer_unsecured->write(&m7);
-    writer_other_ca->write(&m8);
-    writer_other_permissions->write(&m9);
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    write_round();
     team_counts = takeAll(reader2, team_counts);
     unsecured_counts = takeAll(reader_unsecured, unsecured_counts);
     other_ca_counts = takeAll(reader_other_ca, other_ca_counts);
