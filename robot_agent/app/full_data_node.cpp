@@ -18,13 +18,13 @@ const char* rejectName(fulldata::PointReject reason) {
 
 }  // namespace
 
-FullDataNode::FullDataNode(const RobotAgentConfig& config, std::uint16_t robot, std::uint16_t incarnation,
-                           std::shared_ptr<spdlog::logger> log)
+FullDataNode::FullDataNode(const RobotAgentConfig& config, dds::DdsNode& team, std::uint16_t robot,
+                           std::uint16_t incarnation, std::shared_ptr<spdlog::logger> log)
     : robot_(robot),
       log_(std::move(log)),
       mapper_(config.experiment.full_data, config.mapping.points, config.mapping.grid, config.mapping.novelty, robot,
               incarnation, config.common.team.robots, static_cast<double>(config.dds.team.bandwidth_bytes_per_s)),
-      bus_(config.dds, robot) {
+      bus_(team, robot) {
   if (config.planning.planner.distance_source == planning::DistanceSource::kFrontiers)
     frontiers_ = std::make_unique<TeamFrontiers>(config.mapping.grid, config.planning, config.experiment.full_data.global);
   log_->info("full-data mapping (baseline E2/E4): global occupancy grid, novel points shared as PointDelta{}",

@@ -22,8 +22,9 @@ namespace murmur::robot_agent {
 /// adapter: the mapping is fulldata::FullDataMapper's.
 class FullDataNode {
  public:
-  /// The E2/E4 parts of robot `robot`'s process (config with the experiment applied).
-  FullDataNode(const RobotAgentConfig& config, std::uint16_t robot, std::uint16_t incarnation,
+  /// The E2/E4 parts of robot `robot`'s process (config with the experiment applied), sharing
+  /// points on the robot's TEAM participant `team` (which must outlive the node).
+  FullDataNode(const RobotAgentConfig& config, dds::DdsNode& team, std::uint16_t robot, std::uint16_t incarnation,
                std::shared_ptr<spdlog::logger> log);
 
   /// Integrates one own frame seen from camera pose T_W_C; queues its novel points.

@@ -55,7 +55,7 @@ RobotAgentApp::RobotAgentApp(RobotAgentConfig config, std::uint16_t robot, std::
       planning_(config_.planning, config_.mapping.grid, robot, incarnation, 0x9e3779b97f4a7c15ULL ^ robot) {
   util::DumpRequest::install();
   if (config_.experiment.fullData()) {
-    full_data_ = std::make_unique<FullDataNode>(config_, robot, incarnation, log_);
+    full_data_ = std::make_unique<FullDataNode>(config_, bus_.teamNode(), robot, incarnation, log_);
     return;  // no GMM map to recover
   }
   recover();

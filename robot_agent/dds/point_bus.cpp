@@ -1,7 +1,5 @@
 #include "robot_agent/dds/point_bus.h"
 
-#include <string>
-
 namespace murmur::robot_agent {
 namespace {
 
@@ -17,11 +15,8 @@ Eigen::Vector3f fromMsg(const msg::Vec3f& v) { return {v.x(), v.y(), v.z()}; }
 
 }  // namespace
 
-PointBus::PointBus(const dds::DdsConfig& config, std::uint16_t robot)
-    : robot_(robot),
-      team_(dds::Domain::kTeam, config, "robot_" + std::to_string(robot) + "_points"),
-      writer_(team_, dds::Topic::kPointDelta),
-      reader_(team_, dds::Topic::kPointDelta, 1024) {}
+PointBus::PointBus(dds::DdsNode& team, std::uint16_t robot)
+    : robot_(robot), writer_(team, dds::Topic::kPointDelta), reader_(team, dds::Topic::kPointDelta, 1024) {}
 
 msg::PointDelta PointBus::encode(const fulldata::PointBatch& batch) {
   msg::PointDelta m;

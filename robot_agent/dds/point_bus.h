@@ -12,13 +12,14 @@
 namespace murmur::robot_agent {
 
 /// Baseline E2's point sharing (idl/point_delta.idl) on the TEAM domain: a writer that sends
-/// asynchronously through the TEAM participant's flow controller, as map deltas go, and a
-/// reader of the teammates' batches. Its own TEAM participant (RobotBus does not share its
-/// own), so the team's point traffic is real messages the monitor counts. Thin adapter.
+/// asynchronously through the robot's TEAM participant (RobotBus::teamNode), so points share
+/// its flow controller, and with it the link budget, with the map and views, and a reader of
+/// the teammates' batches. Real messages the monitor counts. Thin adapter.
 class PointBus {
  public:
-  /// Creates the participant and endpoints of robot `robot`. Throws dds::DdsError.
-  PointBus(const dds::DdsConfig& config, std::uint16_t robot);
+  /// Creates the endpoints of robot `robot` on `team`, which must outlive the bus. Throws
+  /// dds::DdsError.
+  PointBus(dds::DdsNode& team, std::uint16_t robot);
 
   /// Publishes a batch; false if DDS refused it.
   bool publish(const fulldata::PointBatch& batch);
@@ -36,7 +37,6 @@ class PointBus {
 
  private:
   std::uint16_t robot_;
-  dds::DdsNode team_;
   dds::TypedWriter<msg::PointDeltaPubSubType> writer_;
   dds::TypedReader<msg::PointDeltaPubSubType> reader_;
 };

@@ -109,6 +109,8 @@ class RobotBus {
   IngestReport ingestReport() const;
   /// Remote TEAM participants authenticated and refused (zeros when unsecured).
   dds::AuthenticationStats authenticationStats() const { return team_.authenticationStats(); }
+  /// The robot's TEAM participant, for the endpoints of other adapters (PointBus in E2/E4).
+  dds::DdsNode& teamNode() { return team_; }
 
  private:
   void sendAckStatus(std::uint32_t tick, msg::AckStatus status);

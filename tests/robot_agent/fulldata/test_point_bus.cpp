@@ -16,8 +16,10 @@ TEST(PointBus, ABatchCrossesTheTeamDomainUnchanged) {
   dds::DdsConfig config;
   config.sim_domain = domains.sim();
   config.team_domain = domains.team();
-  PointBus sender(config, 1);
-  PointBus receiver(config, 2);
+  dds::DdsNode sender_team(dds::Domain::kTeam, config, "robot_1");
+  dds::DdsNode receiver_team(dds::Domain::kTeam, config, "robot_2");
+  PointBus sender(sender_team, 1);
+  PointBus receiver(receiver_team, 2);
   fulldata::PointBatch batch;
   batch.robot = 1;
   batch.incarnation = 2;
