@@ -33,6 +33,23 @@ TEST(MotionPrimitives, DefaultConfigIsValidAndBadValuesAreReported) {
   EXPECT_EQ(bad.all().size(), 2U);
 }
 
+// Hovering robots that may only change height would have no action at all under the slope
+// rule: the config check says so instead of building an empty library.
+TEST(MotionPrimitives, AConfigWithNoActionWithinTheSlopeIsReported) {
+  MotionPrimitiveLibrary::Config c;
+  c.forward_speeds_mps = {0.0};
+  c.climb_rates_mps = {-0.3, 0.3};
+  config::Issues issues;
+  c.validate(issues);
+  ASSERT_EQ(issues.all().size(), 1U);
+  EXPECT_EQ(issues.all()[0].key, "climb_rates_mps");
+  c.climb_rates_mps.push_back(0.0);
+  config::Issues fixed;
+  c.validate(fixed);
+  EXPECT_TRUE(fixed.empty());
+  EXPECT_EQ(MotionPrimitiveLibrary(c).size(), 3);  // the three yaw rates, level
+}
+
 TEST(MotionPrimitives, EveryActionIsFeasibleFromRestAndStopsAtRest) {
   const MotionPrimitiveLibrary lib{MotionPrimitiveLibrary::Config{}};
   EXPECT_EQ(lib.size(), 21);  // 27 less the 6 that climb or descend in place
