@@ -88,8 +88,16 @@ TEST(MalformedSample, ThrowingDeserializationIsDroppedCountedAndDoesNotBlockTheR
   fdds::DataWriter* writer = tx.dataPublisher()->create_datawriter(topic, writerQos(Topic::kAck, config));
   ASSERT_NE(writer, nullptr);
   const auto deadline = std::chrono::steady_clock::now() + kTimeout;
-  while (reader.matchedWriters() == 0 && std::chrono::steady_clock::now() < deadline) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  // Matching is seen by each side on its own: the writer drops (volatile) what it writes
+  // before it has matched the reader, so wait for both sides.
+  fdds::PublicationMatchedStatus writer_matched;
+  const auto both_matched = [&] {
+    writer->get_publication_matched_status(writer_matched);
+    return reader.matchedWriters() > 0 && writer_matched.current_count > 0;
+  };
+  while (!both_matched() && std::chrono::steady_clock::now() < deadline) std::this_thread::sleep_for(std::chrono::milliseconds(20));
   ASSERT_GT(reader.matchedWriters(), 0);
+  ASSERT_GT(writer_matched.current_count, 0) << "the raw writer never matched the reader";
 
   for (int i = 1; i <= kGood; ++i) {
     std::string bad = i % 2 == 0 ? bad_encapsulation : bad_kind;
