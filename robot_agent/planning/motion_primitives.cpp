@@ -10,6 +10,11 @@ namespace {
 constexpr int kNominalIntervals = 16;  // Simpson intervals for the nominal displacement (even)
 constexpr double kSlopeTolerance = 1e-9;  // m/s: a climb exactly at the slope is allowed
 
+// The climb-slope rule: an action may climb or descend only this steeply against its forward speed.
+bool withinSlope(double climb_mps, double forward_mps, double max_slope) {
+  return std::abs(climb_mps) <= max_slope * forward_mps + kSlopeTolerance;
+}
+
 double evalPoly(const motion::PolySegment::Coeffs& c, double t) {
   double p = 0.0;
   for (int k = motion::PolySegment::kCoeffs - 1; k >= 0; --k) p = p * t + c[static_cast<std::size_t>(k)];
@@ -29,7 +34,7 @@ void MotionPrimitiveLibrary::Config::validate(config::Issues& issues) const {
   issues.check(max_climb_slope >= 0.0, "max_climb_slope", "must be >= 0");
   bool any_action = false;
   for (double s : forward_speeds_mps)
-    for (double c : climb_rates_mps) any_action = any_action || std::abs(c) <= max_climb_slope * s + kSlopeTolerance;
+    for (double c : climb_rates_mps) any_action = any_action || withinSlope(c, s, max_climb_slope);
   issues.check(any_action, "climb_rates_mps",
                "no climb rate is within max_climb_slope x a forward speed: include 0 or a faster forward speed");
   issues.check(max_speed_mps > 0.0, "max_speed_mps", "must be > 0");
@@ -43,7 +48,7 @@ MotionPrimitiveLibrary::MotionPrimitiveLibrary(Config config) : config_(std::mov
   for (double s : config_.forward_speeds_mps)
     for (double w : config_.yaw_rates_radps)
       for (double c : config_.climb_rates_mps)
-        if (std::abs(c) <= config_.max_climb_slope * s + kSlopeTolerance) actions_.push_back({s, w, c});
+        if (withinSlope(c, s, config_.max_climb_slope)) actions_.push_back({s, w, c});
 }
 
 std::optional<motion::PolySegment> MotionPrimitiveLibrary::segment(const motion::FlatState& start, int a,
