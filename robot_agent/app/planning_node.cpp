@@ -211,6 +211,17 @@ ReplanOutcome PlanningNode::replan(const mapping::OccupancyGrid& grid, const Eig
   return finish(std::move(result), now_s);
 }
 
+std::optional<Eigen::Vector3d> PlanningNode::retreatTarget() const {
+  const auto free_max = static_cast<float>(config_.planner.safe_set.free_max_probability);
+  // Still where something stopped it: straight back, away from all that could have done so.
+  if (const std::optional<planning::ContactMap::Contact> contact = contacts_.at(position_W_))
+    if (std::optional<Eigen::Vector3d> back = planning::contactBackOffTarget(
+            contact->stop_W, contact->direction_W, snapshot_, config_.bumper.back_off_m, free_max))
+      return back;
+  if (config_.retreat_m <= 0.0) return std::nullopt;
+  return planning::trailRetreatTarget(trail_W_, position_W_, snapshot_, config_.retreat_m, free_max, retreat_starts_W_);
+}
+
 ReplanOutcome PlanningNode::finish(planning::PlanResult result, double now_s) {
   views_ = library_.size();
   if (last_plan_s_ < 0.0) last_plan_s_ = now_s;
@@ -228,10 +239,8 @@ ReplanOutcome PlanningNode::finish(planning::PlanResult result, double now_s) {
     // Nothing safe ahead and not flying (or knocked off) a plan: back off along the trail.
     const std::optional<motion::FlatState> on_plan = plan_ ? plan_->evaluate(now_s) : std::nullopt;
     const bool flying = on_plan && now_s < plan_->endTime() && (on_plan->position_m - position_W_).norm() < kStalePlanM;
-    if (result.status == planning::PlannerStatus::kNoSafePlan && config_.retreat_m > 0.0 && !flying && !out.stuck) {
-      if (const std::optional<Eigen::Vector3d> target = planning::trailRetreatTarget(
-              trail_W_, position_W_, snapshot_, config_.retreat_m,
-              static_cast<float>(config_.planner.safe_set.free_max_probability), retreat_starts_W_)) {
+    if (result.status == planning::PlannerStatus::kNoSafePlan && !flying && !out.stuck) {
+      if (const std::optional<Eigen::Vector3d> target = retreatTarget()) {
         retreat_starts_W_.push_back(position_W_);
         plan_ = planning::restToRest(position_W_, *target, yaw_rad_, now_s, config_.retreat_duration_s);
         replan_at_s_ = plan_->endTime();

@@ -39,16 +39,17 @@ struct PlanningSection {
   /// replan searches again with this smaller radius (still above the body's), to move away.
   /// 0: off.
   double escape_collision_radius_m = 0.35;
-  /// Obstacles the robot ran into without its map holding them are marked ahead of where it
-  /// stopped (planning::ContactMap), so it never presses into them again.
+  /// Obstacles the robot ran into without its map holding them: every cell that could hold
+  /// what stopped it counts as occupied (planning::ContactMap), so it never touches it again.
   planning::ContactMap::Config bumper;
   /// A robot whose every replan has failed (no safe plan, escape included) for this long,
   /// simulated s, cannot move on: ReplanOutcome::stuck tells the robot to report that it is
   /// done rather than keep the whole team's run waiting. A later plan clears it. 0: never.
   double give_up_after_s = 30.0;
-  /// When nothing is safe (escape included) and the robot is not flying a plan, e.g. pressed
-  /// against what it ran into: fly straight back this far along its own trail (known free), at
-  /// rest at both ends, in retreat_duration_s, then plan again from there. 0: off.
+  /// When nothing is safe (escape included) and the robot is not flying a plan: fly straight back
+  /// this far along its own trail (known free), at rest at both ends, in retreat_duration_s,
+  /// then plan again from there. 0: off. (Still at a contact, it first backs straight off by
+  /// bumper.back_off_m, in the same time.)
   double retreat_m = 0.5;
   double retreat_duration_s = 3.0;
   Eigen::Vector3d geofence_min_m{1.0, 1.0, 1.0};
@@ -163,6 +164,9 @@ class PlanningNode {
   planning::ViewLibraryDelta consumeVisitedViews(const Eigen::Vector3d& position_W, double yaw_rad, double now_s);
   /// Adopts a finished search's plan (or keeps the last one) and returns what it decided.
   ReplanOutcome finish(planning::PlanResult result, double now_s);
+  /// Where to fly when nothing ahead is safe: straight back off a contact the robot is still
+  /// at, else back along its trail; nullopt if neither is free.
+  std::optional<Eigen::Vector3d> retreatTarget() const;
   void carveKnownFree(planning::GridSnapshot& snapshot) const;
   void fenceOutside(planning::GridSnapshot& snapshot) const;
   /// Marks the cells the robot's own view at `pose` leaves uncertain as unresolvable.

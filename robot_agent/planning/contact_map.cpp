@@ -1,25 +1,28 @@
 #include "robot_agent/planning/contact_map.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <optional>
 
 namespace murmur::planning {
 namespace {
-constexpr double kSampleS = 0.02;  // resolution of the search for the stop along the plan
+constexpr double kSampleS = 0.02;       // resolution of the search for the stop along the plan
+constexpr double kSameWayCos = 0.99;    // two contacts at one stop within ~8 deg are one
 }  // namespace
 
 void ContactMap::Config::validate(config::Issues& issues) const {
-  issues.check(offset_m >= 0.0, "offset_m", "must be >= 0");
-  issues.check(radius_m >= 0.0, "radius_m", "must be >= 0 (0: off)");
+  issues.check(body_radius_m >= 0.0, "body_radius_m", "must be >= 0 (0: off)");
+  issues.check(reach_m > 0.0, "reach_m", "must be > 0");
   issues.check(stale_m > 0.0, "stale_m", "must be > 0");
   issues.check(search_back_s > 0.0, "search_back_s", "must be > 0");
+  issues.check(back_off_m >= 0.0, "back_off_m", "must be >= 0 (0: no straight back-off)");
 }
 
 ContactMap::ContactMap(Config config) : config_(config) {}
 
 bool ContactMap::observe(const motion::PolyTrajectory& plan, const Eigen::Vector3d& position_W, double now_s) {
-  if (config_.radius_m <= 0.0) return false;
+  if (config_.body_radius_m <= 0.0) return false;
   const std::optional<motion::FlatState> expected = plan.evaluate(std::min(now_s, plan.endTime()));
   if (!expected || (expected->position_m - position_W).norm() <= config_.stale_m) return false;
   // Where along the plan the robot stopped: the plan's sample nearest to it.
@@ -44,17 +47,48 @@ bool ContactMap::observe(const motion::PolyTrajectory& plan, const Eigen::Vector
     if (const std::optional<motion::FlatState> s = plan.evaluate(t); s && (s->position_m - position_W).norm() > config_.stale_m)
       direction = (s->position_m - position_W).normalized();
   if (!direction) return false;
-  const Eigen::Vector3d centre = position_W + *direction * config_.offset_m;
   ++contacts_;
-  for (const Eigen::Vector3d& known : centres_W_)
-    if ((known - centre).norm() < config_.radius_m) return true;
-  centres_W_.push_back(centre);
+  for (const Contact& k : known_)
+    if ((k.stop_W - position_W).norm() <= config_.stale_m && k.direction_W.dot(*direction) >= kSameWayCos) return true;
+  known_.push_back({position_W, *direction});
   return true;
 }
 
+std::optional<ContactMap::Contact> ContactMap::at(const Eigen::Vector3d& position_W) const {
+  for (auto it = known_.rbegin(); it != known_.rend(); ++it)
+    if ((it->stop_W - position_W).norm() <= config_.stale_m) return *it;
+  return std::nullopt;
+}
+
+bool ContactMap::couldHold(const Contact& contact, const Eigen::Vector3d& centre_W, double resolution_m) const {
+  // The region: points o with |o - stop| > r (the body stood there, free) and |o - q| <= r for
+  // some q = stop + s d, 0 < s <= reach (it would have touched them). Such an o has
+  // (o - stop) . d > s / 2 > 0. A cell can hold one only if its centre passes each bound
+  // widened by the cell's half diagonal.
+  const double r = config_.body_radius_m;
+  const double h = 0.5 * std::sqrt(3.0) * resolution_m;
+  const Eigen::Vector3d v = centre_W - contact.stop_W;
+  const double along = v.dot(contact.direction_W);
+  if (along <= -h) return false;                  // wholly behind the stop
+  if (v.norm() + h <= r) return false;            // wholly inside the body where it stood
+  const double s = std::clamp(along, 0.0, config_.reach_m);
+  return (v - s * contact.direction_W).norm() <= r + h;  // within reach of the body going on
+}
+
 void ContactMap::apply(GridSnapshot& snapshot) const {
-  for (const Eigen::Vector3d& centre : centres_W_)
-    snapshot.forEachCellInBall(centre, config_.radius_m, [](float& p) { p = 1.0F; });
+  const double h = 0.5 * std::sqrt(3.0) * snapshot.resolution_m;
+  for (const Contact& contact : known_) {
+    const Eigen::Vector3d mid = contact.stop_W + 0.5 * config_.reach_m * contact.direction_W;
+    const int n = static_cast<int>(std::ceil((0.5 * config_.reach_m + config_.body_radius_m + h) / snapshot.resolution_m)) + 1;
+    const Eigen::Vector3i c = snapshot.cellOf(mid);
+    for (int dz = -n; dz <= n; ++dz)
+      for (int dy = -n; dy <= n; ++dy)
+        for (int dx = -n; dx <= n; ++dx) {
+          const Eigen::Vector3i ijk = c + Eigen::Vector3i(dx, dy, dz);
+          if (snapshot.contains(ijk) && couldHold(contact, snapshot.cellCenter_W(ijk), snapshot.resolution_m))
+            snapshot.occupancy[static_cast<std::size_t>(snapshot.linear(ijk))] = 1.0F;
+        }
+  }
 }
 
 }  // namespace murmur::planning

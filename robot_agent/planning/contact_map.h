@@ -1,5 +1,6 @@
 #pragma once
 
+#include <optional>
 #include <vector>
 
 #include <Eigen/Core>
@@ -12,41 +13,59 @@ namespace murmur::planning {
 
 /// Obstacles the robot touched without its map holding them (thin or unseen structure that
 /// the GMM-refilled grid misses). A kinematic body tracks its command exactly unless the world
-/// stops it, so a robot found short of its own plan has hit something: the obstacle lies just
-/// ahead along the plan's direction of travel at the point where it stopped. Those cells count
-/// as occupied from then on, so the planner never presses into the same obstacle again. The
-/// direction is the one the body tried to move in: from where it stopped to the first later
-/// sample of the plan that left that point (a plan from rest has no velocity at its start).
-/// Kept for the whole run as balls in frame W; pure (no clocks, no I/O).
+/// stops it, so a robot found short of its own plan has hit something. The direction is the one
+/// the body tried to move in: from where it stopped to the first later sample of the plan that
+/// left that point (a plan from rest has no velocity at its start).
+///
+/// What stopped it is not a point the robot knows, only a region: a point outside the body's
+/// sphere where it stands (radius body_radius_m) but inside the sphere it would have occupied
+/// had it gone on by up to reach_m along that direction. Every cell that could hold such a point
+/// counts as occupied from then on, so no later plan brings the body to any point that could
+/// have stopped it (docs/planning.md, "Bumper"). The region lies ahead of the stop and outside
+/// the body, so the robot can back straight off the way it came: that moves it away from every
+/// point of the region. Kept for the whole run in frame W; pure (no clocks, no I/O).
 class ContactMap {
  public:
   struct Config {
-    double offset_m = 0.55;   ///< centre of the marked ball ahead of the robot's centre (its nearest cells stay beyond the escape radius)
-    double radius_m = 0.1;    ///< radius of the marked ball (0: off)
-    double stale_m = 0.05;    ///< a robot this far from its plan was stopped
+    double body_radius_m = 0.3;   ///< the robot's body sphere (0: off)
+    double reach_m = 0.15;        ///< how far into the contact the body may have gone before it was stopped (world_sim: its sweep step)
+    double stale_m = 0.05;        ///< a robot this far from its plan was stopped
     double search_back_s = 3.0;   ///< how far back along the plan the stop is looked for
+    double back_off_m = 0.6;      ///< a robot at a contact with nothing safe ahead backs straight off this far (beyond the safe set's reach of the marks)
 
     template <class V>
     void visitFields(V& v) {
-      v("offset_m", offset_m);
-      v("radius_m", radius_m);
+      v("body_radius_m", body_radius_m);
+      v("reach_m", reach_m);
       v("stale_m", stale_m);
       v("search_back_s", search_back_s);
+      v("back_off_m", back_off_m);
     }
     void validate(config::Issues& issues) const;
+  };
+
+  /// One contact: where the body stopped and the way it tried to go (unit), frame W.
+  struct Contact {
+    Eigen::Vector3d stop_W;
+    Eigen::Vector3d direction_W;
   };
 
   /// An empty map with a valid Config.
   explicit ContactMap(Config config);
 
   /// Checks the robot's true position against the plan it was flying at now_s; if it fell
-  /// short, marks the ball ahead of it and returns true.
+  /// short, records the contact (unless one like it is known) and returns true.
   bool observe(const motion::PolyTrajectory& plan, const Eigen::Vector3d& position_W, double now_s);
-  /// Sets every cell of `snapshot` whose centre lies in a marked ball to occupied (1).
+  /// Sets every cell of `snapshot` that could hold what stopped the body to occupied (1).
   void apply(GridSnapshot& snapshot) const;
-  /// Centres of the marked balls (frame W); a contact within radius_m of a marked centre
-  /// adds none.
-  const std::vector<Eigen::Vector3d>& centres_W() const { return centres_W_; }
+  /// True when a cell of edge resolution_m centred at centre_W could hold a point that stopped
+  /// the body at `contact`: a conservative test (every such cell passes; a few more near the
+  /// region's border may).
+  bool couldHold(const Contact& contact, const Eigen::Vector3d& centre_W, double resolution_m) const;
+  /// The latest contact whose stop is within stale_m of position_W (the robot is still there).
+  std::optional<Contact> at(const Eigen::Vector3d& position_W) const;
+  /// The distinct contacts (a contact within stale_m of a known stop, the same way, adds none).
+  const std::vector<Contact>& known() const { return known_; }
   /// Number of contacts observed (repeated ones included).
   int contacts() const { return contacts_; }
   /// The configuration in use.
@@ -54,7 +73,7 @@ class ContactMap {
 
  private:
   Config config_;
-  std::vector<Eigen::Vector3d> centres_W_;
+  std::vector<Contact> known_;
   int contacts_ = 0;
 };
 

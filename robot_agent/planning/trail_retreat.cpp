@@ -53,4 +53,14 @@ std::optional<Eigen::Vector3d> trailRetreatTarget(const std::deque<Eigen::Vector
   return std::nullopt;
 }
 
+std::optional<Eigen::Vector3d> contactBackOffTarget(const Eigen::Vector3d& stop_W, const Eigen::Vector3d& direction_W,
+                                                    const GridSnapshot& grid, double distance_m,
+                                                    float free_max_probability) {
+  if (distance_m <= 0.0) return std::nullopt;
+  for (const double share : {1.0, 0.75, 0.5})
+    if (const Eigen::Vector3d to = stop_W - share * distance_m * direction_W; chordFree(grid, stop_W, to, free_max_probability))
+      return to;
+  return std::nullopt;
+}
+
 }  // namespace murmur::planning

@@ -28,4 +28,13 @@ std::optional<Eigen::Vector3d> trailRetreatTarget(const std::deque<Eigen::Vector
                                                   double distance_m, float free_max_probability,
                                                   const std::vector<Eigen::Vector3d>& avoid_W = {});
 
+/// Where to back off to from a contact (docs/planning.md, "Bumper"): the point distance_m
+/// straight back from `stop_W` against the unit `direction_W` the body was stopped going in, or,
+/// if that chord crosses a cell of `grid` above free_max_probability, the point 3/4 or 1/2 of
+/// the way. Straight back moves away from every point that could have stopped the body. nullopt
+/// if none of the three chords is free.
+std::optional<Eigen::Vector3d> contactBackOffTarget(const Eigen::Vector3d& stop_W, const Eigen::Vector3d& direction_W,
+                                                    const GridSnapshot& grid, double distance_m,
+                                                    float free_max_probability);
+
 }  // namespace murmur::planning

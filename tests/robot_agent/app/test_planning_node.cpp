@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "robot_agent/app/planning_node.h"
+#include "tests/support/contact_region.h"
 
 namespace murmur::robot_agent {
 namespace {
@@ -138,36 +139,63 @@ TEST(PlanningNode, CellsItsOwnViewLeavesUncertainAreSettledUntilSeenFree) {
 namespace murmur::robot_agent {
 namespace {
 
-constexpr double kCellHalfDiagonalM = 0.0867;  // 0.1 m cells: the safe set's discretisation
-
 TEST(PlanningNode, ARobotStoppedShortOfItsPlanNeverPlansIntoWhatStoppedIt) {
   const Eigen::Vector3f center(0.0F, 0.0F, 1.5F);
   mapping::OccupancyGrid grid(gridConfig(), center);
   integrateMisses(grid, center, 3.0F, 3);  // known free all around: the map holds no obstacle
   PlanningSection s = section(0.0);
   PlanningNode node(s, gridConfig(), 1, 1, 7);
-  const ReplanOutcome first = node.replan(grid, center.cast<double>(), 0.0, 0.0);
-  ASSERT_TRUE(first.command);
-  const motion::PolyTrajectory& plan = *first.command;
-  const double action_end_s = plan.startTime() + plan.segments().front().duration_s;
-  // The body stopped half-way through the first action (an unseen obstacle).
+  // Fly action by action until an action ends 1 m or more from the start (so the trail behind
+  // the robot leads somewhere), then stop half-way through that action (an unseen obstacle).
+  ReplanOutcome out = node.replan(grid, center.cast<double>(), 0.0, 0.0);
+  ASSERT_TRUE(out.command);
+  motion::PolyTrajectory plan = *out.command;
+  double action_end_s = plan.startTime() + plan.segments().front().duration_s;
+  for (int actions = 0; (plan.evaluate(action_end_s)->position_m - center.cast<double>()).norm() < 1.0; ++actions) {
+    ASSERT_LT(actions, 20) << "the planner never moved 1 m away";
+    const motion::FlatState at = *plan.evaluate(action_end_s);
+    out = node.replan(grid, at.position_m, at.yaw_rad, action_end_s);
+    ASSERT_TRUE(out.command) << planning::toString(out.status);
+    plan = *out.command;
+    action_end_s = plan.startTime() + plan.segments().front().duration_s;
+  }
   const motion::FlatState stop = *plan.evaluate(0.5 * (plan.startTime() + action_end_s));
   ASSERT_GT(stop.velocity_mps.norm(), 0.1);
   ASSERT_GT((plan.evaluate(action_end_s)->position_m - stop.position_m).norm(), 2.0 * s.bumper.stale_m);
 
   const ReplanOutcome next = node.replan(grid, stop.position_m, stop.yaw_rad, action_end_s);
-  ASSERT_EQ(node.contacts().centres_W().size(), 1U);
-  // Ahead along the direction of travel (the plan's chord over a few centimetres).
-  const Eigen::Vector3d obstacle = node.contacts().centres_W()[0];
-  EXPECT_NEAR((obstacle - stop.position_m).norm(), s.bumper.offset_m, 1e-9);
-  EXPECT_GT((obstacle - stop.position_m).normalized().dot(stop.velocity_mps.normalized()), 0.99);
+  ASSERT_EQ(node.contacts().known().size(), 1U);
+  const planning::ContactMap::Contact& contact = node.contacts().known()[0];
+  EXPECT_LT((contact.stop_W - stop.position_m).norm(), 1e-12);
+  // The way it tried to go: the plan's chord over a few centimetres.
+  EXPECT_GT(contact.direction_W.dot(stop.velocity_mps.normalized()), 0.99);
+  // The oracle: every point that could have stopped the body (brute force) is occupied now.
+  const double body_m = s.bumper.body_radius_m;
+  const std::vector<Eigen::Vector3d> region =
+      testing::contactRegionSamples(stop.position_m, contact.direction_W, body_m, s.bumper.reach_m, 2000, 5);
+  ASSERT_GT(region.size(), 1500U);
   const planning::GridSnapshot& snap = node.snapshot();
-  EXPECT_EQ(snap.occupancy[static_cast<std::size_t>(snap.linear(snap.cellOf(obstacle)))], 1.0F);
+  for (const Eigen::Vector3d& o : region)
+    ASSERT_EQ(snap.occupancy[static_cast<std::size_t>(snap.linear(snap.cellOf(o)))], 1.0F) << o.transpose();
+  // Nothing ahead is safe now: it backs straight off, away from all of those points.
   ASSERT_TRUE(next.command) << planning::toString(next.status);
-  // The new plan (the escape radius at worst) keeps its clearance from what stopped the robot.
-  const double clearance_m = s.bumper.radius_m + s.escape_collision_radius_m - kCellHalfDiagonalM;
-  for (double t = next.command->startTime(); t <= next.command->endTime(); t += 0.05)
-    EXPECT_GE((next.command->evaluate(t)->position_m - obstacle).norm(), clearance_m) << "t " << t;
+  EXPECT_TRUE(next.retreat);
+  const Eigen::Vector3d back_W = next.command->evaluate(next.command->endTime())->position_m;
+  EXPECT_NEAR((back_W - stop.position_m).norm(), s.bumper.back_off_m, 1e-9);
+  EXPECT_GT((stop.position_m - back_W).normalized().dot(contact.direction_W), 1.0 - 1e-9);
+  const auto keepsClear = [&](const motion::PolyTrajectory& plan) {
+    for (double t = plan.startTime(); t <= plan.endTime(); t += 0.05)
+      for (const Eigen::Vector3d& o : region) ASSERT_GT((plan.evaluate(t)->position_m - o).norm(), body_m) << "t " << t;
+  };
+  keepsClear(*next.command);
+  // From where the retreat ends, the next plan keeps clear of them as well.
+  const double back_s = next.command->endTime();
+  const motion::FlatState back = *next.command->evaluate(back_s);
+  const ReplanOutcome after = node.replan(grid, back.position_m, back.yaw_rad, back_s);
+  ASSERT_TRUE(after.command) << planning::toString(after.status);
+  EXPECT_FALSE(after.retreat);  // a plan, not another retreat
+  keepsClear(*after.command);
+  EXPECT_EQ(node.contacts().contacts(), 1);
 }
 
 // Boxed in by unknown space (nothing known free, not even its own volume), every replan fails;

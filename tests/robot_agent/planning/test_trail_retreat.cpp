@@ -85,5 +85,26 @@ TEST(TrailRetreat, NeverBacksOffToWhereAnEarlierRetreatStarted) {
   EXPECT_NEAR(with->x(), 0.0, 1e-9);  // further back along the way it came
 }
 
+// Straight back off a contact: the full distance when the way is free, the longest free share
+// of it otherwise, nothing when even half of it is blocked.
+TEST(TrailRetreat, AContactBacksStraightOffAsFarAsTheWayBackIsFree) {
+  const Eigen::Vector3d stop(1.0, 0.0, 1.0);
+  const Eigen::Vector3d way = Eigen::Vector3d(1.0, 0.0, 0.5).normalized();
+  GridSnapshot grid = freeGrid();
+  const std::optional<Eigen::Vector3d> full = contactBackOffTarget(stop, way, grid, 0.6, 0.35F);
+  ASSERT_TRUE(full);
+  EXPECT_LE((*full - (stop - 0.6 * way)).norm(), kTolM);
+  // Something 0.58 m straight back: 3/4 of 0.6 m (0.45 m) still fits, the full chord does not.
+  const Eigen::Vector3d behind = stop - 0.58 * way;
+  grid.occupancy[static_cast<std::size_t>(grid.linear(grid.cellOf(behind)))] = 1.0F;
+  const std::optional<Eigen::Vector3d> part = contactBackOffTarget(stop, way, grid, 0.6, 0.35F);
+  ASSERT_TRUE(part);
+  EXPECT_LE((*part - (stop - 0.45 * way)).norm(), kTolM);
+  // Blocked at 0.2 m: no share of the way is free.
+  grid.occupancy[static_cast<std::size_t>(grid.linear(grid.cellOf(stop - 0.2 * way)))] = 1.0F;
+  EXPECT_FALSE(contactBackOffTarget(stop, way, grid, 0.6, 0.35F));
+  EXPECT_FALSE(contactBackOffTarget(stop, way, freeGrid(), 0.0, 0.35F));  // off
+}
+
 }  // namespace
 }  // namespace murmur::planning
