@@ -309,6 +309,10 @@ void RobotAgentApp::plan(std::uint32_t tick, double now_s) {
   const ReplanOutcome outcome = planning_.replan(localGrid(), position_W_, yaw_rad_, now_s, std::move(frontiers_W));
   last_planning_ms_ = 1000.0 * (util::steadySeconds() - start);
   if (outcome.command) {
+    log_->debug("{} at t = {:.1f} s from ({:.2f}, {:.2f}, {:.2f}): reward {:.3f} (information {:.3f} nats, distance gain "
+                "{:.3f} m), {} actions, {} iterations",
+                outcome.retreat ? "retreat" : "plan", now_s, position_W_.x(), position_W_.y(), position_W_.z(),
+                outcome.reward, outcome.information_nats, outcome.distance_gain_m, outcome.actions.size(), outcome.iterations);
     if (bus_.publishTrajectory(*outcome.command, tick) == 0) log_->error("could not send the trajectory of tick {}", tick);
     state_ = msg::STATE_EXPLORING;
   } else if (outcome.status == planning::PlannerStatus::kNothingToGain) {

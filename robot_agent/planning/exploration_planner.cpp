@@ -192,8 +192,7 @@ PlanResult ExplorationPlanner::plan(const GridSnapshot& grid, const motion::Flat
   std::vector<ViewPose> views;
   for (std::size_t t = 1; t < mcts.states.size(); ++t) views.push_back({mcts.states[t].position_m, mcts.states[t].yaw_rad});
   result.information_nats = information_.sequence(grid, views);
-  if (distance && config_.problem.alpha > 0.0)
-    result.distance_gain_m = distance->reward(mcts.states.front().position_m, mcts.states.back().position_m);
+  if (config_.problem.alpha > 0.0) result.distance_gain_m = problem.distanceGain(mcts.states);
   // A target counts only if the robot can reach it: views (or frontiers) the safe set cannot
   // lead to, e.g. inside shelves, never end the exploration otherwise.
   if (has_target && distance != nullptr) {

@@ -54,7 +54,7 @@ struct PlanResult {
   std::vector<motion::FlatState> states;  ///< x_0 .. x_T
   double reward = 0.0;                ///< R_inf + alpha R_dist
   double information_nats = 0.0;      ///< R_inf of the plan's views
-  double distance_gain_m = 0.0;       ///< R_dist(x_T) (before alpha)
+  double distance_gain_m = 0.0;       ///< R_dist of the plan (before alpha): ExplorationProblem::distanceGain
   std::int64_t iterations = 0;        ///< MCTS iterations used
   ViewLibraryDelta view_delta;        ///< library changes of this replan, to publish
   ViewLibrary::UpdateStats view_stats;  ///< Algorithm 1 counters (kViewLibrary only)

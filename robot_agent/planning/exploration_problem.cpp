@@ -5,6 +5,7 @@ namespace murmur::planning {
 void ExplorationProblem::Config::validate(config::Issues& issues) const {
   issues.check(alpha >= 0.0, "alpha", "must be >= 0");
   issues.check(view_cache_entries >= 0, "view_cache_entries", "must be >= 0");
+  issues.check(early_progress >= 0.0, "early_progress", "must be >= 0 (0: the paper's R_dist(x_T))");
 }
 
 ExplorationProblem::ExplorationProblem(Config config, const GridSnapshot& grid, const MotionPrimitiveLibrary& primitives,
@@ -30,8 +31,17 @@ double ExplorationProblem::reward(std::span<const State> path) {
   views_.clear();
   for (std::size_t t = 1; t < path.size(); ++t) views_.push_back({path[t].position_m, path[t].yaw_rad});
   double r = information_.sequence(grid_, views_, nullptr, &cache_);
-  if (distance_ && config_.alpha > 0.0) r += config_.alpha * distance_->reward(path.front().position_m, path.back().position_m);
+  if (config_.alpha > 0.0) r += config_.alpha * distanceGain(path);
   return r;
+}
+
+double ExplorationProblem::distanceGain(std::span<const State> path) const {
+  if (!distance_ || path.size() < 2) return 0.0;
+  const Eigen::Vector3d& from = path.front().position_m;
+  double along = 0.0;
+  for (std::size_t t = 1; t < path.size(); ++t) along += distance_->reward(from, path[t].position_m);
+  const double mean = along / static_cast<double>(path.size() - 1);
+  return distance_->reward(from, path.back().position_m) + config_.early_progress * mean;
 }
 
 std::optional<motion::PolyTrajectory> ExplorationProblem::trajectory(double start_time_s, const State& start,

@@ -16,7 +16,12 @@ namespace murmur::planning {
 
 /// Problem (2) of the paper for Mcts: states are flat states, actions the motion primitives
 /// (the last one ends at rest), an action is allowed only if its segment is safe, and a full
-/// sequence scores R_inf(views at x_1..x_T) + alpha R_dist(x_T). Borrows its parts, which must
+/// sequence scores R_inf(views at x_1..x_T) + alpha R_dist. R_dist is the paper's R_dist(x_T)
+/// plus early_progress times the mean of R_dist(x_t) over t = 1..T: among sequences that end
+/// equally close, the one that closes in sooner wins. Without it a hover first and the same
+/// moves after it score the same, the robot executes only the first action (the hover) and
+/// replans the same tie: in the large warehouse a robot hovered for 590 s that way, its plans
+/// promising 0.8 m of progress each time. Borrows its parts, which must
 /// outlive it; not thread-safe (the information reward keeps scratch buffers). Make one per
 /// replan: it memoises view gains of sequence prefixes, valid while the grid is unchanged.
 class ExplorationProblem {
@@ -26,11 +31,13 @@ class ExplorationProblem {
   struct Config {
     double alpha = 15.0;            ///< weight of R_dist (nats per metre); 0 disables it (experiment E3)
     int view_cache_entries = 1024;  ///< sequence prefixes memoised per problem (~20 kB each)
+    double early_progress = 0.1;    ///< weight of the mean progress along the sequence in R_dist (0: the paper's R_dist(x_T))
 
     template <class V>
     void visitFields(V& v) {
       v("alpha", alpha);
       v("view_cache_entries", view_cache_entries);
+      v("early_progress", early_progress);
     }
     void validate(config::Issues& issues) const;
   };
@@ -45,6 +52,8 @@ class ExplorationProblem {
   std::optional<State> step(const State& s, int a, bool last) const;
   /// R_inf + alpha R_dist of the sequence x_0 .. x_T (x_0 itself takes no view).
   double reward(std::span<const State> path);
+  /// R_dist of the sequence x_0 .. x_T in metres (before alpha); 0 without a distance field.
+  double distanceGain(std::span<const State> path) const;
   /// The segments of `actions` from `start` (all feasible), the last one ending at rest.
   /// std::nullopt if some primitive is infeasible.
   std::optional<motion::PolyTrajectory> trajectory(double start_time_s, const State& start,

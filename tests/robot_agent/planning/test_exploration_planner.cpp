@@ -213,7 +213,7 @@ TEST(ExplorationPlanner, EveryConfigFieldHasAKey) {
   EXPECT_EQ(testing::keysOf(ViewLibrary::Config{}).size(), 9U);
   const std::vector<std::string> keys = testing::keysOf(ExplorationPlanner::Config{});
   // primitives 10, safe_set 5, information 11, distance 1, mcts 4, problem 2, view_library 9, own 4
-  EXPECT_EQ(keys.size(), 47U);
+  EXPECT_EQ(keys.size(), 48U);
   for (const char* key : {"problem.alpha", "mcts.horizon", "information.camera.beam_stride_px",
                           "view_library.eps_novelty_nats", "distance_source", "nothing_to_gain_nats"})
     EXPECT_NE(std::find(keys.begin(), keys.end(), key), keys.end()) << key;

@@ -103,5 +103,43 @@ TEST(ExplorationProblem, NoSafePlanWhenStartingInUnknownSpace) {
   EXPECT_TRUE(result.actions.empty());
 }
 
+// A hover first and the same moves after it end where moving first and hovering last end;
+// with R_dist(x_T) alone they tie, and the receding horizon executes only the hover. The
+// early-progress term makes the sequence that closes in sooner score higher, by exactly
+// alpha * early_progress * (its extra progress summed over the steps) / T.
+TEST(ExplorationProblem, AmongEquallyCloseEndsTheSequenceThatClosesInSoonerScoresHigher) {
+  Fixture f;
+  for (float& o : f.grid.occupancy) o = 0.05F;
+  f.safe.update(f.grid);
+  const std::vector<Eigen::Vector3d> views{{7.0, 4.0, 1.5}};
+  f.distance.compute(f.grid, f.safe.safeMask(), views);
+  ExplorationProblem::Config pc;
+  pc.alpha = 2.0;
+  ExplorationProblem problem(pc, f.grid, f.primitives, f.safe, f.information, &f.distance);
+  const motion::FlatState x0 = restState({3.0, 4.0, 1.5}, 0.0);
+  const motion::FlatState x1 = restState({4.0, 4.0, 1.5}, 0.0);
+  const motion::FlatState x2 = restState({5.0, 4.0, 1.5}, 0.0);
+  const std::vector<motion::FlatState> late{x0, x0, x1, x2}, early{x0, x1, x2, x2};
+  const double d1 = f.distance.reward(x0.position_m, x1.position_m);
+  const double d2 = f.distance.reward(x0.position_m, x2.position_m);
+  ASSERT_GT(d1, 0.9);  // the field leads straight along +x
+  ASSERT_GT(d2, d1 + 0.9);
+  EXPECT_NEAR(problem.distanceGain(late), d2 + pc.early_progress * (0.0 + d1 + d2) / 3.0, 1e-12);
+  EXPECT_NEAR(problem.distanceGain(early), d2 + pc.early_progress * (d1 + d2 + d2) / 3.0, 1e-12);
+  EXPECT_NEAR(problem.distanceGain(early) - problem.distanceGain(late), pc.early_progress * d2 / 3.0, 1e-12);
+  // The reward is R_inf of the views at x_1..x_T plus alpha times that gain.
+  for (const std::vector<motion::FlatState>* path : {&late, &early}) {
+    std::vector<ViewPose> poses;
+    for (std::size_t t = 1; t < path->size(); ++t) poses.push_back({(*path)[t].position_m, (*path)[t].yaw_rad});
+    const double information = f.information.sequence(f.grid, poses);
+    EXPECT_NEAR(problem.reward(*path), information + pc.alpha * problem.distanceGain(*path), 1e-9 * (1.0 + information));
+  }
+  // Off: the paper's R_dist(x_T), and the tie.
+  pc.early_progress = 0.0;
+  ExplorationProblem paper(pc, f.grid, f.primitives, f.safe, f.information, &f.distance);
+  EXPECT_NEAR(paper.distanceGain(early), d2, 1e-12);
+  EXPECT_NEAR(paper.distanceGain(late), d2, 1e-12);
+}
+
 }  // namespace
 }  // namespace murmur::planning

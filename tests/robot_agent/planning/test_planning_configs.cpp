@@ -32,7 +32,7 @@ TEST(PlanningConfigs, DefaultsAreValidAndEveryFieldHasAKey) {
   EXPECT_EQ(keysOf(SafeSet::Config{}).size(), 5U);
   EXPECT_EQ(keysOf(DistanceField::Config{}).size(), 1U);
   EXPECT_EQ(keysOf(Mcts::Config{}).size(), 4U);
-  EXPECT_EQ(keysOf(ExplorationProblem::Config{}).size(), 2U);
+  EXPECT_EQ(keysOf(ExplorationProblem::Config{}).size(), 3U);
   const std::vector<std::string> info = keysOf(InformationReward::Config{});
   ASSERT_EQ(info.size(), 5U + 3U + 4U);  // camera, csqmi, own fields
   EXPECT_EQ(info.front(), "camera.width_px");
