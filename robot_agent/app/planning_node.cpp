@@ -166,7 +166,10 @@ ReplanOutcome PlanningNode::replan(const mapping::OccupancyGrid& grid, const Eig
   position_W_ = position_W;
   yaw_rad_ = yaw_rad;
   // Short of its own plan: something stopped the body (docs/planning.md, "Bumper").
-  if (plan_) contacts_.observe(*plan_, position_W, now_s);
+  if (plan_ && contacts_.observe(*plan_, position_W, now_s) && config_.give_up_after_hits > 0 &&
+      contacts_.hitsAt(position_W) >= config_.give_up_after_hits)
+    pinned_W_ = position_W;
+  if (pinned_W_ && (*pinned_W_ - position_W).norm() > config_.bumper.stale_m) pinned_W_.reset();  // moved (e.g. put back)
   if (pending_) {
     planning::PlanResult result = pending_->result.get();
     const double start_s = pending_->start_s;
@@ -227,6 +230,12 @@ ReplanOutcome PlanningNode::finish(planning::PlanResult result, double now_s) {
   if (last_plan_s_ < 0.0) last_plan_s_ = now_s;
   ReplanOutcome out{result.status,         std::nullopt,           std::move(result.view_delta), result.reward,
                     result.information_nats, result.distance_gain_m, result.actions,                result.iterations};
+  if (pinned_W_) {  // every way it tried from here was blocked: command nothing more
+    out.stuck = true;
+    out.pinned = true;
+    replan_at_s_ = now_s + kDoneRecheckS;
+    return out;
+  }
   if (result.status == planning::PlannerStatus::kPlanned && !result.trajectory.empty()) {
     plan_ = result.trajectory;
     replan_at_s_ = result.execute_until_s;

@@ -52,6 +52,10 @@ struct PlanningSection {
   /// bumper.back_off_m, in the same time.)
   double retreat_m = 0.5;
   double retreat_duration_s = 3.0;
+  /// A robot stopped this many times at one spot (any way; bumper.stale_m) cannot get free
+  /// without hitting something again: it stops commanding motion and reports that it cannot
+  /// move on (ReplanOutcome::pinned). 0: never.
+  int give_up_after_hits = 3;
   Eigen::Vector3d geofence_min_m{1.0, 1.0, 1.0};
   Eigen::Vector3d geofence_max_m{-1.0, -1.0, -1.0};
 
@@ -69,6 +73,7 @@ struct PlanningSection {
     v("give_up_after_s", give_up_after_s);
     v("retreat_m", retreat_m);
     v("retreat_duration_s", retreat_duration_s);
+    v("give_up_after_hits", give_up_after_hits);
     v("geofence_min_m", geofence_min_m);
     v("geofence_max_m", geofence_max_m);
   }
@@ -83,6 +88,7 @@ struct PlanningSection {
     issues.check(give_up_after_s >= 0.0, "give_up_after_s", "must be >= 0");
     issues.check(retreat_m >= 0.0, "retreat_m", "must be >= 0");
     issues.check(retreat_duration_s > 0.0, "retreat_duration_s", "must be > 0");
+    issues.check(give_up_after_hits >= 0, "give_up_after_hits", "must be >= 0 (0: never)");
     issues.check(escape_collision_radius_m >= 0.0 && escape_collision_radius_m < planner.safe_set.collision_radius_m,
                  "escape_collision_radius_m", "must be in [0, planner.safe_set.collision_radius_m)");
     const bool off = (geofence_min_m.array() > geofence_max_m.array()).all();
@@ -103,6 +109,7 @@ struct ReplanOutcome {
   bool pending = false;  ///< a replan started on the worker: its outcome comes from a later call
   bool stuck = false;    ///< no new plan for PlanningSection::give_up_after_s: the robot cannot move on
   bool retreat = false;  ///< `command` is a retreat along the trail (no safe plan ahead)
+  bool pinned = false;   ///< stopped give_up_after_hits times at this spot: stuck, and no command
 };
 
 /// One robot's planner side (Sec. V): turns the local grid into the planner's snapshot (the
@@ -185,6 +192,7 @@ class PlanningNode {
   Eigen::Vector3d position_W_ = Eigen::Vector3d::Zero();  ///< true pose at the last replan
   double yaw_rad_ = 0.0;
   std::vector<Eigen::Vector3d> retreat_starts_W_;  ///< where retreats started since the last plan
+  std::optional<Eigen::Vector3d> pinned_W_;        ///< where the robot was stopped give_up_after_hits times
   std::deque<Eigen::Vector3d> trail_W_;
   std::optional<Eigen::Vector3d> start_W_;
   std::uint64_t seed_;

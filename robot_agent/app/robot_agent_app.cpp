@@ -318,6 +318,13 @@ void RobotAgentApp::plan(std::uint32_t tick, double now_s) {
   } else if (outcome.status == planning::PlannerStatus::kNothingToGain) {
     if (state_ != msg::STATE_DONE) log_->info("nothing left worth exploring within reach at t = {:.1f} s", now_s);
     state_ = msg::STATE_DONE;
+  } else if (outcome.pinned) {
+    ++plans_failed_;
+    if (state_ != msg::STATE_DONE)
+      log_->warn("stopped {} times at ({:.2f}, {:.2f}, {:.2f}) by something its map does not hold; cannot get free: "
+                 "reporting done",
+                 planning_.contacts().hitsAt(position_W_), position_W_.x(), position_W_.y(), position_W_.z());
+    state_ = msg::STATE_DONE;
   } else if (outcome.stuck) {
     ++plans_failed_;
     if (state_ != msg::STATE_DONE)

@@ -9,6 +9,7 @@ namespace murmur::planning {
 namespace {
 constexpr double kSampleS = 0.02;       // resolution of the search for the stop along the plan
 constexpr double kSameWayCos = 0.99;    // two contacts at one stop within ~8 deg are one
+constexpr double kOneWayNorm = 0.5;     // contacts at one stop whose mean direction is shorter than this cancel
 }  // namespace
 
 void ContactMap::Config::validate(config::Issues& issues) const {
@@ -48,16 +49,35 @@ bool ContactMap::observe(const motion::PolyTrajectory& plan, const Eigen::Vector
       direction = (s->position_m - position_W).normalized();
   if (!direction) return false;
   ++contacts_;
-  for (const Contact& k : known_)
-    if ((k.stop_W - position_W).norm() <= config_.stale_m && k.direction_W.dot(*direction) >= kSameWayCos) return true;
-  known_.push_back({position_W, *direction});
+  for (Contact& k : known_)
+    if ((k.stop_W - position_W).norm() <= config_.stale_m && k.direction_W.dot(*direction) >= kSameWayCos) {
+      ++k.hits;
+      return true;
+    }
+  known_.push_back({position_W, *direction, 1});
   return true;
 }
 
 std::optional<ContactMap::Contact> ContactMap::at(const Eigen::Vector3d& position_W) const {
-  for (auto it = known_.rbegin(); it != known_.rend(); ++it)
-    if ((it->stop_W - position_W).norm() <= config_.stale_m) return *it;
-  return std::nullopt;
+  std::optional<Contact> here;
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  int n = 0;
+  for (const Contact& k : known_)
+    if ((k.stop_W - position_W).norm() <= config_.stale_m) {
+      sum += k.direction_W;
+      ++n;
+      here = Contact{k.stop_W, Eigen::Vector3d::Zero(), (here ? here->hits : 0) + k.hits};
+    }
+  if (!here || sum.norm() < kOneWayNorm * n) return std::nullopt;
+  here->direction_W = sum.normalized();
+  return here;
+}
+
+int ContactMap::hitsAt(const Eigen::Vector3d& position_W) const {
+  int hits = 0;
+  for (const Contact& k : known_)
+    if ((k.stop_W - position_W).norm() <= config_.stale_m) hits += k.hits;
+  return hits;
 }
 
 bool ContactMap::couldHold(const Contact& contact, const Eigen::Vector3d& centre_W, double resolution_m) const {

@@ -44,10 +44,12 @@ class ContactMap {
     void validate(config::Issues& issues) const;
   };
 
-  /// One contact: where the body stopped and the way it tried to go (unit), frame W.
+  /// One contact: where the body stopped and the way it tried to go (unit), frame W, and how
+  /// many times it was stopped there going that way.
   struct Contact {
     Eigen::Vector3d stop_W;
     Eigen::Vector3d direction_W;
+    int hits = 1;
   };
 
   /// An empty map with a valid Config.
@@ -62,9 +64,15 @@ class ContactMap {
   /// the body at `contact`: a conservative test (every such cell passes; a few more near the
   /// region's border may).
   bool couldHold(const Contact& contact, const Eigen::Vector3d& centre_W, double resolution_m) const;
-  /// The latest contact whose stop is within stale_m of position_W (the robot is still there).
+  /// The contacts whose stops are within stale_m of position_W (the robot is still there) as
+  /// one: the latest stop, the mean of their directions (unit) and their hits summed. nullopt
+  /// if there is none, or if the directions cancel (stopped going one way, then going back):
+  /// no straight way off.
   std::optional<Contact> at(const Eigen::Vector3d& position_W) const;
-  /// The distinct contacts (a contact within stale_m of a known stop, the same way, adds none).
+  /// Times the body was stopped within stale_m of position_W, any way (repeats included).
+  int hitsAt(const Eigen::Vector3d& position_W) const;
+  /// The distinct contacts (a contact within stale_m of a known stop, the same way, adds a hit
+  /// to it).
   const std::vector<Contact>& known() const { return known_; }
   /// Number of contacts observed (repeated ones included).
   int contacts() const { return contacts_; }

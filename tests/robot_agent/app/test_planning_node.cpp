@@ -198,6 +198,38 @@ TEST(PlanningNode, ARobotStoppedShortOfItsPlanNeverPlansIntoWhatStoppedIt) {
   EXPECT_EQ(node.contacts().contacts(), 1);
 }
 
+// A robot that never moves, whatever it is told (pinned by something its map does not hold):
+// each command that left it where it was is a hit; after give_up_after_hits of them at that
+// spot it commands nothing more and reports that it cannot move on.
+TEST(PlanningNode, ARobotStoppedAgainAndAgainAtOneSpotStopsCommandingAndIsStuck) {
+  const Eigen::Vector3f center(0.0F, 0.0F, 1.5F);
+  mapping::OccupancyGrid grid(gridConfig(), center);
+  integrateMisses(grid, center, 3.0F, 3);
+  PlanningSection s = section(0.0);
+  PlanningNode node(s, gridConfig(), 1, 1, 7);
+  const Eigen::Vector3d p = center.cast<double>();
+  int commands = 0;
+  bool pinned = false;
+  for (int tick = 0; tick < 200 && !pinned; ++tick) {  // 20 s at 10 Hz
+    const double t = tick / 10.0;
+    if (!node.dueAt(t)) continue;
+    const ReplanOutcome out = node.replan(grid, p, 0.0, t);
+    pinned = out.pinned;
+    if (pinned) {
+      EXPECT_TRUE(out.stuck);
+      EXPECT_FALSE(out.command);
+    } else if (out.command) {
+      ++commands;
+    }
+  }
+  ASSERT_TRUE(pinned);
+  EXPECT_GE(node.contacts().hitsAt(p), s.give_up_after_hits);
+  EXPECT_LE(commands, s.give_up_after_hits + 1);  // the first plan, then one per hit at most
+  // It stays so: later replans command nothing.
+  for (double t = 30.0; t < 40.0; t += 0.5)
+    if (node.dueAt(t)) EXPECT_FALSE(node.replan(grid, p, 0.0, t).command) << "t " << t;
+}
+
 // Boxed in by unknown space (nothing known free, not even its own volume), every replan fails;
 // after give_up_after_s of that the robot is told it cannot move on, and a plan clears it.
 TEST(PlanningNode, ARobotWithoutAPlanForGiveUpAfterSIsStuckUntilItFindsOne) {

@@ -145,5 +145,27 @@ TEST(ContactMap, NoDirectionNoMark) {
   EXPECT_FALSE(disabled.observe(straightLine(), {1.0, 0.0, 1.0}, 2.0));
 }
 
+// Several contacts at one stop act as one: the mean way (to back off against) and the hits
+// summed; stopped going one way and then going back, there is no straight way off.
+TEST(ContactMap, ContactsAtOneStopCombineAndOpposingOnesCancel) {
+  ContactMap contacts(ContactMap::Config{});
+  const Eigen::Vector3d stop(1.0, 0.0, 1.0);
+  ASSERT_TRUE(contacts.observe(straightLine(), stop, 2.0));                                          // +x
+  ASSERT_TRUE(contacts.observe(straightLine(), stop, 2.5));                                          // +x again
+  ASSERT_TRUE(contacts.observe(straightLine(Eigen::Vector3d::UnitY(), {1.0, -1.0, 1.0}), stop, 2.0));  // +y
+  EXPECT_EQ(contacts.hitsAt(stop), 3);
+  EXPECT_EQ(contacts.hitsAt({3.0, 0.0, 1.0}), 0);
+  const std::optional<ContactMap::Contact> here = contacts.at(stop);
+  ASSERT_TRUE(here);
+  EXPECT_EQ(here->hits, 3);
+  EXPECT_LT((here->direction_W - Eigen::Vector3d(1.0, 1.0, 0.0).normalized()).norm(), 1e-9);
+  EXPECT_FALSE(contacts.at({3.0, 0.0, 1.0}));
+  // Then going back along -x: -x and +x cancel, only +y is left, and its mean is too short.
+  ASSERT_TRUE(contacts.observe(straightLine(-Eigen::Vector3d::UnitX(), {2.0, 0.0, 1.0}), stop, 2.0));
+  ASSERT_TRUE(contacts.observe(straightLine(-Eigen::Vector3d::UnitY(), {1.0, 1.0, 1.0}), stop, 2.0));
+  EXPECT_FALSE(contacts.at(stop));
+  EXPECT_EQ(contacts.hitsAt(stop), 5);
+}
+
 }  // namespace
 }  // namespace murmur::planning
