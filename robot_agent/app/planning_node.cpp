@@ -146,10 +146,11 @@ planning::ViewLibraryDelta PlanningNode::consumeVisitedViews(const Eigen::Vector
   return library_.consumeVisited(flown, stamp_ns);
 }
 
-planning::PlanResult PlanningNode::search(const motion::FlatState& start, double t_s, std::uint64_t seed) {
-  planning::PlanResult result = planner_.plan(snapshot_, start, t_s, library_, seed, outside_frontiers_W_);
+planning::PlanResult PlanningNode::search(const motion::FlatState& start, double t_s, std::uint64_t seed,
+                                          const std::optional<planning::LeaveRegion>& leave) {
+  planning::PlanResult result = planner_.plan(snapshot_, start, t_s, library_, seed, outside_frontiers_W_, leave);
   if (result.status != planning::PlannerStatus::kNoSafePlan || config_.escape_collision_radius_m <= 0.0) return result;
-  planning::PlanResult escape = escape_planner_.plan(snapshot_, start, t_s, library_, seed, outside_frontiers_W_);
+  planning::PlanResult escape = escape_planner_.plan(snapshot_, start, t_s, library_, seed, outside_frontiers_W_, leave);
   // One delta for both library updates (same stamp; the second saw the first's changes).
   planning::ViewLibraryDelta& d = escape.view_delta;
   d.upsert.insert(d.upsert.begin(), result.view_delta.upsert.begin(), result.view_delta.upsert.end());
@@ -157,6 +158,18 @@ planning::PlanResult PlanningNode::search(const motion::FlatState& start, double
   if (d.seq == 0) d.seq = result.view_delta.seq;
   if (d.stamp_ns == 0) d.stamp_ns = result.view_delta.stamp_ns;
   return escape;
+}
+
+void PlanningNode::watchStall(const Eigen::Vector3d& position_W, double now_s) {
+  if (config_.stall_after_s <= 0.0) return;
+  if (still_since_s_ < 0.0 || (position_W - still_W_).norm() > config_.stall_radius_m) {  // moved (or starts watching)
+    still_W_ = position_W;
+    still_since_s_ = now_s;
+    leave_.reset();
+    return;
+  }
+  if (!leave_ && now_s - still_since_s_ >= config_.stall_after_s)
+    leave_ = planning::LeaveRegion{still_W_, config_.stall_radius_m};
 }
 
 bool PlanningNode::settled(const Eigen::Vector3i& cell) const { return unresolved_.contains(packCell(cell)); }
@@ -170,20 +183,27 @@ ReplanOutcome PlanningNode::replan(const mapping::OccupancyGrid& grid, const Eig
       contacts_.hitsAt(position_W) >= config_.give_up_after_hits)
     pinned_W_ = position_W;
   if (pinned_W_ && (*pinned_W_ - position_W).norm() > config_.bumper.stale_m) pinned_W_.reset();  // moved (e.g. put back)
+  watchStall(position_W, now_s);
   if (pending_) {
     planning::PlanResult result = pending_->result.get();
     const double start_s = pending_->start_s;
+    const std::optional<planning::LeaveRegion> left = pending_->leave;
     pending_.reset();
     for (const planning::ViewLibraryDelta& delta : held_views_) library_.merge(delta);
     held_views_.clear();
     // The search started from where the plan would be now; if the robot is elsewhere (it
     // collided), that plan is stale: plan again from the true state.
     const bool on_track = result.states.empty() || (result.states.front().position_m - position_W).norm() < kStalePlanM;
-    if (on_track) return finish(std::move(result), start_s);
+    if (on_track) return finish(std::move(result), start_s, left);
     // Stale (the robot collided): publish the library's changes, plan from rest next tick.
     plan_.reset();
     views_ = library_.size();
     return ReplanOutcome{result.status, std::nullopt, std::move(result.view_delta), 0.0, 0.0, 0.0, {}, result.iterations};
+  }
+  if (pinned_W_) {  // stopped here again and again: nothing to search for, command nothing more
+    planning::PlanResult none;
+    none.status = planning::PlannerStatus::kNoSafePlan;
+    return finish(std::move(none), now_s, std::nullopt);
   }
   prepareSnapshot(grid, position_W);
   outside_frontiers_W_ = std::move(outside_frontiers_W);
@@ -196,22 +216,23 @@ ReplanOutcome PlanningNode::replan(const mapping::OccupancyGrid& grid, const Eig
       // the worker owns planner_, library_ and snapshot_ until replan() takes the result.
       const double start_s = replan_at_s_;
       const std::uint64_t seed = seed_ + replans_++;
-      pending_ = Pending{start_s, std::async(std::launch::async, [this, s = *start, start_s, seed] {
-                           return search(s, start_s, seed);
-                         })};
+      pending_ = Pending{start_s,
+                         std::async(std::launch::async,
+                                    [this, s = *start, start_s, seed, leave = leave_] { return search(s, start_s, seed, leave); }),
+                         leave_};
       ReplanOutcome out{planning::PlannerStatus::kPlanned, std::nullopt, std::move(taken), 0.0, 0.0, 0.0, {}, 0};
       out.pending = true;
       return out;
     }
   }
   const motion::FlatState start = startState(position_W, yaw_rad, now_s);
-  planning::PlanResult result = search(start, now_s, seed_ + replans_++);
+  planning::PlanResult result = search(start, now_s, seed_ + replans_++, leave_);
   // One delta for this instant: the views taken and Algorithm 1's changes (same stamp).
   planning::ViewLibraryDelta& delta = result.view_delta;
   delta.removed.insert(delta.removed.begin(), taken.removed.begin(), taken.removed.end());
   if (delta.seq == 0) delta.seq = taken.seq;
   if (delta.stamp_ns == 0) delta.stamp_ns = taken.stamp_ns;
-  return finish(std::move(result), now_s);
+  return finish(std::move(result), now_s, leave_);
 }
 
 std::optional<Eigen::Vector3d> PlanningNode::retreatTarget() const {
@@ -225,11 +246,17 @@ std::optional<Eigen::Vector3d> PlanningNode::retreatTarget() const {
   return planning::trailRetreatTarget(trail_W_, position_W_, snapshot_, config_.retreat_m, free_max, retreat_starts_W_);
 }
 
-ReplanOutcome PlanningNode::finish(planning::PlanResult result, double now_s) {
+ReplanOutcome PlanningNode::finish(planning::PlanResult result, double now_s,
+                                   const std::optional<planning::LeaveRegion>& left) {
   views_ = library_.size();
   if (last_plan_s_ < 0.0) last_plan_s_ = now_s;
   ReplanOutcome out{result.status,         std::nullopt,           std::move(result.view_delta), result.reward,
                     result.information_nats, result.distance_gain_m, result.actions,                result.iterations};
+  out.left = left;
+  if (result.status == planning::PlannerStatus::kNothingToGain) {  // done: standing still is right
+    still_since_s_ = -1.0;
+    leave_.reset();
+  }
   if (pinned_W_) {  // every way it tried from here was blocked: command nothing more
     out.stuck = true;
     out.pinned = true;

@@ -6,6 +6,7 @@
 #include <thread>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "common/util/dump_request.h"
 #include "common/util/shutdown.h"
@@ -308,11 +309,22 @@ void RobotAgentApp::plan(std::uint32_t tick, double now_s) {
   std::vector<Eigen::Vector3d> frontiers_W = full_data_ ? full_data_->frontiers(planning_) : std::vector<Eigen::Vector3d>{};
   const ReplanOutcome outcome = planning_.replan(localGrid(), position_W_, yaw_rad_, now_s, std::move(frontiers_W));
   last_planning_ms_ = 1000.0 * (util::steadySeconds() - start);
+  if (outcome.left && !stall_reported_) {
+    log_->warn("its plans kept it within {:.2f} m of ({:.2f}, {:.2f}, {:.2f}) for {:.0f} s while exploring (last plan: {}); "
+               "its plans must leave there now: {}",
+               outcome.left->radius_m, outcome.left->centre_W.x(), outcome.left->centre_W.y(), outcome.left->centre_W.z(),
+               config_.planning.stall_after_s, last_command_.empty() ? "none" : last_command_,
+               planning::toString(outcome.status));
+    stall_reported_ = true;
+  } else if (!outcome.left && !outcome.pending) {
+    stall_reported_ = false;
+  }
   if (outcome.command) {
-    log_->debug("{} at t = {:.1f} s from ({:.2f}, {:.2f}, {:.2f}): reward {:.3f} (information {:.3f} nats, distance gain "
-                "{:.3f} m), {} actions, {} iterations",
-                outcome.retreat ? "retreat" : "plan", now_s, position_W_.x(), position_W_.y(), position_W_.z(),
-                outcome.reward, outcome.information_nats, outcome.distance_gain_m, outcome.actions.size(), outcome.iterations);
+    last_command_ = fmt::format("reward {:.3f} (information {:.3f} nats, distance gain {:.3f} m), actions {}",
+                                outcome.reward, outcome.information_nats, outcome.distance_gain_m,
+                                fmt::join(outcome.actions, " "));
+    log_->debug("{} at t = {:.1f} s from ({:.2f}, {:.2f}, {:.2f}): {}, {} iterations", outcome.retreat ? "retreat" : "plan",
+                now_s, position_W_.x(), position_W_.y(), position_W_.z(), last_command_, outcome.iterations);
     if (bus_.publishTrajectory(*outcome.command, tick) == 0) log_->error("could not send the trajectory of tick {}", tick);
     state_ = msg::STATE_EXPLORING;
   } else if (outcome.status == planning::PlannerStatus::kNothingToGain) {
@@ -421,6 +433,7 @@ void RobotAgentApp::publishTelemetry(const TickEvent& tick, msg::RobotState stat
   t.novel_points_bytes(m.novel_points_bytes);
   t.raw_depth_bytes(m.raw_depth_bytes);
   t.rejected_messages(static_cast<std::uint32_t>(m.rejected + view_rejects_));
+  t.collisions(static_cast<std::uint32_t>(planning_.contacts().contacts()));  // what its bumper noticed
   if (full_data_) full_data_->fillTelemetry(t, m.rejected + view_rejects_);  // E2/E4: the point pipeline's counters
   for (const auto& [sender, counts] : mapping_.rejectsBySender()) {
     for (std::size_t reason = 0; reason < counts.size(); ++reason) {

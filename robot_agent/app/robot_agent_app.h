@@ -3,6 +3,7 @@
 #include <cstdint>
 #include <map>
 #include <memory>
+#include <string>
 
 #include <spdlog/logger.h>
 
@@ -84,6 +85,8 @@ class RobotAgentApp {
   double last_planning_ms_ = 0.0;
   std::uint32_t view_rejects_ = 0;
   std::uint64_t plans_failed_ = 0;
+  std::string last_command_;   ///< what the last commanded plan promised (for the stall warning)
+  bool stall_reported_ = false;  ///< the stall watchdog's current ball has been logged
   double last_reject_log_s_ = -1e9;
   std::uint32_t last_tick_ = 0;
   std::uint32_t first_tick_seen_ = 0;

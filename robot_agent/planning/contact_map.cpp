@@ -96,18 +96,15 @@ bool ContactMap::couldHold(const Contact& contact, const Eigen::Vector3d& centre
 }
 
 void ContactMap::apply(GridSnapshot& snapshot) const {
+  // Every cell that could hold a point of the region has its centre within r + h of the
+  // segment [stop, stop + reach d], so within this ball around the segment's middle.
   const double h = 0.5 * std::sqrt(3.0) * snapshot.resolution_m;
   for (const Contact& contact : known_) {
     const Eigen::Vector3d mid = contact.stop_W + 0.5 * config_.reach_m * contact.direction_W;
-    const int n = static_cast<int>(std::ceil((0.5 * config_.reach_m + config_.body_radius_m + h) / snapshot.resolution_m)) + 1;
-    const Eigen::Vector3i c = snapshot.cellOf(mid);
-    for (int dz = -n; dz <= n; ++dz)
-      for (int dy = -n; dy <= n; ++dy)
-        for (int dx = -n; dx <= n; ++dx) {
-          const Eigen::Vector3i ijk = c + Eigen::Vector3i(dx, dy, dz);
-          if (snapshot.contains(ijk) && couldHold(contact, snapshot.cellCenter_W(ijk), snapshot.resolution_m))
-            snapshot.occupancy[static_cast<std::size_t>(snapshot.linear(ijk))] = 1.0F;
-        }
+    snapshot.forEachCellIndexInBall(mid, 0.5 * config_.reach_m + config_.body_radius_m + h,
+                                    [&](const Eigen::Vector3i& ijk, float& p) {
+                                      if (couldHold(contact, snapshot.cellCenter_W(ijk), snapshot.resolution_m)) p = 1.0F;
+                                    });
   }
 }
 

@@ -151,6 +151,7 @@ std::int64_t ExplorationPlanner::computeFrontierDistances(const GridSnapshot& gr
 PlanResult ExplorationPlanner::plan(const GridSnapshot& grid, const motion::FlatState& start, double now_s,
                                     ViewLibrary& library, std::uint64_t seed,
                                     std::span<const Eigen::Vector3d> outside_frontiers_W,
+                                    const std::optional<LeaveRegion>& must_leave,
                                     const std::function<bool()>& stop_early) {
   PlanResult result;
   safe_.update(grid);
@@ -176,7 +177,7 @@ PlanResult ExplorationPlanner::plan(const GridSnapshot& grid, const motion::Flat
       break;
   }
 
-  ExplorationProblem problem(config_.problem, grid, primitives_, safe_, information_, distance);
+  ExplorationProblem problem(config_.problem, grid, primitives_, safe_, information_, distance, must_leave);
   const auto mcts = mcts_.plan(problem, start, TerminationCondition(config_.mcts.iterationBudget(), stop_early), seed);
   result.iterations = mcts.stats.iterations;
   result.status = fromMcts(mcts.status);

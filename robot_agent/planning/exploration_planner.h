@@ -3,6 +3,7 @@
 #include <array>
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <span>
 #include <utility>
 #include <vector>
@@ -110,10 +111,12 @@ class ExplorationPlanner {
   /// (Algorithm 1) and returns its delta in the result. With DistanceSource::kFrontiers,
   /// `outside_frontiers_W` are frontiers of the team's map (cluster centroids of the global
   /// grid, E4): those outside the grid's box, the boundary_views nearest, set the boundary
-  /// values as outside views do; ignored otherwise. `stop_early` (optional) may end MCTS
-  /// before its iteration budget. Deterministic for a given seed.
+  /// values as outside views do; ignored otherwise. With `must_leave`, every action that starts
+  /// inside that ball must end outside it (kNoSafePlan if none can). `stop_early` (optional)
+  /// may end MCTS before its iteration budget. Deterministic for a given seed.
   PlanResult plan(const GridSnapshot& grid, const motion::FlatState& start, double now_s, ViewLibrary& library,
                   std::uint64_t seed, std::span<const Eigen::Vector3d> outside_frontiers_W = {},
+                  const std::optional<LeaveRegion>& must_leave = std::nullopt,
                   const std::function<bool()>& stop_early = {});
 
   /// Safe set of the last replan.

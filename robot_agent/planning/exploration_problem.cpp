@@ -10,20 +10,23 @@ void ExplorationProblem::Config::validate(config::Issues& issues) const {
 
 ExplorationProblem::ExplorationProblem(Config config, const GridSnapshot& grid, const MotionPrimitiveLibrary& primitives,
                                        const SafeSet& safe, InformationReward& information,
-                                       const DistanceField* distance)
+                                       const DistanceField* distance, std::optional<LeaveRegion> leave)
     : config_(config),
       grid_(grid),
       primitives_(primitives),
       safe_(safe),
       information_(information),
       distance_(distance),
+      leave_(leave),
       cache_(static_cast<std::size_t>(config.view_cache_entries)) {}
 
 std::optional<ExplorationProblem::State> ExplorationProblem::step(const State& s, int a, bool last) const {
   const std::optional<motion::PolySegment> seg =
       primitives_.segment(s, a, last ? PrimitiveEnding::kStop : PrimitiveEnding::kMoving);
   if (!seg || !safe_.isSafe(*seg)) return std::nullopt;
-  return seg->evaluate(seg->duration_s);
+  State end = seg->evaluate(seg->duration_s);
+  if (leave_ && leave_->contains(s.position_m) && leave_->contains(end.position_m)) return std::nullopt;
+  return end;
 }
 
 double ExplorationProblem::reward(std::span<const State> path) {

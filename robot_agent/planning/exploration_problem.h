@@ -14,6 +14,15 @@
 
 namespace murmur::planning {
 
+/// A ball the plan must leave: an action that starts inside it must end outside it (the stall
+/// watchdog's constraint for a robot whose plans kept it in one place; PlanningNode).
+struct LeaveRegion {
+  Eigen::Vector3d centre_W = Eigen::Vector3d::Zero();
+  double radius_m = 0.0;
+  /// True when p_W lies inside the ball.
+  bool contains(const Eigen::Vector3d& p_W) const { return (p_W - centre_W).norm() <= radius_m; }
+};
+
 /// Problem (2) of the paper for Mcts: states are flat states, actions the motion primitives
 /// (the last one ends at rest), an action is allowed only if its segment is safe, and a full
 /// sequence scores R_inf(views at x_1..x_T) + alpha R_dist. R_dist is the paper's R_dist(x_T)
@@ -42,13 +51,16 @@ class ExplorationProblem {
     void validate(config::Issues& issues) const;
   };
 
-  /// `distance` may be null (no distance reward).
+  /// `distance` may be null (no distance reward). With `leave`, no action may start and end
+  /// inside that ball.
   ExplorationProblem(Config config, const GridSnapshot& grid, const MotionPrimitiveLibrary& primitives,
-                     const SafeSet& safe, InformationReward& information, const DistanceField* distance);
+                     const SafeSet& safe, InformationReward& information, const DistanceField* distance,
+                     std::optional<LeaveRegion> leave = std::nullopt);
 
   /// Number of primitives.
   int numActions() const { return primitives_.size(); }
-  /// End state of primitive `a` from `s`, std::nullopt if infeasible or unsafe.
+  /// End state of primitive `a` from `s`, std::nullopt if infeasible, unsafe, or starting and
+  /// ending inside the LeaveRegion.
   std::optional<State> step(const State& s, int a, bool last) const;
   /// R_inf + alpha R_dist of the sequence x_0 .. x_T (x_0 itself takes no view).
   double reward(std::span<const State> path);
@@ -66,6 +78,7 @@ class ExplorationProblem {
   const SafeSet& safe_;
   InformationReward& information_;
   const DistanceField* distance_;
+  std::optional<LeaveRegion> leave_;
   std::vector<ViewPose> views_;
   ViewPrefixCache cache_;
 };

@@ -44,10 +44,10 @@ struct GridSnapshot {
   std::optional<std::int64_t> indexOf(const Eigen::Vector3d& p_W) const;
   /// True if p_W lies in the grid's box.
   bool containsPoint(const Eigen::Vector3d& p_W) const { return indexOf(p_W).has_value(); }
-  /// Calls f(occupancy of the cell) for every in-grid cell whose centre lies within radius_m
-  /// of centre_W.
+  /// Calls f(index triple, occupancy of the cell) for every in-grid cell whose centre lies
+  /// within radius_m of centre_W.
   template <class F>
-  void forEachCellInBall(const Eigen::Vector3d& centre_W, double radius_m, F&& f) {
+  void forEachCellIndexInBall(const Eigen::Vector3d& centre_W, double radius_m, F&& f) {
     const int reach = static_cast<int>(std::ceil(radius_m / resolution_m)) + 1;
     const Eigen::Vector3i c = cellOf(centre_W);
     for (int dz = -reach; dz <= reach; ++dz)
@@ -55,8 +55,14 @@ struct GridSnapshot {
         for (int dx = -reach; dx <= reach; ++dx) {
           const Eigen::Vector3i ijk = c + Eigen::Vector3i(dx, dy, dz);
           if (contains(ijk) && (cellCenter_W(ijk) - centre_W).norm() <= radius_m)
-            f(occupancy[static_cast<std::size_t>(linear(ijk))]);
+            f(ijk, occupancy[static_cast<std::size_t>(linear(ijk))]);
         }
+  }
+  /// Calls f(occupancy of the cell) for every in-grid cell whose centre lies within radius_m
+  /// of centre_W.
+  template <class F>
+  void forEachCellInBall(const Eigen::Vector3d& centre_W, double radius_m, F&& f) {
+    forEachCellIndexInBall(centre_W, radius_m, [&f](const Eigen::Vector3i&, float& p) { f(p); });
   }
 };
 

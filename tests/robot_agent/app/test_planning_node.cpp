@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <vector>
 
 #include "robot_agent/app/planning_node.h"
@@ -225,9 +226,61 @@ TEST(PlanningNode, ARobotStoppedAgainAndAgainAtOneSpotStopsCommandingAndIsStuck)
   ASSERT_TRUE(pinned);
   EXPECT_GE(node.contacts().hitsAt(p), s.give_up_after_hits);
   EXPECT_LE(commands, s.give_up_after_hits + 1);  // the first plan, then one per hit at most
-  // It stays so: later replans command nothing.
+  // It stays so: later replans command nothing, and search no more.
   for (double t = 30.0; t < 40.0; t += 0.5)
-    if (node.dueAt(t)) EXPECT_FALSE(node.replan(grid, p, 0.0, t).command) << "t " << t;
+    if (node.dueAt(t)) {
+      const ReplanOutcome later = node.replan(grid, p, 0.0, t);
+      EXPECT_FALSE(later.command) << "t " << t;
+      EXPECT_TRUE(later.pinned) << "t " << t;
+      EXPECT_EQ(later.iterations, 0) << "t " << t;
+    }
+}
+
+// The stall watchdog: a robot whose only action is a hover is planned to hover again and again
+// while it has views to reach. After stall_after_s of that its searches must leave where it
+// stands, which nothing can: no safe plan, no command, and after give_up_after_s it is stuck.
+// Put somewhere else, it is free to hover again.
+TEST(PlanningNode, ARobotWhosePlansKeepItInPlaceMustLeaveAndIsStuckIfItCannot) {
+  const Eigen::Vector3f center(0.0F, 0.0F, 1.5F);
+  mapping::OccupancyGrid grid(gridConfig(), center);
+  integrateMisses(grid, center, 3.0F, 3);
+  PlanningSection s = section(0.0);
+  s.planner.primitives.forward_speeds_mps = {0.0};
+  s.planner.primitives.yaw_rates_radps = {0.0};
+  s.planner.primitives.climb_rates_mps = {0.0};
+  s.stall_after_s = 5.0;
+  s.give_up_after_s = 8.0;
+  PlanningNode node(s, gridConfig(), 1, 1, 7);
+  const Eigen::Vector3d p = center.cast<double>();
+  std::optional<double> left_at_s, stuck_at_s;
+  for (int tick = 0; tick < 200 && !stuck_at_s; ++tick) {  // 20 s at 10 Hz
+    const double t = tick / 10.0;
+    if (!node.dueAt(t)) continue;
+    const ReplanOutcome out = node.replan(grid, p, 0.0, t);
+    if (!left_at_s && !out.left) {
+      ASSERT_EQ(out.status, planning::PlannerStatus::kPlanned) << "t " << t;  // a hover with somewhere to go
+      ASSERT_TRUE(out.command) << "t " << t;
+      continue;
+    }
+    if (!left_at_s) {
+      left_at_s = t;
+      EXPECT_GE(t, s.stall_after_s);
+      EXPECT_LT(t, s.stall_after_s + 4.5);  // within one plan of three 1.5 s hovers
+      EXPECT_LT((out.left->centre_W - p).norm(), 1e-12);
+      EXPECT_DOUBLE_EQ(out.left->radius_m, s.stall_radius_m);
+    }
+    ASSERT_TRUE(out.left) << "t " << t;
+    EXPECT_EQ(out.status, planning::PlannerStatus::kNoSafePlan) << "t " << t;
+    EXPECT_FALSE(out.command) << "t " << t;  // no trail to retreat along
+    if (out.stuck) stuck_at_s = t;
+  }
+  ASSERT_TRUE(left_at_s);
+  ASSERT_TRUE(stuck_at_s);
+  EXPECT_GE(*stuck_at_s, s.give_up_after_s);
+  // Elsewhere, the watch starts again: a hover is allowed.
+  const ReplanOutcome moved = node.replan(grid, p + Eigen::Vector3d(0.5, 0.0, 0.0), 0.0, 30.0);
+  EXPECT_FALSE(moved.left);
+  EXPECT_EQ(moved.status, planning::PlannerStatus::kPlanned);
 }
 
 // Boxed in by unknown space (nothing known free, not even its own volume), every replan fails;

@@ -167,6 +167,37 @@ TEST(ExplorationPlanner, BoxedInStartHasNoSafePlan) {
   EXPECT_TRUE(r.trajectory.empty());
 }
 
+// The stall watchdog's constraint: with a ball to leave, no action of the plan starts and ends
+// inside it, so the first one carries the robot out; where only moves within the ball are safe,
+// there is no safe plan (without the ball the same start has one: a hover).
+TEST(ExplorationPlanner, APlanThatMustLeaveABallHasNoActionStartingAndEndingInsideIt) {
+  const GridSnapshot grid = corridor(true);  // nothing to gain: a hover plan would do
+  const motion::FlatState start = restState({3.0, 2.0, 1.5}, 0.0);
+  const LeaveRegion ball{start.position_m, 0.25};
+  for (const std::uint64_t seed : {1U, 2U, 3U}) {
+    ExplorationPlanner planner(smallConfig());
+    ViewLibrary library(ViewLibrary::Config{}, 1, 0);
+    const PlanResult r = planner.plan(grid, start, 0.0, library, seed, {}, ball);
+    ASSERT_FALSE(r.trajectory.empty()) << toString(r.status);
+    ASSERT_GE(r.states.size(), 2U);
+    EXPECT_FALSE(ball.contains(r.states[1].position_m)) << "seed " << seed;
+    for (std::size_t t = 0; t + 1 < r.states.size(); ++t)
+      EXPECT_FALSE(ball.contains(r.states[t].position_m) && ball.contains(r.states[t + 1].position_m)) << "action " << t;
+    expectSafeAndAtRest(r, grid, 0.0);
+  }
+  // Hemmed in: free only within the collision radius plus 0.15 m of the start.
+  GridSnapshot hemmed = grid;
+  const double free_m = SafeSet::Config{}.collision_radius_m + 0.15;
+  for (std::int64_t i = 0; i < hemmed.size(); ++i)
+    if ((hemmed.cellCenter_W(hemmed.unlinear(i)) - start.position_m).norm() > free_m)
+      hemmed.occupancy[static_cast<std::size_t>(i)] = kOccupied;
+  ExplorationPlanner planner(smallConfig());
+  ViewLibrary library(ViewLibrary::Config{}, 1, 0);
+  const PlanResult stay = planner.plan(hemmed, start, 0.0, library, 4);
+  EXPECT_FALSE(stay.trajectory.empty()) << toString(stay.status);
+  EXPECT_EQ(planner.plan(hemmed, start, 0.0, library, 4, {}, ball).status, PlannerStatus::kNoSafePlan);
+}
+
 TEST(ExplorationPlanner, DeterministicForAFixedSeed) {
   const GridSnapshot grid = corridor();
   const motion::FlatState start = restState({3.0, 2.0, 1.5}, 0.4);
