@@ -160,10 +160,12 @@ planning::PlanResult PlanningNode::search(const motion::FlatState& start, double
   return escape;
 }
 
-void PlanningNode::watchStall(const Eigen::Vector3d& position_W, double now_s) {
+void PlanningNode::watchStall(const Eigen::Vector3d& position_W, double yaw_rad, double now_s) {
   if (config_.stall_after_s <= 0.0) return;
-  if (still_since_s_ < 0.0 || (position_W - still_W_).norm() > config_.stall_radius_m) {  // moved (or starts watching)
+  if (still_since_s_ < 0.0 || (position_W - still_W_).norm() > config_.stall_radius_m ||
+      std::abs(std::remainder(yaw_rad - still_yaw_rad_, 2.0 * M_PI)) > config_.stall_yaw_rad) {  // moved (or starts watching)
     still_W_ = position_W;
+    still_yaw_rad_ = yaw_rad;
     still_since_s_ = now_s;
     leave_.reset();
     return;
@@ -183,7 +185,7 @@ ReplanOutcome PlanningNode::replan(const mapping::OccupancyGrid& grid, const Eig
       contacts_.hitsAt(position_W) >= config_.give_up_after_hits)
     pinned_W_ = position_W;
   if (pinned_W_ && (*pinned_W_ - position_W).norm() > config_.bumper.stale_m) pinned_W_.reset();  // moved (e.g. put back)
-  watchStall(position_W, now_s);
+  watchStall(position_W, yaw_rad, now_s);
   if (pending_) {
     planning::PlanResult result = pending_->result.get();
     const double start_s = pending_->start_s;
@@ -235,6 +237,20 @@ ReplanOutcome PlanningNode::replan(const mapping::OccupancyGrid& grid, const Eig
   return finish(std::move(result), now_s, leave_);
 }
 
+bool PlanningNode::planLeadsCloser(double now_s) const {
+  // The escape search ran last on this grid when there is one (every search had no safe plan).
+  const planning::SafeSet& safe = config_.escape_collision_radius_m > 0.0 ? escape_planner_.safeSet() : planner_.safeSet();
+  const double radius_m = safe.config().collision_radius_m;
+  // Clearances are between cell centres: passing beside something changes them by up to a
+  // cell without coming any closer, so only a cell's worth less counts as closer.
+  const double closer_m = safe.clearance_m(position_W_).value_or(0.0) - snapshot_.resolution_m;
+  for (double t = now_s; t <= plan_->endTime() + 1e-9; t += safe.config().sample_interval_s) {
+    const std::optional<double> c = safe.clearance_m(plan_->evaluate(t)->position_m);
+    if (!c || (*c < radius_m && *c < closer_m)) return true;
+  }
+  return false;
+}
+
 std::optional<Eigen::Vector3d> PlanningNode::retreatTarget() const {
   const auto free_max = static_cast<float>(config_.planner.safe_set.free_max_probability);
   // Still where something stopped it: straight back, away from all that could have done so.
@@ -284,6 +300,15 @@ ReplanOutcome PlanningNode::finish(planning::PlanResult result, double now_s,
         out.retreat = true;
         return out;
       }
+    }
+    // Flying, but nothing is safe from here and the plan now leads closer to what the map
+    // shows: stop rather than fly on into it.
+    if (result.status == planning::PlannerStatus::kNoSafePlan && flying && !out.stuck && planLeadsCloser(now_s)) {
+      plan_ = planning::brakeToRest(*on_plan, now_s, config_.planner.primitives.max_acceleration_mps2);
+      replan_at_s_ = now_s + kRetryS;
+      out.command = plan_;
+      out.brake = true;
+      return out;
     }
     // No new plan: keep executing the last safe one (it ends at rest) and try again soon.
     replan_at_s_ = now_s + (result.status == planning::PlannerStatus::kNothingToGain ? kDoneRecheckS : kRetryS);

@@ -56,13 +56,15 @@ struct PlanningSection {
   /// without hitting something again: it stops commanding motion and reports that it cannot
   /// move on (ReplanOutcome::pinned). 0: never.
   int give_up_after_hits = 3;
-  /// Stall watchdog: a robot whose plans have kept it within stall_radius_m of one point for
-  /// stall_after_s simulated s while it still had something to explore (a hover chosen again
-  /// and again, or turns in place) must leave: its searches allow no action that starts and
-  /// ends inside that ball (planning::LeaveRegion) until it has left. If nothing can leave,
-  /// the replan has no safe plan (retreat, then give_up_after_s). 0: off.
+  /// Stall watchdog: a robot whose plans have kept it within stall_radius_m of one point,
+  /// facing within stall_yaw_rad of one way, for stall_after_s simulated s while it still had
+  /// something to explore (a hover chosen again and again) must leave: its searches allow no
+  /// action that starts and ends inside that ball (planning::LeaveRegion) until it has left.
+  /// If nothing can leave, the replan has no safe plan (retreat, then give_up_after_s). Turning
+  /// in place to look around is not a stall. 0: off.
   double stall_after_s = 10.0;
   double stall_radius_m = 0.25;
+  double stall_yaw_rad = 0.3;
   Eigen::Vector3d geofence_min_m{1.0, 1.0, 1.0};
   Eigen::Vector3d geofence_max_m{-1.0, -1.0, -1.0};
 
@@ -83,6 +85,7 @@ struct PlanningSection {
     v("give_up_after_hits", give_up_after_hits);
     v("stall_after_s", stall_after_s);
     v("stall_radius_m", stall_radius_m);
+    v("stall_yaw_rad", stall_yaw_rad);
     v("geofence_min_m", geofence_min_m);
     v("geofence_max_m", geofence_max_m);
   }
@@ -100,6 +103,7 @@ struct PlanningSection {
     issues.check(give_up_after_hits >= 0, "give_up_after_hits", "must be >= 0 (0: never)");
     issues.check(stall_after_s >= 0.0, "stall_after_s", "must be >= 0 (0: off)");
     issues.check(stall_radius_m > 0.0, "stall_radius_m", "must be > 0");
+    issues.check(stall_yaw_rad > 0.0, "stall_yaw_rad", "must be > 0");
     issues.check(escape_collision_radius_m >= 0.0 && escape_collision_radius_m < planner.safe_set.collision_radius_m,
                  "escape_collision_radius_m", "must be in [0, planner.safe_set.collision_radius_m)");
     const bool off = (geofence_min_m.array() > geofence_max_m.array()).all();
@@ -120,9 +124,10 @@ struct ReplanOutcome {
   bool pending = false;  ///< a replan started on the worker: its outcome comes from a later call
   bool stuck = false;    ///< no new plan for PlanningSection::give_up_after_s: the robot cannot move on
   bool retreat = false;  ///< `command` is a retreat along the trail (no safe plan ahead)
+  bool brake = false;    ///< `command` is a stop: no safe plan, and the plan being flown led closer to an obstacle
   bool pinned = false;   ///< stopped give_up_after_hits times at this spot: stuck, and no command
   /// The search this outcome comes from had to leave the stall ball (PlanningSection::stall_after_s).
-  std::optional<planning::LeaveRegion> left;
+  std::optional<planning::LeaveRegion> left = std::nullopt;
 };
 
 /// One robot's planner side (Sec. V): turns the local grid into the planner's snapshot (the
@@ -182,13 +187,17 @@ class PlanningNode {
   planning::PlanResult search(const motion::FlatState& start, double t_s, std::uint64_t seed,
                               const std::optional<planning::LeaveRegion>& leave);
   /// Follows where the robot has stood still (while it had plans to fly) and sets leave_ once
-  /// it has stood within stall_radius_m for stall_after_s.
-  void watchStall(const Eigen::Vector3d& position_W, double now_s);
+  /// it has stood within stall_radius_m, facing within stall_yaw_rad, for stall_after_s.
+  void watchStall(const Eigen::Vector3d& position_W, double yaw_rad, double now_s);
   /// Removes the library's views the robot took since the last call (along the plan it flew
   /// and at its true pose now).
   planning::ViewLibraryDelta consumeVisitedViews(const Eigen::Vector3d& position_W, double yaw_rad, double now_s);
   /// Adopts a finished search's plan (or keeps the last one) and returns what it decided.
   ReplanOutcome finish(planning::PlanResult result, double now_s, const std::optional<planning::LeaveRegion>& left);
+  /// True when the rest of the plan being flown, from now_s, comes closer than the escape
+  /// radius (the collision radius without one) to an obstacle or unknown cell of the last
+  /// search's grid, and a cell closer than the robot is now (or leaves the grid).
+  bool planLeadsCloser(double now_s) const;
   /// Where to fly when nothing ahead is safe: straight back off a contact the robot is still
   /// at, else back along its trail; nullopt if neither is free.
   std::optional<Eigen::Vector3d> retreatTarget() const;
@@ -212,6 +221,7 @@ class PlanningNode {
   std::vector<Eigen::Vector3d> retreat_starts_W_;  ///< where retreats started since the last plan
   std::optional<Eigen::Vector3d> pinned_W_;        ///< where the robot was stopped give_up_after_hits times
   Eigen::Vector3d still_W_ = Eigen::Vector3d::Zero();  ///< where the robot has stood since still_since_s_
+  double still_yaw_rad_ = 0.0;                     ///< and the way it has faced
   double still_since_s_ = -1.0;                    ///< < 0: not watching (no plan yet, or done)
   std::optional<planning::LeaveRegion> leave_;     ///< the search must leave this ball (stalled)
   std::deque<Eigen::Vector3d> trail_W_;

@@ -323,7 +323,12 @@ void RobotAgentApp::plan(std::uint32_t tick, double now_s) {
     last_command_ = fmt::format("reward {:.3f} (information {:.3f} nats, distance gain {:.3f} m), actions {}",
                                 outcome.reward, outcome.information_nats, outcome.distance_gain_m,
                                 fmt::join(outcome.actions, " "));
-    log_->debug("{} at t = {:.1f} s from ({:.2f}, {:.2f}, {:.2f}): {}, {} iterations", outcome.retreat ? "retreat" : "plan",
+    if (outcome.brake)
+      log_->info("braking at t = {:.1f} s at ({:.2f}, {:.2f}, {:.2f}): nothing is safe from here and its plan led closer "
+                 "to what its map now holds",
+                 now_s, position_W_.x(), position_W_.y(), position_W_.z());
+    log_->debug("{} at t = {:.1f} s from ({:.2f}, {:.2f}, {:.2f}): {}, {} iterations",
+                outcome.retreat ? "retreat" : (outcome.brake ? "brake" : "plan"),
                 now_s, position_W_.x(), position_W_.y(), position_W_.z(), last_command_, outcome.iterations);
     if (bus_.publishTrajectory(*outcome.command, tick) == 0) log_->error("could not send the trajectory of tick {}", tick);
     state_ = msg::STATE_EXPLORING;

@@ -38,6 +38,21 @@ motion::PolyTrajectory restToRest(const Eigen::Vector3d& from_W, const Eigen::Ve
   return motion::PolyTrajectory(start_s, {segment});
 }
 
+motion::PolyTrajectory brakeToRest(const motion::FlatState& state, double start_s, double max_acceleration_mps2,
+                                   double min_duration_s) {
+  const double T = std::max(min_duration_s, 1.5 * state.velocity_mps.norm() / max_acceleration_mps2);
+  motion::PolySegment segment;
+  segment.duration_s = T;
+  for (int axis = 0; axis < 3; ++axis) {
+    const double p0 = state.position_m[axis], v0 = state.velocity_mps[axis];
+    segment.coeffs[static_cast<std::size_t>(axis)] =
+        motion::quinticBoundary(p0, v0, state.acceleration_mps2[axis], p0 + 0.5 * v0 * T, 0.0, 0.0, T);
+  }
+  segment.coeffs[3] = motion::quinticBoundary(state.yaw_rad, state.yaw_rate_radps, 0.0,
+                                              state.yaw_rad + 0.5 * state.yaw_rate_radps * T, 0.0, 0.0, T);
+  return motion::PolyTrajectory(start_s, {segment});
+}
+
 std::optional<Eigen::Vector3d> trailRetreatTarget(const std::deque<Eigen::Vector3d>& trail_W,
                                                   const Eigen::Vector3d& position_W, const GridSnapshot& grid,
                                                   double distance_m, float free_max_probability,

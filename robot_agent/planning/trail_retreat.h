@@ -17,6 +17,13 @@ namespace murmur::planning {
 motion::PolyTrajectory restToRest(const Eigen::Vector3d& from_W, const Eigen::Vector3d& to_W, double yaw_rad,
                                   double start_s, double duration_s);
 
+/// A stop from `state` (moving, time start_s): position, velocity and acceleration per axis by a
+/// quintic to rest at state.position + velocity T / 2, yaw rate to zero likewise, in
+/// T = max(min_duration_s, 1.5 |velocity| / max_acceleration_mps2). From zero acceleration the
+/// speed falls as a smoothstep, peak deceleration 1.5 |velocity| / T.
+motion::PolyTrajectory brakeToRest(const motion::FlatState& state, double start_s, double max_acceleration_mps2,
+                                   double min_duration_s = 0.3);
+
 /// Where to back off to when nothing ahead is safe (docs/planning.md, "Retreat"): the newest
 /// point of the robot's own trail (oldest first) at least `distance_m` from `position_W` and
 /// from every point of `avoid_W` (where earlier retreats started: never back to where it was

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include "robot_agent/app/planning_node.h"
@@ -236,10 +237,96 @@ TEST(PlanningNode, ARobotStoppedAgainAndAgainAtOneSpotStopsCommandingAndIsStuck)
     }
 }
 
+/// Flies `node` action by action over `grid` from `start` until an action ends moving (>= 0.3
+/// m/s) at least `from_start_m` from the start with at least `rest_m` of plan left; returns that
+/// plan and the action's end time.
+std::pair<motion::PolyTrajectory, double> flyUntilMoving(PlanningNode& node, const mapping::OccupancyGrid& grid,
+                                                         const Eigen::Vector3d& start, double from_start_m,
+                                                         double rest_m) {
+  const auto restLength = [](const motion::PolyTrajectory& p, double from_s) {
+    double length = 0.0;
+    for (double t = from_s; t + 0.01 <= p.endTime(); t += 0.01)
+      length += (p.evaluate(t + 0.01)->position_m - p.evaluate(t)->position_m).norm();
+    return length;
+  };
+  ReplanOutcome out = node.replan(grid, start, 0.0, 0.0);
+  EXPECT_TRUE(out.command);
+  motion::PolyTrajectory plan = out.command.value_or(motion::PolyTrajectory{});
+  for (int actions = 0; actions < 30 && !plan.empty(); ++actions) {
+    const double t_end = plan.startTime() + plan.segments().front().duration_s;
+    const motion::FlatState at = *plan.evaluate(t_end);
+    if (at.velocity_mps.norm() >= 0.3 && (at.position_m - start).norm() >= from_start_m && restLength(plan, t_end) >= rest_m)
+      return {plan, t_end};
+    out = node.replan(grid, at.position_m, at.yaw_rad, t_end);
+    if (!out.command) break;
+    plan = *out.command;
+  }
+  ADD_FAILURE() << "never flew fast enough far enough";
+  return {plan, 0.0};
+}
+
+/// Marks the cells at `points` occupied: hits by beams within each point's cell (no misses
+/// elsewhere), enough to pass from the free clamp.
+void markOccupied(mapping::OccupancyGrid& grid, const std::vector<Eigen::Vector3d>& points) {
+  for (int hit = 0; hit < 6; ++hit)
+    for (const Eigen::Vector3d& p : points) grid.integrateBeam(p.cast<float>(), p.cast<float>(), true);
+}
+
+// Flying its plan when the map newly shows something just beside it (nothing is safe from there,
+// even at the escape radius): with something on the plan's way ahead too, it brakes rather than
+// fly on into it; with nothing ahead, the plan leads away and it flies on.
+TEST(PlanningNode, WithNoSafePlanItBrakesOnlyWhenThePlanItFliesLeadsCloserToAnObstacle) {
+  const Eigen::Vector3f center(0.0F, 0.0F, 1.5F);
+  mapping::OccupancyGrid before(gridConfig(), center);
+  integrateMisses(before, center, 3.0F, 3);
+  const PlanningSection s = section(0.0);
+  const Eigen::Vector3d start = center.cast<double>();
+  // Out of the launch sphere (carved free) by more than the side obstacle's offset.
+  const double from_start_m = s.start_free_radius_m + 0.5;
+  PlanningNode ahead_node(s, gridConfig(), 1, 1, 7), side_node(s, gridConfig(), 1, 1, 7);
+  const auto [plan, t_end] = flyUntilMoving(ahead_node, before, start, from_start_m, 1.0);
+  ASSERT_GT(t_end, 0.0);
+  const auto [same_plan, same_end] = flyUntilMoving(side_node, before, start, from_start_m, 1.0);
+  ASSERT_EQ(same_end, t_end);  // the same computation
+  const motion::FlatState at = *plan.evaluate(t_end);
+  const Eigen::Vector3d lateral = Eigen::Vector3d(-at.velocity_mps.y(), at.velocity_mps.x(), 0.0).normalized();  // z x v
+  // Within the escape radius of the robot's cell whichever cells the points fall in.
+  const std::vector<Eigen::Vector3d> beside_W{at.position_m + 0.15 * lateral, at.position_m + 0.2 * lateral};
+  const Eigen::Vector3d end_W = plan.evaluate(plan.endTime())->position_m;
+  ASSERT_GT((end_W - start).norm(), from_start_m);
+
+  mapping::OccupancyGrid side = before;
+  markOccupied(side, beside_W);
+  mapping::OccupancyGrid ahead = side;
+  std::vector<Eigen::Vector3d> wall;
+  for (double dx = -0.2; dx <= 0.2; dx += 0.1)
+    for (double dy = -0.2; dy <= 0.2; dy += 0.1)
+      for (double dz = -0.2; dz <= 0.2; dz += 0.1) wall.push_back(end_W + Eigen::Vector3d(dx, dy, dz));
+  markOccupied(ahead, wall);
+
+  const ReplanOutcome braked = ahead_node.replan(ahead, at.position_m, at.yaw_rad, t_end);
+  ASSERT_EQ(braked.status, planning::PlannerStatus::kNoSafePlan);
+  ASSERT_TRUE(braked.command);
+  EXPECT_TRUE(braked.brake);
+  EXPECT_FALSE(braked.retreat);
+  const motion::PolyTrajectory& stop = *braked.command;
+  const motion::FlatState s0 = *stop.evaluate(t_end), s1 = *stop.evaluate(stop.endTime());
+  EXPECT_LE((s0.position_m - at.position_m).norm() + (s0.velocity_mps - at.velocity_mps).norm(), 1e-9);
+  EXPECT_LE(s1.velocity_mps.norm(), 1e-9);
+  for (double t = t_end; t <= stop.endTime(); t += 0.01)
+    EXPECT_GT((stop.evaluate(t)->position_m - end_W).norm(), 0.5) << "t " << t;  // the plan went right into it
+
+  const ReplanOutcome flown_on = side_node.replan(side, at.position_m, at.yaw_rad, t_end);
+  ASSERT_EQ(flown_on.status, planning::PlannerStatus::kNoSafePlan);
+  EXPECT_FALSE(flown_on.command);  // keeps flying the plan, away from what is beside it
+  ASSERT_TRUE(side_node.currentPlan());
+  EXPECT_EQ(side_node.currentPlan()->endTime(), plan.endTime());
+}
+
 // The stall watchdog: a robot whose only action is a hover is planned to hover again and again
 // while it has views to reach. After stall_after_s of that its searches must leave where it
 // stands, which nothing can: no safe plan, no command, and after give_up_after_s it is stuck.
-// Put somewhere else, it is free to hover again.
+// Put somewhere else, it is free to hover again; turning in place it is never made to leave.
 TEST(PlanningNode, ARobotWhosePlansKeepItInPlaceMustLeaveAndIsStuckIfItCannot) {
   const Eigen::Vector3f center(0.0F, 0.0F, 1.5F);
   mapping::OccupancyGrid grid(gridConfig(), center);
@@ -281,6 +368,12 @@ TEST(PlanningNode, ARobotWhosePlansKeepItInPlaceMustLeaveAndIsStuckIfItCannot) {
   const ReplanOutcome moved = node.replan(grid, p + Eigen::Vector3d(0.5, 0.0, 0.0), 0.0, 30.0);
   EXPECT_FALSE(moved.left);
   EXPECT_EQ(moved.status, planning::PlannerStatus::kPlanned);
+  // Turning in place (looking around) is not standing still: 20 s of it, never made to leave.
+  PlanningNode turning(s, gridConfig(), 1, 1, 7);
+  for (int tick = 0; tick < 200; ++tick) {
+    const double t = tick / 10.0;
+    if (turning.dueAt(t)) EXPECT_FALSE(turning.replan(grid, p, 0.4 * t, t).left) << "t " << t;
+  }
 }
 
 // Boxed in by unknown space (nothing known free, not even its own volume), every replan fails;

@@ -1,4 +1,6 @@
 // The way back along the robot's own trail when nothing ahead is safe.
+#include <algorithm>
+#include <cmath>
 #include <deque>
 
 #include <gtest/gtest.h>
@@ -35,6 +37,41 @@ TEST(TrailRetreat, RestToRestEndsAtTheTargetAtRestWithinTheAnalyticPeaks) {
   }
   EXPECT_NEAR(peak_v, 1.875 * d / T, 1e-4);
   EXPECT_NEAR(peak_a, 5.7735 * d / (T * T), 1e-3);
+}
+
+// A stop from flight, analytic: from zero acceleration the speed falls as a smoothstep, along the
+// velocity, to rest at p0 + v0 T / 2, with peak deceleration 1.5 |v0| / T = the bound.
+TEST(TrailRetreat, BrakeToRestStopsAlongTheVelocityWithinTheAccelerationBound) {
+  motion::FlatState s;
+  s.position_m = {1.0, 2.0, 1.5};
+  s.velocity_mps = {0.6, -0.8, 0.0};  // 1 m/s
+  s.yaw_rad = 0.3;
+  s.yaw_rate_radps = 0.4;
+  const double a_max = 2.0, T = 1.5 * 1.0 / a_max;
+  const motion::PolyTrajectory brake = brakeToRest(s, 5.0, a_max);
+  ASSERT_NEAR(brake.duration(), T, kTolM);
+  const motion::FlatState s0 = *brake.evaluate(5.0), s1 = *brake.evaluate(5.0 + T);
+  EXPECT_LE((s0.position_m - s.position_m).norm() + (s0.velocity_mps - s.velocity_mps).norm(), kTolM);
+  EXPECT_LE(s0.acceleration_mps2.norm(), kTolM);
+  EXPECT_NEAR(s0.yaw_rate_radps, 0.4, kTolM);
+  EXPECT_LE((s1.position_m - (s.position_m + 0.5 * T * s.velocity_mps)).norm(), kTolM);
+  EXPECT_LE(s1.velocity_mps.norm() + s1.acceleration_mps2.norm() + std::abs(s1.yaw_rate_radps), kTolM);
+  EXPECT_NEAR(s1.yaw_rad, 0.3 + 0.5 * T * 0.4, kTolM);
+  double peak_a = 0.0;
+  for (double t = 5.0; t <= 5.0 + T; t += 0.0005) {
+    const motion::FlatState x = *brake.evaluate(t);
+    const Eigen::Vector3d off = (x.position_m - s.position_m) - (x.position_m - s.position_m).dot(s.velocity_mps) * s.velocity_mps;
+    EXPECT_LE(off.norm(), 1e-9);                               // on the line of flight
+    EXPECT_GE(x.velocity_mps.dot(s.velocity_mps), -kTolM);     // never backwards
+    peak_a = std::max(peak_a, x.acceleration_mps2.norm());
+  }
+  EXPECT_NEAR(peak_a, a_max, 1e-3);
+  // At rest already: the shortest stop, in place.
+  motion::FlatState rest;
+  rest.position_m = s.position_m;
+  const motion::PolyTrajectory still = brakeToRest(rest, 0.0, a_max);
+  EXPECT_DOUBLE_EQ(still.duration(), 0.3);
+  EXPECT_LE((still.evaluate(0.3)->position_m - s.position_m).norm(), kTolM);
 }
 
 TEST(TrailRetreat, PicksTheNewestTrailPointFarEnoughWithAFreeChord) {
