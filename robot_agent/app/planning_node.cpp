@@ -146,18 +146,21 @@ planning::ViewLibraryDelta PlanningNode::consumeVisitedViews(const Eigen::Vector
   return library_.consumeVisited(flown, stamp_ns);
 }
 
-planning::PlanResult PlanningNode::search(const motion::FlatState& start, double t_s, std::uint64_t seed,
-                                          const std::optional<planning::LeaveRegion>& leave) {
-  planning::PlanResult result = planner_.plan(snapshot_, start, t_s, library_, seed, outside_frontiers_W_, leave);
-  if (result.status != planning::PlannerStatus::kNoSafePlan || config_.escape_collision_radius_m <= 0.0) return result;
-  planning::PlanResult escape = escape_planner_.plan(snapshot_, start, t_s, library_, seed, outside_frontiers_W_, leave);
+PlanningNode::Searched PlanningNode::search(const motion::FlatState& start, double t_s, std::uint64_t seed,
+                                            const std::optional<planning::LeaveRegion>& leave) {
+  const planning::PlanRequest request{
+      .start = start, .now_s = t_s, .seed = seed, .outside_frontiers_W = outside_frontiers_W_, .must_leave = leave};
+  planning::PlanResult result = planner_.plan(snapshot_, library_, request);
+  if (result.status != planning::PlannerStatus::kNoSafePlan || config_.escape_collision_radius_m <= 0.0)
+    return {std::move(result), &planner_.safeSet()};
+  planning::PlanResult escape = escape_planner_.plan(snapshot_, library_, request);
   // One delta for both library updates (same stamp; the second saw the first's changes).
   planning::ViewLibraryDelta& d = escape.view_delta;
   d.upsert.insert(d.upsert.begin(), result.view_delta.upsert.begin(), result.view_delta.upsert.end());
   d.removed.insert(d.removed.begin(), result.view_delta.removed.begin(), result.view_delta.removed.end());
   if (d.seq == 0) d.seq = result.view_delta.seq;
   if (d.stamp_ns == 0) d.stamp_ns = result.view_delta.stamp_ns;
-  return escape;
+  return {std::move(escape), &escape_planner_.safeSet()};
 }
 
 void PlanningNode::watchStall(const Eigen::Vector3d& position_W, double yaw_rad, double now_s) {
@@ -187,7 +190,8 @@ ReplanOutcome PlanningNode::replan(const mapping::OccupancyGrid& grid, const Eig
   if (pinned_W_ && (*pinned_W_ - position_W).norm() > config_.bumper.stale_m) pinned_W_.reset();  // moved (e.g. put back)
   watchStall(position_W, yaw_rad, now_s);
   if (pending_) {
-    planning::PlanResult result = pending_->result.get();
+    Searched searched = pending_->result.get();
+    planning::PlanResult& result = searched.result;
     const double start_s = pending_->start_s;
     const std::optional<planning::LeaveRegion> left = pending_->leave;
     pending_.reset();
@@ -196,15 +200,15 @@ ReplanOutcome PlanningNode::replan(const mapping::OccupancyGrid& grid, const Eig
     // The search started from where the plan would be now; if the robot is elsewhere (it
     // collided), that plan is stale: plan again from the true state.
     const bool on_track = result.states.empty() || (result.states.front().position_m - position_W).norm() < kStalePlanM;
-    if (on_track) return finish(std::move(result), start_s, left);
+    if (on_track) return finish(std::move(searched), start_s, left);
     // Stale (the robot collided): publish the library's changes, plan from rest next tick.
     plan_.reset();
     views_ = library_.size();
     return ReplanOutcome{result.status, std::nullopt, std::move(result.view_delta), 0.0, 0.0, 0.0, {}, result.iterations};
   }
   if (pinned_W_) {  // stopped here again and again: nothing to search for, command nothing more
-    planning::PlanResult none;
-    none.status = planning::PlannerStatus::kNoSafePlan;
+    Searched none;
+    none.result.status = planning::PlannerStatus::kNoSafePlan;
     return finish(std::move(none), now_s, std::nullopt);
   }
   prepareSnapshot(grid, position_W);
@@ -228,18 +232,17 @@ ReplanOutcome PlanningNode::replan(const mapping::OccupancyGrid& grid, const Eig
     }
   }
   const motion::FlatState start = startState(position_W, yaw_rad, now_s);
-  planning::PlanResult result = search(start, now_s, seed_ + replans_++, leave_);
+  Searched searched = search(start, now_s, seed_ + replans_++, leave_);
+  planning::PlanResult& result = searched.result;
   // One delta for this instant: the views taken and Algorithm 1's changes (same stamp).
   planning::ViewLibraryDelta& delta = result.view_delta;
   delta.removed.insert(delta.removed.begin(), taken.removed.begin(), taken.removed.end());
   if (delta.seq == 0) delta.seq = taken.seq;
   if (delta.stamp_ns == 0) delta.stamp_ns = taken.stamp_ns;
-  return finish(std::move(result), now_s, leave_);
+  return finish(std::move(searched), now_s, leave_);
 }
 
-bool PlanningNode::planLeadsCloser(double now_s) const {
-  // The escape search ran last on this grid when there is one (every search had no safe plan).
-  const planning::SafeSet& safe = config_.escape_collision_radius_m > 0.0 ? escape_planner_.safeSet() : planner_.safeSet();
+bool PlanningNode::planLeadsCloser(const planning::SafeSet& safe, double now_s) const {
   const double radius_m = safe.config().collision_radius_m;
   // Clearances are between cell centres: passing beside something changes them by up to a
   // cell without coming any closer, so only a cell's worth less counts as closer.
@@ -262,8 +265,8 @@ std::optional<Eigen::Vector3d> PlanningNode::retreatTarget() const {
   return planning::trailRetreatTarget(trail_W_, position_W_, snapshot_, config_.retreat_m, free_max, retreat_starts_W_);
 }
 
-ReplanOutcome PlanningNode::finish(planning::PlanResult result, double now_s,
-                                   const std::optional<planning::LeaveRegion>& left) {
+ReplanOutcome PlanningNode::finish(Searched searched, double now_s, const std::optional<planning::LeaveRegion>& left) {
+  planning::PlanResult& result = searched.result;
   views_ = library_.size();
   if (last_plan_s_ < 0.0) last_plan_s_ = now_s;
   ReplanOutcome out{result.status,         std::nullopt,           std::move(result.view_delta), result.reward,
@@ -303,7 +306,8 @@ ReplanOutcome PlanningNode::finish(planning::PlanResult result, double now_s,
     }
     // Flying, but nothing is safe from here and the plan now leads closer to what the map
     // shows: stop rather than fly on into it.
-    if (result.status == planning::PlannerStatus::kNoSafePlan && flying && !out.stuck && planLeadsCloser(now_s)) {
+    if (result.status == planning::PlannerStatus::kNoSafePlan && flying && !out.stuck && searched.safe &&
+        planLeadsCloser(*searched.safe, now_s)) {
       plan_ = planning::brakeToRest(*on_plan, now_s, config_.planner.primitives.max_acceleration_mps2);
       replan_at_s_ = now_s + kRetryS;
       out.command = plan_;

@@ -173,10 +173,16 @@ class PlanningNode {
   const planning::ViewLibrary& library() const { return library_; }
 
  private:
+  /// A search's result and the safe set it was decided on (the escape planner's when that
+  /// search ran: every search had no safe plan).
+  struct Searched {
+    planning::PlanResult result;
+    const planning::SafeSet* safe = nullptr;  ///< nullptr: no search ran
+  };
   /// The search started ahead of time: its start time and its result.
   struct Pending {
     double start_s = 0.0;
-    std::future<planning::PlanResult> result;
+    std::future<Searched> result;
     std::optional<planning::LeaveRegion> leave;  ///< the ball its search had to leave
   };
 
@@ -184,8 +190,8 @@ class PlanningNode {
   /// Snapshot of the grid as the planner sees it, into snapshot_.
   void prepareSnapshot(const mapping::OccupancyGrid& grid, const Eigen::Vector3d& position_W);
   /// The planner's search from `start` at t_s, with the escape radius when nothing is safe.
-  planning::PlanResult search(const motion::FlatState& start, double t_s, std::uint64_t seed,
-                              const std::optional<planning::LeaveRegion>& leave);
+  Searched search(const motion::FlatState& start, double t_s, std::uint64_t seed,
+                  const std::optional<planning::LeaveRegion>& leave);
   /// Follows where the robot has stood still (while it had plans to fly) and sets leave_ once
   /// it has stood within stall_radius_m, facing within stall_yaw_rad, for stall_after_s.
   void watchStall(const Eigen::Vector3d& position_W, double yaw_rad, double now_s);
@@ -193,11 +199,11 @@ class PlanningNode {
   /// and at its true pose now).
   planning::ViewLibraryDelta consumeVisitedViews(const Eigen::Vector3d& position_W, double yaw_rad, double now_s);
   /// Adopts a finished search's plan (or keeps the last one) and returns what it decided.
-  ReplanOutcome finish(planning::PlanResult result, double now_s, const std::optional<planning::LeaveRegion>& left);
-  /// True when the rest of the plan being flown, from now_s, comes closer than the escape
-  /// radius (the collision radius without one) to an obstacle or unknown cell of the last
-  /// search's grid, and a cell closer than the robot is now (or leaves the grid).
-  bool planLeadsCloser(double now_s) const;
+  ReplanOutcome finish(Searched searched, double now_s, const std::optional<planning::LeaveRegion>& left);
+  /// True when the rest of the plan being flown, from now_s, comes closer than `safe`'s
+  /// collision radius to an obstacle or unknown cell of its grid, and a cell closer than the
+  /// robot is now (or leaves the grid).
+  bool planLeadsCloser(const planning::SafeSet& safe, double now_s) const;
   /// Where to fly when nothing ahead is safe: straight back off a contact the robot is still
   /// at, else back along its trail; nullopt if neither is free.
   std::optional<Eigen::Vector3d> retreatTarget() const;

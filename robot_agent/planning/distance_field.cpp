@@ -187,8 +187,13 @@ double DistanceField::distance_m(const Eigen::Vector3d& p_W) const {
 }
 
 double DistanceField::reward(const Eigen::Vector3d& start_W, const Eigen::Vector3d& end_W) const {
-  const double d0 = distance_m(start_W), d1 = distance_m(end_W);
-  if (!std::isfinite(d0) || !std::isfinite(d1)) return 0.0;
+  return progress(distance_m(start_W), end_W);
+}
+
+double DistanceField::progress(double d0, const Eigen::Vector3d& p_W) const {
+  if (!std::isfinite(d0)) return 0.0;
+  const double d1 = distance_m(p_W);
+  if (!std::isfinite(d1)) return 0.0;
   return std::max(d0 - d1, 0.0);
 }
 

@@ -67,6 +67,9 @@ class DistanceField {
   double distance_m(const Eigen::Vector3d& p_W) const;
   /// R_dist(x_T) = max(d(x_0) - d(x_T), 0); 0 when either is not reached.
   double reward(const Eigen::Vector3d& start_W, const Eigen::Vector3d& end_W) const;
+  /// max(d0 - d(x), 0) for a start distance d0 already looked up (distance_m); 0 when either
+  /// is not reached. reward(a, b) == progress(distance_m(a), b).
+  double progress(double d0, const Eigen::Vector3d& p_W) const;
   /// All values, in the grid's cell order.
   const std::vector<float>& values() const { return values_; }
 

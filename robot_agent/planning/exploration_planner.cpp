@@ -148,11 +148,9 @@ std::int64_t ExplorationPlanner::computeFrontierDistances(const GridSnapshot& gr
   return static_cast<std::int64_t>(frontier.size());
 }
 
-PlanResult ExplorationPlanner::plan(const GridSnapshot& grid, const motion::FlatState& start, double now_s,
-                                    ViewLibrary& library, std::uint64_t seed,
-                                    std::span<const Eigen::Vector3d> outside_frontiers_W,
-                                    const std::optional<LeaveRegion>& must_leave,
-                                    const std::function<bool()>& stop_early) {
+PlanResult ExplorationPlanner::plan(const GridSnapshot& grid, ViewLibrary& library, const PlanRequest& request) {
+  const motion::FlatState& start = request.start;
+  const double now_s = request.now_s;
   PlanResult result;
   safe_.update(grid);
 
@@ -160,7 +158,7 @@ PlanResult ExplorationPlanner::plan(const GridSnapshot& grid, const motion::Flat
   const DistanceField* distance = nullptr;
   switch (config_.distance_source) {
     case DistanceSource::kViewLibrary: {
-      std::mt19937_64 rng(seed ^ kLibrarySeedSalt);
+      std::mt19937_64 rng(request.seed ^ kLibrarySeedSalt);
       const auto stamp_ns = static_cast<std::uint64_t>(std::llround(std::max(now_s, 0.0) * 1e9));
       result.view_delta = library.update(grid, safe_, information_, stamp_ns, rng, &result.view_stats);
       result.distance_stats = computeViewDistances(grid, library);
@@ -169,7 +167,7 @@ PlanResult ExplorationPlanner::plan(const GridSnapshot& grid, const motion::Flat
       break;
     }
     case DistanceSource::kFrontiers:
-      result.frontier_cells = computeFrontierDistances(grid, outside_frontiers_W, result.distance_stats);
+      result.frontier_cells = computeFrontierDistances(grid, request.outside_frontiers_W, result.distance_stats);
       has_target = result.frontier_cells > 0 || result.distance_stats.outside_views > 0;
       distance = &distance_;
       break;
@@ -177,8 +175,8 @@ PlanResult ExplorationPlanner::plan(const GridSnapshot& grid, const motion::Flat
       break;
   }
 
-  ExplorationProblem problem(config_.problem, grid, primitives_, safe_, information_, distance, must_leave);
-  const auto mcts = mcts_.plan(problem, start, TerminationCondition(config_.mcts.iterationBudget(), stop_early), seed);
+  ExplorationProblem problem(config_.problem, grid, primitives_, safe_, information_, distance, request.must_leave);
+  const auto mcts = mcts_.plan(problem, start, TerminationCondition(config_.mcts.iterationBudget()), request.seed);
   result.iterations = mcts.stats.iterations;
   result.status = fromMcts(mcts.status);
   if (mcts.status != PlanStatus::kPlanned) return result;

@@ -2,7 +2,6 @@
 
 #include <array>
 #include <cstdint>
-#include <functional>
 #include <optional>
 #include <span>
 #include <utility>
@@ -45,6 +44,20 @@ enum class PlannerStatus {
 
 /// YAML/log spelling of a PlannerStatus.
 const char* toString(PlannerStatus status);
+
+/// Inputs of one replan besides the local grid and the view library (ExplorationPlanner::plan).
+struct PlanRequest {
+  motion::FlatState start;  ///< x_0
+  double now_s = 0.0;       ///< simulated time at x_0: the plan's start and the library's stamp
+  std::uint64_t seed = 0;   ///< seeds MCTS and Algorithm 1: the same request plans the same
+  /// DistanceSource::kFrontiers only: frontiers of the team's map (cluster centroids of the
+  /// global grid, E4). Those outside the grid's box, the boundary_views nearest, set the
+  /// boundary values as outside views do.
+  std::span<const Eigen::Vector3d> outside_frontiers_W;
+  /// With it, every action that starts inside this ball must end outside it (kNoSafePlan if
+  /// none can): the stall watchdog's constraint.
+  std::optional<LeaveRegion> must_leave;
+};
 
 /// Result of ExplorationPlanner::plan.
 struct PlanResult {
@@ -107,17 +120,9 @@ class ExplorationPlanner {
 
   /// The configuration in use.
   const Config& config() const { return config_; }
-  /// One replan from `start` at simulated time now_s on the local grid; updates `library`
-  /// (Algorithm 1) and returns its delta in the result. With DistanceSource::kFrontiers,
-  /// `outside_frontiers_W` are frontiers of the team's map (cluster centroids of the global
-  /// grid, E4): those outside the grid's box, the boundary_views nearest, set the boundary
-  /// values as outside views do; ignored otherwise. With `must_leave`, every action that starts
-  /// inside that ball must end outside it (kNoSafePlan if none can). `stop_early` (optional)
-  /// may end MCTS before its iteration budget. Deterministic for a given seed.
-  PlanResult plan(const GridSnapshot& grid, const motion::FlatState& start, double now_s, ViewLibrary& library,
-                  std::uint64_t seed, std::span<const Eigen::Vector3d> outside_frontiers_W = {},
-                  const std::optional<LeaveRegion>& must_leave = std::nullopt,
-                  const std::function<bool()>& stop_early = {});
+  /// One replan on the local grid; updates `library` (Algorithm 1) and returns its delta in
+  /// the result. Deterministic for a given request.
+  PlanResult plan(const GridSnapshot& grid, ViewLibrary& library, const PlanRequest& request);
 
   /// Safe set of the last replan.
   const SafeSet& safeSet() const { return safe_; }

@@ -40,11 +40,11 @@ double ExplorationProblem::reward(std::span<const State> path) {
 
 double ExplorationProblem::distanceGain(std::span<const State> path) const {
   if (!distance_ || path.size() < 2) return 0.0;
-  const Eigen::Vector3d& from = path.front().position_m;
-  double along = 0.0;
-  for (std::size_t t = 1; t < path.size(); ++t) along += distance_->reward(from, path[t].position_m);
+  const double d0 = distance_->distance_m(path.front().position_m);  // looked up once per sequence
+  double along = 0.0, last = 0.0;
+  for (std::size_t t = 1; t < path.size(); ++t) along += last = distance_->progress(d0, path[t].position_m);
   const double mean = along / static_cast<double>(path.size() - 1);
-  return distance_->reward(from, path.back().position_m) + config_.early_progress * mean;
+  return last + config_.early_progress * mean;
 }
 
 std::optional<motion::PolyTrajectory> ExplorationProblem::trajectory(double start_time_s, const State& start,

@@ -80,7 +80,7 @@ void fullReplan(benchmark::State& state, DistanceSource source) {
     state.PauseTiming();
     ViewLibrary library = warm;
     state.ResumeTiming();
-    const PlanResult r = planner.plan(localGrid(), start, 10.0, library, ++seed);
+    const PlanResult r = planner.plan(localGrid(), library, {.start = start, .now_s = 10.0, .seed = ++seed});
     benchmark::DoNotOptimize(r.reward);
     iterations = r.iterations;
     views = static_cast<std::int64_t>(library.size());

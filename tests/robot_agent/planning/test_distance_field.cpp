@@ -148,6 +148,10 @@ TEST(DistanceField, ViewSourcesAndBoundaryValuesAreHonoured) {
   EXPECT_NEAR(field.reward(far, near), field.distance_m(far) - field.distance_m(near), kFloatTol);
   EXPECT_EQ(field.reward(near, far), 0.0);
   EXPECT_EQ(field.reward(near, {9.0, 9.0, 9.0}), 0.0);  // outside: no reward
+  // progress() from a looked-up d0 is the same reward; an unreached start gives none.
+  EXPECT_EQ(field.progress(field.distance_m(far), near), field.reward(far, near));
+  EXPECT_EQ(field.progress(field.distance_m(near), far), 0.0);
+  EXPECT_EQ(field.progress(field.distance_m({9.0, 9.0, 9.0}), near), 0.0);
 }
 
 TEST(DistanceField, FrontierCellsAreFreeCellsNextToUnknown) {

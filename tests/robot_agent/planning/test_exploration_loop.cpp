@@ -72,7 +72,7 @@ TEST(ExplorationLoop, RevealingTheRoomAlongThePlansReducesEntropyWithoutAnUnsafe
   double h_prev = h0, now_s = 0.0;
   int planned = 0;
   for (int replan = 0; replan < kReplans; ++replan) {
-    const PlanResult r = planner.plan(belief, state, now_s, library, 100 + static_cast<std::uint64_t>(replan));
+    const PlanResult r = planner.plan(belief, library, {.start = state, .now_s = now_s, .seed = 100 + static_cast<std::uint64_t>(replan)});
     ASSERT_TRUE(r.status == PlannerStatus::kPlanned || r.status == PlannerStatus::kNothingToGain)
         << replan << " " << toString(r.status);
     planned += r.status == PlannerStatus::kPlanned ? 1 : 0;

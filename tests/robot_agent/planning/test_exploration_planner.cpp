@@ -57,7 +57,7 @@ TEST(ExplorationPlanner, CorridorPlanMovesTowardsTheUnknownSafelyAndEndsAtRest) 
   ExplorationPlanner planner(smallConfig());
   ViewLibrary library(ViewLibrary::Config{}, 1, 0);
   const motion::FlatState start = restState({3.0, 2.0, 1.5}, M_PI / 2);  // facing the side wall
-  const PlanResult r = planner.plan(grid, start, 12.0, library, 4);
+  const PlanResult r = planner.plan(grid, library, {.start = start, .now_s = 12.0, .seed = 4});
   ASSERT_EQ(r.status, PlannerStatus::kPlanned) << toString(r.status);
   expectSafeAndAtRest(r, grid, 12.0);
   EXPECT_GT(r.states.back().position_m.x(), start.position_m.x() + 0.3);
@@ -81,7 +81,7 @@ TEST(ExplorationPlanner, FrontierAndNoDistanceBaselinesAlsoHeadForTheUnknown) {
     ExplorationPlanner planner(c);
     ViewLibrary library(ViewLibrary::Config{}, 1, 0);
     const motion::FlatState start = restState({3.0, 2.0, 1.5}, 0.0);
-    const PlanResult r = planner.plan(grid, start, 0.0, library, 4);
+    const PlanResult r = planner.plan(grid, library, {.start = start, .now_s = 0.0, .seed = 4});
     ASSERT_EQ(r.status, PlannerStatus::kPlanned) << toString(r.status);
     expectSafeAndAtRest(r, grid, 0.0);
     EXPECT_EQ(library.size(), 0U);  // baselines keep no view library
@@ -117,16 +117,16 @@ TEST(ExplorationPlanner, FrontierBaselineFollowsTheTeamsFrontiersBeyondTheGrid) 
   ViewLibrary library(ViewLibrary::Config{}, 1, 0);
 
   ExplorationPlanner alone(c);
-  const PlanResult none = alone.plan(grid, start, 0.0, library, 4);
+  const PlanResult none = alone.plan(grid, library, {.start = start, .now_s = 0.0, .seed = 4});
   EXPECT_EQ(none.frontier_cells, 0);
   EXPECT_EQ(none.status, PlannerStatus::kNothingToGain) << toString(none.status);
   const std::vector<Eigen::Vector3d> inside_only{{5.0, 2.0, 1.5}};
-  EXPECT_EQ(alone.plan(grid, start, 0.0, library, 4, inside_only).status, PlannerStatus::kNothingToGain);
+  EXPECT_EQ(alone.plan(grid, library, {.start = start, .now_s = 0.0, .seed = 4, .outside_frontiers_W = inside_only}).status, PlannerStatus::kNothingToGain);
 
   ExplorationPlanner planner(c);
   const Eigen::Vector3d target_W(20.0, 2.0, 1.5);
   const std::vector<Eigen::Vector3d> team{{5.0, 2.0, 1.5}, target_W, {40.0, 2.0, 1.5}};
-  const PlanResult r = planner.plan(grid, start, 0.0, library, 4, team);
+  const PlanResult r = planner.plan(grid, library, {.start = start, .now_s = 0.0, .seed = 4, .outside_frontiers_W = team});
   ASSERT_EQ(r.status, PlannerStatus::kPlanned) << toString(r.status);
   expectSafeAndAtRest(r, grid, 0.0);
   EXPECT_EQ(r.frontier_cells, 0);
@@ -149,7 +149,7 @@ TEST(ExplorationPlanner, NothingToGainWhenEverythingIsExploredAndNoViewRemains) 
   const GridSnapshot grid = corridor(true);
   ExplorationPlanner planner(smallConfig());
   ViewLibrary library(ViewLibrary::Config{}, 1, 0);
-  const PlanResult r = planner.plan(grid, restState({3.0, 2.0, 1.5}, 0.0), 5.0, library, 2);
+  const PlanResult r = planner.plan(grid, library, {.start = restState({3.0, 2.0, 1.5}, 0.0), .now_s = 5.0, .seed = 2});
   EXPECT_EQ(r.status, PlannerStatus::kNothingToGain) << toString(r.status);
   EXPECT_LT(r.information_nats, 1e-9);
   EXPECT_EQ(library.size(), 0U);
@@ -162,7 +162,7 @@ TEST(ExplorationPlanner, BoxedInStartHasNoSafePlan) {
   for (float& o : grid.occupancy) o = kOccupied;
   ExplorationPlanner planner(smallConfig());
   ViewLibrary library(ViewLibrary::Config{}, 1, 0);
-  const PlanResult r = planner.plan(grid, restState({3.0, 2.0, 1.5}, 0.0), 0.0, library, 2);
+  const PlanResult r = planner.plan(grid, library, {.start = restState({3.0, 2.0, 1.5}, 0.0), .now_s = 0.0, .seed = 2});
   EXPECT_EQ(r.status, PlannerStatus::kNoSafePlan) << toString(r.status);
   EXPECT_TRUE(r.trajectory.empty());
 }
@@ -177,7 +177,7 @@ TEST(ExplorationPlanner, APlanThatMustLeaveABallHasNoActionStartingAndEndingInsi
   for (const std::uint64_t seed : {1U, 2U, 3U}) {
     ExplorationPlanner planner(smallConfig());
     ViewLibrary library(ViewLibrary::Config{}, 1, 0);
-    const PlanResult r = planner.plan(grid, start, 0.0, library, seed, {}, ball);
+    const PlanResult r = planner.plan(grid, library, {.start = start, .now_s = 0.0, .seed = seed, .must_leave = ball});
     ASSERT_FALSE(r.trajectory.empty()) << toString(r.status);
     ASSERT_GE(r.states.size(), 2U);
     EXPECT_FALSE(ball.contains(r.states[1].position_m)) << "seed " << seed;
@@ -193,9 +193,9 @@ TEST(ExplorationPlanner, APlanThatMustLeaveABallHasNoActionStartingAndEndingInsi
       hemmed.occupancy[static_cast<std::size_t>(i)] = kOccupied;
   ExplorationPlanner planner(smallConfig());
   ViewLibrary library(ViewLibrary::Config{}, 1, 0);
-  const PlanResult stay = planner.plan(hemmed, start, 0.0, library, 4);
+  const PlanResult stay = planner.plan(hemmed, library, {.start = start, .now_s = 0.0, .seed = 4});
   EXPECT_FALSE(stay.trajectory.empty()) << toString(stay.status);
-  EXPECT_EQ(planner.plan(hemmed, start, 0.0, library, 4, {}, ball).status, PlannerStatus::kNoSafePlan);
+  EXPECT_EQ(planner.plan(hemmed, library, {.start = start, .now_s = 0.0, .seed = 4, .must_leave = ball}).status, PlannerStatus::kNoSafePlan);
 }
 
 TEST(ExplorationPlanner, DeterministicForAFixedSeed) {
@@ -205,7 +205,7 @@ TEST(ExplorationPlanner, DeterministicForAFixedSeed) {
   for (PlanResult& r : results) {
     ExplorationPlanner planner(smallConfig());
     ViewLibrary library(ViewLibrary::Config{}, 1, 0);
-    r = planner.plan(grid, start, 1.0, library, 99);
+    r = planner.plan(grid, library, {.start = start, .now_s = 1.0, .seed = 99});
   }
   EXPECT_EQ(results[0].actions, results[1].actions);
   EXPECT_EQ(results[0].reward, results[1].reward);
