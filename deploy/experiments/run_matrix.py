@@ -46,6 +46,8 @@ def parse(argv):
     p.add_argument("--domain-base", type=int, default=None, help="DDS domain base for the runs (SIM N, TEAM N+1)")
     p.add_argument("--timeout-factor", type=float, default=0.0,
                    help="kill a run after this many wall seconds per simulated second (0 = never)")
+    p.add_argument("--log-level", default="info", choices=["trace", "debug", "info", "warn", "error"],
+                   help="log level of every process of every run (debug: each plan, with its kind)")
     p.add_argument("--aggregate-only", action="store_true", help="only aggregate what is finished")
     args = p.parse_args(argv)
     configs = [c.strip() for c in args.configs.split(",") if c.strip()]
@@ -105,7 +107,7 @@ def run_one(args, config, trial, run_dir, stop):
     if os.path.isdir(run_dir):
         shutil.rmtree(run_dir)  # an unfinished run: start it again
     os.makedirs(os.path.dirname(run_dir), exist_ok=True)
-    cmd = [args.launcher, "--scenario", os.path.abspath(args.scenario), "--run-dir", run_dir, "--log-level", "info"]
+    cmd = [args.launcher, "--scenario", os.path.abspath(args.scenario), "--run-dir", run_dir, "--log-level", args.log_level]
     if args.domain_base is not None:
         cmd += ["--domain-base", str(args.domain_base)]
     for s in overrides(args, config, trial):

@@ -33,6 +33,7 @@ Eigen::Vector3i unpackWorldCell(std::int64_t key) {
 planning::ExplorationPlanner::Config escapeConfig(const PlanningSection& section) {
   planning::ExplorationPlanner::Config c = section.planner;
   if (section.escape_collision_radius_m > 0.0) c.safe_set.collision_radius_m = section.escape_collision_radius_m;
+  if (section.escape_never_closer) c.never_closer_up_to_m = section.planner.safe_set.collision_radius_m;
   return c;
 }
 }  // namespace
@@ -160,7 +161,7 @@ PlanningNode::Searched PlanningNode::search(const motion::FlatState& start, doub
   d.removed.insert(d.removed.begin(), result.view_delta.removed.begin(), result.view_delta.removed.end());
   if (d.seq == 0) d.seq = result.view_delta.seq;
   if (d.stamp_ns == 0) d.stamp_ns = result.view_delta.stamp_ns;
-  return {std::move(escape), &escape_planner_.safeSet()};
+  return {std::move(escape), &escape_planner_.safeSet(), true};
 }
 
 void PlanningNode::watchStall(const Eigen::Vector3d& position_W, double yaw_rad, double now_s) {
@@ -288,6 +289,7 @@ ReplanOutcome PlanningNode::finish(Searched searched, double now_s, const std::o
     last_plan_s_ = now_s;
     retreat_starts_W_.clear();
     out.command = plan_;
+    out.escape = searched.escape;
   } else {
     out.stuck = result.status != planning::PlannerStatus::kNothingToGain && config_.give_up_after_s > 0.0 &&
                 now_s - last_plan_s_ >= config_.give_up_after_s;

@@ -39,6 +39,12 @@ struct PlanningSection {
   /// replan searches again with this smaller radius (still above the body's), to move away.
   /// 0: off.
   double escape_collision_radius_m = 0.35;
+  /// The escape search's actions keep the clearance the robot has (up to the planner's radius):
+  /// it moves away, never along or towards a surface at the smaller radius, which is too
+  /// close for the body once cell centres are allowed for (0.3 m + two half cell diagonals).
+  /// Off by default: a robot at a local maximum of clearance below the planner's radius (a
+  /// narrow passage) can then only turn in place, and the solo test's robot did so for 100 s.
+  bool escape_never_closer = false;
   /// Obstacles the robot ran into without its map holding them: every cell that could hold
   /// what stopped it counts as occupied (planning::ContactMap), so it never touches it again.
   planning::ContactMap::Config bumper;
@@ -78,6 +84,7 @@ struct PlanningSection {
     v("plan_ahead_s", plan_ahead_s);
     v("settle_unresolved", settle_unresolved);
     v("escape_collision_radius_m", escape_collision_radius_m);
+    v("escape_never_closer", escape_never_closer);
     v("bumper", bumper);
     v("give_up_after_s", give_up_after_s);
     v("retreat_m", retreat_m);
@@ -125,6 +132,7 @@ struct ReplanOutcome {
   bool stuck = false;    ///< no new plan for PlanningSection::give_up_after_s: the robot cannot move on
   bool retreat = false;  ///< `command` is a retreat along the trail (no safe plan ahead)
   bool brake = false;    ///< `command` is a stop: no safe plan, and the plan being flown led closer to an obstacle
+  bool escape = false;   ///< `command` is a plan of the escape search (nothing was safe at the planner's radius)
   bool pinned = false;   ///< stopped give_up_after_hits times at this spot: stuck, and no command
   /// The search this outcome comes from had to leave the stall ball (PlanningSection::stall_after_s).
   std::optional<planning::LeaveRegion> left = std::nullopt;
@@ -178,6 +186,7 @@ class PlanningNode {
   struct Searched {
     planning::PlanResult result;
     const planning::SafeSet* safe = nullptr;  ///< nullptr: no search ran
+    bool escape = false;                      ///< `result` is the escape search's
   };
   /// The search started ahead of time: its start time and its result.
   struct Pending {

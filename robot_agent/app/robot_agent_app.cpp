@@ -328,7 +328,7 @@ void RobotAgentApp::plan(std::uint32_t tick, double now_s) {
                  "to what its map now holds",
                  now_s, position_W_.x(), position_W_.y(), position_W_.z());
     log_->debug("{} at t = {:.1f} s from ({:.2f}, {:.2f}, {:.2f}): {}, {} iterations",
-                outcome.retreat ? "retreat" : (outcome.brake ? "brake" : "plan"),
+                outcome.retreat ? "retreat" : (outcome.brake ? "brake" : (outcome.escape ? "escape plan" : "plan")),
                 now_s, position_W_.x(), position_W_.y(), position_W_.z(), last_command_, outcome.iterations);
     if (bus_.publishTrajectory(*outcome.command, tick) == 0) log_->error("could not send the trajectory of tick {}", tick);
     state_ = msg::STATE_EXPLORING;

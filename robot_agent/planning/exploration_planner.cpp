@@ -80,6 +80,7 @@ void ExplorationPlanner::Config::validate(config::Issues& issues) const {
   issues.check(frontier_unknown_band >= 0.0 && frontier_unknown_band < 0.5, "frontier_unknown_band",
                "must be in [0, 0.5)");
   issues.check(nothing_to_gain_nats >= 0.0, "nothing_to_gain_nats", "must be >= 0");
+  issues.check(never_closer_up_to_m >= 0.0, "never_closer_up_to_m", "must be >= 0 (0: off)");
   // The primitives may climb only inside the camera's vertical field of view (square pixels).
   const CameraModel::Config& cam = information.camera;
   if (cam.width_px > 0 && cam.height_px > 0) {
@@ -175,7 +176,10 @@ PlanResult ExplorationPlanner::plan(const GridSnapshot& grid, ViewLibrary& libra
       break;
   }
 
-  ExplorationProblem problem(config_.problem, grid, primitives_, safe_, information_, distance, request.must_leave);
+  PlanConstraints constraints{request.must_leave};
+  if (config_.never_closer_up_to_m > config_.safe_set.collision_radius_m)
+    constraints.min_clearance_m = std::min(safe_.clearance_m(start.position_m).value_or(0.0), config_.never_closer_up_to_m);
+  ExplorationProblem problem(config_.problem, grid, primitives_, safe_, information_, distance, constraints);
   const auto mcts = mcts_.plan(problem, start, TerminationCondition(config_.mcts.iterationBudget()), request.seed);
   result.iterations = mcts.stats.iterations;
   result.status = fromMcts(mcts.status);

@@ -93,6 +93,10 @@ class ExplorationPlanner {
     int boundary_views = 16;            ///< nearest outside views that set the boundary values
     double frontier_unknown_band = 0.01;  ///< |p - 0.5| <= this is unknown for frontier detection
     double nothing_to_gain_nats = 3.0;  ///< with no reachable target, plans gaining less than this (eps_view) end exploring
+    /// Above safe_set.collision_radius_m: the plan's actions keep at least the clearance the
+    /// start has, up to this, so a plan never leads closer to what the map holds than the
+    /// robot already is (the escape planner, whose radius is below the safe one). 0: off.
+    double never_closer_up_to_m = 0.0;
 
     template <class V>
     void visitFields(V& v) {
@@ -107,6 +111,7 @@ class ExplorationPlanner {
       v("boundary_views", boundary_views);
       v("frontier_unknown_band", frontier_unknown_band);
       v("nothing_to_gain_nats", nothing_to_gain_nats);
+      v("never_closer_up_to_m", never_closer_up_to_m);
     }
     /// Reports out-of-range values, nested keys prefixed.
     void validate(config::Issues& issues) const;

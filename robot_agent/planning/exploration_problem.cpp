@@ -1,5 +1,7 @@
 #include "robot_agent/planning/exploration_problem.h"
 
+#include <algorithm>
+
 namespace murmur::planning {
 
 void ExplorationProblem::Config::validate(config::Issues& issues) const {
@@ -10,20 +12,21 @@ void ExplorationProblem::Config::validate(config::Issues& issues) const {
 
 ExplorationProblem::ExplorationProblem(Config config, const GridSnapshot& grid, const MotionPrimitiveLibrary& primitives,
                                        const SafeSet& safe, InformationReward& information,
-                                       const DistanceField* distance, std::optional<LeaveRegion> leave)
+                                       const DistanceField* distance, PlanConstraints constraints)
     : config_(config),
       grid_(grid),
       primitives_(primitives),
       safe_(safe),
       information_(information),
       distance_(distance),
-      leave_(leave),
+      leave_(constraints.leave),
+      clearance_m_(std::max(safe.config().collision_radius_m, constraints.min_clearance_m)),
       cache_(static_cast<std::size_t>(config.view_cache_entries)) {}
 
 std::optional<ExplorationProblem::State> ExplorationProblem::step(const State& s, int a, bool last) const {
   const std::optional<motion::PolySegment> seg =
       primitives_.segment(s, a, last ? PrimitiveEnding::kStop : PrimitiveEnding::kMoving);
-  if (!seg || !safe_.isSafe(*seg)) return std::nullopt;
+  if (!seg || !safe_.keeps(*seg, clearance_m_)) return std::nullopt;
   State end = seg->evaluate(seg->duration_s);
   if (leave_ && leave_->contains(s.position_m) && leave_->contains(end.position_m)) return std::nullopt;
   return end;

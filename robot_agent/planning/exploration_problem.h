@@ -23,6 +23,12 @@ struct LeaveRegion {
   bool contains(const Eigen::Vector3d& p_W) const { return (p_W - centre_W).norm() <= radius_m; }
 };
 
+/// What a plan's actions must do besides keeping the safe set's collision radius.
+struct PlanConstraints {
+  std::optional<LeaveRegion> leave;  ///< an action that starts inside this ball must end outside it
+  double min_clearance_m = 0.0;      ///< every sample keeps at least this clearance (counts above the radius)
+};
+
 /// Problem (2) of the paper for Mcts: states are flat states, actions the motion primitives
 /// (the last one ends at rest), an action is allowed only if its segment is safe, and a full
 /// sequence scores R_inf(views at x_1..x_T) + alpha R_dist. R_dist is the paper's R_dist(x_T)
@@ -51,16 +57,16 @@ class ExplorationProblem {
     void validate(config::Issues& issues) const;
   };
 
-  /// `distance` may be null (no distance reward). With `leave`, no action may start and end
-  /// inside that ball.
+  /// `distance` may be null (no distance reward).
   ExplorationProblem(Config config, const GridSnapshot& grid, const MotionPrimitiveLibrary& primitives,
                      const SafeSet& safe, InformationReward& information, const DistanceField* distance,
-                     std::optional<LeaveRegion> leave = std::nullopt);
+                     PlanConstraints constraints = {});
 
   /// Number of primitives.
   int numActions() const { return primitives_.size(); }
-  /// End state of primitive `a` from `s`, std::nullopt if infeasible, unsafe, or starting and
-  /// ending inside the LeaveRegion.
+  /// End state of primitive `a` from `s`, std::nullopt if infeasible, unsafe (closer than the
+  /// larger of the collision radius and min_clearance_m), or starting and ending inside the
+  /// LeaveRegion.
   std::optional<State> step(const State& s, int a, bool last) const;
   /// R_inf + alpha R_dist of the sequence x_0 .. x_T (x_0 itself takes no view).
   double reward(std::span<const State> path);
@@ -79,6 +85,7 @@ class ExplorationProblem {
   InformationReward& information_;
   const DistanceField* distance_;
   std::optional<LeaveRegion> leave_;
+  double clearance_m_;  // the larger of the safe set's collision radius and min_clearance_m
   std::vector<ViewPose> views_;
   ViewPrefixCache cache_;
 };

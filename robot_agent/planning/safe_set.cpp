@@ -141,15 +141,15 @@ std::optional<double> SafeSet::clearance_m(const Eigen::Vector3d& p_W) const {
   return distance_m(*idx);
 }
 
-bool SafeSet::isSafe(const Eigen::Vector3d& p_W) const {
+bool SafeSet::keeps(const Eigen::Vector3d& p_W, double clearance) const {
   const std::optional<double> c = clearance_m(p_W);
-  return c && *c >= config_.collision_radius_m;
+  return c && *c >= clearance;
 }
 
-bool SafeSet::isSafe(const motion::PolySegment& segment) const {
+bool SafeSet::keeps(const motion::PolySegment& segment, double clearance) const {
   const int n = std::max(1, static_cast<int>(std::ceil(segment.duration_s / config_.sample_interval_s)));
   for (int i = 0; i <= n; ++i) {
-    if (!isSafe(segment.evaluate(segment.duration_s * i / n).position_m)) return false;
+    if (!keeps(segment.evaluate(segment.duration_s * i / n).position_m, clearance)) return false;
   }
   return true;
 }

@@ -53,9 +53,13 @@ class SafeSet {
   /// Clearance at a point of W (its cell's distance), std::nullopt outside the grid.
   std::optional<double> clearance_m(const Eigen::Vector3d& p_W) const;
   /// True if p_W is in the grid and its cell keeps the collision radius.
-  bool isSafe(const Eigen::Vector3d& p_W) const;
+  bool isSafe(const Eigen::Vector3d& p_W) const { return keeps(p_W, config_.collision_radius_m); }
   /// True if every sample (every sample_interval_s, and the end) of the segment is safe.
-  bool isSafe(const motion::PolySegment& segment) const;
+  bool isSafe(const motion::PolySegment& segment) const { return keeps(segment, config_.collision_radius_m); }
+  /// True if p_W is in the grid and its cell keeps at least clearance_m.
+  bool keeps(const Eigen::Vector3d& p_W, double clearance_m) const;
+  /// True if every sample of the segment (as isSafe) keeps at least clearance_m.
+  bool keeps(const motion::PolySegment& segment, double clearance_m) const;
   /// True if every sample of every segment is safe; false for an empty trajectory.
   bool isSafe(const motion::PolyTrajectory& trajectory) const;
 

@@ -323,6 +323,25 @@ TEST(PlanningNode, WithNoSafePlanItBrakesOnlyWhenThePlanItFliesLeadsCloserToAnOb
   EXPECT_EQ(side_node.currentPlan()->endTime(), plan.endTime());
 }
 
+// Closer to a surface than the planner's radius but not the escape radius: the plan it gets
+// comes from the escape search, and says so; a robot with room all round plans normally.
+TEST(PlanningNode, APlanFromTheEscapeSearchIsMarkedAsOne) {
+  const Eigen::Vector3f center(0.0F, 0.0F, 1.5F);
+  mapping::OccupancyGrid grid(gridConfig(), center);
+  integrateMisses(grid, center, 3.0F, 3);
+  const Eigen::Vector3d launch = center.cast<double>();
+  const Eigen::Vector3d near_W = launch + Eigen::Vector3d(1.55, 0.05, 0.05);  // a cell centre, outside the carved launch sphere
+  markOccupied(grid, {near_W + Eigen::Vector3d(0.4, 0.0, 0.0)});  // 0.4 m: inside 0.5, outside 0.35
+  PlanningNode node(section(0.0), gridConfig(), 1, 1, 3);
+  const ReplanOutcome first = node.replan(grid, launch, 0.0, 0.0);
+  ASSERT_TRUE(first.command);
+  EXPECT_FALSE(first.escape);
+  const ReplanOutcome near = node.replan(grid, near_W, M_PI, 10.0);
+  ASSERT_EQ(near.status, planning::PlannerStatus::kPlanned);
+  ASSERT_TRUE(near.command);
+  EXPECT_TRUE(near.escape);
+}
+
 // The stall watchdog: a robot whose only action is a hover is planned to hover again and again
 // while it has views to reach. After stall_after_s of that its searches must leave where it
 // stands, which nothing can: no safe plan, no command, and after give_up_after_s it is stuck.

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -198,6 +199,47 @@ TEST(ExplorationPlanner, APlanThatMustLeaveABallHasNoActionStartingAndEndingInsi
   EXPECT_EQ(planner.plan(hemmed, library, {.start = start, .now_s = 0.0, .seed = 4, .must_leave = ball}).status, PlannerStatus::kNoSafePlan);
 }
 
+// Least cell clearance over the plan's samples, taken as the safe set takes them (every
+// sample_interval_s of each segment, and its end).
+double leastClearance(const PlanResult& r, const SafeSet& safe) {
+  double least = std::numeric_limits<double>::infinity();
+  for (const motion::PolySegment& seg : r.trajectory.segments()) {
+    const int n = std::max(1, static_cast<int>(std::ceil(seg.duration_s / safe.config().sample_interval_s)));
+    for (int i = 0; i <= n; ++i)
+      least = std::min(least, safe.clearance_m(seg.evaluate(seg.duration_s * i / n).position_m).value_or(0.0));
+  }
+  return least;
+}
+
+// The escape planner's rule: with never_closer_up_to_m above the (smaller) collision radius,
+// no sample of the plan comes closer to the walls than the start is, up to that bound
+// (ExplorationProblem's test shows the actions it rejects).
+TEST(ExplorationPlanner, APlanThatMayNotComeCloserKeepsTheStartsClearanceUpToTheBound) {
+  const GridSnapshot grid = corridor();
+  ExplorationPlanner::Config c = smallConfig();
+  c.safe_set.collision_radius_m = 0.35;
+  c.never_closer_up_to_m = 0.5;
+  SafeSet reference(c.safe_set);
+  reference.update(grid);
+  const motion::FlatState near_wall = restState({3.0, 0.55, 1.5}, -M_PI / 2);  // facing the wall
+  const double c0 = *reference.clearance_m(near_wall.position_m);
+  ASSERT_GT(c0, 0.35);
+  ASSERT_LT(c0, 0.5);
+  // Farther than the bound from everything, the plan only has to keep the bound.
+  const motion::FlatState middle = restState({3.0, 2.0, 1.5}, 0.0);
+  ASSERT_GT(*reference.clearance_m(middle.position_m), 1.0);
+  for (const std::uint64_t seed : {1U, 2U, 3U, 4U}) {
+    ExplorationPlanner planner(c);
+    ViewLibrary library(ViewLibrary::Config{}, 1, 0);
+    const PlanResult r = planner.plan(grid, library, {.start = near_wall, .now_s = 0.0, .seed = seed});
+    ASSERT_EQ(r.status, PlannerStatus::kPlanned) << "seed " << seed;
+    EXPECT_GE(leastClearance(r, reference), c0) << "seed " << seed;
+    const PlanResult m = planner.plan(grid, library, {.start = middle, .now_s = 0.0, .seed = seed});
+    ASSERT_EQ(m.status, PlannerStatus::kPlanned) << "seed " << seed;
+    EXPECT_GE(leastClearance(m, reference), 0.5) << "seed " << seed;
+  }
+}
+
 TEST(ExplorationPlanner, DeterministicForAFixedSeed) {
   const GridSnapshot grid = corridor();
   const motion::FlatState start = restState({3.0, 2.0, 1.5}, 0.4);
@@ -243,8 +285,8 @@ TEST(ExplorationPlanner, AClimbSlopeOutsideTheCameraViewIsReported) {
 TEST(ExplorationPlanner, EveryConfigFieldHasAKey) {
   EXPECT_EQ(testing::keysOf(ViewLibrary::Config{}).size(), 9U);
   const std::vector<std::string> keys = testing::keysOf(ExplorationPlanner::Config{});
-  // primitives 10, safe_set 5, information 11, distance 1, mcts 4, problem 2, view_library 9, own 4
-  EXPECT_EQ(keys.size(), 48U);
+  // 48 before never_closer_up_to_m (session 12)
+  EXPECT_EQ(keys.size(), 49U);
   for (const char* key : {"problem.alpha", "mcts.horizon", "information.camera.beam_stride_px",
                           "view_library.eps_novelty_nats", "distance_source", "nothing_to_gain_nats"})
     EXPECT_NE(std::find(keys.begin(), keys.end(), key), keys.end()) << key;

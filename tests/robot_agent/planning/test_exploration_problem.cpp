@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "robot_agent/planning/exploration_problem.h"
@@ -139,6 +140,40 @@ TEST(ExplorationProblem, AmongEquallyCloseEndsTheSequenceThatClosesInSoonerScore
   ExplorationProblem paper(pc, f.grid, f.primitives, f.safe, f.information, &f.distance);
   EXPECT_NEAR(paper.distanceGain(early), d2, 1e-12);
   EXPECT_NEAR(paper.distanceGain(late), d2, 1e-12);
+}
+
+// PlanConstraints::min_clearance_m: from a start 0.8 m from the unknown and facing it, with
+// the escape radius 0.35 m and a minimum clearance of 0.45 m, exactly the actions whose samples
+// all keep 0.45 m remain; without it, exactly those keeping 0.35 m (clearances sampled as the
+// safe set samples a segment).
+TEST(ExplorationProblem, AMinimumClearanceRejectsExactlyTheActionsThatComeCloserThanIt) {
+  Fixture f;
+  SafeSet::Config sc;
+  sc.collision_radius_m = 0.35;
+  SafeSet escape(sc);
+  escape.update(f.grid);
+  const motion::FlatState start = restState({4.0, 1.75, 1.5}, -M_PI / 2);
+  ASSERT_NEAR(*escape.clearance_m(start.position_m), 0.8, 1e-6);
+  const double c0 = 0.45;
+  const ExplorationProblem loose(ExplorationProblem::Config{}, f.grid, f.primitives, escape, f.information, nullptr);
+  const ExplorationProblem kept(ExplorationProblem::Config{}, f.grid, f.primitives, escape, f.information, nullptr,
+                                PlanConstraints{.min_clearance_m = c0});
+  int closer = 0, keeping = 0;
+  for (int a = 0; a < f.primitives.size(); ++a)
+    for (const bool last : {false, true}) {
+      const auto seg = f.primitives.segment(start, a, last ? PrimitiveEnding::kStop : PrimitiveEnding::kMoving);
+      if (!seg) continue;
+      const int n = std::max(1, static_cast<int>(std::ceil(seg->duration_s / sc.sample_interval_s)));
+      double least = 1e9;
+      for (int i = 0; i <= n; ++i)
+        least = std::min(least, escape.clearance_m(seg->evaluate(seg->duration_s * i / n).position_m).value_or(0.0));
+      EXPECT_EQ(loose.step(start, a, last).has_value(), least >= 0.35) << "action " << a;
+      EXPECT_EQ(kept.step(start, a, last).has_value(), least >= c0) << "action " << a;
+      closer += least >= 0.35 && least < c0 ? 1 : 0;
+      keeping += least >= c0 ? 1 : 0;
+    }
+  EXPECT_GT(closer, 0);   // the constraint rejects some actions the radius allows
+  EXPECT_GT(keeping, 0);  // and leaves some
 }
 
 }  // namespace
