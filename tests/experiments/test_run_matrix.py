@@ -17,9 +17,9 @@ sys.path.insert(0, os.path.join(HERE, "..", "..", "deploy", "experiments"))
 import run_matrix  # noqa: E402
 
 FAKE_LAUNCHER = """#!/bin/sh
-# takes --run-dir DIR from run_matrix.run_one's command line
-while [ $# -gt 0 ]; do [ "$1" = "--run-dir" ] && dir="$2"; shift; done
-mkdir -p "$dir" && echo '{}' > "$dir/summary.json"
+# takes --run-dir DIR and --log-level LEVEL from run_matrix.run_one's command line
+while [ $# -gt 0 ]; do [ "$1" = "--run-dir" ] && dir="$2"; [ "$1" = "--log-level" ] && level="$2"; shift; done
+mkdir -p "$dir" && echo '{}' > "$dir/summary.json" && echo "$level" > "$dir/log_level"
 if [ -n "$WAIT_FOR_SIGNAL" ]; then trap 'exit 130' INT; while :; do sleep 0.05; done; fi
 exit 0
 """
@@ -27,7 +27,7 @@ exit 0
 
 def args_for(root, launcher):
     return types.SimpleNamespace(launcher=launcher, scenario=os.path.join(root, "s.yaml"), domain_base=None,
-                                 duration=5.0, seed_base=100, set=[], timeout_factor=0.0)
+                                 duration=5.0, seed_base=100, set=[], timeout_factor=0.0, log_level="debug")
 
 
 class RunMatrixResume(unittest.TestCase):
@@ -48,6 +48,8 @@ class RunMatrixResume(unittest.TestCase):
         code, _ = run_matrix.run_one(args_for(self.root, self.launcher), "E1", 1, run_dir, {"requested": False})
         self.assertEqual(code, 0)
         self.assertTrue(run_matrix.finished(run_dir))
+        with open(os.path.join(run_dir, "log_level")) as f:
+            self.assertEqual(f.read().strip(), "debug")  # --log-level reaches every process
 
     def test_an_interrupted_run_with_a_summary_is_not_finished(self):
         os.environ["WAIT_FOR_SIGNAL"] = "1"
