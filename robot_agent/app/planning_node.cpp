@@ -66,12 +66,17 @@ void PlanningNode::mergeViews(const planning::ViewLibraryDelta& delta) {
   views_ = library_.size();
 }
 
+std::optional<motion::FlatState> PlanningNode::onPlan(double now_s) const {
+  if (!plan_ || stopped_) return std::nullopt;
+  std::optional<motion::FlatState> s = plan_->evaluate(now_s);
+  if (!s || (s->position_m - position_W_).norm() >= kStalePlanM) return std::nullopt;
+  return s;
+}
+
 motion::FlatState PlanningNode::startState(const Eigen::Vector3d& position_W, double yaw_rad, double now_s) const {
-  if (plan_) {
-    if (std::optional<motion::FlatState> s = plan_->evaluate(now_s); s && (s->position_m - position_W).norm() < kStalePlanM) {
-      s->position_m = position_W;  // the true position; velocity and acceleration from the plan
-      return *s;
-    }
+  if (std::optional<motion::FlatState> s = onPlan(now_s)) {
+    s->position_m = position_W;  // the true position; velocity and acceleration from the plan
+    return *s;
   }
   motion::FlatState rest;
   rest.position_m = position_W;
@@ -185,8 +190,8 @@ ReplanOutcome PlanningNode::replan(const mapping::OccupancyGrid& grid, const Eig
   position_W_ = position_W;
   yaw_rad_ = yaw_rad;
   // Short of its own plan: something stopped the body (docs/planning.md, "Bumper").
-  if (plan_ && contacts_.observe(*plan_, position_W, now_s) && config_.give_up_after_hits > 0 &&
-      contacts_.hitsAt(position_W) >= config_.give_up_after_hits)
+  stopped_ = plan_ && contacts_.observe(*plan_, position_W, now_s);
+  if (stopped_ && config_.give_up_after_hits > 0 && contacts_.hitsAt(position_W) >= config_.give_up_after_hits)
     pinned_W_ = position_W;
   if (pinned_W_ && (*pinned_W_ - position_W).norm() > config_.bumper.stale_m) pinned_W_.reset();  // moved (e.g. put back)
   watchStall(position_W, yaw_rad, now_s);
@@ -200,7 +205,8 @@ ReplanOutcome PlanningNode::replan(const mapping::OccupancyGrid& grid, const Eig
     held_views_.clear();
     // The search started from where the plan would be now; if the robot is elsewhere (it
     // collided), that plan is stale: plan again from the true state.
-    const bool on_track = result.states.empty() || (result.states.front().position_m - position_W).norm() < kStalePlanM;
+    const bool on_track =
+        !stopped_ && (result.states.empty() || (result.states.front().position_m - position_W).norm() < kStalePlanM);
     if (on_track) return finish(std::move(searched), start_s, left);
     // Stale (the robot collided): publish the library's changes, plan from rest next tick.
     plan_.reset();
@@ -217,7 +223,8 @@ ReplanOutcome PlanningNode::replan(const mapping::OccupancyGrid& grid, const Eig
   planning::ViewLibraryDelta taken = consumeVisitedViews(position_W, yaw_rad, now_s);
   views_ = library_.size();  // before a search starts: from then on the worker owns the library
   settleUnresolved({position_W, yaw_rad});
-  if (config_.plan_ahead_s > 0.0 && plan_ && replan_at_s_ > now_s + 1e-9) {
+  // Stopped short of its plan, even close by: the plan no longer says where the body will be.
+  if (config_.plan_ahead_s > 0.0 && plan_ && !stopped_ && replan_at_s_ > now_s + 1e-9) {
     if (const std::optional<motion::FlatState> start = plan_->evaluate(replan_at_s_)) {
       // Search on the worker from the state the current plan reaches at its action's end;
       // the worker owns planner_, library_ and snapshot_ until replan() takes the result.
@@ -294,8 +301,8 @@ ReplanOutcome PlanningNode::finish(Searched searched, double now_s, const std::o
     out.stuck = result.status != planning::PlannerStatus::kNothingToGain && config_.give_up_after_s > 0.0 &&
                 now_s - last_plan_s_ >= config_.give_up_after_s;
     // Nothing safe ahead and not flying (or knocked off) a plan: back off along the trail.
-    const std::optional<motion::FlatState> on_plan = plan_ ? plan_->evaluate(now_s) : std::nullopt;
-    const bool flying = on_plan && now_s < plan_->endTime() && (on_plan->position_m - position_W_).norm() < kStalePlanM;
+    const std::optional<motion::FlatState> on_plan = onPlan(now_s);
+    const bool flying = on_plan && now_s < plan_->endTime();
     if (result.status == planning::PlannerStatus::kNoSafePlan && !flying && !out.stuck) {
       if (const std::optional<Eigen::Vector3d> target = retreatTarget()) {
         retreat_starts_W_.push_back(position_W_);

@@ -195,6 +195,9 @@ class PlanningNode {
     std::optional<planning::LeaveRegion> leave;  ///< the ball its search had to leave
   };
 
+  /// The plan's state at now_s while the body flies it: within kStalePlanM of it and not found
+  /// stopped short of it at this replan.
+  std::optional<motion::FlatState> onPlan(double now_s) const;
   motion::FlatState startState(const Eigen::Vector3d& position_W, double yaw_rad, double now_s) const;
   /// Snapshot of the grid as the planner sees it, into snapshot_.
   void prepareSnapshot(const mapping::OccupancyGrid& grid, const Eigen::Vector3d& position_W);
@@ -233,6 +236,7 @@ class PlanningNode {
   double last_plan_s_ = -1.0;  ///< when the last new plan was found (or the first replan)
   Eigen::Vector3d position_W_ = Eigen::Vector3d::Zero();  ///< true pose at the last replan
   double yaw_rad_ = 0.0;
+  bool stopped_ = false;  ///< the last replan found the body stopped short of plan_ (the bumper)
   std::vector<Eigen::Vector3d> retreat_starts_W_;  ///< where retreats started since the last plan
   std::optional<Eigen::Vector3d> pinned_W_;        ///< where the robot was stopped give_up_after_hits times
   Eigen::Vector3d still_W_ = Eigen::Vector3d::Zero();  ///< where the robot has stood since still_since_s_

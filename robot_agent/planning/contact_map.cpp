@@ -16,6 +16,8 @@ void ContactMap::Config::validate(config::Issues& issues) const {
   issues.check(body_radius_m >= 0.0, "body_radius_m", "must be >= 0 (0: off)");
   issues.check(reach_m > 0.0, "reach_m", "must be > 0");
   issues.check(stale_m > 0.0, "stale_m", "must be > 0");
+  issues.check(lag_s > 0.0, "lag_s", "must be > 0");
+  issues.check(lag_min_m > 0.0 && lag_min_m <= stale_m, "lag_min_m", "must be in (0, stale_m]");
   issues.check(search_back_s > 0.0, "search_back_s", "must be > 0");
   issues.check(back_off_m >= 0.0, "back_off_m", "must be >= 0 (0: no straight back-off)");
 }
@@ -24,13 +26,15 @@ ContactMap::ContactMap(Config config) : config_(config) {}
 
 bool ContactMap::observe(const motion::PolyTrajectory& plan, const Eigen::Vector3d& position_W, double now_s) {
   if (config_.body_radius_m <= 0.0) return false;
-  const std::optional<motion::FlatState> expected = plan.evaluate(std::min(now_s, plan.endTime()));
-  if (!expected || (expected->position_m - position_W).norm() <= config_.stale_m) return false;
+  const double t_end = std::min(now_s, plan.endTime());
+  const std::optional<motion::FlatState> expected = plan.evaluate(t_end);
+  if (!expected) return false;
+  const double offset = (expected->position_m - position_W).norm();
+  if (offset <= config_.lag_min_m) return false;  // on its plan
   // Where along the plan the robot stopped: the plan's sample nearest to it.
   double best = std::numeric_limits<double>::infinity();
   std::optional<motion::FlatState> stop;
   double t_stop = 0.0;
-  const double t_end = std::min(now_s, plan.endTime());
   for (double t = std::max(plan.startTime(), t_end - config_.search_back_s); t <= t_end + 1e-9; t += kSampleS) {
     const std::optional<motion::FlatState> s = plan.evaluate(t);
     if (!s) continue;
@@ -41,13 +45,16 @@ bool ContactMap::observe(const motion::PolyTrajectory& plan, const Eigen::Vector
     }
   }
   if (!stop || best > config_.stale_m) return false;  // not on its plan at all: no contact to place
+  if (offset <= config_.stale_m && t_end - t_stop < config_.lag_s) return false;  // close behind its plan: on it
   // The direction the body tried to move in: towards the first later plan sample that left the
-  // stop (a plan from rest has no velocity at its start, where such contacts happen).
+  // stop (a plan from rest has no velocity at its start, where such contacts happen). The plan
+  // is farther than `left` from the stop by now, so there is one.
+  const double left = std::min(config_.stale_m, 0.5 * offset);
   std::optional<Eigen::Vector3d> direction;
   for (double t = t_stop; t <= t_end + 1e-9 && !direction; t += kSampleS)
-    if (const std::optional<motion::FlatState> s = plan.evaluate(t); s && (s->position_m - position_W).norm() > config_.stale_m)
+    if (const std::optional<motion::FlatState> s = plan.evaluate(t); s && (s->position_m - position_W).norm() > left)
       direction = (s->position_m - position_W).normalized();
-  if (!direction) return false;
+  if (!direction) direction = (expected->position_m - position_W).normalized();
   ++contacts_;
   for (Contact& k : known_)
     if ((k.stop_W - position_W).norm() <= config_.stale_m && k.direction_W.dot(*direction) >= kSameWayCos) {

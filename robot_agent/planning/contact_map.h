@@ -13,7 +13,9 @@ namespace murmur::planning {
 
 /// Obstacles the robot touched without its map holding them (thin or unseen structure that
 /// the GMM-refilled grid misses). A kinematic body tracks its command exactly unless the world
-/// stops it, so a robot found short of its own plan has hit something. The direction is the one
+/// stops it, so a robot found short of its own plan has hit something: either more than stale_m
+/// from where the plan is now, or on the plan's path but more than lag_s behind its time (a plan
+/// that creeps, stopped at once, never gets stale_m ahead of the body). The direction is the one
 /// the body tried to move in: from where it stopped to the first later sample of the plan that
 /// left that point (a plan from rest has no velocity at its start).
 ///
@@ -30,6 +32,8 @@ class ContactMap {
     double body_radius_m = 0.3;   ///< the robot's body sphere (0: off)
     double reach_m = 0.15;        ///< how far into the contact the body may have gone before it was stopped (world_sim: its sweep step)
     double stale_m = 0.05;        ///< a robot this far from its plan was stopped
+    double lag_s = 0.25;          ///< a robot on its plan's path this far behind the plan's time was stopped, however little the plan moved
+    double lag_min_m = 0.01;      ///< ... if the plan is at least this far ahead of it (nearer: on its plan)
     double search_back_s = 3.0;   ///< how far back along the plan the stop is looked for
     double back_off_m = 0.6;      ///< a robot at a contact with nothing safe ahead backs straight off this far (beyond the safe set's reach of the marks)
 
@@ -38,6 +42,8 @@ class ContactMap {
       v("body_radius_m", body_radius_m);
       v("reach_m", reach_m);
       v("stale_m", stale_m);
+      v("lag_s", lag_s);
+      v("lag_min_m", lag_min_m);
       v("search_back_s", search_back_s);
       v("back_off_m", back_off_m);
     }

@@ -40,20 +40,24 @@ std::size_t GmmFitter::gather(std::span<const Eigen::Vector3f> points_W, std::sp
   return skipped;
 }
 
-void GmmFitter::initialiseGathered(std::vector<GaussianComponent>& initial) {
+void GmmFitter::initialiseGathered(bool in_range, std::vector<GaussianComponent>& initial) {
   initial.clear();
   const std::size_t n = points_.size();
   if (n == 0) return;
   const std::size_t per = static_cast<std::size_t>(std::max(1, config_.points_per_component));
   const int count = static_cast<int>(std::max<std::size_t>(1, n / per));
-  initialiser_.initialise(points_, pixels_, count, config_.covariance_floor_m2, initial);
+  // Only surfaces have a thickness: no-return ends model free space, not a structure.
+  MedianSplitInitialiser::ThicknessBound bound;
+  bound.max_thickness_m = in_range ? config_.max_thickness_m : 0.0;
+  bound.min_half_points = static_cast<std::size_t>(std::max(1, config_.thickness_min_half_points));
+  initialiser_.initialise(points_, pixels_, count, config_.covariance_floor_m2, initial, bound);
 }
 
 std::vector<GaussianComponent> GmmFitter::initialMixture(std::span<const Eigen::Vector3f> points_W,
-                                                         std::span<const PixelIndex> pixels) {
+                                                         std::span<const PixelIndex> pixels, bool in_range) {
   gather(points_W, pixels, nullptr, 0);
   std::vector<GaussianComponent> initial;
-  initialiseGathered(initial);
+  initialiseGathered(in_range, initial);
   return initial;
 }
 
@@ -109,7 +113,7 @@ GmmFitter::Stats GmmFitter::fitGathered(const Eigen::Vector3f& origin_W, bool in
   const std::size_t n = points_.size();
   stats.points = n;
   if (n == 0) return stats;
-  initialiseGathered(work_);
+  initialiseGathered(in_range, work_);
   const std::size_t count = work_.size();
   stats.initial_components = static_cast<int>(count);
   models_.resize(count);

@@ -43,6 +43,10 @@ class GmmFitter {
     double neighbourhood_sigma = 4.0;         ///< truncation: responsibility 0 beyond k Mahalanobis units
     double min_support_points = 1.0;          ///< components modelling fewer points are dropped
     EmInitialisation initialisation = EmInitialisation::kSpatialMedian;  ///< measured better (docs)
+    /// Returns only: an initial group whose thinnest standard deviation exceeds this is cut
+    /// in two along that axis until thin (0: no bound; docs/mapping_em.md, "Thickness").
+    double max_thickness_m = 0.0;
+    int thickness_min_half_points = 8;  ///< ... unless a half would have fewer points
 
     template <class V>
     void visitFields(V& v) {
@@ -53,6 +57,8 @@ class GmmFitter {
       v("neighbourhood_sigma", neighbourhood_sigma);
       v("min_support_points", min_support_points);
       v("initialisation", initialisation);
+      v("max_thickness_m", max_thickness_m);
+      v("thickness_min_half_points", thickness_min_half_points);
     }
     void validate(murmur::config::Issues& issues) const {
       issues.check(points_per_component >= 1, "points_per_component", "must be >= 1");
@@ -61,6 +67,8 @@ class GmmFitter {
       issues.check(covariance_floor_m2 > 0.0, "covariance_floor_m2", "must be > 0");
       issues.check(neighbourhood_sigma >= 2.0, "neighbourhood_sigma", "must be >= 2");
       issues.check(min_support_points >= 0.0, "min_support_points", "must be >= 0");
+      issues.check(max_thickness_m >= 0.0, "max_thickness_m", "must be >= 0 (0: no bound)");
+      issues.check(thickness_min_half_points >= 1, "thickness_min_half_points", "must be >= 1");
     }
   };
 
@@ -92,9 +100,10 @@ class GmmFitter {
   /// Fits one point set (pixels: empty or one per point), appending its components.
   Stats fitPoints(std::span<const Eigen::Vector3f> points_W, std::span<const PixelIndex> pixels,
                   const Eigen::Vector3f& origin_W, bool in_range, std::vector<GaussianComponent>& components);
-  /// The initial mixture fitPoints starts from (same filtering and J), for oracles and tests.
+  /// The initial mixture fitPoints starts from (same filtering, J and thickness bound), for
+  /// oracles and tests.
   std::vector<GaussianComponent> initialMixture(std::span<const Eigen::Vector3f> points_W,
-                                                std::span<const PixelIndex> pixels);
+                                                std::span<const PixelIndex> pixels, bool in_range = true);
 
   /// The config in use.
   const Config& config() const { return config_; }
@@ -114,7 +123,7 @@ class GmmFitter {
   std::size_t gather(std::span<const Eigen::Vector3f> points_W, std::span<const PixelIndex> pixels,
                      const std::uint8_t* flags, std::uint8_t wanted);
   Stats fitGathered(const Eigen::Vector3f& origin_W, bool in_range, std::vector<GaussianComponent>& components);
-  void initialiseGathered(std::vector<GaussianComponent>& initial);
+  void initialiseGathered(bool in_range, std::vector<GaussianComponent>& initial);
   void setModel(std::size_t j, const Eigen::Vector3d& mean, const Eigen::Matrix3d& covariance, double weight);
   double expectation(double& evaluated_per_point);
   void maximisation();

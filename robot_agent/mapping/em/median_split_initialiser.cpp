@@ -4,6 +4,8 @@
 #include <cassert>
 #include <limits>
 
+#include <Eigen/Eigenvalues>
+
 #include "robot_agent/mapping/em/gaussian_math.h"
 
 namespace murmur::mapping {
@@ -39,9 +41,75 @@ void MedianSplitInitialiser::split(std::size_t begin, std::size_t end, int count
   split(mid, end, count - left, pixel_mode);
 }
 
+std::pair<Eigen::Vector3d, Eigen::Matrix3d> MedianSplitInitialiser::moments(std::size_t begin, std::size_t end) const {
+  // Two passes in double (mean, then centred scatter): exact enough far from the origin.
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (std::size_t k = begin; k < end; ++k) mean += items_[k].p.cast<double>();
+  const double size = static_cast<double>(end - begin);
+  mean /= size;
+  Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
+  for (std::size_t k = begin; k < end; ++k) {
+    const Eigen::Vector3d d = items_[k].p.cast<double>() - mean;
+    scatter.noalias() += d * d.transpose();
+  }
+  return {mean, scatter / size};
+}
+
+std::size_t MedianSplitInitialiser::bestCut(std::size_t begin, std::size_t end, const Eigen::Vector3d& axis,
+                                            const Eigen::Vector3d& centre, std::size_t min_half) {
+  // Sorted along the axis, the cut that leaves the least squared spread along it on both sides
+  // (1D two-means): at the gap between two depths when there is one.
+  const auto along = [&](const Item& it) { return (it.p.cast<double>() - centre).dot(axis); };
+  const auto at = [&](std::size_t k) { return items_.begin() + static_cast<std::ptrdiff_t>(k); };
+  std::sort(at(begin), at(end), [&](const Item& a, const Item& b) { return along(a) < along(b); });
+  const std::size_t n = end - begin;
+  prefix_.assign(n + 1, {0.0, 0.0});
+  for (std::size_t k = 0; k < n; ++k) {
+    const double x = along(items_[begin + k]);
+    prefix_[k + 1] = {prefix_[k].first + x, prefix_[k].second + x * x};
+  }
+  const auto spread = [&](std::size_t a, std::size_t b) {  // squared deviations of [a, b)
+    const double s = prefix_[b].first - prefix_[a].first, q = prefix_[b].second - prefix_[a].second;
+    return q - s * s / static_cast<double>(b - a);
+  };
+  std::size_t best = n / 2;
+  double best_cost = std::numeric_limits<double>::infinity();
+  for (std::size_t k = min_half; k + min_half <= n; ++k)
+    if (const double cost = spread(0, k) + spread(k, n); cost < best_cost) {
+      best_cost = cost;
+      best = k;
+    }
+  return best;
+}
+
+void MedianSplitInitialiser::thin(const ThicknessBound& bound) {
+  if (bound.max_thickness_m <= 0.0) return;
+  const double max_variance = bound.max_thickness_m * bound.max_thickness_m;
+  const std::size_t min_half = std::max<std::size_t>(1, bound.min_half_points);
+  std::vector<std::pair<std::size_t, std::size_t>> todo(ranges_.rbegin(), ranges_.rend());  // a stack, first on top
+  ranges_.clear();
+  while (!todo.empty()) {
+    const auto [begin, end] = todo.back();
+    todo.pop_back();
+    if (end - begin < 2 * min_half) {
+      ranges_.emplace_back(begin, end);
+      continue;
+    }
+    const auto [mean, covariance] = moments(begin, end);
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(covariance);  // eigenvalues ascending
+    if (eig.eigenvalues()[0] <= max_variance) {
+      ranges_.emplace_back(begin, end);
+      continue;
+    }
+    const std::size_t mid = begin + bestCut(begin, end, eig.eigenvectors().col(0), mean, min_half);
+    todo.emplace_back(mid, end);
+    todo.emplace_back(begin, mid);  // on top: halves come out in order
+  }
+}
+
 void MedianSplitInitialiser::initialise(std::span<const Eigen::Vector3f> points_W, std::span<const PixelIndex> pixels,
                                         int count, double covariance_floor_m2,
-                                        std::vector<GaussianComponent>& components) {
+                                        std::vector<GaussianComponent>& components, const ThicknessBound& bound) {
   components.clear();
   const std::size_t n = points_W.size();
   if (n == 0 || count < 1) return;
@@ -55,23 +123,15 @@ void MedianSplitInitialiser::initialise(std::span<const Eigen::Vector3f> points_
   }
   ranges_.clear();
   split(0, n, count, pixel_mode);
+  thin(bound);
 
   components.reserve(ranges_.size());
   for (const auto& [begin, end] : ranges_) {
-    // Two passes in double (mean, then centred scatter): exact enough far from the origin.
-    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-    for (std::size_t k = begin; k < end; ++k) mean += items_[k].p.cast<double>();
-    const double size = static_cast<double>(end - begin);
-    mean /= size;
-    Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
-    for (std::size_t k = begin; k < end; ++k) {
-      const Eigen::Vector3d d = items_[k].p.cast<double>() - mean;
-      scatter.noalias() += d * d.transpose();
-    }
-    const FlooredGaussian g = floorCovariance(scatter / size, covariance_floor_m2);
+    const auto [mean, covariance] = moments(begin, end);
+    const FlooredGaussian g = floorCovariance(covariance, covariance_floor_m2);
     GaussianComponent c;
     c.origin_W = Eigen::Vector3f::Zero();  // set by the fitter
-    c.support = static_cast<float>(size);
+    c.support = static_cast<float>(end - begin);
     c.mean_W = mean.cast<float>();
     c.covariance = g.covariance.cast<float>();
     components.push_back(c);

@@ -237,6 +237,72 @@ TEST(PlanningNode, ARobotStoppedAgainAndAgainAtOneSpotStopsCommandingAndIsStuck)
     }
 }
 
+/// A section whose only action creeps forward at 4 cm/s (as under a slab the robot barely
+/// clears): no plan ever gets the bumper's stale_m ahead of a body it stopped at once.
+PlanningSection creeping(double plan_ahead_s) {
+  PlanningSection s = section(plan_ahead_s);
+  s.planner.primitives.forward_speeds_mps = {0.04};
+  s.planner.primitives.yaw_rates_radps = {0.0};
+  s.planner.primitives.climb_rates_mps = {0.0};
+  return s;
+}
+
+// Stopped at once on a creeping plan, the body stays within stale_m of the plan, but it is
+// lag_s and more behind the plan's time by the next replan: a contact. It plans from rest
+// where it stands, not from the plan's state, and never again into what stopped it.
+TEST(PlanningNode, ABodyStoppedAtOnceOnACreepingPlanIsACatchAndItPlansFromRestWhereItStands) {
+  const Eigen::Vector3f center(0.0F, 0.0F, 1.5F);
+  mapping::OccupancyGrid grid(gridConfig(), center);
+  integrateMisses(grid, center, 3.0F, 3);
+  const PlanningSection s = creeping(0.5);
+  PlanningNode node(s, gridConfig(), 1, 1, 7);
+  const Eigen::Vector3d p = center.cast<double>();
+  const ReplanOutcome first = node.replan(grid, p, 0.0, 0.0);
+  ASSERT_TRUE(first.command) << planning::toString(first.status);
+  double t = 0.0;
+  while (!node.dueAt(t)) t += 0.05;
+  const double ahead_m = (first.command->evaluate(t)->position_m - p).norm();
+  ASSERT_GT(ahead_m, s.bumper.lag_min_m);
+  ASSERT_LT(ahead_m, s.bumper.stale_m);  // the case the offset alone misses
+  const ReplanOutcome next = node.replan(grid, p, 0.0, t);
+  ASSERT_EQ(node.contacts().contacts(), 1);
+  EXPECT_GT(node.contacts().known()[0].direction_W.x(), 0.99);  // it tried to go forward
+  EXPECT_FALSE(next.pending);  // no search from the plan's state ahead
+  // Forward is the only way, and it is blocked: it backs straight off, from rest where it is.
+  ASSERT_TRUE(next.command) << planning::toString(next.status);
+  EXPECT_TRUE(next.retreat);
+  const motion::FlatState from = *next.command->evaluate(next.command->startTime());
+  EXPECT_LT((from.position_m - p).norm(), 1e-12);
+  EXPECT_LT(from.velocity_mps.norm(), 1e-12);
+  EXPECT_NEAR(next.command->evaluate(next.command->endTime())->position_m.x(), p.x() - s.bumper.back_off_m, 1e-9);
+}
+
+// Planning ahead: on its plan when the search started, then stopped. By the time the search
+// is taken the body is lag_s behind the plan but within stale_m of it, and the search's start
+// is too: that plan is stale all the same, and is not commanded.
+TEST(PlanningNode, APlanSearchedAheadIsDroppedWhenTheBodyStoppedWhileItRan) {
+  const Eigen::Vector3f center(0.0F, 0.0F, 1.5F);
+  mapping::OccupancyGrid grid(gridConfig(), center);
+  integrateMisses(grid, center, 3.0F, 3);
+  const PlanningSection s = creeping(0.5);
+  PlanningNode node(s, gridConfig(), 1, 1, 7);
+  const ReplanOutcome first = node.replan(grid, center.cast<double>(), 0.0, 0.0);
+  ASSERT_TRUE(first.command) << planning::toString(first.status);
+  const motion::PolyTrajectory plan = *first.command;
+  double early_s = 0.0;
+  while (!node.dueAt(early_s)) early_s += 0.05;
+  const motion::FlatState there = *plan.evaluate(early_s);  // on its plan, then stopped here
+  ASSERT_TRUE(node.replan(grid, there.position_m, there.yaw_rad, early_s).pending);
+  double take_s = early_s;
+  while (!node.dueAt(take_s)) take_s += 0.05;
+  ASSERT_GE(take_s - early_s, s.bumper.lag_s);
+  ASSERT_LT((plan.evaluate(take_s)->position_m - there.position_m).norm(), s.bumper.stale_m);
+  const ReplanOutcome taken = node.replan(grid, there.position_m, there.yaw_rad, take_s);
+  EXPECT_EQ(node.contacts().contacts(), 1);
+  EXPECT_FALSE(taken.command);
+  EXPECT_FALSE(taken.pending);
+}
+
 /// Flies `node` action by action over `grid` from `start` until an action ends moving (>= 0.3
 /// m/s) at least `from_start_m` from the start with at least `rest_m` of plan left; returns that
 /// plan and the action's end time.

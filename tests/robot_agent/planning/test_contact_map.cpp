@@ -123,6 +123,34 @@ TEST(ContactMap, AContactAtThePlansStartFromRestIsMarkedAlongTheWayItTriedToGo) 
   EXPECT_GT(contacts.known()[0].direction_W.dot(way), 1.0 - 1e-9);
 }
 
+// A plan that creeps (0.1 m/s up, as under a slab it barely clears) never gets stale_m ahead
+// of a body that stopped on it: it is caught by how far behind the plan's time the body is.
+// Stopped lag_s or more before now, it is a contact; closer behind, it is on its plan.
+TEST(ContactMap, ABodyStoppedOnACreepingPlanIsCaughtByHowFarBehindThePlansTimeItIs) {
+  const ContactMap::Config config;
+  const motion::PolyTrajectory creep(0.0, {[] {
+                                       motion::PolySegment s;
+                                       s.duration_s = 4.0;
+                                       s.coeffs[2] = {2.7, 0.1, 0.0, 0.0, 0.0, 0.0};
+                                       return s;
+                                     }()});
+  const double now_s = 0.45;  // the plan is 4.5 cm on from its start: within stale_m
+  ASSERT_LT((creep.evaluate(now_s)->position_m - creep.evaluate(0.0)->position_m).norm(), config.stale_m);
+  for (const double behind_s : {0.05, 0.15, 0.2, 0.3, 0.35, 0.45}) {
+    ContactMap contacts(config);
+    const Eigen::Vector3d stopped = creep.evaluate(now_s - behind_s)->position_m;
+    EXPECT_EQ(contacts.observe(creep, stopped, now_s), behind_s >= config.lag_s) << "behind " << behind_s << " s";
+    if (behind_s < config.lag_s) continue;
+    ASSERT_EQ(contacts.known().size(), 1U);
+    EXPECT_LT((contacts.known()[0].stop_W - stopped).norm(), 1e-12);
+    EXPECT_GT(contacts.known()[0].direction_W.z(), 1.0 - 1e-9);  // the way it tried to go: up
+  }
+  // A fast plan is caught only by how far behind it the body is: 4 cm at 1 m/s is 0.04 s.
+  ContactMap fast(config);
+  EXPECT_FALSE(fast.observe(straightLine(), {1.96, 0.0, 1.0}, 2.0));
+  EXPECT_TRUE(fast.observe(straightLine(), {1.9, 0.0, 1.0}, 2.0));
+}
+
 TEST(ContactMap, RepeatedContactsWithTheSameObstacleAddNone) {
   ContactMap contacts(ContactMap::Config{});
   ASSERT_TRUE(contacts.observe(straightLine(), {1.0, 0.0, 1.0}, 2.0));
