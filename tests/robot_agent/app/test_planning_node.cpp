@@ -237,31 +237,44 @@ TEST(PlanningNode, ARobotStoppedAgainAndAgainAtOneSpotStopsCommandingAndIsStuck)
     }
 }
 
-/// A section whose only action creeps forward at 4 cm/s (as under a slab the robot barely
-/// clears): no plan ever gets the bumper's stale_m ahead of a body it stopped at once.
-PlanningSection creeping(double plan_ahead_s) {
-  PlanningSection s = section(plan_ahead_s);
-  s.planner.primitives.forward_speeds_mps = {0.04};
-  s.planner.primitives.yaw_rates_radps = {0.0};
-  s.planner.primitives.climb_rates_mps = {0.0};
-  return s;
-}
+/// A robot in a known free ball whose only action creeps forward at 4 cm/s (as under a slab
+/// it barely clears): no plan ever gets the bumper's stale_m ahead of a body stopped at once.
+/// It has planned once, from the ball's centre at t = 0.
+class CreepingPlan : public ::testing::Test {
+ protected:
+  static PlanningSection creeping() {
+    PlanningSection s = section(0.5);
+    s.planner.primitives.forward_speeds_mps = {0.04};
+    s.planner.primitives.yaw_rates_radps = {0.0};
+    s.planner.primitives.climb_rates_mps = {0.0};
+    return s;
+  }
+  void SetUp() override {
+    integrateMisses(grid, center.cast<float>(), 3.0F, 3);
+    const ReplanOutcome first = node.replan(grid, center, 0.0, 0.0);
+    ASSERT_TRUE(first.command) << planning::toString(first.status);
+    plan = *first.command;
+  }
+  /// The first time from t_s on (0.05 s steps) at which the node has a replan due.
+  double nextDue(double t_s) const {
+    while (!node.dueAt(t_s)) t_s += 0.05;
+    return t_s;
+  }
+
+  const Eigen::Vector3d center{0.0, 0.0, 1.5};
+  mapping::OccupancyGrid grid{gridConfig(), center.cast<float>()};
+  const PlanningSection s = creeping();
+  PlanningNode node{s, gridConfig(), 1, 1, 7};
+  motion::PolyTrajectory plan;
+};
 
 // Stopped at once on a creeping plan, the body stays within stale_m of the plan, but it is
 // lag_s and more behind the plan's time by the next replan: a contact. It plans from rest
 // where it stands, not from the plan's state, and never again into what stopped it.
-TEST(PlanningNode, ABodyStoppedAtOnceOnACreepingPlanIsACatchAndItPlansFromRestWhereItStands) {
-  const Eigen::Vector3f center(0.0F, 0.0F, 1.5F);
-  mapping::OccupancyGrid grid(gridConfig(), center);
-  integrateMisses(grid, center, 3.0F, 3);
-  const PlanningSection s = creeping(0.5);
-  PlanningNode node(s, gridConfig(), 1, 1, 7);
-  const Eigen::Vector3d p = center.cast<double>();
-  const ReplanOutcome first = node.replan(grid, p, 0.0, 0.0);
-  ASSERT_TRUE(first.command) << planning::toString(first.status);
-  double t = 0.0;
-  while (!node.dueAt(t)) t += 0.05;
-  const double ahead_m = (first.command->evaluate(t)->position_m - p).norm();
+TEST_F(CreepingPlan, ABodyStoppedAtOnceIsACatchAndItPlansFromRestWhereItStands) {
+  const Eigen::Vector3d& p = center;
+  const double t = nextDue(0.0);
+  const double ahead_m = (plan.evaluate(t)->position_m - p).norm();
   ASSERT_GT(ahead_m, s.bumper.lag_min_m);
   ASSERT_LT(ahead_m, s.bumper.stale_m);  // the case the offset alone misses
   const ReplanOutcome next = node.replan(grid, p, 0.0, t);
@@ -280,21 +293,11 @@ TEST(PlanningNode, ABodyStoppedAtOnceOnACreepingPlanIsACatchAndItPlansFromRestWh
 // Planning ahead: on its plan when the search started, then stopped. By the time the search
 // is taken the body is lag_s behind the plan but within stale_m of it, and the search's start
 // is too: that plan is stale all the same, and is not commanded.
-TEST(PlanningNode, APlanSearchedAheadIsDroppedWhenTheBodyStoppedWhileItRan) {
-  const Eigen::Vector3f center(0.0F, 0.0F, 1.5F);
-  mapping::OccupancyGrid grid(gridConfig(), center);
-  integrateMisses(grid, center, 3.0F, 3);
-  const PlanningSection s = creeping(0.5);
-  PlanningNode node(s, gridConfig(), 1, 1, 7);
-  const ReplanOutcome first = node.replan(grid, center.cast<double>(), 0.0, 0.0);
-  ASSERT_TRUE(first.command) << planning::toString(first.status);
-  const motion::PolyTrajectory plan = *first.command;
-  double early_s = 0.0;
-  while (!node.dueAt(early_s)) early_s += 0.05;
+TEST_F(CreepingPlan, APlanSearchedAheadIsDroppedWhenTheBodyStoppedWhileItRan) {
+  const double early_s = nextDue(0.0);
   const motion::FlatState there = *plan.evaluate(early_s);  // on its plan, then stopped here
   ASSERT_TRUE(node.replan(grid, there.position_m, there.yaw_rad, early_s).pending);
-  double take_s = early_s;
-  while (!node.dueAt(take_s)) take_s += 0.05;
+  const double take_s = nextDue(early_s);
   ASSERT_GE(take_s - early_s, s.bumper.lag_s);
   ASSERT_LT((plan.evaluate(take_s)->position_m - there.position_m).norm(), s.bumper.stale_m);
   const ReplanOutcome taken = node.replan(grid, there.position_m, there.yaw_rad, take_s);
