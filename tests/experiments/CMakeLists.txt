@@ -1,5 +1,6 @@
-# Experiments (issue 8): the aggregation against constructed CSVs, the map thickness against constructed .ply files, the runner's resume rule, a 2-robot E2 run on the
-# launcher, and the quick matrix end to end.
+# Experiments (issue 8): the aggregation against constructed CSVs, the map thickness against
+# constructed .ply files, the runner's resume rule, a 2-robot E2 run on the launcher, and the
+# quick matrix end to end.
 find_package(nlohmann_json 3 REQUIRED)
 if(MURMUR_BUILD_TESTS)
   add_test(NAME experiments_aggregate COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_aggregate.py)
