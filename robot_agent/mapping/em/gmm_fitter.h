@@ -44,8 +44,8 @@ class GmmFitter {
     double min_support_points = 1.0;          ///< components modelling fewer points are dropped
     EmInitialisation initialisation = EmInitialisation::kSpatialMedian;  ///< measured better (docs)
     /// Returns only: an initial group whose thinnest standard deviation exceeds this is cut
-    /// in two along that axis until thin (0: no bound; docs/mapping_em.md, "Thickness").
-    double max_thickness_m = 0.0;
+    /// in two along that axis until thin (0: no bound; docs/mapping_em.md, 2.1, "Thickness").
+    double max_thickness_m = 0.1;
     int thickness_min_half_points = 8;  ///< ... unless a half would have fewer points
 
     template <class V>

@@ -112,8 +112,15 @@ void expectFastMatchesDense(int width, int height, float max_range_m) {
     const SplitCloud set = selectRange(cloud, in_range);
     if (set.points.empty()) continue;
     EXPECT_EQ(s.points, set.points.size());
-    EXPECT_EQ(s.initial_components, static_cast<int>(std::max<std::size_t>(1, set.points.size() / 160)));
-    const std::vector<GaussianComponent> initial = fitter.initialMixture(set.points, set.pixels);
+    // J = |Z| / R_c groups, and more where the thickness bound cuts one (returns only).
+    const std::vector<GaussianComponent> initial = fitter.initialMixture(set.points, set.pixels, in_range);
+    const int j = static_cast<int>(std::max<std::size_t>(1, set.points.size() / 160));
+    EXPECT_EQ(s.initial_components, static_cast<int>(initial.size()));
+    if (in_range) {
+      EXPECT_GE(s.initial_components, j);
+    } else {
+      EXPECT_EQ(s.initial_components, j);
+    }
     const testing::DenseEmResult dense =
         testing::denseEm(set.points, initial, s.iterations, fitter.config().covariance_floor_m2);
     const double ll_fast = meanLogLikelihood(set.points, onlyRange(fast, in_range));

@@ -44,8 +44,14 @@ GmmFitter::Config bounded() {
   return c;
 }
 
+GmmFitter::Config unbounded() {
+  GmmFitter::Config c;
+  c.max_thickness_m = 0.0;
+  return c;
+}
+
 TEST(GmmFitterThickness, WithoutTheBoundABarAndTheWallBehindItAreOneThickComponent) {
-  GmmFitter fitter;
+  GmmFitter fitter(unbounded());
   const std::vector<GaussianComponent> initial = fitter.initialMixture(barAndWall(), {});
   ASSERT_EQ(initial.size(), 1U);
   EXPECT_GT(thinnestStd(initial[0]), 0.3);
@@ -81,16 +87,16 @@ TEST(GmmFitterThickness, UprightsOfAFrameBeforeAWallEachEndUpApartFromIt) {
     if (c.mean_W.x() < kNearM) bar_support += c.support;
   }
   EXPECT_EQ(bar_support, 3 * kBarPoints);
-  GmmFitter unbounded;
+  GmmFitter plain(unbounded());
   int mixed = 0;
-  for (const GaussianComponent& c : unbounded.initialMixture(points, {})) mixed += between(c) ? 1 : 0;
+  for (const GaussianComponent& c : plain.initialMixture(points, {})) mixed += between(c) ? 1 : 0;
   EXPECT_GT(mixed, 0);  // the case is one the bound changes
 }
 
 TEST(GmmFitterThickness, EmFromThoseGroupsKeepsTheBarApartFromTheWall) {
   const std::vector<Eigen::Vector3f> points = barAndWall();
   std::vector<GaussianComponent> free_fit, thin_fit;
-  GmmFitter free_fitter;
+  GmmFitter free_fitter(unbounded());
   free_fitter.fitPoints(points, {}, Eigen::Vector3f(-3.0F, 0.0F, 1.0F), true, free_fit);
   GmmFitter thin_fitter(bounded());
   thin_fitter.fitPoints(points, {}, Eigen::Vector3f(-3.0F, 0.0F, 1.0F), true, thin_fit);
