@@ -55,6 +55,7 @@ void BM_FastEm(benchmark::State& state) {
   GmmFitter::Config config;
   config.initialisation = state.range(1) == 0 ? murmur::mapping::EmInitialisation::kSpatialMedian
                                               : murmur::mapping::EmInitialisation::kPixelTiles;
+  config.max_thickness_m = 0.01 * static_cast<double>(state.range(2));  // 0: the bound off
   GmmFitter fitter(config);
   std::vector<GaussianComponent> out;
   GmmFitter::Stats stats;
@@ -69,7 +70,14 @@ void BM_FastEm(benchmark::State& state) {
   state.counters["cand"] = stats.mean_candidates;
   state.counters["ll"] = murmur::mapping::meanLogLikelihood(cloud.points_W, out);
 }
-BENCHMARK(BM_FastEm)->ArgNames({"width", "pixel_tiles"})->Args({160, 0})->Args({320, 0})->Args({160, 1})->Args({320, 1})
+BENCHMARK(BM_FastEm)
+    ->ArgNames({"width", "pixel_tiles", "thick_cm"})
+    ->Args({160, 0, 10})
+    ->Args({320, 0, 10})
+    ->Args({160, 1, 10})
+    ->Args({320, 1, 10})
+    ->Args({160, 0, 0})
+    ->Args({320, 0, 0})
     ->Unit(benchmark::kMillisecond);
 
 void BM_DenseTextbookEm(benchmark::State& state) {
