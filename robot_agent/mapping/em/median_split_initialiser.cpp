@@ -58,14 +58,19 @@ std::pair<Eigen::Vector3d, Eigen::Matrix3d> MedianSplitInitialiser::moments(std:
 std::size_t MedianSplitInitialiser::bestCut(std::size_t begin, std::size_t end, const Eigen::Vector3d& axis,
                                             const Eigen::Vector3d& centre, std::size_t min_half) {
   // Sorted along the axis, the cut that leaves the least squared spread along it on both sides
-  // (1D two-means): at the gap between two depths when there is one.
-  const auto along = [&](const Item& it) { return (it.p.cast<double>() - centre).dot(axis); };
-  const auto at = [&](std::size_t k) { return items_.begin() + static_cast<std::ptrdiff_t>(k); };
-  std::sort(at(begin), at(end), [&](const Item& a, const Item& b) { return along(a) < along(b); });
+  // (1D two-means): at the gap between two depths when there is one. Each point is projected
+  // once; the sort carries its item along.
   const std::size_t n = end - begin;
+  keyed_.resize(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const Item& it = items_[begin + k];
+    keyed_[k] = {(it.p.cast<double>() - centre).dot(axis), it};
+  }
+  std::sort(keyed_.begin(), keyed_.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
   prefix_.assign(n + 1, {0.0, 0.0});
   for (std::size_t k = 0; k < n; ++k) {
-    const double x = along(items_[begin + k]);
+    items_[begin + k] = keyed_[k].second;
+    const double x = keyed_[k].first;
     prefix_[k + 1] = {prefix_[k].first + x, prefix_[k].second + x * x};
   }
   const auto spread = [&](std::size_t a, std::size_t b) {  // squared deviations of [a, b)
@@ -86,11 +91,11 @@ void MedianSplitInitialiser::thin(const ThicknessBound& bound) {
   if (bound.max_thickness_m <= 0.0) return;
   const double max_variance = bound.max_thickness_m * bound.max_thickness_m;
   const std::size_t min_half = std::max<std::size_t>(1, bound.min_half_points);
-  std::vector<std::pair<std::size_t, std::size_t>> todo(ranges_.rbegin(), ranges_.rend());  // a stack, first on top
+  todo_.assign(ranges_.rbegin(), ranges_.rend());  // a stack, first on top
   ranges_.clear();
-  while (!todo.empty()) {
-    const auto [begin, end] = todo.back();
-    todo.pop_back();
+  while (!todo_.empty()) {
+    const auto [begin, end] = todo_.back();
+    todo_.pop_back();
     if (end - begin < 2 * min_half) {
       ranges_.emplace_back(begin, end);
       continue;
@@ -102,8 +107,8 @@ void MedianSplitInitialiser::thin(const ThicknessBound& bound) {
       continue;
     }
     const std::size_t mid = begin + bestCut(begin, end, eig.eigenvectors().col(0), mean, min_half);
-    todo.emplace_back(mid, end);
-    todo.emplace_back(begin, mid);  // on top: halves come out in order
+    todo_.emplace_back(mid, end);
+    todo_.emplace_back(begin, mid);  // on top: halves come out in order
   }
 }
 
