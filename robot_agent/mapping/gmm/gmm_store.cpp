@@ -26,6 +26,7 @@ void GmmStore::Config::validate(config::Issues& issues) const {
   issues.check(index_cell_m > 0.0F && std::isfinite(index_cell_m), "index_cell_m", "must be > 0");
   issues.check(sigma_extent > 0.0F && std::isfinite(sigma_extent), "sigma_extent", "must be > 0");
   issues.check(max_cells_per_component >= 1, "max_cells_per_component", "must be >= 1");
+  issues.check(scan_cell_cost >= 0.0F && std::isfinite(scan_cell_cost), "scan_cell_cost", "must be >= 0");
 }
 
 GmmStore::GmmStore() : GmmStore(Config{}) {}
@@ -83,23 +84,60 @@ GmmStore::CellKey GmmStore::key(int x, int y, int z) {
          (static_cast<std::uint64_t>(z + kKeyBias) & kKeyMask);
 }
 
+void GmmStore::Scan::push(const Node& n) {
+  box_W.push_back(n.entry.box_W);
+  beam_box_W.push_back(n.entry.beam_box_W);
+  node.push_back(&n);
+}
+
+void GmmStore::Scan::set(std::size_t slot, const Node& n) {
+  box_W[slot] = n.entry.box_W;
+  beam_box_W[slot] = n.entry.beam_box_W;
+  node[slot] = &n;
+}
+
+const GmmStore::Node* GmmStore::Scan::erase(std::size_t slot) {
+  const std::size_t last = size() - 1;
+  const Node* moved = nullptr;
+  if (slot != last) {
+    box_W[slot] = box_W[last];
+    beam_box_W[slot] = beam_box_W[last];
+    node[slot] = node[last];
+    moved = node[slot];
+  }
+  box_W.pop_back();
+  beam_box_W.pop_back();
+  node.pop_back();
+  return moved;
+}
+
+void GmmStore::Scan::clear() {
+  box_W.clear();
+  beam_box_W.clear();
+  node.clear();
+}
+
+std::size_t GmmStore::Scan::memoryBytes() const {
+  return (box_W.capacity() + beam_box_W.capacity()) * sizeof(Aabb) + node.capacity() * sizeof(const Node*);
+}
+
 void GmmStore::indexAdd(const Entry& e) {
   const CellRange r = cellRange(e.box_W);
   const Eigen::Vector3i n = r.max - r.min + Eigen::Vector3i::Ones();
   if (static_cast<long long>(n.x()) * n.y() * n.z() > config_.max_cells_per_component) {
-    oversized_.push_back(e.component.id);
+    oversized_.push_back(&e);
   } else {
     for (int z = r.min.z(); z <= r.max.z(); ++z)
       for (int y = r.min.y(); y <= r.max.y(); ++y)
-        for (int x = r.min.x(); x <= r.max.x(); ++x) cells_[key(x, y, z)].push_back(e.component.id);
+        for (int x = r.min.x(); x <= r.max.x(); ++x) cells_[key(x, y, z)].push_back(&e);
   }
   const Eigen::Vector3f reach = (e.beam_box_W.max_W - e.box_W.max_W).cwiseMax(e.box_W.min_W - e.beam_box_W.min_W);
   max_beam_reach_m_ = max_beam_reach_m_.cwiseMax(reach);
 }
 
 void GmmStore::indexRemove(const Entry& e) {
-  auto drop = [id = e.component.id](std::vector<ComponentId>& v) {
-    const auto it = std::find(v.begin(), v.end(), id);
+  auto drop = [&e](std::vector<const Entry*>& v) {
+    const auto it = std::find(v.begin(), v.end(), &e);
     if (it == v.end()) return false;
     *it = v.back();
     v.pop_back();
@@ -120,8 +158,9 @@ void GmmStore::indexRemove(const Entry& e) {
 GmmStore::Status GmmStore::insert(const GaussianComponent& component) {
   if (!isValid(component)) return Status::kInvalidComponent;
   if (entries_.count(component.id) != 0) return Status::kDuplicateId;
-  const auto [it, inserted] = entries_.emplace(component.id, makeEntry(component));
-  indexAdd(it->second);
+  const auto [it, inserted] = entries_.emplace(component.id, Node{makeEntry(component), scan_.size()});
+  indexAdd(it->second.entry);
+  scan_.push(it->second);
   return Status::kOk;
 }
 
@@ -129,29 +168,33 @@ GmmStore::Status GmmStore::update(const GaussianComponent& component) {
   if (!isValid(component)) return Status::kInvalidComponent;
   const auto it = entries_.find(component.id);
   if (it == entries_.end()) return Status::kUnknownId;
-  indexRemove(it->second);
-  it->second = makeEntry(component);
-  indexAdd(it->second);
+  Node& node = it->second;
+  indexRemove(node.entry);
+  node.entry = makeEntry(component);  // in place: the index's pointers stay valid
+  indexAdd(node.entry);
+  scan_.set(node.slot, node);
   return Status::kOk;
 }
 
 bool GmmStore::setSupport(ComponentId id, float support) {
   const auto it = entries_.find(id);
   if (it == entries_.end() || !std::isfinite(support) || support < 0.0F) return false;
-  it->second.component.support = support;
+  it->second.entry.component.support = support;
   return true;
 }
 
 bool GmmStore::addSupport(ComponentId id, float delta) {
   const auto it = entries_.find(id);
   if (it == entries_.end()) return false;
-  return setSupport(id, it->second.component.support + delta);
+  return setSupport(id, it->second.entry.component.support + delta);
 }
 
 bool GmmStore::erase(ComponentId id) {
   const auto it = entries_.find(id);
   if (it == entries_.end()) return false;
-  indexRemove(it->second);
+  indexRemove(it->second.entry);
+  const std::size_t slot = it->second.slot;
+  if (const Node* moved = scan_.erase(slot)) entries_.at(moved->entry.component.id).slot = slot;
   entries_.erase(it);
   return true;
 }
@@ -160,24 +203,26 @@ void GmmStore::clear() {
   entries_.clear();
   cells_.clear();
   oversized_.clear();
+  scan_.clear();
   max_beam_reach_m_.setZero();
 }
 
 const GmmStore::Entry* GmmStore::find(ComponentId id) const {
   const auto it = entries_.find(id);
-  return it == entries_.end() ? nullptr : &it->second;
+  return it == entries_.end() ? nullptr : &it->second.entry;
 }
 
 std::size_t GmmStore::memoryBytes() const {
   // Node-based maps: one node (value + next pointer + cached hash) per element plus buckets.
-  std::size_t bytes = entries_.size() * (sizeof(std::pair<const ComponentId, Entry>) + 2 * sizeof(void*));
+  std::size_t bytes = entries_.size() * (sizeof(std::pair<const ComponentId, Node>) + 2 * sizeof(void*));
+  bytes += scan_.memoryBytes();
   bytes += entries_.bucket_count() * sizeof(void*);
   bytes += cells_.bucket_count() * sizeof(void*);
   for (const auto& [k, ids] : cells_) {
-    bytes += sizeof(std::pair<const CellKey, std::vector<ComponentId>>) + 2 * sizeof(void*);
-    bytes += ids.capacity() * sizeof(ComponentId);
+    bytes += sizeof(std::pair<const CellKey, std::vector<const Entry*>>) + 2 * sizeof(void*);
+    bytes += ids.capacity() * sizeof(const Entry*);
   }
-  bytes += oversized_.capacity() * sizeof(ComponentId);
+  bytes += oversized_.capacity() * sizeof(const Entry*);
   return bytes;
 }
 
@@ -185,21 +230,30 @@ void GmmStore::collect(const Aabb& query_W, bool beam, std::vector<const Entry*>
   out.clear();
   if (!query_W.min_W.allFinite() || !query_W.max_W.allFinite()) return;
   const Aabb search_W = beam ? Aabb{query_W.min_W - max_beam_reach_m_, query_W.max_W + max_beam_reach_m_} : query_W;
-  auto consider = [&](ComponentId id) {
-    const Entry& e = entries_.at(id);
-    if ((beam ? e.beam_box_W : e.box_W).intersects(query_W)) out.push_back(&e);
+  auto consider = [&](const Entry* e) {
+    if ((beam ? e->beam_box_W : e->box_W).intersects(query_W)) out.push_back(e);
   };
   const CellRange r = cellRange(search_W);
-  const long long cells =
-      static_cast<long long>(r.max.x() - r.min.x() + 1) * (r.max.y() - r.min.y() + 1) * (r.max.z() - r.min.z() + 1);
-  if (cells > static_cast<long long>(cells_.size())) {
-    // A query larger than the occupied index (every beam query of a slab: the search box grows by
-    // the longest beam, ~10 m): test every entry once. The same result as walking the index, whose
-    // cells hold each entry once per cell it spans (several id lookups per entry, then duplicates
-    // to sort away): an entry meeting the query has a cell inside the search range.
-    for (const auto& [id, e] : entries_)
-      if ((beam ? e.beam_box_W : e.box_W).intersects(query_W)) out.push_back(&e);
-    sortById(out);
+  const double cells = static_cast<double>(r.max.x() - r.min.x() + 1) * (r.max.y() - r.min.y() + 1) *
+                       (r.max.z() - r.min.z() + 1);
+  if (cells > static_cast<double>(cells_.size()) || cells * config_.scan_cell_cost > static_cast<double>(scan_.size())) {
+    // A query whose walk would visit more cells than the index holds, or cost more than testing
+    // every entry once (every beam query of a slab: the search box grows by the longest beam,
+    // ~10 m). The same result as walking the
+    // index, whose cells hold each entry once per cell it spans (several visits per entry, then
+    // duplicates to sort away): an entry meeting the query has a cell inside the search range. The boxes
+    // are read from scan_, contiguous; only the entries that meet the query are touched, once
+    // (the sort compares their ids without reading them again).
+    const std::vector<Aabb>& boxes = beam ? scan_.beam_box_W : scan_.box_W;
+    std::vector<std::pair<std::uint64_t, const Entry*>> met;
+    for (std::size_t k = 0; k < boxes.size(); ++k)
+      if (boxes[k].intersects(query_W)) {
+        const Entry& e = scan_.node[k]->entry;
+        met.emplace_back(e.component.id.value, &e);
+      }
+    std::sort(met.begin(), met.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    out.reserve(met.size());
+    for (const auto& [id, e] : met) out.push_back(e);
     return;
   }
   {
@@ -208,10 +262,10 @@ void GmmStore::collect(const Aabb& query_W, bool beam, std::vector<const Entry*>
         for (int x = r.min.x(); x <= r.max.x(); ++x) {
           const auto it = cells_.find(key(x, y, z));
           if (it == cells_.end()) continue;
-          for (const ComponentId id : it->second) consider(id);
+          for (const Entry* e : it->second) consider(e);
         }
   }
-  for (const ComponentId id : oversized_) consider(id);
+  for (const Entry* e : oversized_) consider(e);
   sortById(out);
   out.erase(std::unique(out.begin(), out.end()), out.end());
 }
@@ -222,8 +276,8 @@ void GmmStore::queryBeamBox(const Aabb& box_W, std::vector<const Entry*>& out) c
 
 std::vector<const GmmStore::Entry*> GmmStore::all() const {
   std::vector<const Entry*> out;
-  out.reserve(entries_.size());
-  for (const auto& [id, e] : entries_) out.push_back(&e);
+  out.reserve(scan_.size());
+  for (const Node* n : scan_.node) out.push_back(&n->entry);
   sortById(out);
   return out;
 }

@@ -14,7 +14,10 @@
 namespace murmur::mapping {
 
 /// The global GMM (Sec. IV-C): components by id with a uniform hash grid over their
-/// k-sigma bounding boxes for box queries. Pure in-memory structure; not thread-safe.
+/// k-sigma bounding boxes for box queries, and a contiguous array of every entry's boxes for
+/// queries larger than the index (the refill's beam queries). The index holds entry pointers
+/// (stable: node-based map), so a query looks no id up. Pure in-memory structure; not
+/// thread-safe.
 class GmmStore {
  public:
   /// Parameters, with working defaults (docs/mapping.md).
@@ -22,6 +25,11 @@ class GmmStore {
     float index_cell_m = 1.0F;  ///< edge of the hash-grid cells of the spatial index
     float sigma_extent = 3.0F;  ///< ellipsoid indexed: (x-mu)^T Sigma^-1 (x-mu) <= sigma_extent^2
     int max_cells_per_component = 512;  ///< larger boxes go to a list scanned on every query
+    /// A query tests every entry's box (contiguous) instead of walking the index when the cells
+    /// it would visit, times this, exceed the number of entries: the cost of one cell's hash
+    /// lookup and list, in box tests (docs/benchmarks.md). It always does when they exceed the
+    /// index's cells; 0: only then.
+    float scan_cell_cost = 16.0F;
 
     /// Lists every field with its YAML key.
     template <class V>
@@ -29,6 +37,7 @@ class GmmStore {
       v("index_cell_m", index_cell_m);
       v("sigma_extent", sigma_extent);
       v("max_cells_per_component", max_cells_per_component);
+      v("scan_cell_cost", scan_cell_cost);
     }
     /// Reports out-of-range values.
     void validate(config::Issues& issues) const;
@@ -87,6 +96,25 @@ class GmmStore {
 
  private:
   using CellKey = std::uint64_t;
+  struct Node {  // an entry and its slot in scan_
+    Entry entry;
+    std::size_t slot = 0;
+  };
+  /// Every entry's boxes in parallel arrays, for whole-store scans: a beam scan reads 24 bytes
+  /// per entry. In no order; erase moves the last slot into the gap.
+  struct Scan {
+    std::vector<Aabb> box_W;
+    std::vector<Aabb> beam_box_W;
+    std::vector<const Node*> node;
+
+    std::size_t size() const { return node.size(); }
+    void push(const Node& n);
+    void set(std::size_t slot, const Node& n);
+    /// Removes `slot`; returns the node moved into it, or nullptr if it was the last.
+    const Node* erase(std::size_t slot);
+    void clear();
+    std::size_t memoryBytes() const;
+  };
   struct CellRange {
     Eigen::Vector3i min;
     Eigen::Vector3i max;  // inclusive
@@ -100,9 +128,10 @@ class GmmStore {
   void collect(const Aabb& query_W, bool beam, std::vector<const Entry*>& out) const;
 
   Config config_;
-  std::unordered_map<ComponentId, Entry> entries_;
-  std::unordered_map<CellKey, std::vector<ComponentId>> cells_;
-  std::vector<ComponentId> oversized_;
+  std::unordered_map<ComponentId, Node> entries_;
+  std::unordered_map<CellKey, std::vector<const Entry*>> cells_;
+  std::vector<const Entry*> oversized_;
+  Scan scan_;
   Eigen::Vector3f max_beam_reach_m_ = Eigen::Vector3f::Zero();  // grows only: bound on beam_box - box
 };
 

@@ -213,6 +213,41 @@ void BM_StoreBoxQuery(benchmark::State& state) {
 }
 BENCHMARK(BM_StoreBoxQuery)->Arg(0)->Arg(1)->Arg(2);
 
+// The store of a robot late in a large-warehouse run (about 54,000 components, session 13):
+// means in a 60 x 40 x 10 m hall, sensor origins up to 8 m per axis away. Arg 0 = a point
+// query (component matching, Sec. IV-B3), arg 1 = the beam query of one entering slab of the
+// local grid (0.1 x 16 x 6.4 m; the refill, Sec. IV-B1): its search box grows by the longest
+// beam, so it is larger than the occupied index and every entry is tested.
+void BM_StoreWarehouseQuery(benchmark::State& state) {
+  GmmStore store;
+  for (GaussianComponent c : test::randomComponents(54000, 1.0F, 4, kBenchMaxSdM)) {
+    const Eigen::Vector3f unit = c.mean_W;  // in [-1, 1]^3
+    const Eigen::Vector3f reach = (c.origin_W - c.mean_W) * (8.0F / 2.5F);
+    c.mean_W = Eigen::Vector3f(30.0F * unit.x(), 20.0F * unit.y(), 5.0F + 5.0F * unit.z());
+    c.origin_W = c.mean_W + reach;
+    store.insert(c);
+  }
+  const bool beam = state.range(0) == 1;
+  const Eigen::Vector3f half = beam ? Eigen::Vector3f(0.05F, 8.0F, 3.2F) : Eigen::Vector3f::Zero();
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<float> ux(-25.0F, 25.0F), uy(-15.0F, 15.0F), uz(1.0F, 9.0F);
+  std::vector<const GmmStore::Entry*> out;
+  std::size_t found = 0;
+  for (auto _ : state) {
+    const Eigen::Vector3f c(ux(rng), uy(rng), uz(rng));
+    if (beam) {
+      store.queryBeamBox(Aabb{c - half, c + half}, out);
+    } else {
+      store.queryBox(Aabb{c - half, c + half}, out);
+    }
+    found += out.size();
+  }
+  state.SetItemsProcessed(state.iterations());
+  state.counters["hits_per_query"] = static_cast<double>(found) / static_cast<double>(state.iterations());
+  state.counters["store"] = static_cast<double>(store.size());
+}
+BENCHMARK(BM_StoreWarehouseQuery)->Arg(0)->Arg(1);
+
 // Sec. IV-B2 and IV-B3 on a 160x120 frame into a grid that has seen it once.
 void BM_NoveltyAndComponentUpdate(benchmark::State& state) {
   const test::Room room;
