@@ -91,11 +91,11 @@ void MedianSplitInitialiser::thin(const ThicknessBound& bound) {
   if (bound.max_thickness_m <= 0.0) return;
   const double max_variance = bound.max_thickness_m * bound.max_thickness_m;
   const std::size_t min_half = std::max<std::size_t>(1, bound.min_half_points);
-  todo_.assign(ranges_.rbegin(), ranges_.rend());  // a stack, first on top
+  pending_.assign(ranges_.rbegin(), ranges_.rend());  // a stack, first on top
   ranges_.clear();
-  while (!todo_.empty()) {
-    const auto [begin, end] = todo_.back();
-    todo_.pop_back();
+  while (!pending_.empty()) {
+    const auto [begin, end] = pending_.back();
+    pending_.pop_back();
     if (end - begin < 2 * min_half) {
       ranges_.emplace_back(begin, end);
       continue;
@@ -107,8 +107,8 @@ void MedianSplitInitialiser::thin(const ThicknessBound& bound) {
       continue;
     }
     const std::size_t mid = begin + bestCut(begin, end, eig.eigenvectors().col(0), mean, min_half);
-    todo_.emplace_back(mid, end);
-    todo_.emplace_back(begin, mid);  // on top: halves come out in order
+    pending_.emplace_back(mid, end);
+    pending_.emplace_back(begin, mid);  // on top: halves come out in order
   }
 }
 

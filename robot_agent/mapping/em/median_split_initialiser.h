@@ -55,7 +55,7 @@ class MedianSplitInitialiser {
 
   std::vector<Item> items_;
   std::vector<std::pair<std::size_t, std::size_t>> ranges_;
-  std::vector<std::pair<std::size_t, std::size_t>> todo_;  // thin()'s stack of ranges still to test
+  std::vector<std::pair<std::size_t, std::size_t>> pending_;  // thin()'s stack of ranges still to test
   std::vector<std::pair<double, Item>> keyed_;              // bestCut's items with their depth along the axis
   std::vector<std::pair<double, double>> prefix_;           // bestCut's prefix sums along the axis
 };

@@ -239,11 +239,11 @@ void GmmStore::collect(const Aabb& query_W, bool beam, std::vector<const Entry*>
   if (cells > static_cast<double>(cells_.size()) || cells * config_.scan_cell_cost > static_cast<double>(scan_.size())) {
     // A query whose walk would visit more cells than the index holds, or cost more than testing
     // every entry once (every beam query of a slab: the search box grows by the longest beam,
-    // ~10 m). The same result as walking the
-    // index, whose cells hold each entry once per cell it spans (several visits per entry, then
-    // duplicates to sort away): an entry meeting the query has a cell inside the search range. The boxes
-    // are read from scan_, contiguous; only the entries that meet the query are touched, once
-    // (the sort compares their ids without reading them again).
+    // ~10 m). The same result as walking the index, whose cells hold each entry once per cell
+    // it spans (several visits per entry, then duplicates to sort away): an entry meeting the
+    // query has a cell inside the search range. The boxes are read from scan_, contiguous; only
+    // the entries that meet the query are touched, once (the sort compares their ids without
+    // reading them again).
     const std::vector<Aabb>& boxes = beam ? scan_.beam_box_W : scan_.box_W;
     std::vector<std::pair<std::uint64_t, const Entry*>> met;
     for (std::size_t k = 0; k < boxes.size(); ++k)
