@@ -236,7 +236,8 @@ void GmmStore::collect(const Aabb& query_W, bool beam, std::vector<const Entry*>
   const CellRange r = cellRange(search_W);
   const double cells = static_cast<double>(r.max.x() - r.min.x() + 1) * (r.max.y() - r.min.y() + 1) *
                        (r.max.z() - r.min.z() + 1);
-  if (cells > static_cast<double>(cells_.size()) || cells * config_.scan_cell_cost > static_cast<double>(scan_.size())) {
+  const double entries = static_cast<double>(scan_.size());
+  if (cells > static_cast<double>(cells_.size()) || cells * config_.scan_cell_cost > entries) {
     // A query whose walk would visit more cells than the index holds, or cost more than testing
     // every entry once (every beam query of a slab: the search box grows by the longest beam,
     // ~10 m). The same result as walking the index, whose cells hold each entry once per cell

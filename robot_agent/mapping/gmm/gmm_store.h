@@ -14,8 +14,8 @@
 namespace murmur::mapping {
 
 /// The global GMM (Sec. IV-C): components by id with a uniform hash grid over their
-/// k-sigma bounding boxes for box queries, and a contiguous array of every entry's boxes for
-/// queries larger than the index (the refill's beam queries). The index holds entry pointers
+/// k-sigma bounding boxes for box queries, and contiguous arrays of every entry's boxes for
+/// queries whose walk of the index would cost more (the refill's beam queries). The index holds entry pointers
 /// (stable: node-based map), so a query looks no id up. Pure in-memory structure; not
 /// thread-safe.
 class GmmStore {
@@ -27,7 +27,7 @@ class GmmStore {
     int max_cells_per_component = 512;  ///< larger boxes go to a list scanned on every query
     /// A query tests every entry's box (contiguous) instead of walking the index when the cells
     /// it would visit, times this, exceed the number of entries: the cost of one cell's hash
-    /// lookup and list, in box tests (docs/benchmarks.md). It always does when they exceed the
+    /// lookup and list, in box tests (docs/benchmarks/mapping_grid.md). It always does when they exceed the
     /// index's cells; 0: only then.
     float scan_cell_cost = 16.0F;
 

@@ -216,8 +216,9 @@ BENCHMARK(BM_StoreBoxQuery)->Arg(0)->Arg(1)->Arg(2);
 // The store of a robot late in a large-warehouse run (about 54,000 components, session 13):
 // means in a 60 x 40 x 10 m hall, sensor origins up to 8 m per axis away. Arg 0 = a point
 // query (component matching, Sec. IV-B3), arg 1 = the beam query of one entering slab of the
-// local grid (0.1 x 16 x 6.4 m; the refill, Sec. IV-B1): its search box grows by the longest
-// beam, so it is larger than the occupied index and every entry is tested.
+// local grid (0.1 x 16 x 6.4 m; the refill, Sec. IV-B1): its search box, grown by the longest
+// beam, spans about 11,000 cells of the 24,000 the index holds, and the store chooses between
+// walking them and testing every entry (GmmStore::Config::scan_cell_cost).
 void BM_StoreWarehouseQuery(benchmark::State& state) {
   GmmStore store;
   for (GaussianComponent c : test::randomComponents(54000, 1.0F, 4, kBenchMaxSdM)) {
