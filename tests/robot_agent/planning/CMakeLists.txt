@@ -13,3 +13,4 @@ murmur_add_test(test_planning_exploration_loop SOURCES test_exploration_loop.cpp
 murmur_add_test(test_planning_solo_exploration SOURCES test_solo_exploration.cpp LINK murmur::test_solo LABELS integration)
 murmur_add_test(test_planning_contact_map SOURCES test_contact_map.cpp LINK murmur::planning)
 murmur_add_test(test_planning_trail_retreat SOURCES test_trail_retreat.cpp LINK murmur::planning)
+murmur_add_test(test_planning_map_safety SOURCES test_map_safety.cpp LINK murmur::test_map_safety murmur::world_scene)

@@ -1,0 +1,69 @@
+#include "tests/support/map_safety.h"
+
+#include "robot_agent/planning/grid_snapshot_builder.h"
+
+namespace murmur::testing {
+namespace {
+
+bool insideFence(const MapSafetyConfig& config, const Eigen::Vector3d& c) {
+  return !config.hasFence() ||
+         ((c.array() >= config.fence_min_m.array()).all() && (c.array() <= config.fence_max_m.array()).all());
+}
+
+}  // namespace
+
+MapSafetyBox measureMapSafety(const mapping::GmmStore& store, const motion::CollisionChecker& checker,
+                              const MapSafetyConfig& config, const Eigen::Vector3d& centre_W, int list) {
+  MapSafetyBox out;
+  out.centre_W = centre_W;
+  mapping::OccupancyGrid grid(config.grid, centre_W.cast<float>());
+  out.traced = mapping::McRayTracer(config.mc).traceCells(store, grid.box(), config.seed, grid);
+  planning::GridSnapshot snapshot = planning::GridSnapshotBuilder(config.grid).build(grid);
+  for (std::int64_t i = 0; i < snapshot.size(); ++i)  // as PlanningNode::fenceOutside
+    if (!insideFence(config, snapshot.cellCenter_W(snapshot.unlinear(i)))) snapshot.occupancy[static_cast<std::size_t>(i)] = 1.0F;
+  planning::SafeSet safe(config.safe);
+  safe.update(snapshot);
+
+  const double body_m = checker.config().radius_m;
+  const double half_cell_m = 0.5 * config.grid.resolution_m;
+  const Eigen::Vector3d lo = snapshot.origin_W.array() + config.marginM();
+  const Eigen::Vector3d hi = (snapshot.origin_W + snapshot.dims.cast<double>() * snapshot.resolution_m).array() - config.marginM();
+  for (std::int64_t i = 0; i < snapshot.size(); ++i) {
+    const Eigen::Vector3d c = snapshot.cellCenter_W(snapshot.unlinear(i));
+    if (!insideFence(config, c) || (c.array() < lo.array()).any() || (c.array() > hi.array()).any()) continue;
+    ++out.counted;
+    const float p = snapshot.occupancy[static_cast<std::size_t>(i)];
+    const bool free = p <= config.safe.free_max_probability;
+    const bool is_safe = safe.isSafeCell(i);
+    if (!free && !is_safe) continue;
+    const double truth = checker.clearance(c, body_m + config.grid.resolution_m);
+    if (free) {
+      ++out.free;
+      out.free_in_surface += truth < half_cell_m ? 1 : 0;
+    }
+    if (is_safe && truth <= body_m) {
+      ++out.colliding_safe;
+      if (static_cast<int>(out.listed.size()) < list) out.listed.push_back({c, p, safe.distance_m(i), truth});
+    }
+    out.safe += is_safe ? 1 : 0;
+  }
+  out.believed_clearance_m = safe.clearance_m(centre_W);
+  out.true_clearance_m = checker.clearance(centre_W, 2.0);
+  return out;
+}
+
+std::vector<Eigen::Vector3d> tileFence(const MapSafetyConfig& config) {
+  std::vector<Eigen::Vector3d> centres;
+  if (!config.hasFence()) return centres;
+  const Eigen::Vector3d edge = Eigen::Vector3d(config.grid.size_x_cells, config.grid.size_y_cells, config.grid.size_z_cells) *
+                               config.grid.resolution_m;
+  const Eigen::Vector3d inner = edge.array() - 2.0 * config.marginM();
+  const Eigen::Vector3d& lo = config.fence_min_m;
+  const Eigen::Vector3d& hi = config.fence_max_m;
+  for (double z = lo.z() + 0.5 * inner.z(); z - 0.5 * inner.z() < hi.z(); z += inner.z())
+    for (double y = lo.y() + 0.5 * inner.y(); y - 0.5 * inner.y() < hi.y(); y += inner.y())
+      for (double x = lo.x() + 0.5 * inner.x(); x - 0.5 * inner.x() < hi.x(); x += inner.x()) centres.emplace_back(x, y, z);
+  return centres;
+}
+
+}  // namespace murmur::testing
