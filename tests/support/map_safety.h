@@ -57,6 +57,19 @@ struct MapSafetyBox {
 MapSafetyBox measureMapSafety(const mapping::GmmStore& store, const motion::CollisionChecker& checker,
                               const MapSafetyConfig& config, const Eigen::Vector3d& centre_W, int list = 0);
 
+/// One component's sampled beams through a cell: how many pass it (misses: free there) and
+/// how many end in it (hits, in-range components only).
+struct CellBlame {
+  mapping::GaussianComponent component;
+  int misses = 0;
+  int hits = 0;
+};
+
+/// The components whose sampled beams (McRayTracer::sample, as the refill casts them) cross the
+/// cell holding p_W, most misses first: who made a cell free. Hits-first protection is not
+/// applied (a beam is counted whether or not its batch protects the cell).
+std::vector<CellBlame> blameCell(const mapping::GmmStore& store, const MapSafetyConfig& config, const Eigen::Vector3d& p_W);
+
 /// Box centres whose interiors (box less the margin) tile the fence edge to edge.
 std::vector<Eigen::Vector3d> tileFence(const MapSafetyConfig& config);
 

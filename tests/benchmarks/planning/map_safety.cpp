@@ -63,30 +63,35 @@ nlohmann::json counts(const murmur::testing::MapSafetyBox& b) {
 int main(int argc, char** argv) {
   CLI::App app{"map_safety: how many cells a saved map lets the planner fly into that touch the world; JSON on stdout"};
   std::string scenario_path;
-  std::vector<std::string> maps, at, overrides;
+  std::vector<std::string> maps, at, overrides, blame;
   bool tile = false, drop_no_return = false;
   int list = 0;
+  int only_robot = 0;
   double drop_thicker_m = 0.0;
   app.add_option("-s,--scenario", scenario_path, "Scenario YAML of the run (world, mapping, planning)")->required()->check(CLI::ExistingFile);
   app.add_option("--map", maps, "Saved maps (.gmm, a run's maps/robot_K.gmm); several are one store")->required()->check(CLI::ExistingFile);
   app.add_option("--at", at, "A local grid centred here, x,y,z m (repeatable)");
   app.add_flag("--tile", tile, "Also cover the geofence with local grids (their counted interiors edge to edge)");
   app.add_option("--list", list, "List up to this many colliding safe cells per box (z-major order)")->check(CLI::NonNegativeNumber);
+  app.add_option("--blame", blame, "List the components whose sampled beams cross the cell at x,y,z m (repeatable)");
   app.add_option("--drop-thicker-than", drop_thicker_m,
                  "Leave out surface components whose thinnest 1-sigma semi-axis exceeds this, m (0: keep all)")
       ->check(CLI::NonNegativeNumber);
+  app.add_option("--only-robot", only_robot, "Keep only the components robot K made (its own map, without its teammates')")
+      ->check(CLI::Range(1, 65535));
   app.add_flag("--drop-no-return", drop_no_return, "Leave out the no-return (free-space only) components");
   app.add_option("--set", overrides, "Override a scenario key (repeatable), e.g. mapping.mc.truncate_sigma=2");
   CLI11_PARSE(app, argc, argv);
 
   SafetyScenario scenario;
   murmur::scene::World world;
-  std::vector<Eigen::Vector3d> centres;
+  std::vector<Eigen::Vector3d> centres, blamed;
   try {
     const auto doc = murmur::config::ScenarioDocument::loadFile(scenario_path, overrides);
     doc.read(scenario);
     world = murmur::scene::loadWorld(scenario.world.resolved([&](const std::string& p) { return doc.resolvePath(p); }));
     for (const std::string& s : at) centres.push_back(parsePoint(s));
+    for (const std::string& s : blame) blamed.push_back(parsePoint(s));
   } catch (const std::exception& e) {
     std::cerr << "map_safety: " << e.what() << "\n";
     return 4;
@@ -104,8 +109,8 @@ int main(int argc, char** argv) {
     }
     for (const Eigen::Vector3d& c : murmur::testing::tileFence(config)) centres.push_back(c);
   }
-  if (centres.empty()) {
-    std::cerr << "map_safety: nothing to measure: give --at and/or --tile\n";
+  if (centres.empty() && blamed.empty()) {
+    std::cerr << "map_safety: nothing to measure: give --at, --tile or --blame\n";
     return 4;
   }
 
@@ -121,7 +126,8 @@ int main(int argc, char** argv) {
       const murmur::mapping::GaussianComponent& c = e->component;
       const float thinnest_var = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3f>(c.covariance).eigenvalues()(0);
       const bool thick = drop_thicker_m > 0.0 && c.in_range && std::sqrt(std::max(0.0F, thinnest_var)) > drop_thicker_m;
-      if (thick || (drop_no_return && !c.in_range)) {
+      const bool other_robot = only_robot > 0 && c.id.robot() != only_robot;
+      if (thick || other_robot || (drop_no_return && !c.in_range)) {
         ++left_out;
         continue;
       }
@@ -160,7 +166,27 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "map_safety: box %zu/%zu at (%.1f, %.1f, %.1f): %lld safe cells, %lld colliding\n", b + 1,
                  centres.size(), box.centre_W.x(), box.centre_W.y(), box.centre_W.z(), box.safe, box.colliding_safe);
   }
+  nlohmann::json blames = nlohmann::json::array();
+  for (const Eigen::Vector3d& p : blamed) {
+    nlohmann::json list_j = nlohmann::json::array();
+    for (const murmur::testing::CellBlame& b : murmur::testing::blameCell(store, config, p)) {
+      const auto& c = b.component;
+      const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3f> eig(c.covariance);
+      const Eigen::Vector3f sd = eig.eigenvalues().cwiseMax(0.0F).cwiseSqrt();
+      list_j.push_back({{"robot", c.id.robot()},
+                        {"id", c.id.value},
+                        {"in_range", c.in_range},
+                        {"support", c.support},
+                        {"misses", b.misses},
+                        {"hits", b.hits},
+                        {"origin_m", {c.origin_W.x(), c.origin_W.y(), c.origin_W.z()}},
+                        {"mean_m", {c.mean_W.x(), c.mean_W.y(), c.mean_W.z()}},
+                        {"sigma_m", {sd.x(), sd.y(), sd.z()}}});
+    }
+    blames.push_back({{"cell_at_m", {p.x(), p.y(), p.z()}}, {"components", list_j}});
+  }
   const nlohmann::json out = {{"components", store.size()},
+                              {"blame", blames},
                               {"components_left_out", left_out},
                               {"body_radius_m", checker.config().radius_m},
                               {"collision_radius_m", config.safe.collision_radius_m},

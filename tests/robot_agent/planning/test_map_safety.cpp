@@ -90,6 +90,22 @@ TEST_F(MapSafety, FreeBeamsThroughTheBlockMakeCollidingSafeCellsInsideAndBehindI
   EXPECT_NEAR(inside.true_clearance_m, 0.22, 1e-6);
 }
 
+TEST_F(MapSafety, BlameNamesTheComponentWhoseBeamsFreeACell) {
+  mapping::GmmStore store;
+  ASSERT_EQ(store.insert(patch(1, kFront, true)), mapping::GmmStore::Status::kOk);
+  ASSERT_EQ(store.insert(patch(2, 2.9, false)), mapping::GmmStore::Status::kOk);
+  // A cell inside the block: only the no-return patch's beams pass it.
+  const std::vector<CellBlame> inside = blameCell(store, config, {kBack - 0.25, 0.05, 0.05});
+  ASSERT_EQ(inside.size(), 1U);
+  EXPECT_EQ(inside[0].component.id, ComponentId::make(1, 1, 2));
+  EXPECT_GT(inside[0].misses, 0);
+  EXPECT_EQ(inside[0].hits, 0);
+  // A cell between the sensor and the face: both patches' beams pass it, neither ends there.
+  const std::vector<CellBlame> between = blameCell(store, config, {0.05, 0.05, 0.05});
+  ASSERT_EQ(between.size(), 2U);
+  for (const CellBlame& b : between) EXPECT_EQ(b.hits, 0);
+}
+
 TEST_F(MapSafety, TheFenceAndTheBoxMarginBoundWhatIsCounted) {
   mapping::GmmStore store;
   ASSERT_EQ(store.insert(patch(1, kFront, true)), mapping::GmmStore::Status::kOk);
