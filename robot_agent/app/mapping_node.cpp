@@ -2,11 +2,11 @@
 
 #include <algorithm>
 
+#include "robot_agent/app/mc_seed.h"
+
 namespace murmur::robot_agent {
 
 namespace {
-// One seed for every frame: a refilled slab then equals a fresh rebuild (Fig. 3).
-constexpr std::uint64_t kMcSeed = 0x6d75726d7572ULL;
 // Bulk lane tags: the own re-send, and one return per teammate (0x10000 | robot).
 constexpr std::uint32_t kOwnResendTag = 0;
 constexpr std::uint32_t kReturnTag = 0x10000;

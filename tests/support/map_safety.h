@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 
+#include "robot_agent/app/mc_seed.h"
 #include "robot_agent/mapping/gmm/gmm_store.h"
 #include "robot_agent/mapping/grid/occupancy_grid.h"
 #include "robot_agent/mapping/update/mc_ray_tracer.h"
@@ -23,7 +24,7 @@ struct MapSafetyConfig {
   /// The planner's geofence (cells whose centre is outside are obstacles); min > max: none.
   Eigen::Vector3d fence_min_m{1.0, 1.0, 1.0};
   Eigen::Vector3d fence_max_m{-1.0, -1.0, -1.0};
-  std::uint64_t seed = 0x6d75726d7572ULL;  ///< the robot's MC seed (robot_agent/app/mapping_node.cpp)
+  std::uint64_t seed = robot_agent::kMcSeed;  ///< the robot's MC seed
 
   bool hasFence() const { return (fence_min_m.array() <= fence_max_m.array()).all(); }
   /// Cells nearer a face of their box than this are not counted: the safe set cannot see

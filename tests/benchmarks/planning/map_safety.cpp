@@ -124,8 +124,10 @@ int main(int argc, char** argv) {
     }
     for (const auto* e : one.all()) {
       const murmur::mapping::GaussianComponent& c = e->component;
-      const float thinnest_var = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3f>(c.covariance).eigenvalues()(0);
-      const bool thick = drop_thicker_m > 0.0 && c.in_range && std::sqrt(std::max(0.0F, thinnest_var)) > drop_thicker_m;
+      const auto thinnest_m = [&c] {
+        return std::sqrt(std::max(0.0F, Eigen::SelfAdjointEigenSolver<Eigen::Matrix3f>(c.covariance).eigenvalues()(0)));
+      };
+      const bool thick = drop_thicker_m > 0.0 && c.in_range && thinnest_m() > drop_thicker_m;
       const bool other_robot = only_robot > 0 && c.id.robot() != only_robot;
       if (thick || other_robot || (drop_no_return && !c.in_range)) {
         ++left_out;
