@@ -16,6 +16,13 @@ struct HasVisitFields : std::false_type {};
 template <class T, class V>
 struct HasVisitFields<T, V, std::void_t<decltype(std::declval<T&>().visitFields(std::declval<V&>()))>> : std::true_type {};
 
+/// True for structs that read a few keys of a section another process owns and checks in full
+/// (`static constexpr bool kPartOfSection = true;`): the reader leaves the other keys to that owner.
+template <class T, class = void>
+struct IsPartOfSection : std::false_type {};
+template <class T>
+struct IsPartOfSection<T, std::void_t<decltype(T::kPartOfSection)>> : std::bool_constant<T::kPartOfSection> {};
+
 /// True for structs with `validate(Issues&) const`.
 template <class T, class I, class = void>
 struct HasValidate : std::false_type {};

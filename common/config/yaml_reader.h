@@ -13,7 +13,8 @@ namespace murmur::config {
 
 /// Maps YAML onto Config structs that list their fields with `visitFields`. Every problem
 /// (unknown key, wrong type, failed validate()) is collected with the key's full path, so a
-/// user sees all mistakes at once. Missing keys keep the struct's defaults.
+/// user sees all mistakes at once. Missing keys keep the struct's defaults. A struct marked
+/// `kPartOfSection` (field_traits.h) reads only its own keys of a section another process owns.
 class YamlReader {
  public:
   /// Reads `node` into `value`; issues are recorded under `path` ("" for the document root).
@@ -80,6 +81,7 @@ class YamlReader {
         continue;
       }
       const std::string& key = entry.first.Scalar();
+      if (detail::IsPartOfSection<T>::value) continue;  // the section's owner checks the keys not listed here
       if (!visited.count(key)) add(join(path, key), "unknown key (known keys: " + knownKeys(visited) + ")");
     }
     if constexpr (detail::HasValidate<T, Issues>::value) {

@@ -47,6 +47,38 @@ TEST(Config, SectionsOwnedByOtherProcessesAreLeftToThem) {
   EXPECT_EQ(errorOf("mapping:\n  anything: 1\nplanning: {}\n"), "");
 }
 
+/// Two keys of a section world_sim owns, as another process reads them.
+struct PartOfClock {
+  static constexpr bool kPartOfSection = true;
+  double tick_period_s = 0.0;
+  template <class V>
+  void visitFields(V& v) {
+    v("tick_period_s", tick_period_s);
+  }
+};
+struct ReadsPartOfClock {
+  PartOfClock clock;
+  template <class V>
+  void visitFields(V& v) {
+    v("clock", clock);
+  }
+};
+
+TEST(Config, PartOfASectionReadsItsKeysAndLeavesTheRestToTheOwner) {
+  ReadsPartOfClock config;
+  ScenarioDocument::parse("clock:\n  tick_period_s: 0.05\n  mode: free_run\n  no_such_key: 1\n").read(config);
+  EXPECT_DOUBLE_EQ(config.clock.tick_period_s, 0.05);
+  // Its own keys are still checked.
+  try {
+    ScenarioDocument::parse("clock:\n  tick_period_s: fast\n").read(config);
+    ADD_FAILURE() << "a bad value of a key it reads must be reported";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("clock.tick_period_s: expected a number"), std::string::npos) << e.what();
+  }
+  // The owner still rejects the unknown key.
+  EXPECT_NE(errorOf("clock:\n  no_such_key: 1\n").find("clock.no_such_key: unknown key"), std::string::npos);
+}
+
 TEST(Config, WrongTypeNamesTheKeyAndTheValue) {
   const std::string error = errorOf("dds:\n  team:\n    flow_period_ms: fast\n");
   EXPECT_NE(error.find("dds.team.flow_period_ms: expected an integer, got 'fast'"), std::string::npos) << error;
