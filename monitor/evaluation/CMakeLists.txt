@@ -1,4 +1,5 @@
-# evaluation: the independent evaluation grid (OctoMap) and exploration metrics. Pure, no DDS.
+# evaluation: the independent evaluation grid (OctoMap), exploration metrics and the ground-truth
+# reachable volume with its coverage. Pure, no DDS.
 find_package(octomap REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 
@@ -7,5 +8,8 @@ murmur_add_library(murmur_monitor_evaluation ALIAS murmur::monitor_evaluation
     evaluation_grid.cpp
     exploration_metrics.cpp
     grid_file.cpp
-  PUBLIC_LINK Eigen3::Eigen nlohmann_json::nlohmann_json ${OCTOMAP_LIBRARIES})
+    reachable_volume.cpp
+    coverage_metrics.cpp
+  PUBLIC_LINK Eigen3::Eigen nlohmann_json::nlohmann_json murmur::world_scene ${OCTOMAP_LIBRARIES}
+  PRIVATE_LINK murmur::world_motion)
 target_include_directories(murmur_monitor_evaluation SYSTEM PUBLIC ${OCTOMAP_INCLUDE_DIRS})

@@ -17,6 +17,7 @@ namespace murmur::monitor {
 struct EvaluationGrid::Scratch {
   std::vector<std::size_t> free_cells;      // cell indices crossed by a beam this frame
   std::vector<std::size_t> occupied_cells;  // cell indices ending a beam this frame
+  std::vector<std::uint32_t> newly_known;   // cells first updated this frame
 };
 
 double binaryEntropyBits(double p) {
@@ -159,7 +160,8 @@ void EvaluationGrid::applyUpdate(std::size_t index, bool occupied, FrameIntegrat
     state = static_cast<std::uint8_t>(state | kPendingBit);
   }
   const std::uint8_t clamp = log_odds <= clamp_min_log_ ? kAtMin : (log_odds >= clamp_max_log_ ? kAtMax : kNotClamped);
-  state = static_cast<std::uint8_t>((state & kPendingBit) | clamp);
+  if ((state & kKnownBit) == 0) scratch_->newly_known.push_back(static_cast<std::uint32_t>(index));
+  state = static_cast<std::uint8_t>((state & kPendingBit) | kKnownBit | clamp);
   const double change_bits = cellEntropyBits(log_odds) - before_bits;
   entropy_bits_ += change_bits;
   stats.entropy_change_bits += change_bits;
@@ -172,12 +174,14 @@ void EvaluationGrid::syncTree() const {
   // tree as non-lazy per-frame updates (which prune along every updated path).
   for (const std::uint32_t index : pending_) {
     tree_->setNodeValue(keyOf(index), log_odds_[index], /*lazy_eval=*/true);
-    clamp_state_[index] = static_cast<std::uint8_t>(clamp_state_[index] & kClampBits);
+    clamp_state_[index] = static_cast<std::uint8_t>(clamp_state_[index] & ~kPendingBit);
   }
   pending_.clear();
   tree_->updateInnerOccupancy();
   tree_->prune();
 }
+
+std::span<const std::uint32_t> EvaluationGrid::newlyKnownCells() const { return scratch_->newly_known; }
 
 const octomap::OcTree& EvaluationGrid::tree() const {
   syncTree();
@@ -186,6 +190,7 @@ const octomap::OcTree& EvaluationGrid::tree() const {
 
 FrameIntegrationStats EvaluationGrid::integrate(const DepthFrameView& frame) {
   FrameIntegrationStats stats;
+  scratch_->newly_known.clear();
   const bool valid = frame.width > 0 && frame.height > 0 && frame.fx > 0.0 && frame.fy > 0.0 &&
                      frame.max_range_m > 0.0 &&
                      frame.depth_mm.size() == static_cast<std::size_t>(frame.width) * static_cast<std::size_t>(frame.height);

@@ -12,6 +12,7 @@
 #include <Eigen/Geometry>
 
 #include "common/config/config_issues.h"
+#include "monitor/evaluation/cell_lattice.h"
 
 #include <octomap/OcTreeKey.h>
 
@@ -105,9 +106,16 @@ class EvaluationGrid {
   double cellEntropyBits(float log_odds) const;
   /// Number of known (observed) cells in the box.
   std::size_t knownCellCount() const;
+  /// True when the cell with this index (CellLattice order) has had an update: known, free or occupied.
+  bool isKnown(std::size_t index) const { return (clamp_state_[index] & kKnownBit) != 0; }
+  /// The cells that became known in the last integrate() call (each cell appears in exactly one
+  /// call's list over the grid's life), CellLattice indices; valid until the next integrate().
+  std::span<const std::uint32_t> newlyKnownCells() const;
 
   /// Cell-aligned region actually covered: the box rounded outwards to whole cells, frame W.
   const Eigen::AlignedBox3d& cellBounds_W() const { return cell_bounds_W_; }
+  /// The box's cells as a lattice: cell indices of this grid are the lattice's indices.
+  CellLattice lattice() const { return CellLattice{cell_bounds_W_.min(), config_.resolution_m, dims_}; }
   /// The underlying OcTree (read-only; cells outside the box are never created), brought up to
   /// date with the mirror first: O(cells changed since the last read) plus a prune of the tree.
   const octomap::OcTree& tree() const;
@@ -144,8 +152,9 @@ class EvaluationGrid {
   enum ClampState : std::uint8_t { kNotClamped = 0, kAtMin = 1, kAtMax = 2 };
   static constexpr std::uint8_t kClampBits = 3;    // clamp_state_ & kClampBits: a ClampState
   static constexpr std::uint8_t kPendingBit = 4;   // changed since the tree was last synced
+  static constexpr std::uint8_t kKnownBit = 8;     // updated at least once (the tree has the cell)
   std::vector<float> log_odds_;
-  mutable std::vector<std::uint8_t> clamp_state_;  // log_odds_ at a clamping threshold, checked first; kPendingBit
+  mutable std::vector<std::uint8_t> clamp_state_;  // log_odds_ at a clamping threshold, checked first; kPendingBit, kKnownBit
   mutable std::vector<std::uint32_t> pending_;  // cells with kPendingBit, to write into the tree
   // Per-cell tag of the frame that last listed it (dedup within a frame without hashing). 2 bytes per cell.
   std::vector<std::uint16_t> frame_mark_;

@@ -4,4 +4,6 @@ murmur_add_test(test_monitor_evaluation
     test_box_clip.cpp
     test_cell_ray.cpp
     test_exploration_metrics.cpp
-  LINK murmur::monitor_evaluation murmur::world_render murmur::world_scene)
+    test_reachable_volume.cpp
+    test_coverage_metrics.cpp
+  LINK murmur::monitor_evaluation murmur::world_render murmur::world_scene murmur::world_motion)
