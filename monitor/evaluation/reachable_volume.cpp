@@ -84,41 +84,46 @@ class ReachableFlood {
     return (motion::closestPointOnTriangle(p, mesh_.corner(t, 0), mesh_.corner(t, 1), mesh_.corner(t, 2)) - p).norm();
   }
 
-  /// Lists for every block the triangles within radius + half diagonal of its centre (CSR).
-  bool binTriangles() {
+  /// Calls f(block) for every block whose centre is within `reach` of triangle t.
+  template <class F>
+  void forEachBlockNear(std::size_t t, double reach, F&& f) {
     const double res = lattice_.resolution_m;
-    const double reach = radius_m_ + 0.5 * (kBlockSide - 1) * res * kSqrt3 + kSlackM;
-    std::vector<std::uint64_t> pairs;  // block << 32 | triangle
+    Eigen::AlignedBox3d box;
+    for (int k = 0; k < 3; ++k) box.extend(mesh_.corner(t, k));
+    long lo[3], hi[3];
+    for (std::size_t a = 0; a < 3; ++a) {
+      const int ai = static_cast<int>(a);
+      // Block b's cell centres average to origin + (8 b + 4) res.
+      const double f_lo = ((box.min()[ai] - reach - lattice_.origin_W[ai]) / res - 0.5 * kBlockSide) / kBlockSide;
+      const double f_hi = ((box.max()[ai] + reach - lattice_.origin_W[ai]) / res - 0.5 * kBlockSide) / kBlockSide;
+      lo[a] = std::max(0L, static_cast<long>(std::ceil(std::max(f_lo, -1.0))));
+      hi[a] = std::min(block_dims_[a] - 1, static_cast<long>(std::floor(std::min(f_hi, static_cast<double>(block_dims_[a])))));
+      if (lo[a] > hi[a]) return;
+    }
+    for (long bz = lo[2]; bz <= hi[2]; ++bz)
+      for (long by = lo[1]; by <= hi[1]; ++by)
+        for (long bx = lo[0]; bx <= hi[0]; ++bx)
+          if (distance(static_cast<std::uint32_t>(t), blockCentre(bx, by, bz)) <= reach) f(blockIndex(bx, by, bz));
+  }
+
+  /// Lists for every block the triangles within radius + half diagonal of its centre (CSR). Two
+  /// passes (count, fill) rather than a list of pairs: twice the distances, half the memory.
+  bool binTriangles() {
+    const double reach = radius_m_ + 0.5 * (kBlockSide - 1) * lattice_.resolution_m * kSqrt3 + kSlackM;
+    offsets_.assign(block_count_ + 1, 0);
     for (std::size_t t = 0; t < mesh_.triangleCount(); ++t) {
       if ((t & 4095U) == 0 && stop_.stop_requested()) return false;
-      Eigen::AlignedBox3d box;
-      for (int k = 0; k < 3; ++k) box.extend(mesh_.corner(t, k));
-      long lo[3], hi[3];
-      bool any = true;
-      for (int a = 0; a < 3; ++a) {
-        // Block b's cell centres average to origin + (8 b + 4) res.
-        const double f_lo = ((box.min()[a] - reach - lattice_.origin_W[a]) / res - 0.5 * kBlockSide) / kBlockSide;
-        const double f_hi = ((box.max()[a] + reach - lattice_.origin_W[a]) / res - 0.5 * kBlockSide) / kBlockSide;
-        lo[a] = std::max(0L, static_cast<long>(std::ceil(std::max(f_lo, -1.0))));
-        hi[a] = std::min(block_dims_[static_cast<std::size_t>(a)] - 1,
-                         static_cast<long>(std::floor(std::min(f_hi, static_cast<double>(block_dims_[static_cast<std::size_t>(a)])))));
-        any = any && lo[a] <= hi[a];
-      }
-      if (!any) continue;
-      for (long bz = lo[2]; bz <= hi[2]; ++bz)
-        for (long by = lo[1]; by <= hi[1]; ++by)
-          for (long bx = lo[0]; bx <= hi[0]; ++bx)
-            if (distance(static_cast<std::uint32_t>(t), blockCentre(bx, by, bz)) <= reach)
-              pairs.push_back(static_cast<std::uint64_t>(blockIndex(bx, by, bz)) << 32 | t);
+      forEachBlockNear(t, reach, [&](std::size_t b) { ++offsets_[b + 1]; });
     }
-    offsets_.assign(block_count_ + 1, 0);
-    for (const std::uint64_t p : pairs) ++offsets_[(p >> 32) + 1];
     for (std::size_t b = 0; b < block_count_; ++b) offsets_[b + 1] += offsets_[b];
-    triangles_.resize(pairs.size());
+    triangles_.resize(offsets_.back());
     std::vector<std::uint32_t> fill(offsets_.begin(), offsets_.end() - 1);
-    for (const std::uint64_t p : pairs) triangles_[fill[p >> 32]++] = static_cast<std::uint32_t>(p & 0xFFFFFFFFU);
-    stats_.triangle_block_pairs = pairs.size();
-    notePeak(pairs.capacity() * sizeof(std::uint64_t) + fill.capacity() * sizeof(std::uint32_t));
+    for (std::size_t t = 0; t < mesh_.triangleCount(); ++t) {
+      if ((t & 4095U) == 0 && stop_.stop_requested()) return false;
+      forEachBlockNear(t, reach, [&](std::size_t b) { triangles_[fill[b]++] = static_cast<std::uint32_t>(t); });
+    }
+    stats_.triangle_block_pairs = triangles_.size();
+    notePeak(fill.capacity() * sizeof(std::uint32_t));
     return true;
   }
 

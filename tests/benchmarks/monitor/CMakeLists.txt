@@ -7,3 +7,6 @@ murmur_add_benchmark(bench_monitor_live_views
 murmur_add_benchmark(bench_monitor_team_evaluation
   SOURCES bench_team_evaluation.cpp
   LINK murmur::monitor_app murmur::world_render murmur::world_scene)
+murmur_add_benchmark(bench_monitor_reachable_volume
+  SOURCES bench_reachable_volume.cpp
+  LINK murmur::monitor_evaluation)

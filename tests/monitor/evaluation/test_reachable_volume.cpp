@@ -1,6 +1,7 @@
 // ReachableVolume against the brute-force flood fill (tests/monitor/evaluation/reachable_oracle.h):
 // the same cells, exactly, on small worlds where the answer is also known by hand.
 #include <cmath>
+#include <deque>
 #include <random>
 #include <stop_token>
 #include <vector>
@@ -9,6 +10,8 @@
 
 #include "monitor/evaluation/reachable_volume.h"
 #include "tests/monitor/evaluation/reachable_oracle.h"
+#include "tests/support/tunnel_grid_mesh.h"
+#include "world_sim/motion/collision_checker.h"
 
 namespace murmur::monitor {
 namespace {
@@ -184,6 +187,51 @@ TEST(ReachableVolume, RandomTrianglesInARoomMatchTheOracle) {
     SCOPED_TRACE(radius);
     EXPECT_GT(expectSameAsBruteForce(mesh, lattice, box, {{2.0, 1.5, 1.0}, {0.5, 0.5, 0.5}, {3.5, 2.5, 1.5}}, radius), 0U);
   }
+}
+
+TEST(ReachableVolume, TunnelGridHoldsTheCellsWorldSimsCollisionCheckerLetsTheBodyReach) {
+  // Tunnels 0.5 m (narrower than the body), 2.0 m and 2.5 m wide; rough faceted walls.
+  murmur::testing::TunnelGrid g;
+  g.size_x_m = 30.0;
+  g.size_y_m = 36.0;
+  g.spacing_x_m = 10.0;
+  g.spacing_y_m = 12.0;
+  g.widths_m = {0.5, 2.0, 2.5};
+  const scene::TriangleMesh mesh = murmur::testing::tunnelGridMesh(g, 7);
+  const Eigen::AlignedBox3d box = mesh.bounds();
+  const CellLattice lattice = latticeOver(box, 0.1);
+  const Eigen::Vector3d seed(15.0, 18.0, 1.5);  // the middle crossing (2.0 m by 2.0 m tunnels)
+  const auto fast = ReachableVolume::compute(mesh, lattice, box, std::vector<Eigen::Vector3d>{seed}, {});
+  ASSERT_TRUE(fast);
+  // Oracle: a plain BFS whose free test is world_sim's own CollisionChecker at each cell centre.
+  const motion::CollisionChecker checker(mesh, motion::CollisionChecker::Config{});
+  ASSERT_EQ(checker.config().radius_m, kRadiusM);
+  std::vector<char> reached(lattice.cellCount(), 0);
+  auto isFree = [&](long i, long j, long k) { return lattice.contains(i, j, k) && checker.isFree(lattice.centre_W(i, j, k)); };
+  const auto s = lattice.cellContaining(seed);
+  ASSERT_TRUE(isFree(s[0], s[1], s[2]));
+  std::deque<std::array<long, 3>> queue{s};
+  reached[lattice.index(s[0], s[1], s[2])] = 1;
+  std::size_t count = 1;
+  while (!queue.empty()) {
+    const auto [i, j, k] = queue.front();
+    queue.pop_front();
+    for (const auto& d : {std::array<long, 3>{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}}) {
+      const long a = i + d[0], b = j + d[1], c = k + d[2];
+      if (!lattice.contains(a, b, c) || reached[lattice.index(a, b, c)] || !isFree(a, b, c)) continue;
+      reached[lattice.index(a, b, c)] = 1;
+      ++count;
+      queue.push_back({a, b, c});
+    }
+  }
+  EXPECT_GT(count, 300000U);  // about 0.4 km of open tunnel, 3.4-4.6 m2 of it free to the body's centre
+  EXPECT_EQ(fast->cellCount(), count);
+  std::size_t mismatches = 0;
+  fast->forEachCell([&](std::size_t c) { mismatches += reached[c] ? 0 : 1; });
+  EXPECT_EQ(mismatches, 0U);
+  EXPECT_FALSE(reaches(*fast, {5.0, 3.0, 1.5}));   // inside the 0.5 m tunnel at x = 5
+  EXPECT_TRUE(reaches(*fast, {15.0, 3.0, 1.5}));   // the 2.0 m tunnel at x = 15
+  EXPECT_FALSE(reaches(*fast, {10.0, 3.0, 1.5}));  // rock
 }
 
 TEST(ReachableVolume, ASeedTooCloseToAWallStartsFromTheNearestFreeCellNextToIt) {

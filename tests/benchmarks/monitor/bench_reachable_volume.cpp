@@ -1,0 +1,72 @@
+// The reachable volume (monitor/evaluation/reachable_volume.h) of a mine-sized world: a grid of
+// 2-3 m tunnels through 250 x 330 x 3 m of rock (room-and-pillar: 10 north-south tunnels of
+// 330 m and 11 east-west tunnels of 250 m, 6.05 km in all), walls faceted at 1 m and roughened
+// by up to 5 cm (and at 0.25 m: a mesh as dense as a scanned or meshed mine), at the evaluation
+// grid's 0.1 m (256 million cells in the box) and the default body radius 0.3 m. Time and memory
+// of one computation from one seed; the mesh is built once, outside the timing.
+#include <sys/resource.h>
+
+#include <cmath>
+#include <vector>
+
+#include <benchmark/benchmark.h>
+
+#include "monitor/evaluation/reachable_volume.h"
+#include "tests/support/tunnel_grid_mesh.h"
+
+namespace {
+
+using murmur::monitor::CellLattice;
+using murmur::monitor::ReachableVolume;
+using murmur::scene::TriangleMesh;
+using murmur::testing::TunnelGrid;
+using murmur::testing::tunnelGridMesh;
+using murmur::testing::tunnelLength_m;
+
+double maxRss_MB() {
+  rusage usage{};
+  ::getrusage(RUSAGE_SELF, &usage);
+  return static_cast<double>(usage.ru_maxrss) / 1024.0;  // kB on Linux
+}
+
+/// range(0): the world's scale in percent of 250 x 330 m (100: the mine; smaller for a quick look);
+/// range(1): facets per metre of wall (1: 1 m walls and 2 m floors; 4: 0.25 m and 0.5 m, 14x the triangles).
+void BM_ReachableTunnelGrid(benchmark::State& state) {
+  TunnelGrid g;
+  g.size_x_m *= static_cast<double>(state.range(0)) / 100.0;
+  g.size_y_m *= static_cast<double>(state.range(0)) / 100.0;
+  g.wall_facet_m /= static_cast<double>(state.range(1));
+  g.floor_facet_m /= static_cast<double>(state.range(1));
+  const TriangleMesh mesh = tunnelGridMesh(g, 20260611);
+  const Eigen::AlignedBox3d box = mesh.bounds();
+  CellLattice lattice;
+  lattice.origin_W = box.min();
+  lattice.resolution_m = 0.1;
+  for (int a = 0; a < 3; ++a) lattice.dims[static_cast<std::size_t>(a)] = static_cast<long>(std::ceil(box.sizes()[a] / 0.1));
+  const std::vector<Eigen::Vector3d> seeds{{0.5 * g.spacing_x_m, 0.5 * g.spacing_y_m, 1.5}};  // the first crossing
+  // The process's high-water mark before its first computation (the mesh and the lattice are
+  // built): the growth over it is the computation's peak, in every repetition.
+  static const double rss_before_MB = maxRss_MB();
+  std::optional<ReachableVolume> volume;
+  for (auto _ : state) {
+    volume.reset();
+    volume = ReachableVolume::compute(mesh, lattice, box, seeds, ReachableVolume::Config{});
+    benchmark::DoNotOptimize(volume->cellCount());
+  }
+  const murmur::monitor::ReachableStats& s = volume->stats();
+  state.counters["triangles"] = static_cast<double>(mesh.triangleCount());
+  state.counters["tunnel_km"] = tunnelLength_m(g) / 1000.0;
+  state.counters["box_Mcells"] = static_cast<double>(lattice.cellCount()) * 1e-6;
+  state.counters["reachable_m3"] = volume->volume_m3();
+  state.counters["blocks_touched"] = static_cast<double>(s.blocks_touched);
+  state.counters["blocks_kept"] = static_cast<double>(s.blocks_reachable);
+  state.counters["distance_Mqueries"] = static_cast<double>(s.distance_queries) * 1e-6;
+  state.counters["peak_MB"] = static_cast<double>(s.peak_bytes) / 1e6;
+  state.counters["kept_MB"] = static_cast<double>(s.kept_bytes) / 1e6;
+  state.counters["maxrss_growth_MB"] = maxRss_MB() - rss_before_MB;
+}
+BENCHMARK(BM_ReachableTunnelGrid)->Args({100, 1})->Args({100, 4})->Args({25, 1})->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
+
+}  // namespace
+
+BENCHMARK_MAIN();
