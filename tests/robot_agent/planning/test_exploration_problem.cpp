@@ -153,7 +153,9 @@ TEST(ExplorationProblem, AMinimumClearanceRejectsExactlyTheActionsThatComeCloser
   SafeSet escape(sc);
   escape.update(f.grid);
   const motion::FlatState start = restState({4.0, 1.75, 1.5}, -M_PI / 2);
-  ASSERT_NEAR(*escape.clearance_m(start.position_m), 0.8, 1e-6);
+  // 0.8 m to the wall straight across; the point lies off its cell centre, so its clearance is a
+  // few millimetres more.
+  ASSERT_NEAR(*escape.clearance_m(start.position_m), 0.8, 0.01);
   const double c0 = 0.45;
   const ExplorationProblem loose(ExplorationProblem::Config{}, f.grid, f.primitives, escape, f.information, nullptr);
   const ExplorationProblem kept(ExplorationProblem::Config{}, f.grid, f.primitives, escape, f.information, nullptr,

@@ -53,6 +53,78 @@ TEST(SafeSet, SquaredEdtMatchesBruteForceOnRandomGrids) {
   }
 }
 
+// Brute force: distance from a point to the nearest obstacle cell centre.
+double brutePointDistance(const GridSnapshot& g, const Eigen::Vector3d& p_W, double p_free) {
+  double best = std::numeric_limits<double>::infinity();
+  for (std::int64_t i = 0; i < g.size(); ++i)
+    if (g.occupancy[static_cast<std::size_t>(i)] > p_free) best = std::min(best, (g.cellCenter_W(g.unlinear(i)) - p_W).norm());
+  return best;
+}
+
+TEST(SafeSet, NearestSitesAreSitesAtTheTransformsDistance) {
+  for (std::uint32_t seed = 1; seed <= 4; ++seed) {
+    const Eigen::Vector3i dims(11, 9, 7);
+    const GridSnapshot g = randomGrid(seed, dims, 0.02 + 0.05 * seed);
+    std::vector<std::uint8_t> sites(g.occupancy.size());
+    for (std::size_t i = 0; i < sites.size(); ++i) sites[i] = g.occupancy[i] > 0.35F;
+    std::vector<std::int32_t> nearest;
+    const std::vector<float> d2 = squaredEdt(sites, dims, &nearest);
+    for (std::int64_t i = 0; i < g.size(); ++i) {
+      const std::int32_t s = nearest[static_cast<std::size_t>(i)];
+      ASSERT_GE(s, 0);
+      ASSERT_TRUE(sites[static_cast<std::size_t>(s)]) << "seed " << seed << " cell " << i;
+      ASSERT_EQ(static_cast<float>((g.unlinear(i) - g.unlinear(s)).cast<double>().squaredNorm()),
+                d2[static_cast<std::size_t>(i)]);
+    }
+  }
+}
+
+// The look-up may miss the nearest centre only where two centres are nearly as near (a
+// bisector): 1 point in 9,000 below, overstated by 0.019 m; the default collision radius keeps
+// 0.033 m beyond the body and half a cell diagonal for it.
+constexpr double kPointClearanceTol = 0.02;
+
+TEST(SafeSet, PointClearanceMatchesTheNearestObstacleCentre) {
+  SafeSet::Config c;
+  c.truncation_m = 0.8;
+  SafeSet safe(c);
+  std::mt19937 rng(5);
+  double worst_over = 0.0;
+  int exact = 0, points = 0;
+  for (std::uint32_t seed = 1; seed <= 3; ++seed) {
+    const GridSnapshot g = randomGrid(20 + seed, {16, 14, 10}, 0.01 + 0.01 * seed);
+    safe.update(g);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    for (int t = 0; t < 3000; ++t) {
+      const Eigen::Vector3d p = g.origin_W + Eigen::Vector3d(u(rng) * 1.6, u(rng) * 1.4, u(rng) * 1.0);
+      const double expected = std::min(c.truncation_m, brutePointDistance(g, p, c.free_max_probability));
+      const std::optional<double> got = safe.clearance_m(p);
+      ASSERT_TRUE(got);
+      ASSERT_GE(*got, expected - kDistanceTol) << "never below the true nearest centre";
+      worst_over = std::max(worst_over, *got - expected);
+      exact += std::abs(*got - expected) <= kDistanceTol ? 1 : 0;
+      ++points;
+      // keeps() agrees with clearance_m() on both sides of a threshold near the value.
+      for (const double thr : {expected - 0.02, expected + 0.02})
+        if (thr > 0.0 && thr < c.truncation_m - 0.1) EXPECT_EQ(safe.keeps(p, thr), *got >= thr);
+    }
+  }
+  EXPECT_LE(worst_over, kPointClearanceTol);
+  EXPECT_GE(exact, points * 99 / 100);
+}
+
+TEST(SafeSet, AWallFaceOnIsExactAcrossTheCell) {
+  // A wall of cells at x index 0: across its cell, a point's clearance follows its distance to
+  // the wall cell straight across (the cell-centre value alone errs by up to 0.05 m).
+  SafeSet safe(SafeSet::Config{});
+  GridSnapshot g = GridSnapshot::filled(Eigen::Vector3d::Zero(), 0.1, {20, 10, 10}, 0.05F);
+  for (int k = 0; k < 10; ++k)
+    for (int j = 0; j < 10; ++j) g.occupancy[static_cast<std::size_t>(g.linear({0, j, k}))] = 0.9F;
+  safe.update(g);
+  for (const double x : {0.40, 0.43, 0.449, 0.451, 0.47, 0.499})
+    EXPECT_NEAR(*safe.clearance_m({x, 0.55, 0.45}), x - 0.05, kDistanceTol) << x;
+}
+
 TEST(SafeSet, NoSitesGiveInfinity) {
   const std::vector<std::uint8_t> sites(60, 0);
   for (float v : squaredEdt(sites, {5, 4, 3})) EXPECT_TRUE(std::isinf(v));
@@ -89,14 +161,14 @@ TEST(SafeSet, SegmentSafetyMatchesBruteForceSamples) {
   int safe_count = 0, unsafe_count = 0;
   for (int trial = 0; trial < 60; ++trial) {
     const motion::FlatState start = restState({u(rng), u(rng), 1.0}, u(rng) * 2.0);
-    const auto seg = lib.segment(start, static_cast<int>(rng() % 27U), PrimitiveEnding::kStop);
+    const auto seg = lib.segment(start, static_cast<int>(rng() % static_cast<std::uint32_t>(lib.size())), PrimitiveEnding::kStop);
     ASSERT_TRUE(seg);
     bool brute = true;
     const int n = static_cast<int>(std::ceil(seg->duration_s / c.sample_interval_s));
     for (int i = 0; i <= n; ++i) {
       const Eigen::Vector3d p = seg->evaluate(seg->duration_s * i / n).position_m;
       const auto idx = g.indexOf(p);
-      if (!idx || bruteDistance(g, g.cellOf(p), c.free_max_probability, false) < c.collision_radius_m) brute = false;
+      if (!idx || brutePointDistance(g, p, c.free_max_probability) < c.collision_radius_m) brute = false;
     }
     EXPECT_EQ(safe.isSafe(*seg), brute) << "trial " << trial;
     (brute ? safe_count : unsafe_count)++;
