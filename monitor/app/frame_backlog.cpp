@@ -4,8 +4,8 @@
 
 namespace murmur::monitor {
 
-FrameBacklog::FrameBacklog(EvaluationGrid& grid, ExplorationMetrics& metrics, Config config)
-    : grid_(grid), metrics_(metrics), config_(config) {}
+FrameBacklog::FrameBacklog(EvaluationGrid& grid, ExplorationMetrics& metrics, Config config, CoverageMetrics* coverage)
+    : grid_(grid), metrics_(metrics), config_(config), coverage_(coverage) {}
 
 void FrameBacklog::push(dds::SensorFrame frame) {
   const std::uint64_t n = received_[frame.robot]++;
@@ -36,12 +36,16 @@ std::size_t FrameBacklog::evaluate(const std::function<bool()>& keep_going) {
     view.depth_mm = f.depth_mm;
     view.T_W_C = f.T_W_C;
     grid_.integrate(view);
+    if (coverage_ != nullptr) coverage_->addKnownCells(grid_.newlyKnownCells());
     latest_s = std::max(latest_s, static_cast<double>(f.stamp_ns) * 1e-9);
     queue_.pop_front();
     ++done;
   }
   evaluated_ += done;
-  if (done > 0) metrics_.add(latest_s, grid_.entropyBits(), grid_.entropyReductionBits());
+  if (done > 0) {
+    metrics_.add(latest_s, grid_.entropyBits(), grid_.entropyReductionBits());
+    if (coverage_ != nullptr) coverage_->endBatch(latest_s);
+  }
   return done;
 }
 

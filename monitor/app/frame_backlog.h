@@ -8,6 +8,7 @@
 
 #include "common/config/config_issues.h"
 #include "common/dds/depth_frame_conversion.h"
+#include "monitor/evaluation/coverage_metrics.h"
 #include "monitor/evaluation/evaluation_grid.h"
 #include "monitor/evaluation/exploration_metrics.h"
 
@@ -24,13 +25,15 @@ class FrameBacklog {
     int frame_stride = 1;        ///< evaluate every n-th frame of each robot; the others are skipped (counted)
   };
 
-  /// Evaluates into `grid` and records the entropy series in `metrics` (both outlive this).
-  FrameBacklog(EvaluationGrid& grid, ExplorationMetrics& metrics, Config config);
+  /// Evaluates into `grid` and records the entropy series in `metrics` and, when given, the cells
+  /// each frame made known and a sample per batch in `coverage` (all outlive this).
+  FrameBacklog(EvaluationGrid& grid, ExplorationMetrics& metrics, Config config, CoverageMetrics* coverage = nullptr);
 
   /// Queues a frame (or skips it under the reduced rate; drops the oldest if full).
   void push(dds::SensorFrame frame);
   /// Evaluates queued frames, oldest first, while `keep_going()` is true (asked before each
-  /// frame); stamps the entropy sample with the latest frame's simulated time. Returns frames done.
+  /// frame); stamps the entropy (and coverage) sample with the latest frame's simulated time.
+  /// Returns frames done.
   std::size_t evaluate(const std::function<bool()>& keep_going);
   /// Drops every queued frame (counted as dropped).
   void dropAll();
@@ -44,6 +47,7 @@ class FrameBacklog {
   EvaluationGrid& grid_;
   ExplorationMetrics& metrics_;
   Config config_;
+  CoverageMetrics* coverage_;  ///< null: no coverage
   std::deque<dds::SensorFrame> queue_;
   std::map<int, std::uint64_t> received_;  ///< frames seen per robot (for the stride)
   std::uint64_t evaluated_ = 0, dropped_ = 0, skipped_ = 0;

@@ -60,9 +60,10 @@ MonitorApp::MonitorApp(MonitorConfig config, std::string run_dir, std::shared_pt
       apportioner_(config_.monitor.wire_apportion),
       terminal_(STDOUT_FILENO, config_.monitor.terminal),
       dashboard_(config_.monitor.dashboard),
-      metrics_(config_.monitor.metrics) {
+      metrics_(config_.monitor.metrics),
+      coverage_(config_.monitor.coverage) {
   csv_ = "wall_s,sim_s,robot,topic,samples,payload_bytes,samples_per_s,payload_bytes_per_s,wire_bytes,wire_bytes_per_s\n";
-  const scene::World world = scene::loadWorld(config_.world);
+  scene::World world = scene::loadWorld(config_.world);
   bounds_W_ = world.bounds_W;
   if (config_.monitor.evaluate) {
     grid_ = std::make_unique<EvaluationGrid>(world.bounds_W, config_.monitor.evaluation);
@@ -70,11 +71,51 @@ MonitorApp::MonitorApp(MonitorConfig config, std::string run_dir, std::shared_pt
     backlog.capacity = static_cast<std::size_t>(config_.monitor.frame_queue_depth) *
                        static_cast<std::size_t>(std::max(1, config_.common.team.robots));
     backlog.frame_stride = config_.monitor.evaluation_frame_stride;
-    backlog_ = std::make_unique<FrameBacklog>(*grid_, metrics_, backlog);
+    coverage_on_ = config_.monitor.coverage.enabled;
+    backlog_ = std::make_unique<FrameBacklog>(*grid_, metrics_, backlog, coverage_on_ ? &coverage_ : nullptr);
     log_->info("evaluation grid over the world's {:.1f} x {:.1f} x {:.1f} m box at {:.2f} m: {} cells",
                world.bounds_W.sizes().x(), world.bounds_W.sizes().y(), world.bounds_W.sizes().z(),
                config_.monitor.evaluation.resolution_m, static_cast<long long>(grid_->initialEntropyBits()));
   }
+  if (coverage_on_) {
+    const PlanningFenceKeys& fence = config_.planning;
+    coverage_region_W_ = fence.hasGeofence() ? Eigen::AlignedBox3d(fence.geofence_min_m, fence.geofence_max_m) : world.bounds_W;
+    mesh_W_ = std::move(world.mesh);
+    log_->info("coverage of the reachable volume: body radius {:.2f} m (sim.collision.radius_m), inside {}; computed once the "
+               "first frame of each of the {} robots has given its position",
+               config_.sim.collision.radius_m, fence.hasGeofence() ? "the geofence" : "the world's box", config_.common.team.robots);
+  }
+}
+
+void MonitorApp::startReachableWhenSeeded() {
+  if (!coverage_on_ || reachable_job_ || coverage_.ready() || first_p_W_.empty()) return;
+  // All robots' starts, or (a robot never sent a frame) whatever is known at the final tick.
+  if (static_cast<int>(first_p_W_.size()) < config_.common.team.robots && !final_seen_) return;
+  std::vector<Eigen::Vector3d> seeds;
+  for (const auto& [robot, p_W] : first_p_W_) seeds.push_back(p_W);
+  reachable_job_ = std::make_unique<ReachableJob>(std::move(mesh_W_), grid_->lattice(), coverage_region_W_, std::move(seeds),
+                                                  ReachableVolume::Config{config_.sim.collision.radius_m});
+  mesh_W_ = {};
+  log_->info("computing the reachable volume from {} robots' start positions (in the background)", first_p_W_.size());
+}
+
+void MonitorApp::collectReachable(double wait_s) {
+  if (!reachable_job_) return;
+  std::optional<ReachableResult> result = reachable_job_->take(wait_s);
+  if (!result) return;
+  reachable_job_.reset();
+  if (!result->volume) {
+    log_->warn("the reachable volume was not computed ({}): no coverage", result->error.empty() ? "stopped" : result->error);
+    return;
+  }
+  const ReachableStats& s = result->volume->stats();
+  log_->info("reachable volume: {:.1f} m3 ({} cells of {:.2f} m) in {:.2f} s; {} blocks kept, peak {:.1f} MB; {} frames' cells counted",
+             result->volume->volume_m3(), result->volume->cellCount(), config_.monitor.evaluation.resolution_m, result->wall_s,
+             s.blocks_reachable, 1e-6 * static_cast<double>(s.peak_bytes), framesEvaluated());
+  if (s.seeds_rejected > 0)
+    log_->warn("{} of {} robots' start positions have no free cell next to them (closer than {:.2f} m to the world): left out",
+               s.seeds_rejected, s.seeds_rejected + s.seeds_used, config_.sim.collision.radius_m);
+  coverage_.setReachable(std::move(*result->volume));
 }
 
 void MonitorApp::evaluatePending(double budget_s) {
@@ -89,8 +130,11 @@ void MonitorApp::poll() {
     sim_s_ = static_cast<double>(clock->stamp_ns) * 1e-9;
     final_seen_ = final_seen_ || clock->final_tick;
   }
-  for (FrameSample& f : bus_.drainFrames())
+  for (FrameSample& f : bus_.drainFrames()) {
+    if (coverage_on_ && !first_p_W_.count(f.robot)) first_p_W_[f.robot] = f.T_W_B.translation();
     if (backlog_) backlog_->push(std::move(f));
+  }
+  startReachableWhenSeeded();
   // Rates are per simulated second (the robots' time), as in the paper's Fig. 7.
   for (const TeamSample& s : bus_.drainTeam()) {
     for (const auto& [kind, bytes] : trafficKindsOf(s)) meter_.record(s.robot, kind, bytes, sim_s_);
@@ -183,6 +227,7 @@ void MonitorApp::run() {
     if (framesPending() == 0) util::Shutdown::sleepFor(std::chrono::milliseconds(50));
     poll();
     evaluatePending(config_.monitor.evaluation_budget_s);
+    collectReachable(0.0);
     const double now = util::steadySeconds();
     if (final_seen_ && final_at == 0.0) final_at = now;
     if (now - last_report >= config_.monitor.print_period_s) {
@@ -205,6 +250,12 @@ void MonitorApp::run() {
   }
   poll();
   if (backlog_) backlog_->dropAll();
+  if (reachable_job_ && !reachable_job_->done() && !util::Shutdown::requested()) {
+    log_->info("waiting up to {:.0f} s for the reachable volume", config_.monitor.coverage.max_wait_s);
+    collectReachable(config_.monitor.coverage.max_wait_s);
+    if (reachable_job_) log_->warn("the reachable volume is still being computed: no coverage in this run's outputs");
+  }
+  collectReachable(0.0);
   const double now = util::steadySeconds();
   report(now);
   publishDashboard(now);
@@ -228,6 +279,7 @@ void MonitorApp::writeOutputs() {
   cli::writeFileAtomically(run_dir_ + "/robots.csv", robots_.csv().empty() ? std::string(RobotTracker::kCsvHeader) : robots_.csv());
   if (grid_) {
     cli::writeFileAtomically(run_dir_ + "/entropy.csv", metrics_.csv());
+    if (coverage_on_) cli::writeFileAtomically(run_dir_ + "/coverage.csv", coverage_.csv());
     if (writeGridBt(*grid_, run_dir_ + "/evaluation_grid.bt") != GridFileStatus::kOk)
       log_->error("could not write {}/evaluation_grid.bt", run_dir_);
   }

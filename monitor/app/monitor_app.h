@@ -11,6 +11,7 @@
 #include "monitor/app/frame_backlog.h"
 #include "monitor/app/live_history.h"
 #include "monitor/app/monitor_config.h"
+#include "monitor/app/reachable_job.h"
 #include "monitor/dashboard/dashboard_server.h"
 #include "monitor/dds/monitor_bus.h"
 #include "monitor/evaluation/evaluation_grid.h"
@@ -32,9 +33,10 @@ struct RobotWire {
 };
 
 /// The ground station: listens to the team, shows the live view (terminal and dashboard),
-/// evaluates every depth frame in the independent grid and writes the run outputs
-/// (monitor.json, traffic.csv, wire.csv, entropy.csv, robots.csv, evaluation_grid.bt,
-/// dashboard.png, plots). Never publishes.
+/// evaluates every depth frame in the independent grid, measures the coverage of the reachable
+/// volume (computed in the background from the world's mesh once every robot's first frame has
+/// given its true position) and writes the run outputs (monitor.json, traffic.csv, wire.csv,
+/// entropy.csv, coverage.csv, robots.csv, evaluation_grid.bt, dashboard.png, plots). Never publishes.
 class MonitorApp {
  public:
   /// Creates the bus and the evaluation grid; `run_dir` empty: no run outputs. Throws on start-up failure.
@@ -50,6 +52,8 @@ class MonitorApp {
  private:
   void poll();
   void evaluatePending(double budget_s);
+  void startReachableWhenSeeded();
+  void collectReachable(double wait_s);
   void report(double now_s);
   void publishDashboard(double now_s);
   void writeOutputs();
@@ -86,6 +90,12 @@ class MonitorApp {
   std::unique_ptr<EvaluationGrid> grid_;   ///< null when evaluation is off
   Eigen::AlignedBox3d bounds_W_;
   ExplorationMetrics metrics_;
+  CoverageMetrics coverage_;                  ///< before backlog_, which counts into it
+  scene::TriangleMesh mesh_W_;                ///< the world's mesh until the reachable volume's job takes it
+  bool coverage_on_ = false;                  ///< evaluation and monitor.coverage.enabled
+  Eigen::AlignedBox3d coverage_region_W_;     ///< the geofence, or the world's box without one
+  std::map<int, Eigen::Vector3d> first_p_W_;  ///< each robot's true position in its first frame: the seeds
+  std::unique_ptr<ReachableJob> reachable_job_;  ///< running, or done and not yet collected
   std::unique_ptr<FrameBacklog> backlog_;  ///< frames received, not yet evaluated (null when evaluation is off)
   std::size_t components_overheard_ = 0;
   std::size_t ellipses_published_ = 0;

@@ -5,11 +5,15 @@
 
 #include "common/config/scenario_common.h"
 #include "common/dds/dds_config.h"
+#include <Eigen/Core>
+
 #include "monitor/dashboard/dashboard_server.h"
+#include "monitor/evaluation/coverage_metrics.h"
 #include "monitor/evaluation/evaluation_grid.h"
 #include "monitor/evaluation/exploration_metrics.h"
 #include "monitor/terminal/terminal_view.h"
 #include "monitor/traffic/wire_apportion.h"
+#include "world_sim/motion/collision_checker.h"
 #include "world_sim/scene/world_config.h"
 
 namespace murmur::monitor {
@@ -32,6 +36,7 @@ struct MonitorSection {
   DashboardServer::Config dashboard;
   EvaluationGrid::Config evaluation;
   ExplorationMetrics::Config metrics;
+  CoverageMetrics::Config coverage;  ///< coverage of the reachable volume (docs/evaluation.md)
 
   template <class V>
   void visitFields(V& v) {
@@ -51,6 +56,7 @@ struct MonitorSection {
     v("dashboard", dashboard);
     v("evaluation", evaluation);
     v("metrics", metrics);
+    v("coverage", coverage);
   }
   void validate(config::Issues& issues) const {
     issues.check(print_period_s > 0.0, "print_period_s", "must be > 0");
@@ -63,12 +69,42 @@ struct MonitorSection {
   }
 };
 
+/// The key of world_sim's `sim` section the monitor reads (world_sim checks the rest): the robot
+/// body whose centre the reachable volume holds.
+struct SimBodyKeys {
+  static constexpr bool kPartOfSection = true;
+  motion::CollisionChecker::Config collision;  ///< radius_m: the body radius world_sim collides with
+
+  template <class V>
+  void visitFields(V& v) {
+    v("collision", collision);
+  }
+};
+
+/// The keys of the robots' `planning` section the monitor reads (the robots check the rest): the
+/// geofence that bounds the reachable volume.
+struct PlanningFenceKeys {
+  static constexpr bool kPartOfSection = true;
+  Eigen::Vector3d geofence_min_m{1.0, 1.0, 1.0};  ///< min > max on every axis (the default): no fence
+  Eigen::Vector3d geofence_max_m{-1.0, -1.0, -1.0};
+
+  template <class V>
+  void visitFields(V& v) {
+    v("geofence_min_m", geofence_min_m);
+    v("geofence_max_m", geofence_max_m);
+  }
+  /// True when a fence is set (the robots' rule: min <= max on every axis).
+  bool hasGeofence() const { return (geofence_min_m.array() <= geofence_max_m.array()).all(); }
+};
+
 /// The scenario sections the monitor reads.
 struct MonitorConfig {
   config::ScenarioCommon common;
   dds::DdsConfig dds;
   MonitorSection monitor;
   scene::WorldConfig world;  ///< the same world as world_sim's: the evaluation grid covers its bounding box
+  SimBodyKeys sim;
+  PlanningFenceKeys planning;
 
   template <class V>
   void visitFields(V& v) {
@@ -76,6 +112,8 @@ struct MonitorConfig {
     v("dds", dds);
     v("monitor", monitor);
     v("world", world);
+    v("sim", sim);
+    v("planning", planning);
   }
   void validate(config::Issues& issues) const { common.validate(issues); }
 };

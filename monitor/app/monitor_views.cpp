@@ -88,6 +88,11 @@ LiveView MonitorApp::liveView() {
   v.sim_s = sim_s_;
   v.duration_s = config_.common.duration_s;
   if (grid_) v.explored_fraction = grid_->entropyReductionBits() / std::max(1.0, grid_->initialEntropyBits());
+  if (coverage_.ready()) {
+    v.reachable_fraction = coverage_.fraction();
+    v.reachable_m3 = coverage_.reachable_m3();
+  }
+  v.reachable_computing = reachable_job_ != nullptr;
   v.frames_evaluated = framesEvaluated();
   v.frames_dropped = framesDropped();
   std::map<int, LiveRobotRow> rows;
@@ -183,6 +188,23 @@ nlohmann::json MonitorApp::dashboardState(double now_s) {
                {"fraction_of_box", grid_->entropyReductionBits() / std::max(1.0, grid_->initialEntropyBits())},
                {"series", series}};
   }
+  nlohmann::json coverage = nullptr;
+  if (coverage_on_) {
+    // At most about kCoveragePoints points: every n-th sample and the last.
+    constexpr std::size_t kCoveragePoints = 1000;
+    const std::vector<CoverageSample>& samples = coverage_.samples();
+    const std::size_t step = samples.size() / kCoveragePoints + 1;
+    const double cells = coverage_.ready() ? static_cast<double>(coverage_.reachable()->cellCount()) : 0.0;
+    nlohmann::json series = nlohmann::json::array();
+    for (std::size_t i = 0; i < samples.size(); i += step)
+      series.push_back({samples[i].sim_s, cells > 0.0 ? static_cast<double>(samples[i].observed_cells) / cells : 0.0});
+    if (!samples.empty() && (samples.size() - 1) % step != 0) series.push_back({samples.back().sim_s, coverage_.fraction()});
+    coverage = {{"computing", reachable_job_ != nullptr},
+                {"reachable_m3", coverage_.ready() ? nlohmann::json(coverage_.reachable_m3()) : nlohmann::json(nullptr)},
+                {"observed_m3", coverage_.ready() ? nlohmann::json(coverage_.observed_m3()) : nlohmann::json(nullptr)},
+                {"reachable_fraction", coverage_.ready() ? nlohmann::json(coverage_.fraction()) : nlohmann::json(nullptr)},
+                {"series", series}};
+  }
   return {{"schema_version", 1},
           {"scenario", config_.common.name},
           {"config_name", config_.monitor.config_name.empty() ? config_.common.name : config_.monitor.config_name},
@@ -193,6 +215,7 @@ nlohmann::json MonitorApp::dashboardState(double now_s) {
           {"world_box", {{"min_W", {bounds_W_.min().x(), bounds_W_.min().y(), bounds_W_.min().z()}},
                          {"max_W", {bounds_W_.max().x(), bounds_W_.max().y(), bounds_W_.max().z()}}}},
           {"entropy", entropy},
+          {"coverage", coverage},
           {"robots", robot_list},
           {"history", history_.json()},
           {"views", team_map_.viewsJson()},
@@ -213,6 +236,7 @@ nlohmann::json MonitorApp::runSummary() {
   if (grid_) {
     in.exploration = metrics_.summary();
     in.box_bits = grid_->initialEntropyBits();
+    if (coverage_on_) in.coverage = coverage_.summary();
   }
   for (const TrafficRow& r : meter_.rows(sim_s_)) in.payload[r.robot][r.topic] = r.totals;
   in.wire_measured = wire_seen_;

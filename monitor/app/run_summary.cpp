@@ -36,6 +36,16 @@ nlohmann::json buildRunSummary(const RunSummaryInputs& in) {
                {"time_to_fraction_s", levels}};
   }
 
+  nlohmann::json coverage = nullptr;
+  if (in.coverage) {
+    nlohmann::json levels = nlohmann::json::object();
+    for (const LevelTime& t : in.coverage->time_to_level) levels[levelKey(t.level)] = orNull(t.time_s);
+    coverage = {{"reachable_m3", in.coverage->reachable_m3},
+                {"observed_m3", in.coverage->observed_m3},
+                {"reachable_fraction", in.coverage->reachable_fraction},
+                {"time_to_reachable_fraction_s", levels}};
+  }
+
   nlohmann::json per_robot = nlohmann::json::object();
   nlohmann::json counterfactual = nlohmann::json::object();
   nlohmann::json team_rates = nlohmann::json::object();
@@ -106,6 +116,7 @@ nlohmann::json buildRunSummary(const RunSummaryInputs& in) {
           {"wall_s", in.wall_s},
           {"real_time_factor", in.wall_s > 0.0 ? sim_s / in.wall_s : 0.0},
           {"entropy", entropy},
+          {"coverage", coverage},
           {"traffic",
            {{"basis", "bytes per simulated second over the run"},
             {"wire_measured", in.wire_measured},

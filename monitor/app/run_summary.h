@@ -7,6 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "monitor/evaluation/coverage_metrics.h"
 #include "monitor/evaluation/exploration_metrics.h"
 #include "monitor/team/robot_tracker.h"
 #include "monitor/traffic/traffic_meter.h"
@@ -23,6 +24,7 @@ struct RunSummaryInputs {
   double wall_s = 0.0;                  ///< monitor's wall time from start to end
   std::optional<ExplorationSummary> exploration;  ///< empty when evaluation is off
   double box_bits = 0.0;                ///< entropy of the all-unknown evaluation box
+  std::optional<CoverageSummary> coverage;  ///< empty when evaluation or coverage is off, or the reachable set was not computed
   std::map<int, std::map<std::string, StreamTotals>> payload;  ///< per robot, per kind (topic label)
   bool wire_measured = false;           ///< RTPS_SENT statistics were received
   std::map<int, WireTotals> wire;       ///< per robot

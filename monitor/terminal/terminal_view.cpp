@@ -92,6 +92,13 @@ std::string formatLiveTable(const LiveView& view) {
                   static_cast<unsigned long long>(view.frames_evaluated), static_cast<unsigned long long>(view.frames_dropped));
     out += line;
   }
+  if (view.reachable_fraction >= 0.0) {
+    std::snprintf(line, sizeof line, "covered  %s %6.2f %% of the reachable %.1f m3\n", formatProgressBar(view.reachable_fraction, 40).c_str(),
+                  100.0 * view.reachable_fraction, view.reachable_m3);
+    out += line;
+  } else if (view.reachable_computing) {
+    out += "covered  (computing the reachable volume)\n";
+  }
   return out;
 }
 
@@ -103,6 +110,12 @@ std::string formatPlainLine(const LiveView& view) {
     std::snprintf(part, sizeof part, " | explored %.2f %% (%llu frames, %llu dropped)", 100.0 * view.explored_fraction,
                   static_cast<unsigned long long>(view.frames_evaluated), static_cast<unsigned long long>(view.frames_dropped));
     out += part;
+  }
+  if (view.reachable_fraction >= 0.0) {
+    std::snprintf(part, sizeof part, " | covered %.2f %% of %.1f m3 reachable", 100.0 * view.reachable_fraction, view.reachable_m3);
+    out += part;
+  } else if (view.reachable_computing) {
+    out += " | covered: computing the reachable volume";
   }
   for (const LiveRobotRow& r : view.robots) {
     std::snprintf(part, sizeof part, " | r%d %s comp %s supp %s view %s tel %s pts %s stats %s proto %s wire %s kB/s, %u comp, %u views", r.robot,

@@ -43,6 +43,9 @@ struct LiveView {
   double sim_s = 0.0;
   double duration_s = 0.0;        ///< simulated seconds of the run
   double explored_fraction = -1.0;  ///< entropy reduction / box entropy; < 0: no evaluation
+  double reachable_fraction = -1.0;  ///< observed / reachable volume (docs/evaluation.md); < 0: not known
+  double reachable_m3 = 0.0;         ///< the reachable volume
+  bool reachable_computing = false;  ///< the reachable volume is still being computed
   std::uint64_t frames_evaluated = 0;
   std::uint64_t frames_dropped = 0;
   std::vector<LiveRobotRow> robots;

@@ -26,6 +26,17 @@ function makeCharts() {
   charts.entropy = new Chart(document.getElementById('entropy'), { type: 'line', data: { datasets: [] },
     options: Object.assign({}, common, { scales: { x: { type: 'linear', title: { display: true, text: 'simulated s' } },
                                                     y: { beginAtZero: true, title: { display: true, text: 'bits' } } } }) });
+  charts.coverage = new Chart(document.getElementById('coverage'), { type: 'line', data: { datasets: [] },
+    options: Object.assign({}, common, { scales: { x: { type: 'linear', title: { display: true, text: 'simulated s' } },
+                                                    y: { min: 0, max: 100, title: { display: true, text: '% of the reachable volume' } } } }) });
+}
+
+// "42.10 % of 1234.5 m3 reachable", "computing the reachable volume" or "" (no evaluation).
+function coverageText(s) {
+  const c = s.coverage;
+  if (!c) return '';
+  if (c.reachable_fraction === null) return c.computing ? 'computing the reachable volume' : 'reachable volume unknown';
+  return (100 * c.reachable_fraction).toFixed(2) + ' % of ' + c.reachable_m3.toFixed(1) + ' m3 reachable';
 }
 
 function series(xs, ys, scale) {
@@ -56,7 +67,9 @@ function drawCharts(s) {
     { label: d[0], data: series(h.sim_s, d[1], 1).filter(p => p.y > 0), borderColor: d[2], backgroundColor: d[2], borderWidth: 2 }));
   const ent = s.entropy ? s.entropy.series.map(p => ({ x: p[0], y: p[1] })) : [];
   charts.entropy.data.datasets = [{ label: 'entropy reduction', data: ent, borderColor: '#9467bd', backgroundColor: '#9467bd', borderWidth: 2 }];
-  charts.traffic.update(); charts.cumulative.update(); charts.entropy.update();
+  const cov = s.coverage ? s.coverage.series.map(p => ({ x: p[0], y: 100 * p[1] })) : [];
+  charts.coverage.data.datasets = [{ label: 'observed / reachable', data: cov, borderColor: '#17becf', backgroundColor: '#17becf', borderWidth: 2 }];
+  charts.traffic.update(); charts.cumulative.update(); charts.entropy.update(); charts.coverage.update();
   document.getElementById('drawn').setAttribute('data-traffic-streams', traffic.map(d => d.label).join(','));
   return traffic.reduce((n, d) => n + d.data.length, 0);
 }
@@ -147,7 +160,10 @@ async function tick() {
     if (s.world_box) {
       await fetchEllipses();
       document.getElementById('scenario').textContent = '- ' + s.scenario + ' (' + s.config_name + ')';
-      const explored = s.entropy ? (100 * s.entropy.fraction_of_box).toFixed(2) + ' % of the box explored' : 'no evaluation';
+      const covered = coverageText(s);
+      const explored = (s.entropy ? (100 * s.entropy.fraction_of_box).toFixed(2) + ' % of the box explored' : 'no evaluation') +
+                       (covered ? ', covered ' + covered : '');
+      document.getElementById('coverage-text').textContent = covered ? '- ' + covered : '';
       document.getElementById('status').textContent = 'sim ' + s.sim_s.toFixed(1) + ' / ' + s.duration_s.toFixed(1) + ' s, ' + explored +
         ', ' + s.robots.length + ' robots, ' + ellipses.length + ' components drawn, ' + s.views.length + ' views' + (s.final ? ' (run finished)' : '');
       const points = drawCharts(s);
@@ -159,6 +175,8 @@ async function tick() {
       marker.setAttribute('data-robot-markers', String(markers));
       marker.setAttribute('data-traffic-points', String(points));
       marker.setAttribute('data-entropy-points', String(s.entropy ? s.entropy.series.length : 0));
+      marker.setAttribute('data-coverage-points', String(s.coverage ? s.coverage.series.length : 0));
+      marker.setAttribute('data-coverage', covered);
       marker.setAttribute('data-ellipses', String(ellipses.length));
       marker.setAttribute('data-charts', haveChart ? 'yes' : 'no');
       marker.setAttribute('data-sim-s', String(s.sim_s));

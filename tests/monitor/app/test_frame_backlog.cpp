@@ -1,5 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <optional>
+#include <vector>
+
 #include "monitor/app/frame_backlog.h"
 
 namespace murmur::monitor {
@@ -56,6 +59,27 @@ TEST(FrameBacklog, AFullQueueDropsTheOldestAndTheStrideSkipsPerRobot) {
     for (int r : {1, 2}) reduced.push(frame(r, t));
   EXPECT_EQ(reduced.pending(), 6u);   // frames 0, 3, 6 of each robot
   EXPECT_EQ(reduced.skipped(), 12u);
+}
+
+TEST(FrameBacklog, CountsEachFramesNewCellsIntoTheCoverageWithASamplePerBatch) {
+  Fixture fx;
+  const CellLattice lattice = fx.grid.lattice();
+  // Every cell of the grid reachable: no triangles, the region is the grid's box.
+  std::optional<ReachableVolume> all = ReachableVolume::compute(scene::TriangleMesh{}, lattice, fx.grid.cellBounds_W(),
+                                                                std::vector<Eigen::Vector3d>{Eigen::Vector3d::Zero()}, {});
+  ASSERT_TRUE(all);
+  ASSERT_EQ(all->cellCount(), lattice.cellCount());
+  CoverageMetrics coverage;
+  coverage.setReachable(std::move(*all));
+  FrameBacklog backlog(fx.grid, fx.metrics, FrameBacklog::Config{16, 1}, &coverage);
+  for (int t = 1; t <= 4; ++t) backlog.push(frame(1, t));
+  int allowed = 2;
+  backlog.evaluate([&] { return allowed-- > 0; });
+  backlog.evaluate([] { return true; });
+  ASSERT_EQ(coverage.samples().size(), 2u);
+  EXPECT_DOUBLE_EQ(coverage.samples()[0].sim_s, 0.2);
+  EXPECT_DOUBLE_EQ(coverage.samples()[1].sim_s, 0.4);
+  EXPECT_EQ(coverage.observedCells(), fx.grid.knownCellCount());  // every known cell is reachable here
 }
 
 }  // namespace

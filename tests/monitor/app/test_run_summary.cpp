@@ -39,6 +39,8 @@ RunSummaryInputs inputs(bool with_wire, bool with_evaluation) {
     for (int i = 0; i <= 20; ++i) metrics.add(i, 1000.0 - 10.0 * i, 10.0 * i);
     in.exploration = metrics.summary();
     in.box_bits = 1000.0;
+    in.coverage = CoverageSummary{.reachable_m3 = 500.0, .observed_m3 = 400.0, .reachable_fraction = 0.8,
+                                  .time_to_level = {{0.5, 12.5}, {0.9, std::nullopt}}};
   }
   RobotStatus s;
   s.robot = 1;
@@ -94,6 +96,17 @@ TEST(RunSummary, RatesPerSimulatedSecondAndTotals) {
   const nlohmann::json no_wire = buildRunSummary(inputs(false, false));
   EXPECT_TRUE(no_wire["traffic"]["per_robot"]["1"]["wire_bytes_per_s"].is_null());
   EXPECT_TRUE(no_wire["entropy"].is_null());
+}
+
+TEST(RunSummary, CoverageOfTheReachableVolume) {
+  const nlohmann::json s = buildRunSummary(inputs(false, true));
+  const nlohmann::json& c = s["coverage"];
+  EXPECT_NEAR(c["reachable_m3"].get<double>(), 500.0, kRelTol);
+  EXPECT_NEAR(c["observed_m3"].get<double>(), 400.0, kRelTol);
+  EXPECT_NEAR(c["reachable_fraction"].get<double>(), 0.8, kRelTol);
+  EXPECT_NEAR(c["time_to_reachable_fraction_s"]["0.5"].get<double>(), 12.5, kRelTol);
+  EXPECT_TRUE(c["time_to_reachable_fraction_s"]["0.9"].is_null());
+  EXPECT_TRUE(buildRunSummary(inputs(false, false))["coverage"].is_null());
 }
 
 TEST(LiveHistory, SeriesAlignedWithNullsAndDecimatedWhenFull) {

@@ -12,7 +12,7 @@ namespace murmur::monitor::testing {
 /// A dashboard state as MonitorApp publishes it, for two robots over 10 simulated seconds.
 inline nlohmann::json syntheticState(const TeamMapView& map) {
   LiveHistory history;
-  nlohmann::json entropy_series = nlohmann::json::array();
+  nlohmann::json entropy_series = nlohmann::json::array(), coverage_series = nlohmann::json::array();
   for (int i = 0; i <= 10; ++i) {
     LivePoint p;
     p.sim_s = i;
@@ -28,6 +28,7 @@ inline nlohmann::json syntheticState(const TeamMapView& map) {
     p.raw_depth_bytes = 800000.0 * i;
     history.add(p);
     entropy_series.push_back({i, 5000.0 * i});
+    coverage_series.push_back({i, 0.042 * i});
   }
   nlohmann::json robots = nlohmann::json::array();
   for (int r : {1, 2}) {
@@ -45,6 +46,8 @@ inline nlohmann::json syntheticState(const TeamMapView& map) {
           {"duration_s", 20.0}, {"final", false},
           {"world_box", {{"min_W", {-20.0, -15.0, 0.0}}, {"max_W", {20.0, 15.0, 8.0}}}},
           {"entropy", {{"box_bits", 1.0e6}, {"reduction_bits", 50000.0}, {"fraction_of_box", 0.05}, {"series", entropy_series}}},
+          {"coverage", {{"computing", false}, {"reachable_m3", 1234.5}, {"observed_m3", 518.49}, {"reachable_fraction", 0.42},
+                        {"series", coverage_series}}},
           {"robots", robots}, {"history", history.json()}, {"views", map.viewsJson()},
           {"components_total", map.ellipseCount()}, {"ellipses_total", map.ellipseCount()}, {"wire_measured", true},
           {"frames_evaluated", 200}, {"frames_dropped", 0}};

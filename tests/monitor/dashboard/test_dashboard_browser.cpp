@@ -46,6 +46,8 @@ TEST(DashboardBrowser, HeadlessChromiumDrawsTheChartsAndTheMap) {
   EXPECT_EQ(attribute(dom, "data-robot-markers"), "2");
   EXPECT_EQ(attribute(dom, "data-ellipses"), std::to_string(kEllipses));
   EXPECT_EQ(attribute(dom, "data-entropy-points"), "11");
+  EXPECT_EQ(attribute(dom, "data-coverage-points"), "11");
+  EXPECT_EQ(attribute(dom, "data-coverage"), "42.00 % of 1234.5 m3 reachable");
   EXPECT_EQ(attribute(dom, "data-traffic-points"), "44");  // 4 streams x 11 points
   // Stacked per robot and kind, a MapDelta as its components and supports (never also as map_delta).
   EXPECT_EQ(attribute(dom, "data-traffic-streams"), "r1 components,r1 supports,r1 telemetry,r2 components");

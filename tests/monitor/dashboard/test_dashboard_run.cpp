@@ -36,6 +36,8 @@ namespace fs = std::filesystem;
 constexpr double kOutputsTimeoutS = 120.0;   // run + evaluation + screenshot on a loaded machine
 constexpr double kLingerS = 40.0;            // the monitor serves its final state this long (SIGTERM ends it sooner)
 constexpr double kEntropyTolBits = 0.01;     // entropy.csv has 3 decimals
+constexpr double kFractionTol = 1e-6;        // coverage.csv: 6 decimals
+constexpr double kVolumeTolM3 = 1e-3;        // and volumes to 3
 constexpr int kScriptTimeMs = 3000;
 constexpr double kBrowserTimeoutS = 60.0;
 
@@ -179,6 +181,13 @@ TEST(DashboardRun, TheStateMatchesTheCsvsAndChromiumDrawsIt) {
   ASSERT_FALSE(entropy.empty());
   EXPECT_NEAR(state["entropy"]["reduction_bits"].get<double>(), std::stod(entropy.back().at("entropy_reduction_bits")), kEntropyTolBits);
   EXPECT_GT(state["entropy"]["reduction_bits"].get<double>(), 0.0);
+  // coverage.csv: its last row is the state's coverage of the reachable volume, and the summary's.
+  const Csv coverage = readCsv(run_dir + "/coverage.csv");
+  ASSERT_FALSE(coverage.empty()) << "no coverage samples: the reachable volume was not computed";
+  EXPECT_NEAR(state["coverage"]["reachable_fraction"].get<double>(), std::stod(coverage.back().at("reachable_fraction")), kFractionTol);
+  EXPECT_NEAR(state["coverage"]["reachable_m3"].get<double>(), std::stod(coverage.back().at("reachable_m3")), kVolumeTolM3);
+  EXPECT_GT(state["coverage"]["reachable_fraction"].get<double>(), 0.0);
+  EXPECT_LE(state["coverage"]["reachable_fraction"].get<double>(), 1.0);
   // robots.csv: the last telemetry of each robot is the state's.
   std::map<int, std::map<std::string, std::string>> last_row;
   for (const auto& row : readCsv(run_dir + "/robots.csv")) last_row[std::stoi(row.at("robot"))] = row;
@@ -193,6 +202,8 @@ TEST(DashboardRun, TheStateMatchesTheCsvsAndChromiumDrawsIt) {
   std::ifstream summary_in(run_dir + "/monitor.json");
   const nlohmann::json summary = nlohmann::json::parse(summary_in);
   EXPECT_EQ(state["frames_evaluated"], summary["summary"]["frames"]["evaluated"]);
+  EXPECT_NEAR(summary["summary"]["coverage"]["reachable_fraction"].get<double>(), state["coverage"]["reachable_fraction"].get<double>(),
+              kFractionTol);
 
   if (chromium) {
     // The page as a person sees it: drawn with data.

@@ -56,6 +56,20 @@ TEST(TerminalView, TableHasEveryRobotAndTheProgress) {
   EXPECT_NE(table.find("[##########------------------------------]"), std::string::npos) << table;  // 5 of 20 s
   EXPECT_NE(table.find("25.00 % of the box"), std::string::npos);
   EXPECT_NE(table.find("n/a"), std::string::npos);  // robot 2's wire bytes are not measured
+  EXPECT_EQ(table.find("reachable"), std::string::npos) << "no coverage line before it is known";
+}
+
+TEST(TerminalView, TheReachableFractionHasItsOwnLine) {
+  LiveView v = sampleView(5.0);
+  v.reachable_computing = true;
+  EXPECT_NE(formatLiveTable(v).find("covered  (computing the reachable volume)\n"), std::string::npos) << formatLiveTable(v);
+  EXPECT_NE(formatPlainLine(v).find(" | covered: computing the reachable volume"), std::string::npos);
+  v.reachable_computing = false;
+  v.reachable_fraction = 0.5;
+  v.reachable_m3 = 812.34;
+  const std::string table = formatLiveTable(v);
+  EXPECT_NE(table.find("covered  [####################--------------------]  50.00 % of the reachable 812.3 m3\n"), std::string::npos) << table;
+  EXPECT_NE(formatPlainLine(v).find(" | covered 50.00 % of 812.3 m3 reachable"), std::string::npos) << formatPlainLine(v);
 }
 
 TEST(TerminalView, OnAPseudoTerminalTheTableIsRedrawnInPlace) {
