@@ -9,4 +9,4 @@ murmur_add_benchmark(bench_monitor_team_evaluation
   LINK murmur::monitor_app murmur::world_render murmur::world_scene)
 murmur_add_benchmark(bench_monitor_reachable_volume
   SOURCES bench_reachable_volume.cpp
-  LINK murmur::monitor_evaluation)
+  LINK murmur::monitor_app)

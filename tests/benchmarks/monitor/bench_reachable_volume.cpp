@@ -4,13 +4,15 @@
 // by up to 5 cm (and at 0.25 m: a mesh as dense as a scanned or meshed mine), at the evaluation
 // grid's 0.1 m (256 million cells in the box) and the default body radius 0.3 m. Time and memory
 // of one computation from one seed; the mesh is built once, outside the timing.
-#include <sys/resource.h>
-
 #include <cmath>
+#include <fstream>
+#include <string>
 #include <vector>
 
 #include <benchmark/benchmark.h>
 
+#include "common/config/scenario_document.h"
+#include "monitor/app/monitor_config.h"
 #include "monitor/evaluation/reachable_volume.h"
 #include "tests/support/tunnel_grid_mesh.h"
 
@@ -23,10 +25,18 @@ using murmur::testing::TunnelGrid;
 using murmur::testing::tunnelGridMesh;
 using murmur::testing::tunnelLength_m;
 
-double maxRss_MB() {
-  rusage usage{};
-  ::getrusage(RUSAGE_SELF, &usage);
-  return static_cast<double>(usage.ru_maxrss) / 1024.0;  // kB on Linux
+/// A field of /proc/self/status in MB ("VmRSS:", "VmHWM:"; kB there); -1 if missing.
+double statusField_MB(const std::string& key) {
+  std::ifstream in("/proc/self/status");
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind(key, 0) == 0) return std::stod(line.substr(key.size())) / 1024.0;
+  return -1.0;
+}
+
+/// Resets the process's peak resident set to the current one (Linux: clear_refs 5), returns it, MB.
+double resetPeakRss_MB() {
+  std::ofstream("/proc/self/clear_refs") << "5";
+  return statusField_MB("VmRSS:");
 }
 
 /// range(0): the world's scale in percent of 250 x 330 m (100: the mine; smaller for a quick look);
@@ -44,14 +54,16 @@ void BM_ReachableTunnelGrid(benchmark::State& state) {
   lattice.resolution_m = 0.1;
   for (int a = 0; a < 3; ++a) lattice.dims[static_cast<std::size_t>(a)] = static_cast<long>(std::ceil(box.sizes()[a] / 0.1));
   const std::vector<Eigen::Vector3d> seeds{{0.5 * g.spacing_x_m, 0.5 * g.spacing_y_m, 1.5}};  // the first crossing
-  // The process's high-water mark before its first computation (the mesh and the lattice are
-  // built): the growth over it is the computation's peak, in every repetition.
-  static const double rss_before_MB = maxRss_MB();
   std::optional<ReachableVolume> volume;
+  double rss_growth_MB = 0.0;
   for (auto _ : state) {
+    state.PauseTiming();
     volume.reset();
+    const double rss_before_MB = resetPeakRss_MB();  // the mesh is built: the growth is the computation's
+    state.ResumeTiming();
     volume = ReachableVolume::compute(mesh, lattice, box, seeds, ReachableVolume::Config{});
     benchmark::DoNotOptimize(volume->cellCount());
+    rss_growth_MB = statusField_MB("VmHWM:") - rss_before_MB;
   }
   const murmur::monitor::ReachableStats& s = volume->stats();
   state.counters["triangles"] = static_cast<double>(mesh.triangleCount());
@@ -63,8 +75,35 @@ void BM_ReachableTunnelGrid(benchmark::State& state) {
   state.counters["distance_Mqueries"] = static_cast<double>(s.distance_queries) * 1e-6;
   state.counters["peak_MB"] = static_cast<double>(s.peak_bytes) / 1e6;
   state.counters["kept_MB"] = static_cast<double>(s.kept_bytes) / 1e6;
-  state.counters["maxrss_growth_MB"] = maxRss_MB() - rss_before_MB;
+  state.counters["peak_rss_growth_MB"] = rss_growth_MB;  // the process's peak resident set over the computation
 }
+/// The experiments' procedural large warehouse (60 x 40 x 10 m: shelf rows, offices, a mezzanine)
+/// as the monitor sets it up: the scenario's world, geofence and body radius, seeded in a free aisle.
+void BM_ReachableLargeWarehouse(benchmark::State& state) {
+  murmur::monitor::MonitorConfig config;
+  murmur::config::ScenarioDocument::loadFile(MURMUR_SOURCE_DIR "/deploy/scenarios/experiment_large_warehouse.yaml").read(config);
+  const murmur::scene::World world = murmur::scene::loadWorld(config.world);
+  CellLattice lattice;
+  lattice.origin_W = world.bounds_W.min();
+  lattice.resolution_m = 0.1;
+  for (int a = 0; a < 3; ++a) lattice.dims[static_cast<std::size_t>(a)] = static_cast<long>(std::ceil(world.bounds_W.sizes()[a] / 0.1));
+  const Eigen::AlignedBox3d fence(config.planning.geofence_min_m, config.planning.geofence_max_m);
+  const std::vector<Eigen::Vector3d> seeds{{-27.0, -17.0, 1.0}};
+  std::optional<ReachableVolume> volume;
+  for (auto _ : state) {
+    volume.reset();
+    volume = ReachableVolume::compute(world.mesh, lattice, fence, seeds, ReachableVolume::Config{config.sim.collision.radius_m});
+  }
+  if (volume->stats().seeds_used != 1) state.SkipWithError("the seed is not in free space");
+  const murmur::monitor::ReachableStats& s = volume->stats();
+  state.counters["triangles"] = static_cast<double>(world.mesh.triangleCount());
+  state.counters["box_Mcells"] = static_cast<double>(lattice.cellCount()) * 1e-6;
+  state.counters["reachable_m3"] = volume->volume_m3();
+  state.counters["blocks_kept"] = static_cast<double>(s.blocks_reachable);
+  state.counters["peak_MB"] = static_cast<double>(s.peak_bytes) / 1e6;
+}
+BENCHMARK(BM_ReachableLargeWarehouse)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
+
 BENCHMARK(BM_ReachableTunnelGrid)->Args({100, 1})->Args({100, 4})->Args({25, 1})->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
 
 }  // namespace
