@@ -73,6 +73,7 @@ void BM_ReachableTunnelGrid(benchmark::State& state) {
   state.counters["blocks_touched"] = static_cast<double>(s.blocks_touched);
   state.counters["blocks_kept"] = static_cast<double>(s.blocks_reachable);
   state.counters["distance_Mqueries"] = static_cast<double>(s.distance_queries) * 1e-6;
+  state.counters["list_Mentries"] = static_cast<double>(s.triangle_block_pairs) * 1e-6;
   state.counters["peak_MB"] = static_cast<double>(s.peak_bytes) / 1e6;
   state.counters["kept_MB"] = static_cast<double>(s.kept_bytes) / 1e6;
   state.counters["peak_rss_growth_MB"] = rss_growth_MB;  // the process's peak resident set over the computation
