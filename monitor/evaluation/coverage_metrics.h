@@ -59,7 +59,8 @@ class CoverageMetrics {
   /// Closes a batch of frames at simulated time sim_s with a sample (held before setReachable). A
   /// time earlier than the last batch's is taken as the last batch's time.
   void endBatch(double sim_s);
-  /// Installs the reachable set and counts the held cells, a sample per held batch at its time.
+  /// Installs the reachable set (once; computed on the evaluation grid's lattice) and counts the
+  /// held cells, a sample per held batch at its time.
   void setReachable(ReachableVolume volume);
 
   /// True once the reachable set is installed.

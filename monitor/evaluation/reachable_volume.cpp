@@ -213,6 +213,14 @@ class ReachableFlood {
   }
 
   void seed(const Eigen::Vector3d& p_W) {
+    // Far outside the lattice (or not a number): no cell of it is near, and no index is computed.
+    const Eigen::Vector3d rel = (p_W - lattice_.origin_W) / lattice_.resolution_m;
+    bool near = rel.allFinite();
+    for (int a = 0; a < 3 && near; ++a) near = rel[a] > -2.0 && rel[a] < static_cast<double>(lattice_.dims[static_cast<std::size_t>(a)]) + 2.0;
+    if (!near) {
+      ++stats_.seeds_rejected;
+      return;
+    }
     const std::array<long, 3> c = lattice_.cellContaining(p_W);
     std::optional<std::array<long, 3>> start;
     if (isFree(c[0], c[1], c[2])) {

@@ -163,11 +163,12 @@ TEST(ReachableVolume, TheGeofenceCutsTheVolume) {
   });
   const Eigen::AlignedBox3d box(Eigen::Vector3d(0.0, 0.0, 0.0), Eigen::Vector3d(6.0, 3.0, 2.0));
   EXPECT_LT(fenced, expectSameAsBruteForce(mesh, lattice, box, {kSeedA}));
-  // A seed outside the fence starts nothing.
-  const auto outside = ReachableVolume::compute(mesh, lattice, fence, std::vector<Eigen::Vector3d>{kInB}, {});
+  // A seed outside the fence, far outside the lattice or not a number starts nothing.
+  const auto outside = ReachableVolume::compute(mesh, lattice, fence,
+                                                std::vector<Eigen::Vector3d>{kInB, {1e30, 0.0, 1.0}, {std::nan(""), 1.0, 1.0}}, {});
   ASSERT_TRUE(outside);
   EXPECT_EQ(outside->cellCount(), 0U);
-  EXPECT_EQ(outside->stats().seeds_rejected, 1U);
+  EXPECT_EQ(outside->stats().seeds_rejected, 3U);
 }
 
 TEST(ReachableVolume, RandomTrianglesInARoomMatchTheOracle) {
