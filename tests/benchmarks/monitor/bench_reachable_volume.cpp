@@ -40,7 +40,7 @@ double resetPeakRss_MB() {
 }
 
 /// range(0): the world's scale in percent of 250 x 330 m (100: the mine; smaller for a quick look);
-/// range(1): facets per metre of wall (1: 1 m walls and 2 m floors; 4: 0.25 m and 0.5 m, 14x the triangles).
+/// range(1): facets per metre of wall (1: 1 m walls and 2 m floors; 4: 0.25 m and 0.5 m, 16x the triangles).
 void BM_ReachableTunnelGrid(benchmark::State& state) {
   TunnelGrid g;
   g.size_x_m *= static_cast<double>(state.range(0)) / 100.0;
