@@ -21,6 +21,14 @@ TriangleMesh makeBox(const Eigen::Vector3d& size_m) {
   return mesh;
 }
 
+TriangleMesh makeBoxBetween(const Eigen::Vector3d& lo_W, const Eigen::Vector3d& hi_W) {
+  TriangleMesh mesh = makeBox(hi_W - lo_W);
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.translation() = 0.5 * (lo_W + hi_W);
+  mesh.transform(T);
+  return mesh;
+}
+
 TriangleMesh makeCylinder(double radius_m, double length_m, int segments) {
   TriangleMesh mesh;
   const double h = 0.5 * length_m;

@@ -5,26 +5,10 @@
 #include <string>
 
 #include "world_sim/scene/primitives.h"
+#include "world_sim/scene/rng.h"
 
 namespace murmur::scene {
 namespace {
-
-/// splitmix64: tiny, portable and fully specified, so worlds do not depend on the standard library.
-class Rng {
- public:
-  explicit Rng(std::uint64_t seed) : state_(seed) {}
-  std::uint64_t next() {
-    std::uint64_t z = (state_ += 0x9e3779b97f4a7c15ULL);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-    return z ^ (z >> 31);
-  }
-  double uniform(double lo, double hi) { return lo + (hi - lo) * static_cast<double>(next() >> 11) * 0x1.0p-53; }
-  bool chance(double p) { return uniform(0.0, 1.0) < p; }
-
- private:
-  std::uint64_t state_;
-};
 
 /// Row and segment positions shared by generate() and aisles().
 struct Layout {
@@ -61,21 +45,6 @@ Layout makeLayout(const ProceduralWarehouse::Config& c) {
   return l;
 }
 
-ModelPlacement part(std::string name, std::string source) {
-  ModelPlacement placement;
-  placement.name = std::move(name);
-  placement.source = std::move(source);
-  return placement;
-}
-
-TriangleMesh box(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
-  TriangleMesh mesh = makeBox(hi - lo);
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.translation() = 0.5 * (lo + hi);
-  mesh.transform(T);
-  return mesh;
-}
-
 /// One shelf segment: uprights, a board per level, boxes on the boards.
 TriangleMesh shelf(const ProceduralWarehouse::Config& c, double x0, double x1, double y0, Rng& rng) {
   TriangleMesh mesh;
@@ -86,13 +55,13 @@ TriangleMesh shelf(const ProceduralWarehouse::Config& c, double x0, double x1, d
   for (int b = 0; b <= bays; ++b) {
     const double x = std::clamp(x0 + b * bay, x0 + 0.5 * kPost, x1 - 0.5 * kPost);
     for (double y : {y0 + 0.5 * kPost, y1 - 0.5 * kPost}) {
-      mesh.append(box({x - 0.5 * kPost, y - 0.5 * kPost, 0.0}, {x + 0.5 * kPost, y + 0.5 * kPost, c.shelf_height_m}));
+      mesh.append(makeBoxBetween({x - 0.5 * kPost, y - 0.5 * kPost, 0.0}, {x + 0.5 * kPost, y + 0.5 * kPost, c.shelf_height_m}));
     }
   }
   const double gap = c.shelf_height_m / c.shelf_levels;
   for (int k = 0; k < c.shelf_levels; ++k) {
     const double z = 0.15 + k * gap;
-    mesh.append(box({x0, y0, z}, {x1, y1, z + kBoard}));
+    mesh.append(makeBoxBetween({x0, y0, z}, {x1, y1, z + kBoard}));
     for (int b = 0; b < bays; ++b) {
       if (!rng.chance(c.box_fill_probability)) continue;
       double x = x0 + b * bay + kPost;
@@ -102,7 +71,7 @@ TriangleMesh shelf(const ProceduralWarehouse::Config& c, double x0, double x1, d
         const double d = rng.uniform(0.5, c.shelf_depth_m - 0.1);
         const double h = rng.uniform(0.2, std::max(0.25, std::min(1.0, gap - kBoard - 0.15)));
         const double yc = rng.uniform(y0 + 0.05 + 0.5 * d, y1 - 0.05 - 0.5 * d);
-        mesh.append(box({x, yc - 0.5 * d, z + kBoard}, {x + w, yc + 0.5 * d, z + kBoard + h}));
+        mesh.append(makeBoxBetween({x, yc - 0.5 * d, z + kBoard}, {x + w, yc + 0.5 * d, z + kBoard + h}));
         x += w + rng.uniform(0.05, 0.3);
       }
     }
@@ -120,22 +89,22 @@ void addOfficesAndMezzanine(const ProceduralWarehouse::Config& c, const Layout& 
       const double y0 = l.inner_y0 + r * w, y1 = y0 + w, yc = 0.5 * (y0 + y1), h = c.office_height_m;
       TriangleMesh room;
       // Front wall (facing -x) with a door in the middle, plus side walls between rooms.
-      room.append(box({zx0, y0, 0.0}, {zx0 + kWall, yc - 0.5 * kDoor, h}));
-      room.append(box({zx0, yc + 0.5 * kDoor, 0.0}, {zx0 + kWall, y1, h}));
-      room.append(box({zx0, yc - 0.5 * kDoor, kDoorHeight}, {zx0 + kWall, yc + 0.5 * kDoor, h}));
-      if (r > 0) room.append(box({zx0, y0, 0.0}, {zx1, y0 + kWall, h}));
-      world.addModel(part("office_" + std::to_string(r), "procedural:office"), room);
+      room.append(makeBoxBetween({zx0, y0, 0.0}, {zx0 + kWall, yc - 0.5 * kDoor, h}));
+      room.append(makeBoxBetween({zx0, yc + 0.5 * kDoor, 0.0}, {zx0 + kWall, y1, h}));
+      room.append(makeBoxBetween({zx0, yc - 0.5 * kDoor, kDoorHeight}, {zx0 + kWall, yc + 0.5 * kDoor, h}));
+      if (r > 0) room.append(makeBoxBetween({zx0, y0, 0.0}, {zx1, y0 + kWall, h}));
+      world.addGenerated("office_" + std::to_string(r), "procedural:office", room);
     }
   }
   if (c.mezzanine) {
-    TriangleMesh mezz = box({zx0, l.inner_y0, c.office_height_m}, {zx1, l.inner_y1, c.office_height_m + 0.2});
-    mezz.append(box({zx0, l.inner_y0, c.office_height_m + 1.0}, {zx0 + 0.05, l.inner_y1, c.office_height_m + 1.1}));
+    TriangleMesh mezz = makeBoxBetween({zx0, l.inner_y0, c.office_height_m}, {zx1, l.inner_y1, c.office_height_m + 0.2});
+    mezz.append(makeBoxBetween({zx0, l.inner_y0, c.office_height_m + 1.0}, {zx0 + 0.05, l.inner_y1, c.office_height_m + 1.1}));
     if (!c.offices) {
       for (double y = l.inner_y0 + 0.5; y < l.inner_y1; y += 5.0) {
-        mezz.append(box({zx0, y - 0.1, 0.0}, {zx0 + 0.2, y + 0.1, c.office_height_m}));
+        mezz.append(makeBoxBetween({zx0, y - 0.1, 0.0}, {zx0 + 0.2, y + 0.1, c.office_height_m}));
       }
     }
-    world.addModel(part("mezzanine", "procedural:mezzanine"), mezz);
+    world.addGenerated("mezzanine", "procedural:mezzanine", mezz);
   }
 }
 
@@ -170,27 +139,27 @@ World ProceduralWarehouse::generate() const {
   Rng rng(c.seed);
   World world;
   const double hx = 0.5 * c.size_m.x(), hy = 0.5 * c.size_m.y(), h = c.size_m.z(), t = c.wall_thickness_m;
-  world.addModel(part("floor", "procedural:floor"), box({-hx, -hy, -0.1}, {hx, hy, 0.0}));
-  TriangleMesh walls = box({-hx, -hy, 0.0}, {hx, -hy + t, h});
-  walls.append(box({-hx, hy - t, 0.0}, {hx, hy, h}));
-  walls.append(box({-hx, -hy + t, 0.0}, {-hx + t, hy - t, h}));
-  walls.append(box({hx - t, -hy + t, 0.0}, {hx, hy - t, h}));
-  world.addModel(part("walls", "procedural:walls"), walls);
-  if (c.roof) world.addModel(part("roof", "procedural:roof"), box({-hx, -hy, h - 0.2}, {hx, hy, h}));
+  world.addGenerated("floor", "procedural:floor", makeBoxBetween({-hx, -hy, -0.1}, {hx, hy, 0.0}));
+  TriangleMesh walls = makeBoxBetween({-hx, -hy, 0.0}, {hx, -hy + t, h});
+  walls.append(makeBoxBetween({-hx, hy - t, 0.0}, {hx, hy, h}));
+  walls.append(makeBoxBetween({-hx, -hy + t, 0.0}, {-hx + t, hy - t, h}));
+  walls.append(makeBoxBetween({hx - t, -hy + t, 0.0}, {hx, hy - t, h}));
+  world.addGenerated("walls", "procedural:walls", walls);
+  if (c.roof) world.addGenerated("roof", "procedural:roof", makeBoxBetween({-hx, -hy, h - 0.2}, {hx, hy, h}));
 
   for (std::size_t i = 0; i < l.row_y0.size(); ++i) {
     for (std::size_t s = 0; s < l.segments.size(); ++s) {
       const auto [x0, x1] = l.segments[s];
-      world.addModel(part("shelf_" + std::to_string(i) + "_" + std::to_string(s), "procedural:shelf"),
+      world.addGenerated("shelf_" + std::to_string(i) + "_" + std::to_string(s), "procedural:shelf",
                      shelf(c, x0, x1, l.row_y0[i], rng));
       if (c.pillar_spacing_m <= 0.0) continue;
       const double yc = l.row_y0[i] + 0.5 * c.shelf_depth_m, p = 0.5 * c.pillar_size_m;
       TriangleMesh pillars;
       for (double x = x0 + 0.5 * c.pillar_spacing_m; x < x1 - p; x += c.pillar_spacing_m) {
-        pillars.append(box({x - p, yc - p, 0.0}, {x + p, yc + p, h}));
+        pillars.append(makeBoxBetween({x - p, yc - p, 0.0}, {x + p, yc + p, h}));
       }
       if (pillars.triangleCount() > 0) {
-        world.addModel(part("pillars_" + std::to_string(i) + "_" + std::to_string(s), "procedural:pillar"), pillars);
+        world.addGenerated("pillars_" + std::to_string(i) + "_" + std::to_string(s), "procedural:pillar", pillars);
       }
     }
   }
@@ -212,9 +181,9 @@ World ProceduralWarehouse::generate() const {
       T.translation() = Eigen::Vector3d(x, y, 0.5 * height);
       item.transform(T);
     } else {
-      item = box({x - 0.5 * size, y - 0.5 * size, 0.0}, {x + 0.5 * size, y + 0.5 * size, height});
+      item = makeBoxBetween({x - 0.5 * size, y - 0.5 * size, 0.0}, {x + 0.5 * size, y + 0.5 * size, height});
     }
-    world.addModel(part("clutter_" + std::to_string(k), "procedural:clutter"), item);
+    world.addGenerated("clutter_" + std::to_string(k), "procedural:clutter", item);
   }
   return world;
 }

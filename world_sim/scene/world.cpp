@@ -10,4 +10,11 @@ void World::addModel(ModelPlacement placement, const TriangleMesh& triangles_W) 
   bounds_W.extend(triangles_W.bounds());
 }
 
+void World::addGenerated(std::string name, std::string source, const TriangleMesh& triangles_W) {
+  ModelPlacement placement;
+  placement.name = std::move(name);
+  placement.source = std::move(source);
+  addModel(std::move(placement), triangles_W);
+}
+
 }  // namespace murmur::scene

@@ -31,6 +31,8 @@ struct World {
 
   /// Appends a model's triangles (already in W) and records its placement.
   void addModel(ModelPlacement placement, const TriangleMesh& triangles_W);
+  /// addModel for a generated part: a static placement at the origin named `name` from `source`.
+  void addGenerated(std::string name, std::string source, const TriangleMesh& triangles_W);
   /// Recomputes bounds_W from the mesh.
   void updateBounds() { bounds_W = mesh.bounds(); }
 };
