@@ -15,14 +15,12 @@ std::string describe(const Eigen::Vector3d& p) {
 
 }  // namespace
 
-RobotFleet::RobotFleet(const motion::CollisionChecker& checker, const BodiesSection& config, const Eigen::AlignedBox3d& bounds_W,
+RobotFleet::RobotFleet(const motion::CollisionChecker& checker, const BodiesSection& config, const scene::World& world,
                        int count) {
   const int given = std::min<int>(count, static_cast<int>(config.start_poses.size()));
   std::vector<Eigen::Vector3d> sampled;
   if (count > given) {
-    motion::StartPoseSampler::Config sampler = config.start_sampler;
-    if (sampler.floor_z_m == 0.0) sampler.floor_z_m = bounds_W.min().z();
-    sampled = motion::StartPoseSampler::sample(checker, bounds_W, count - given, config.start_seed, sampler);
+    sampled = motion::StartPoseSampler::sampleInWorld(checker, world, count - given, config.start_seed, config.start_sampler);
     if (static_cast<int>(sampled.size()) < count - given)
       throw std::runtime_error("found free start positions for only " + std::to_string(given + sampled.size()) + " of " +
                                std::to_string(count) + " robots; give sim.start_poses or relax sim.start_sampler");

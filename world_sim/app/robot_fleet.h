@@ -11,6 +11,7 @@
 #include "world_sim/app/world_sim_config.h"
 #include "world_sim/motion/collision_checker.h"
 #include "world_sim/motion/robot_body.h"
+#include "world_sim/scene/world.h"
 
 namespace murmur::world_sim {
 
@@ -25,10 +26,10 @@ struct CollisionEvent {
 /// Pure (no DDS, no clocks): the caller passes simulated time.
 class RobotFleet {
  public:
-  /// Places robots 1..count at the configured start poses, sampling the rest in free space.
-  /// Throws std::runtime_error naming the robot if a start pose is not free or none can be found.
-  RobotFleet(const motion::CollisionChecker& checker, const BodiesSection& config, const Eigen::AlignedBox3d& bounds_W,
-             int count);
+  /// Places robots 1..count at the configured start poses, sampling the rest in free space (in
+  /// the world's start region when it has one). Throws std::runtime_error naming the robot if a
+  /// start pose is not free or none can be found.
+  RobotFleet(const motion::CollisionChecker& checker, const BodiesSection& config, const scene::World& world, int count);
 
   /// Makes `robot` track `trajectory` from the next step; commands older than the last
   /// one applied (by seq) are ignored. Returns false for an unknown robot or a stale seq.

@@ -53,7 +53,7 @@ WorldSimApp::WorldSimApp(WorldSimConfig config, std::shared_ptr<spdlog::logger> 
              size.x(), size.y(), size.z());
   renderer_ = std::make_unique<render::DepthRenderer>(world_.mesh, config_.sensor.render);
   checker_ = std::make_unique<motion::CollisionChecker>(world_.mesh, config_.sim.collision);
-  fleet_ = std::make_unique<RobotFleet>(*checker_, config_.sim, world_.bounds_W, config_.common.team.robots);
+  fleet_ = std::make_unique<RobotFleet>(*checker_, config_.sim, world_, config_.common.team.robots);
   for (int r = 1; r <= config_.common.team.robots; ++r) {
     const Eigen::Vector3d p = fleet_->body(static_cast<std::uint16_t>(r)).state().position_W;
     log_->info("robot {} starts at ({:.2f}, {:.2f}, {:.2f})", r, p.x(), p.y(), p.z());

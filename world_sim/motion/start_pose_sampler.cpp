@@ -41,4 +41,11 @@ std::vector<Eigen::Vector3d> StartPoseSampler::sample(const CollisionChecker& ch
   return out;
 }
 
+std::vector<Eigen::Vector3d> StartPoseSampler::sampleInWorld(const CollisionChecker& checker, const scene::World& world,
+                                                             int count, std::uint64_t seed, Config config) {
+  const Eigen::AlignedBox3d box = world.start_region_W.value_or(world.bounds_W);
+  if (config.floor_z_m == 0.0) config.floor_z_m = box.min().z();
+  return sample(checker, box, count, seed, config);
+}
+
 }  // namespace murmur::motion

@@ -8,13 +8,14 @@
 
 #include "common/config/config_issues.h"
 #include "world_sim/motion/collision_checker.h"
+#include "world_sim/scene/world.h"
 
 namespace murmur::motion {
 
 /// Seeded sampling of robot start positions in free space near the floor.
 struct StartPoseSampler {
   struct Config {
-    double floor_z_m = 0.0;           ///< height of the floor in W
+    double floor_z_m = 0.0;           ///< height of the floor in W (0 in sampleInWorld: the sampling box's lowest z)
     double height_above_floor_m = 1.0;
     double clearance_margin_m = 0.5;  ///< extra free distance beyond the robot radius (the launch site robots may assume free)
     double min_separation_m = 1.5;    ///< between any two starts
@@ -33,6 +34,10 @@ struct StartPoseSampler {
   /// Up to `count` positions inside bounds_W (fewer if max_attempts runs out), deterministic in seed.
   static std::vector<Eigen::Vector3d> sample(const CollisionChecker& checker, const Eigen::AlignedBox3d& bounds_W,
                                              int count, std::uint64_t seed, const Config& config);
+  /// Up to `count` positions for robots in `world`: inside its start region when it has one, else
+  /// anywhere in its bounds; a floor_z_m of 0 stands for that box's lowest z. Deterministic in seed.
+  static std::vector<Eigen::Vector3d> sampleInWorld(const CollisionChecker& checker, const scene::World& world,
+                                                    int count, std::uint64_t seed, Config config);
 };
 
 }  // namespace murmur::motion

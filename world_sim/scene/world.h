@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstddef>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -27,6 +28,9 @@ struct World {
   TriangleMesh mesh;                   ///< every model's visual triangles, frame W, metres
   std::vector<ModelPlacement> models;  ///< in file (or generation) order
   Eigen::AlignedBox3d bounds_W;  ///< bounding box of mesh
+  /// Where robots start when the scenario gives no start poses: free air of an entrance hall or
+  /// start chamber, z from its floor up (frame W). Generators fill it; SDF and mesh worlds leave it empty.
+  std::optional<Eigen::AlignedBox3d> start_region_W;
   std::vector<std::string> warnings;  ///< loader notes: unsupported elements skipped, frames ignored
 
   /// Appends a model's triangles (already in W) and records its placement.

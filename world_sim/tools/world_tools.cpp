@@ -130,6 +130,10 @@ int worldInfoTool(const WorldInfoOptions& options, std::ostream& out, std::ostre
           << "bounds max: " << b.max().transpose() << " m\n"
           << "size: " << b.sizes().transpose() << " m\n";
     }
+    if (world.start_region_W) {
+      out << "start region min: " << world.start_region_W->min().transpose() << " m\n"
+          << "start region max: " << world.start_region_W->max().transpose() << " m\n";
+    }
     for (const std::string& w : world.warnings) out << "warning: " << w << "\n";
     if (options.list_models) {
       for (const scene::ModelPlacement& m : world.models) {

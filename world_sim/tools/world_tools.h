@@ -44,7 +44,7 @@ bool parsePose(const std::string& text, RenderDepthOptions& options);
 
 /// Loads the world, renders, writes both PNGs. Messages to out, errors to err; 0 on success.
 int renderDepthTool(const RenderDepthOptions& options, std::ostream& out, std::ostream& err);
-/// Prints the bounding box, triangle and model counts. 0 on success.
+/// Prints the bounding box, triangle and model counts (and the start region, if any). 0 on success.
 int worldInfoTool(const WorldInfoOptions& options, std::ostream& out, std::ostream& err);
 /// Writes a top-down height map of the world. 0 on success.
 int topDownTool(const TopDownOptions& options, std::ostream& out, std::ostream& err);

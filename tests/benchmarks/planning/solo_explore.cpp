@@ -150,8 +150,8 @@ int main(int argc, char** argv) {
     config.start_yaw_rad = p.size() > 3 ? p[3] * M_PI / 180.0 : 0.0;
   } else {
     const murmur::motion::CollisionChecker checker(world.mesh, scenario.sim.collision);
-    const auto starts = murmur::motion::StartPoseSampler::sample(checker, world.bounds_W, robot, scenario.sim.start_seed,
-                                                                 scenario.sim.start_sampler);
+    const auto starts = murmur::motion::StartPoseSampler::sampleInWorld(checker, world, robot, scenario.sim.start_seed,
+                                                                        scenario.sim.start_sampler);
     if (static_cast<int>(starts.size()) < robot) {
       std::cerr << "solo_explore: no free start pose found\n";
       return 4;
