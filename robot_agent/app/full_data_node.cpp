@@ -38,9 +38,12 @@ void FullDataNode::onFrame(const mapping::DepthFrameView& view, const Eigen::Iso
               stats.novel_hits, stats.novel_misses, stats.batches);
 }
 
-void FullDataNode::exchange() {
+std::vector<PlanningNode::TeamPlace> FullDataNode::exchange() {
+  std::vector<PlanningNode::TeamPlace> places;
   for (const fulldata::PointBatch& batch : bus_.drain()) {
     const std::optional<fulldata::PointReject> reject = mapper_.onRemote(batch);
+    if (!reject)
+      places.push_back({(std::uint32_t{batch.robot} << 16) | batch.incarnation, batch.seq, batch.origin_W.cast<double>()});
     // Rejects are counted in telemetry; the log says so at most once a minute.
     if (reject && util::steadySeconds() - last_reject_log_s_ > 60.0) {
       log_->warn("rejected point batch {} from robot {} ({} total so far): {}", batch.seq, batch.robot,
@@ -51,6 +54,7 @@ void FullDataNode::exchange() {
   while (std::optional<fulldata::PointBatch> batch = mapper_.nextOutgoing(util::steadySeconds())) {
     if (!bus_.publish(*batch)) log_->error("could not publish point batch {} ({} points)", batch->seq, batch->size());
   }
+  return places;
 }
 
 std::vector<Eigen::Vector3d> FullDataNode::frontiers(const PlanningNode& planner) const {

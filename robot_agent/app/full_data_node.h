@@ -31,7 +31,7 @@ class FullDataNode {
   void onFrame(const mapping::DepthFrameView& view, const Eigen::Isometry3d& T_W_C, const Eigen::Vector3d& position_W,
                std::uint64_t stamp_ns, std::uint32_t tick);
   /// Integrates the teammates' point batches and publishes the own ones due now.
-  void exchange();
+  std::vector<PlanningNode::TeamPlace> exchange();
   /// True when no own point batch waits to be sent.
   bool allSent() const { return mapper_.outbox().empty(); }
   /// Waits (bounded) until the teammates acknowledged what was sent.

@@ -17,6 +17,8 @@ constexpr double kVisitSampleS = 0.1;
 /// After a replan without a new plan, try again this much later; once done, less often.
 constexpr double kRetryS = 0.5;
 constexpr double kDoneRecheckS = 2.0;
+/// The roadmap's trail key of the robot's own trail (teammates' keys are robot << 16 | incarnation).
+constexpr std::uint32_t kOwnTrail = 0xFFFFFFFFU;
 /// World cell (i, j, k) of a snapshot cell, packed 21 bits per axis (+-1e6 cells).
 std::int64_t packCell(const Eigen::Vector3i& w) {
   constexpr std::int64_t kBias = 1 << 20;
@@ -46,6 +48,7 @@ PlanningNode::PlanningNode(const PlanningSection& config, const mapping::Occupan
       escape_planner_(escapeConfig(config)),
       library_(config.planner.view_library, robot, incarnation),
       seed_(seed),
+      graph_(config.roadmap),
       contacts_(config.bumper) {}
 
 PlanningNode::~PlanningNode() {
@@ -64,6 +67,14 @@ void PlanningNode::mergeViews(const planning::ViewLibraryDelta& delta) {
   }
   library_.merge(delta);
   views_ = library_.size();
+}
+
+void PlanningNode::addTeamPlaces(std::span<const TeamPlace> places) {
+  if (pending_) {
+    held_places_.insert(held_places_.end(), places.begin(), places.end());
+    return;
+  }
+  for (const TeamPlace& p : places) graph_.addPlace(p.trail, p.order, p.position_W);
 }
 
 std::optional<motion::FlatState> PlanningNode::onPlan(double now_s) const {
@@ -114,7 +125,10 @@ void PlanningNode::fenceOutside(planning::GridSnapshot& snapshot) const {
 
 void PlanningNode::prepareSnapshot(const mapping::OccupancyGrid& grid, const Eigen::Vector3d& position_W) {
   if (!start_W_) start_W_ = position_W;
-  if (trail_W_.empty() || (trail_W_.back() - position_W).norm() > 0.05) trail_W_.push_back(position_W);
+  if (trail_W_.empty() || (trail_W_.back() - position_W).norm() > 0.05) {
+    trail_W_.push_back(position_W);
+    graph_.addPlace(kOwnTrail, trail_places_++, position_W);
+  }
   while (static_cast<int>(trail_W_.size()) > std::max(1, config_.trail_length)) trail_W_.pop_front();
   builder_.fill(grid, snapshot_);
   carveKnownFree(snapshot_);
@@ -154,8 +168,13 @@ planning::ViewLibraryDelta PlanningNode::consumeVisitedViews(const Eigen::Vector
 
 PlanningNode::Searched PlanningNode::search(const motion::FlatState& start, double t_s, std::uint64_t seed,
                                             const std::optional<planning::LeaveRegion>& leave) {
-  const planning::PlanRequest request{
-      .start = start, .now_s = t_s, .seed = seed, .outside_frontiers_W = outside_frontiers_W_, .must_leave = leave};
+  const bool roadmap = config_.roadmap_distance && config_.planner.distance_source == planning::DistanceSource::kViewLibrary;
+  const planning::PlanRequest request{.start = start,
+                                      .now_s = t_s,
+                                      .seed = seed,
+                                      .outside_frontiers_W = outside_frontiers_W_,
+                                      .must_leave = leave,
+                                      .graph = roadmap ? &graph_ : nullptr};
   planning::PlanResult result = planner_.plan(snapshot_, library_, request);
   if (result.status != planning::PlannerStatus::kNoSafePlan || config_.escape_collision_radius_m <= 0.0)
     return {std::move(result), &planner_.safeSet()};
@@ -203,6 +222,8 @@ ReplanOutcome PlanningNode::replan(const mapping::OccupancyGrid& grid, const Eig
     pending_.reset();
     for (const planning::ViewLibraryDelta& delta : held_views_) library_.merge(delta);
     held_views_.clear();
+    for (const TeamPlace& p : held_places_) graph_.addPlace(p.trail, p.order, p.position_W);
+    held_places_.clear();
     // The search started from where the plan would be now; if the robot is elsewhere (it
     // collided), that plan is stale: plan again from the true state.
     const bool on_track =

@@ -5,6 +5,7 @@
 #include <future>
 #include <optional>
 #include <random>
+#include <span>
 #include <unordered_set>
 
 #include "common/motion/poly_trajectory.h"
@@ -12,6 +13,7 @@
 #include "robot_agent/planning/contact_map.h"
 #include "robot_agent/planning/exploration_planner.h"
 #include "robot_agent/planning/grid_snapshot_builder.h"
+#include "robot_agent/planning/travel_graph.h"
 #include "robot_agent/planning/view_library.h"
 
 namespace murmur::robot_agent {
@@ -73,6 +75,11 @@ struct PlanningSection {
   double stall_yaw_rad = 0.3;
   Eigen::Vector3d geofence_min_m{1.0, 1.0, 1.0};
   Eigen::Vector3d geofence_max_m{-1.0, -1.0, -1.0};
+  /// The distance reward's travel distance to views beyond the local grid runs along a roadmap
+  /// of where the team has flown (planning::TravelGraph: the robot's trail and teammates'
+  /// sensor origins), not in a straight line from the grid's faces (the paper's rule, false).
+  bool roadmap_distance = true;
+  planning::TravelGraph::Config roadmap;
 
   template <class V>
   void visitFields(V& v) {
@@ -95,6 +102,8 @@ struct PlanningSection {
     v("stall_yaw_rad", stall_yaw_rad);
     v("geofence_min_m", geofence_min_m);
     v("geofence_max_m", geofence_max_m);
+    v("roadmap_distance", roadmap_distance);
+    v("roadmap", roadmap);
   }
   /// True when a geofence is set.
   bool hasGeofence() const { return (geofence_min_m.array() <= geofence_max_m.array()).all(); }
@@ -104,6 +113,7 @@ struct PlanningSection {
     issues.check(trail_length >= 0, "trail_length", "must be >= 0");
     issues.check(plan_ahead_s >= 0.0, "plan_ahead_s", "must be >= 0");
     issues.nested("bumper", bumper);
+    issues.nested("roadmap", roadmap);
     issues.check(give_up_after_s >= 0.0, "give_up_after_s", "must be >= 0");
     issues.check(retreat_m >= 0.0, "retreat_m", "must be >= 0");
     issues.check(retreat_duration_s > 0.0, "retreat_duration_s", "must be > 0");
@@ -168,6 +178,17 @@ class PlanningNode {
   bool settled(const Eigen::Vector3i& cell) const;
   /// Merges a teammate's view delta (held while a search runs, merged when it ends).
   void mergeViews(const planning::ViewLibraryDelta& delta);
+  /// A place a teammate's body has been (a sensor origin of its map), for the roadmap: trail
+  /// `trail` (robot and incarnation), `order` increasing along it.
+  struct TeamPlace {
+    std::uint32_t trail = 0;
+    std::uint64_t order = 0;
+    Eigen::Vector3d position_W = Eigen::Vector3d::Zero();
+  };
+  /// Adds teammates' places to the roadmap (held while a search runs).
+  void addTeamPlaces(std::span<const TeamPlace> places);
+  /// The roadmap (only while no search runs).
+  const planning::TravelGraph& roadmap() const { return graph_; }
 
   /// What the robot ran into so far.
   const planning::ContactMap& contacts() const { return contacts_; }
@@ -251,6 +272,9 @@ class PlanningNode {
   double visits_checked_s_ = -1.0;  ///< consumeVisitedViews covered the flight up to here
   std::optional<Pending> pending_;
   std::vector<planning::ViewLibraryDelta> held_views_;
+  planning::TravelGraph graph_;            ///< the worker's while a search runs
+  std::vector<TeamPlace> held_places_;     ///< teammates' places that came during a search
+  std::uint64_t trail_places_ = 0;         ///< own trail places added to graph_
   planning::ContactMap contacts_;                ///< what the robot ran into
   std::unordered_set<std::int64_t> unresolved_;  ///< cells (packed world indices) settled as occupied
   std::vector<Eigen::Vector3d> outside_frontiers_W_;  ///< of the search in progress (the worker's while pending)

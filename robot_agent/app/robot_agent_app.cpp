@@ -268,7 +268,10 @@ bool RobotAgentApp::processTick(const TickEvent& tick) {
     }
   }
   exchangeMaps();
-  if (full_data_) full_data_->exchange();
+  if (full_data_) {
+    const std::vector<PlanningNode::TeamPlace> places = full_data_->exchange();
+    planning_.addTeamPlaces(places);
+  }
   traceDigest("change");
   const double sim_s = static_cast<double>(tick.stamp_ns) * 1e-9;
   if (config_.robot.checkpoint_period_s > 0.0 && sim_s - last_checkpoint_s_ >= config_.robot.checkpoint_period_s) {
@@ -372,6 +375,11 @@ void RobotAgentApp::exchangeMaps() {
   }
   for (const DecodedDelta& decoded : bus_.drainMapDeltas()) {
     const sharing::MergeResult merged = mapping_.onRemote(decoded.delta, decoded.undecodable, now);
+    // Where teammates' sensors were: places their bodies have been, for the planner's roadmap.
+    std::vector<PlanningNode::TeamPlace> places;
+    for (const mapping::GaussianComponent& c : merged.new_components)
+      places.push_back({static_cast<std::uint32_t>(c.id.value >> 32), c.id.counter(), c.origin_W.cast<double>()});
+    planning_.addTeamPlaces(places);
     const std::string problem = !decoded.first_problem.empty() ? decoded.first_problem : merged.first_reason;
     // Rejects are counted in telemetry; the log says so at most once a minute.
     if (!problem.empty() && util::steadySeconds() - last_reject_log_s_ > 60.0) {

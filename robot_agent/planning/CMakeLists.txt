@@ -15,6 +15,8 @@ murmur_add_library(murmur_planning ALIAS murmur::planning
     exploration_planner.cpp
     contact_map.cpp
     trail_retreat.cpp
+    travel_graph.cpp
+    guided_motion.cpp
   PUBLIC_LINK murmur::motion Eigen3::Eigen)
 
 # Adapter from the mapping's sliding grid to the planner's GridSnapshot (kept out of

@@ -39,6 +39,8 @@ class DistanceField {
     int outside_views = 0;            ///< views outside the grid (they set the boundary values)
     std::int64_t boundary_seeds = 0;  ///< traversable boundary cells seeded from outside views
     std::int64_t accepted_cells = 0;  ///< cells that received a finite distance
+    std::int64_t roadmap_seeds = 0;   ///< cells seeded from the roadmap's nodes (ExplorationPlanner with a TravelGraph)
+    int roadmap_nodes = 0;            ///< nodes of that roadmap
   };
 
   /// An empty field (every distance +infinity until compute() or solve()).
@@ -72,6 +74,8 @@ class DistanceField {
   double progress(double d0, const Eigen::Vector3d& p_W) const;
   /// All values, in the grid's cell order.
   const std::vector<float>& values() const { return values_; }
+  /// Grid geometry of the last solve (occupancy left empty).
+  const GridSnapshot& geometry() const { return geometry_; }
 
  private:
   Config config_;

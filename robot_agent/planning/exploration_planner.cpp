@@ -70,6 +70,7 @@ InformationReward::Config ExplorationPlanner::Config::defaultInformation() {
 
 void ExplorationPlanner::Config::validate(config::Issues& issues) const {
   issues.nested("primitives", primitives);
+  issues.nested("guided", guided);
   issues.nested("safe_set", safe_set);
   issues.nested("information", information);
   issues.nested("distance", distance);
@@ -94,6 +95,7 @@ void ExplorationPlanner::Config::validate(config::Issues& issues) const {
 ExplorationPlanner::ExplorationPlanner(Config config)
     : config_(std::move(config)),
       primitives_(config_.primitives),
+      guided_(config_.guided, primitives_),
       safe_(config_.safe_set),
       information_(config_.information),
       distance_(config_.distance),
@@ -114,6 +116,75 @@ DistanceField::Stats ExplorationPlanner::computeViewDistances(const GridSnapshot
   for (const LibraryView& v : library.nearestOutsideBox(lo, hi, static_cast<std::size_t>(config_.boundary_views)))
     sources_W.push_back(v.pose.position_W);
   return distance_.compute(grid, safe_.safeMask(), sources_W);
+}
+
+DistanceField::Stats ExplorationPlanner::computeGraphDistances(const GridSnapshot& grid, const ViewLibrary& library,
+                                                              TravelGraph& graph, const Eigen::Vector3d& start_W) {
+  const Eigen::Vector3d lo = grid.origin_W;
+  const Eigen::Vector3d hi = grid.origin_W + grid.dims.cast<double>() * grid.resolution_m;
+  graph.linkInSight(start_W, safe_);
+  std::vector<TravelGraph::Target> targets;
+  std::vector<bool> inside;
+  for (const LibraryView& v : library.views()) {
+    targets.push_back({v.id.value, v.pose.position_W});
+    inside.push_back(grid.indexOf(v.pose.position_W).has_value());
+  }
+  graph.verify(targets, safe_);
+  const std::vector<bool> reached = graph.solve(targets, inside);
+
+  const std::vector<std::uint8_t> traversable = safe_.safeMask();
+  DistanceField::Stats stats;
+  std::vector<DistanceField::Seed> seeds;
+  std::vector<Eigen::Vector3d> unreached_outside;
+  for (std::size_t i = 0; i < targets.size(); ++i) {
+    if (inside[i]) {
+      const std::int64_t idx = *grid.indexOf(targets[i].position_W);
+      if (traversable[static_cast<std::size_t>(idx)]) {
+        seeds.push_back({idx, 0.0});
+        ++stats.interior_sources;
+      }
+    } else {
+      ++stats.outside_views;
+      if (!reached[i]) unreached_outside.push_back(targets[i].position_W);
+    }
+  }
+  // The roadmap's nodes in the grid start at their travel distance to a view (the nearest
+  // traversable cell within half a metre, when the node's own cell is not).
+  for (const int n : graph.nodesInBox(lo, hi)) {
+    const double d = graph.distanceAt(n);
+    if (!std::isfinite(d)) continue;
+    const Eigen::Vector3d& p = graph.position(n);
+    const std::int64_t idx = *grid.indexOf(p);
+    if (traversable[static_cast<std::size_t>(idx)]) {
+      seeds.push_back({idx, d});
+      ++stats.roadmap_seeds;
+      continue;
+    }
+    const Eigen::Vector3i c = grid.cellOf(p);
+    const int reach = static_cast<int>(std::ceil(0.5 / grid.resolution_m));
+    double best = std::numeric_limits<double>::infinity();
+    std::int64_t best_idx = -1;
+    for (int dz = -reach; dz <= reach; ++dz)
+      for (int dy = -reach; dy <= reach; ++dy)
+        for (int dx = -reach; dx <= reach; ++dx) {
+          const Eigen::Vector3i q = c + Eigen::Vector3i(dx, dy, dz);
+          if (!grid.contains(q)) continue;
+          const std::int64_t qi = grid.linear(q);
+          const double r = (grid.cellCenter_W(q) - p).norm();
+          if (traversable[static_cast<std::size_t>(qi)] && r < best) {
+            best = r;
+            best_idx = qi;
+          }
+        }
+    if (best_idx >= 0 && best <= 0.5) {
+      seeds.push_back({best_idx, d + best});
+      ++stats.roadmap_seeds;
+    }
+  }
+  stats.boundary_seeds = distance_.appendBoundarySeeds(grid, traversable, unreached_outside, seeds);
+  stats.roadmap_nodes = graph.nodeCount();
+  stats.accepted_cells = distance_.solve(grid, traversable, seeds);
+  return stats;
 }
 
 std::int64_t ExplorationPlanner::computeFrontierDistances(const GridSnapshot& grid,
@@ -162,7 +233,8 @@ PlanResult ExplorationPlanner::plan(const GridSnapshot& grid, ViewLibrary& libra
       std::mt19937_64 rng(request.seed ^ kLibrarySeedSalt);
       const auto stamp_ns = static_cast<std::uint64_t>(std::llround(std::max(now_s, 0.0) * 1e9));
       result.view_delta = library.update(grid, safe_, information_, stamp_ns, rng, &result.view_stats);
-      result.distance_stats = computeViewDistances(grid, library);
+      result.distance_stats = request.graph ? computeGraphDistances(grid, library, *request.graph, start.position_m)
+                                            : computeViewDistances(grid, library);
       has_target = library.size() > 0;
       distance = &distance_;
       break;
@@ -179,7 +251,7 @@ PlanResult ExplorationPlanner::plan(const GridSnapshot& grid, ViewLibrary& libra
   PlanConstraints constraints{request.must_leave};
   if (config_.never_closer_up_to_m > config_.safe_set.collision_radius_m)
     constraints.min_clearance_m = std::min(safe_.clearance_m(start.position_m).value_or(0.0), config_.never_closer_up_to_m);
-  ExplorationProblem problem(config_.problem, grid, primitives_, safe_, information_, distance, constraints);
+  ExplorationProblem problem(config_.problem, grid, primitives_, safe_, information_, distance, constraints, &guided_);
   const auto mcts = mcts_.plan(problem, start, TerminationCondition(config_.mcts.iterationBudget()), request.seed);
   result.iterations = mcts.stats.iterations;
   result.status = fromMcts(mcts.status);

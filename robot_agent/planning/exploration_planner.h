@@ -16,6 +16,7 @@
 #include "robot_agent/planning/mcts.h"
 #include "robot_agent/planning/motion_primitives.h"
 #include "robot_agent/planning/safe_set.h"
+#include "robot_agent/planning/travel_graph.h"
 #include "robot_agent/planning/view_library.h"
 
 namespace murmur::planning {
@@ -57,6 +58,11 @@ struct PlanRequest {
   /// With it, every action that starts inside this ball must end outside it (kNoSafePlan if
   /// none can): the stall watchdog's constraint.
   std::optional<LeaveRegion> must_leave;
+  /// DistanceSource::kViewLibrary: the roadmap that carries the travel distance to views
+  /// beyond the grid (nodes inside the grid seed the field at their travel distance); the
+  /// plan links the start and verifies views on it. nullptr: the paper's boundary values
+  /// (straight-line distance to the nearest outside view).
+  TravelGraph* graph = nullptr;
 };
 
 /// Result of ExplorationPlanner::plan.
@@ -83,6 +89,7 @@ class ExplorationPlanner {
  public:
   struct Config {
     MotionPrimitiveLibrary::Config primitives;  ///< actions and limits
+    GuidedMotion::Config guided;                ///< actions down the distance field, beside the primitives
     SafeSet::Config safe_set;                   ///< collision radius, obstacle threshold
     InformationReward::Config information = defaultInformation();  ///< camera beams, CSQMI, known thresholds
     DistanceField::Config distance;             ///< boundary distance scale
@@ -101,6 +108,7 @@ class ExplorationPlanner {
     template <class V>
     void visitFields(V& v) {
       v("primitives", primitives);
+      v("guided", guided);
       v("safe_set", safe_set);
       v("information", information);
       v("distance", distance);
@@ -140,11 +148,16 @@ class ExplorationPlanner {
 
  private:
   DistanceField::Stats computeViewDistances(const GridSnapshot& grid, const ViewLibrary& library);
+  /// The field from the views in the grid and the roadmap's nodes in it (views beyond the
+  /// roadmap's reach set the boundary values as in computeViewDistances).
+  DistanceField::Stats computeGraphDistances(const GridSnapshot& grid, const ViewLibrary& library, TravelGraph& graph,
+                                             const Eigen::Vector3d& start_W);
   std::int64_t computeFrontierDistances(const GridSnapshot& grid, std::span<const Eigen::Vector3d> outside_frontiers_W,
                                         DistanceField::Stats& stats);
 
   Config config_;
   MotionPrimitiveLibrary primitives_;
+  GuidedMotion guided_;
   SafeSet safe_;
   InformationReward information_;
   DistanceField distance_;

@@ -12,10 +12,12 @@ void ExplorationProblem::Config::validate(config::Issues& issues) const {
 
 ExplorationProblem::ExplorationProblem(Config config, const GridSnapshot& grid, const MotionPrimitiveLibrary& primitives,
                                        const SafeSet& safe, InformationReward& information,
-                                       const DistanceField* distance, PlanConstraints constraints)
+                                       const DistanceField* distance, PlanConstraints constraints,
+                                       const GuidedMotion* guided)
     : config_(config),
       grid_(grid),
       primitives_(primitives),
+      guided_(guided),
       safe_(safe),
       information_(information),
       distance_(distance),
@@ -23,9 +25,14 @@ ExplorationProblem::ExplorationProblem(Config config, const GridSnapshot& grid, 
       clearance_m_(std::max(safe.config().collision_radius_m, constraints.min_clearance_m)),
       cache_(static_cast<std::size_t>(config.view_cache_entries)) {}
 
+std::optional<motion::PolySegment> ExplorationProblem::segment(const State& s, int a, bool last) const {
+  const PrimitiveEnding ending = last ? PrimitiveEnding::kStop : PrimitiveEnding::kMoving;
+  if (a < primitives_.size()) return primitives_.segment(s, a, ending);
+  return guided_->segment(*distance_, s, a - primitives_.size(), ending);
+}
+
 std::optional<ExplorationProblem::State> ExplorationProblem::step(const State& s, int a, bool last) const {
-  const std::optional<motion::PolySegment> seg =
-      primitives_.segment(s, a, last ? PrimitiveEnding::kStop : PrimitiveEnding::kMoving);
+  const std::optional<motion::PolySegment> seg = segment(s, a, last);
   if (!seg || !safe_.keeps(*seg, clearance_m_)) return std::nullopt;
   State end = seg->evaluate(seg->duration_s);
   if (leave_ && leave_->contains(s.position_m) && leave_->contains(end.position_m)) return std::nullopt;
@@ -56,8 +63,7 @@ std::optional<motion::PolyTrajectory> ExplorationProblem::trajectory(double star
   State s = start;
   for (std::size_t i = 0; i < actions.size(); ++i) {
     const bool last = i + 1 == actions.size();
-    const std::optional<motion::PolySegment> seg =
-        primitives_.segment(s, actions[i], last ? PrimitiveEnding::kStop : PrimitiveEnding::kMoving);
+    const std::optional<motion::PolySegment> seg = segment(s, actions[i], last);
     if (!seg) return std::nullopt;
     segments.push_back(*seg);
     s = seg->evaluate(seg->duration_s);

@@ -8,6 +8,7 @@
 #include "common/motion/poly_trajectory.h"
 #include "robot_agent/planning/distance_field.h"
 #include "robot_agent/planning/grid_snapshot.h"
+#include "robot_agent/planning/guided_motion.h"
 #include "robot_agent/planning/information_reward.h"
 #include "robot_agent/planning/motion_primitives.h"
 #include "robot_agent/planning/safe_set.h"
@@ -57,17 +58,20 @@ class ExplorationProblem {
     void validate(config::Issues& issues) const;
   };
 
-  /// `distance` may be null (no distance reward).
+  /// `distance` may be null (no distance reward); `guided` may be null (primitives only). The
+  /// guided actions follow the distance field, so they exist only with both.
   ExplorationProblem(Config config, const GridSnapshot& grid, const MotionPrimitiveLibrary& primitives,
                      const SafeSet& safe, InformationReward& information, const DistanceField* distance,
-                     PlanConstraints constraints = {});
+                     PlanConstraints constraints = {}, const GuidedMotion* guided = nullptr);
 
-  /// Number of primitives.
-  int numActions() const { return primitives_.size(); }
-  /// End state of primitive `a` from `s`, std::nullopt if infeasible, unsafe (closer than the
+  /// Number of actions: the primitives, then the guided actions (with a distance field).
+  int numActions() const { return primitives_.size() + guidedActions(); }
+  /// End state of action `a` from `s`, std::nullopt if infeasible, unsafe (closer than the
   /// larger of the collision radius and min_clearance_m), or starting and ending inside the
   /// LeaveRegion.
   std::optional<State> step(const State& s, int a, bool last) const;
+  /// The segment of action `a` from `s` (feasible, not checked against the safe set).
+  std::optional<motion::PolySegment> segment(const State& s, int a, bool last) const;
   /// R_inf + alpha R_dist of the sequence x_0 .. x_T (x_0 itself takes no view).
   double reward(std::span<const State> path);
   /// R_dist of the sequence x_0 .. x_T in metres (before alpha); 0 without a distance field.
@@ -78,9 +82,12 @@ class ExplorationProblem {
                                                    std::span<const int> actions) const;
 
  private:
+  int guidedActions() const { return guided_ && distance_ ? guided_->size() : 0; }
+
   Config config_;
   const GridSnapshot& grid_;
   const MotionPrimitiveLibrary& primitives_;
+  const GuidedMotion* guided_;
   const SafeSet& safe_;
   InformationReward& information_;
   const DistanceField* distance_;

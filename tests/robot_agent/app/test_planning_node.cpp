@@ -247,6 +247,7 @@ class CreepingPlan : public ::testing::Test {
     s.planner.primitives.forward_speeds_mps = {0.04};
     s.planner.primitives.yaw_rates_radps = {0.0};
     s.planner.primitives.climb_rates_mps = {0.0};
+    s.planner.guided.end_speeds_mps = {};  // its only action is the creep
     return s;
   }
   void SetUp() override {
@@ -423,6 +424,7 @@ TEST(PlanningNode, ARobotWhosePlansKeepItInPlaceMustLeaveAndIsStuckIfItCannot) {
   s.planner.primitives.forward_speeds_mps = {0.0};
   s.planner.primitives.yaw_rates_radps = {0.0};
   s.planner.primitives.climb_rates_mps = {0.0};
+  s.planner.guided.end_speeds_mps = {};  // no action down the distance field either
   s.stall_after_s = 5.0;
   s.give_up_after_s = 8.0;
   PlanningNode node(s, gridConfig(), 1, 1, 7);
