@@ -10,6 +10,7 @@ murmur_add_library(murmur_world_scene ALIAS murmur::world_scene
     mesh_file_loader.cpp
     sdf_world_loader.cpp
     procedural_warehouse.cpp
+    surface_nets.cpp
     world_config.cpp
   PUBLIC_LINK Eigen3::Eigen
   PRIVATE_LINK assimp::assimp tinyxml2::tinyxml2)
