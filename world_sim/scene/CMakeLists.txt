@@ -10,6 +10,8 @@ murmur_add_library(murmur_world_scene ALIAS murmur::world_scene
     mesh_file_loader.cpp
     sdf_world_loader.cpp
     procedural_warehouse.cpp
+    procedural_office.cpp
+    office_furniture.cpp
     surface_nets.cpp
     world_config.cpp
   PUBLIC_LINK Eigen3::Eigen
