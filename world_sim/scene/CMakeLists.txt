@@ -1,4 +1,4 @@
-# scene: worlds as triangles in W (SDF worlds, mesh files, the procedural warehouse). No DDS.
+# scene: worlds as triangles in W (SDF worlds, mesh files, the procedural warehouse, office and tunnels). No DDS.
 find_package(assimp REQUIRED)
 find_package(tinyxml2 REQUIRED)
 
@@ -12,6 +12,8 @@ murmur_add_library(murmur_world_scene ALIAS murmur::world_scene
     procedural_warehouse.cpp
     procedural_office.cpp
     office_furniture.cpp
+    procedural_tunnels.cpp
+    tunnel_field.cpp
     surface_nets.cpp
     world_config.cpp
   PUBLIC_LINK Eigen3::Eigen

@@ -3,6 +3,6 @@ murmur_add_test(test_world_scene
   LINK murmur::world_scene murmur::world_motion)
 
 murmur_add_test(test_world_generators
-  SOURCES test_procedural_office.cpp test_surface_nets.cpp
+  SOURCES test_procedural_office.cpp test_procedural_tunnels.cpp test_surface_nets.cpp
   LINK murmur::world_scene murmur::world_motion murmur::world_render
   TIMEOUT 300)

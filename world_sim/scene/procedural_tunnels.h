@@ -1,0 +1,125 @@
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "common/config/config_issues.h"
+#include "world_sim/scene/world.h"
+
+namespace murmur::scene {
+
+/// A junction or a dead end of the network: a round shaft of radius_m joining its tunnels.
+struct TunnelNode {
+  Eigen::Vector3d floor_W = Eigen::Vector3d::Zero();  ///< floor centre
+  double radius_m = 0.0;
+  double height_m = 0.0;
+};
+
+/// A tunnel between two nodes: flat floor for flat_start_m / flat_end_m beyond each node, a
+/// straight ramp between (frame W, metres; the floor is flat across, the ceiling height_m above it).
+struct TunnelSegment {
+  int from = 0, to = 0;  ///< indices into TunnelNetwork::nodes
+  Eigen::Vector3d start_W = Eigen::Vector3d::Zero(), end_W = Eigen::Vector3d::Zero();  ///< floor centres of the nodes
+  double width_m = 0.0;   ///< wall to wall, before roughness
+  double height_m = 0.0;  ///< floor to ceiling, before roughness
+  double flat_start_m = 0.0, flat_end_m = 0.0;
+  bool open_ceiling = false;  ///< its ceiling has no triangles (a hole, as in scanned mine meshes)
+  bool dead_end = false;      ///< `to` is a dead end
+
+  /// Horizontal length between the node centres.
+  double horizontalLengthM() const { return (end_W - start_W).head<2>().norm(); }
+  /// Floor height at horizontal distance s_m from start_W (clamped to the segment).
+  double floorZ(double s_m) const;
+  /// Slope of the ramp, degrees (0 when flat).
+  double slopeDeg() const;
+  /// Length of the floor's centreline, ramp included.
+  double centrelineLengthM() const;
+};
+
+/// A large room at a node: a box with rounded edges, floor at floor_centre_W.z().
+struct TunnelChamber {
+  int node = 0;
+  Eigen::Vector3d floor_centre_W = Eigen::Vector3d::Zero();
+  Eigen::Vector3d size_m = Eigen::Vector3d::Zero();  ///< x, y, height before roughness
+  /// The chamber's box (before roughness), frame W.
+  Eigen::AlignedBox3d box() const {
+    const Eigen::Vector3d half(0.5 * size_m.x(), 0.5 * size_m.y(), 0.0);
+    return {floor_centre_W - half, floor_centre_W + half + Eigen::Vector3d(0.0, 0.0, size_m.z())};
+  }
+};
+
+/// The generated network: nodes joined by segments, chambers at some nodes.
+struct TunnelNetwork {
+  std::vector<TunnelNode> nodes;
+  std::vector<TunnelSegment> segments;
+  std::vector<TunnelChamber> chambers;
+  int start_chamber = 0;  ///< index into chambers
+
+  /// Sum of the segments' centreline lengths.
+  double centrelineLengthM() const;
+};
+
+/// Seeded, deterministic mine: tunnels on a jittered grid of junctions (a random spanning tree
+/// plus a share of the remaining grid edges, so there are loops), dead-end spurs, ramps, a few
+/// chambers (one is the start chamber), some tunnels without ceiling triangles. The surface is
+/// one closed skin around the air (rock outside carries no triangles), extracted from a signed
+/// distance field with surface nets, with value-noise roughness on walls and ceilings (floors
+/// stay flat across). Frame W: z up, floors between 0 and elevation_range_m. The same Config gives
+/// byte-identical triangles on every platform (own RNG, no std distributions).
+class ProceduralTunnels {
+ public:
+  struct Config {
+    std::uint64_t seed = 1;
+    int nodes_x = 7, nodes_y = 7;      ///< junction grid
+    double node_spacing_m = 16.0;      ///< grid pitch
+    double node_jitter_m = 2.5;        ///< junctions move up to this far in x and y
+    double loop_fraction = 0.6;        ///< share of the grid edges outside the spanning tree that are dug
+    int dead_ends = 8;                 ///< spurs that end blind (fewer if they do not fit)
+    double dead_end_length_min_m = 5.0;
+    double dead_end_length_max_m = 8.0;
+    double width_min_m = 2.4;          ///< drawn per tunnel; roughness adds up to +-roughness_m per wall
+    double width_max_m = 3.6;
+    double height_min_m = 2.8;
+    double height_max_m = 3.7;
+    double max_slope_deg = 15.0;       ///< steepest ramp
+    double elevation_range_m = 4.0;    ///< floors of junctions lie in [0, this]
+    int chambers = 3;                  ///< including the start chamber
+    Eigen::Vector3d chamber_size_min_m{8.0, 8.0, 4.5};
+    Eigen::Vector3d chamber_size_max_m{12.0, 12.0, 5.5};
+    double open_ceiling_fraction = 0.1;  ///< share of the tunnels whose ceiling is left out
+    double roughness_m = 0.15;         ///< amplitude of the wall and ceiling noise
+    double roughness_wavelength_m = 2.0;
+    double mesh_cell_m = 0.5;          ///< sampling of the distance field (triangles are about this size)
+
+    template <class V>
+    void visitFields(V& v) {
+      v("seed", seed); v("nodes_x", nodes_x); v("nodes_y", nodes_y); v("node_spacing_m", node_spacing_m);
+      v("node_jitter_m", node_jitter_m); v("loop_fraction", loop_fraction); v("dead_ends", dead_ends);
+      v("dead_end_length_min_m", dead_end_length_min_m); v("dead_end_length_max_m", dead_end_length_max_m);
+      v("width_min_m", width_min_m); v("width_max_m", width_max_m); v("height_min_m", height_min_m);
+      v("height_max_m", height_max_m); v("max_slope_deg", max_slope_deg); v("elevation_range_m", elevation_range_m);
+      v("chambers", chambers); v("chamber_size_min_m", chamber_size_min_m); v("chamber_size_max_m", chamber_size_max_m);
+      v("open_ceiling_fraction", open_ceiling_fraction); v("roughness_m", roughness_m);
+      v("roughness_wavelength_m", roughness_wavelength_m); v("mesh_cell_m", mesh_cell_m);
+    }
+    void validate(murmur::config::Issues& issues) const;
+  };
+
+  /// The default mine (7 x 7 junctions, about 1.1 km of tunnels).
+  ProceduralTunnels() : config_() {}
+  /// A mine from explicit parameters (validate() them first).
+  explicit ProceduralTunnels(Config config) : config_(std::move(config)) {}
+
+  /// Builds the world (start region: the start chamber's floor). Deterministic in config.
+  World generate() const;
+  /// The network generate() digs.
+  TunnelNetwork network() const;
+
+ private:
+  Config config_;
+};
+
+}  // namespace murmur::scene
