@@ -14,15 +14,18 @@ using namespace murmur;
 
 /// --world and --model-path, shared by the tools.
 void addWorldOptions(CLI::App& cmd, std::string& world, std::vector<std::string>& model_paths, std::uint64_t& seed) {
-  cmd.add_option("--world,-w", world, "World: a Gazebo .world/.sdf file, a mesh file, or 'procedural'")->capture_default_str();
+  cmd.add_option("--world,-w", world, "World: a Gazebo .world/.sdf file, a mesh file, 'procedural' (the warehouse), 'office' or 'tunnels'")
+      ->capture_default_str();
   cmd.add_option("--model-path", model_paths, "Folder searched for model://NAME (repeatable, like GAZEBO_MODEL_PATH)");
-  cmd.add_option("--seed", seed, "Seed of the procedural warehouse")->capture_default_str();
+  cmd.add_option("--seed", seed, "Seed of the procedural warehouse, office or tunnels")->capture_default_str();
 }
 
 scene::WorldConfig worldFrom(const std::string& world, const std::vector<std::string>& model_paths, std::uint64_t seed) {
   scene::WorldConfig config = scene::worldConfigFromPath(world);
   config.model_paths = model_paths;
   config.procedural.seed = seed;
+  config.office.seed = seed;
+  config.tunnels.seed = seed;
   return config;
 }
 

@@ -8,8 +8,11 @@
 namespace murmur::scene {
 
 void WorldConfig::validate(murmur::config::Issues& issues) const {
-  issues.check(kind == WorldKind::kProcedural || !path.empty(), "path", "required for sdf and mesh worlds");
+  const bool file = kind == WorldKind::kSdf || kind == WorldKind::kMesh;
+  issues.check(!file || !path.empty(), "path", "required for sdf and mesh worlds");
   if (kind == WorldKind::kProcedural) issues.nested("procedural", procedural);
+  if (kind == WorldKind::kOffice) issues.nested("office", office);
+  if (kind == WorldKind::kTunnels) issues.nested("tunnels", tunnels);
 }
 
 World loadWorld(const WorldConfig& config) {
@@ -21,6 +24,10 @@ World loadWorld(const WorldConfig& config) {
   switch (config.kind) {
     case WorldKind::kProcedural:
       return ProceduralWarehouse(config.procedural).generate();
+    case WorldKind::kOffice:
+      return ProceduralOffice(config.office).generate();
+    case WorldKind::kTunnels:
+      return ProceduralTunnels(config.tunnels).generate();
     case WorldKind::kSdf: {
       SdfWorldLoader::Config loader;
       loader.model_paths = config.model_paths;
@@ -41,6 +48,10 @@ World loadWorld(const WorldConfig& config) {
 WorldConfig worldConfigFromPath(const std::string& path) {
   WorldConfig config;
   if (path.empty() || path == "procedural") return config;
+  if (path == "office" || path == "tunnels") {
+    config.kind = path == "office" ? WorldKind::kOffice : WorldKind::kTunnels;
+    return config;
+  }
   const std::string ext = std::filesystem::path(path).extension().string();
   config.kind = (ext == ".world" || ext == ".sdf") ? WorldKind::kSdf : WorldKind::kMesh;
   config.path = path;

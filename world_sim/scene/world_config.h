@@ -6,17 +6,23 @@
 #include <vector>
 
 #include "common/config/config_issues.h"
+#include "world_sim/scene/procedural_office.h"
+#include "world_sim/scene/procedural_tunnels.h"
 #include "world_sim/scene/procedural_warehouse.h"
 #include "world_sim/scene/world.h"
 
 namespace murmur::scene {
 
-/// Where a world comes from.
-enum class WorldKind { kProcedural, kSdf, kMesh };
+/// Where a world comes from: the procedural warehouse, office or tunnels, or a file.
+enum class WorldKind { kProcedural, kOffice, kTunnels, kSdf, kMesh };
 
 /// YAML spellings of WorldKind.
-constexpr std::array<std::pair<WorldKind, const char*>, 3> enumNames(WorldKind) {
-  return {{{WorldKind::kProcedural, "procedural"}, {WorldKind::kSdf, "sdf"}, {WorldKind::kMesh, "mesh"}}};
+constexpr std::array<std::pair<WorldKind, const char*>, 5> enumNames(WorldKind) {
+  return {{{WorldKind::kProcedural, "procedural"},
+           {WorldKind::kOffice, "office"},
+           {WorldKind::kTunnels, "tunnels"},
+           {WorldKind::kSdf, "sdf"},
+           {WorldKind::kMesh, "mesh"}}};
 }
 
 /// Which world to load. The default is the procedural warehouse (no files needed).
@@ -24,7 +30,9 @@ struct WorldConfig {
   WorldKind kind = WorldKind::kProcedural;
   std::string path;                      ///< .world/.sdf file (kSdf) or mesh file (kMesh)
   std::vector<std::string> model_paths;  ///< searched for model://NAME (kSdf)
-  ProceduralWarehouse::Config procedural;
+  ProceduralWarehouse::Config procedural;  ///< kProcedural
+  ProceduralOffice::Config office;         ///< kOffice
+  ProceduralTunnels::Config tunnels;       ///< kTunnels
 
   template <class V>
   void visitFields(V& v) {
@@ -32,6 +40,8 @@ struct WorldConfig {
     v("path", path);
     v("model_paths", model_paths);
     v("procedural", procedural);
+    v("office", office);
+    v("tunnels", tunnels);
   }
   void validate(murmur::config::Issues& issues) const;
   /// The same config with `path` and every model path passed through `resolve` (e.g. the
@@ -48,7 +58,8 @@ struct WorldConfig {
 /// Loads the configured world. Throws WorldLoadError (message names the file and the model).
 World loadWorld(const WorldConfig& config);
 
-/// Guesses the kind from a path: .world/.sdf is kSdf, anything else kMesh, "" or "procedural" kProcedural.
+/// Guesses the kind from a path: .world/.sdf is kSdf, "" or "procedural" kProcedural, "office"
+/// kOffice, "tunnels" kTunnels, anything else kMesh.
 WorldConfig worldConfigFromPath(const std::string& path);
 
 }  // namespace murmur::scene

@@ -26,6 +26,8 @@ std::string previewPathFor(const std::string& out_path) {
 std::string describe(const scene::WorldConfig& world) {
   switch (world.kind) {
     case scene::WorldKind::kProcedural: return "procedural warehouse (seed " + std::to_string(world.procedural.seed) + ")";
+    case scene::WorldKind::kOffice: return "procedural office (seed " + std::to_string(world.office.seed) + ")";
+    case scene::WorldKind::kTunnels: return "procedural tunnels (seed " + std::to_string(world.tunnels.seed) + ")";
     case scene::WorldKind::kSdf: return "SDF world " + world.path;
     case scene::WorldKind::kMesh: return "mesh " + world.path;
   }
