@@ -1,5 +1,6 @@
 #include "world_sim/scene/sdf_world_loader.h"
 
+#include <cmath>
 #include <filesystem>
 #include <map>
 #include <sstream>
@@ -25,6 +26,26 @@ bool isRegularFile(const fs::path& p) {
 }
 
 constexpr int kMaxIncludeDepth = 16;
+constexpr double kGroundMarginM = 1.0;  // a built-in ground reaches this far beyond the other models
+
+/// Standard Gazebo models, used when no model path holds a folder of that name (as in a Gazebo
+/// install's share/models). A light has no <model>: nothing is drawn.
+struct BuiltinModel {
+  const char* name;
+  const char* sdf;
+  bool ground;  // clipped to the other models' footprint
+};
+constexpr BuiltinModel kBuiltinModels[] = {
+    {"ground_plane",
+     "<sdf version='1.6'><model name='ground_plane'><static>true</static><link name='link'><visual name='visual'>"
+     "<geometry><plane><normal>0 0 1</normal><size>100 100</size></plane></geometry></visual></link></model></sdf>",
+     true},
+    {"asphalt_plane",
+     "<sdf version='1.6'><model name='asphalt_plane'><static>true</static><link name='link'><visual name='visual'>"
+     "<geometry><box><size>200 200 0.1</size></box></geometry></visual></link></model></sdf>",
+     true},
+    {"sun", "<sdf version='1.6'><light type='directional' name='sun'/></sdf>", false},
+};
 
 std::vector<double> parseNumbers(const char* text) {
   std::vector<double> out;
@@ -54,6 +75,8 @@ class Parser {
   explicit Parser(std::vector<std::string> model_paths) : model_paths_(std::move(model_paths)) {}
 
   void loadFile(const fs::path& path, World& world);
+  /// The built-in model a model://NAME uri stands for, if no model path has NAME.
+  const BuiltinModel* builtin(const std::string& uri) const;
   std::vector<std::string> takeWarnings() { return std::move(warnings_); }
 
  private:
@@ -67,8 +90,10 @@ class Parser {
   fs::path resolveModelDir(const std::string& uri) const;
   const TriangleMesh& mesh(const fs::path& path);
   void addModel(const tinyxml2::XMLElement& model, const Eigen::Isometry3d& T_W_P, TriangleMesh& out, int depth);
-  void addInclude(const tinyxml2::XMLElement& include, const Eigen::Isometry3d& T_W_P, TriangleMesh& out,
+  /// False when the include holds no model (a light).
+  bool addInclude(const tinyxml2::XMLElement& include, const Eigen::Isometry3d& T_W_P, TriangleMesh& out,
                   ModelPlacement* placement, int depth);
+  void clipGround(ModelPlacement& placement, TriangleMesh& triangles_W, const Eigen::AlignedBox3d& others_W);
   void addVisual(const tinyxml2::XMLElement& visual, const Eigen::Isometry3d& T_W_V, TriangleMesh& out);
   const tinyxml2::XMLElement* openModelFile(const fs::path& sdf, tinyxml2::XMLDocument& doc) const;
 
@@ -131,6 +156,19 @@ fs::path Parser::resolveModelDir(const std::string& uri) const {
     if (isDirectory(candidate)) return tail.empty() ? candidate : candidate / tail;
   }
   fail("cannot resolve " + uri + " (model '" + name + "' not found in the model paths)");
+}
+
+const BuiltinModel* Parser::builtin(const std::string& uri) const {
+  if (uri.rfind("model://", 0) != 0) return nullptr;
+  std::string name = uri.substr(8);
+  while (!name.empty() && name.back() == '/') name.pop_back();
+  for (const std::string& dir : model_paths_) {
+    if (isDirectory(fs::path(dir) / name)) return nullptr;
+  }
+  for (const BuiltinModel& m : kBuiltinModels) {
+    if (name == m.name) return &m;
+  }
+  return nullptr;
 }
 
 fs::path Parser::resolveUri(const std::string& uri) const {
@@ -206,17 +244,25 @@ const tinyxml2::XMLElement* Parser::openModelFile(const fs::path& sdf, tinyxml2:
   return model;
 }
 
-void Parser::addInclude(const tinyxml2::XMLElement& include, const Eigen::Isometry3d& T_W_P, TriangleMesh& out,
+bool Parser::addInclude(const tinyxml2::XMLElement& include, const Eigen::Isometry3d& T_W_P, TriangleMesh& out,
                         ModelPlacement* placement, int depth) {
   if (depth > kMaxIncludeDepth) fail("includes nested deeper than " + std::to_string(kMaxIncludeDepth));
   const std::string uri = trimmed(childText(include, "uri"));
   if (uri.empty()) fail("<include> without <uri>");
-  fs::path sdf = resolveUri(uri);
-  if (isDirectory(sdf)) sdf = modelFileIn(sdf);
-  if (!isRegularFile(sdf)) fail("model file not found: " + sdf.string() + " (from " + uri + ")");
-
   tinyxml2::XMLDocument doc;
-  const tinyxml2::XMLElement* model = openModelFile(sdf, doc);
+  const tinyxml2::XMLElement* model = nullptr;
+  fs::path sdf;
+  if (const BuiltinModel* b = builtin(uri)) {
+    doc.Parse(b->sdf);
+    model = doc.FirstChildElement("sdf")->FirstChildElement("model");
+    if (model == nullptr) return false;
+    sdf = uri;
+  } else {
+    sdf = resolveUri(uri);
+    if (isDirectory(sdf)) sdf = modelFileIn(sdf);
+    if (!isRegularFile(sdf)) fail("model file not found: " + sdf.string() + " (from " + uri + ")");
+    model = openModelFile(sdf, doc);
+  }
   // The include's <pose> replaces the included model's own pose, as in Gazebo.
   const Eigen::Isometry3d T_W_M =
       include.FirstChildElement("pose") != nullptr ? T_W_P * pose(include) : T_W_P * pose(*model);
@@ -241,6 +287,30 @@ void Parser::addInclude(const tinyxml2::XMLElement& include, const Eigen::Isomet
   addModel(*clone, T_W_M, out, depth);
   file_ = saved_file;
   model_ = saved_model;
+  return true;
+}
+
+/// A built-in ground as large as Gazebo's would make the world's box (and every grid over it)
+/// huge: it is cut to the other models' footprint plus kGroundMarginM, if it lies flat.
+void Parser::clipGround(ModelPlacement& placement, TriangleMesh& triangles_W, const Eigen::AlignedBox3d& others_W) {
+  const Eigen::AlignedBox3d own = triangles_W.bounds();
+  if (others_W.isEmpty() || own.isEmpty() || std::abs(placement.T_W_M.linear()(2, 2) - 1.0) > 1e-9) return;
+  Eigen::AlignedBox2d cut(others_W.min().head<2>().array() - kGroundMarginM, others_W.max().head<2>().array() + kGroundMarginM);
+  cut = cut.intersection(Eigen::AlignedBox2d(own.min().head<2>(), own.max().head<2>()));
+  if (cut.isEmpty()) return;
+  const Eigen::Vector3d lo(cut.min().x(), cut.min().y(), own.min().z()), hi(cut.max().x(), cut.max().y(), own.max().z());
+  if (own.sizes().z() > 0.0) {
+    triangles_W = makeBoxBetween(lo, hi);
+  } else {
+    triangles_W = makePlane(Eigen::Vector3d::UnitZ(), cut.sizes());
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    T.translation() = 0.5 * (lo + hi);
+    triangles_W.transform(T);
+  }
+  std::ostringstream note;
+  note << "model '" << placement.name << "': built-in " << placement.source << " cut to x [" << lo.x() << ", " << hi.x()
+       << "], y [" << lo.y() << ", " << hi.y() << "] (the other models plus " << kGroundMarginM << " m)";
+  warnings_.push_back(note.str());
 }
 
 void Parser::loadFile(const fs::path& path, World& world) {
@@ -256,11 +326,17 @@ void Parser::loadFile(const fs::path& path, World& world) {
   // A world, or a model file loaded on its own as a one-model world.
   const tinyxml2::XMLElement* parent = sdf->FirstChildElement("world");
   if (parent == nullptr) parent = sdf;
+  struct Part {
+    ModelPlacement placement;
+    TriangleMesh triangles_W;
+    bool ground = false;
+  };
+  std::vector<Part> parts;
   for (const auto* e = parent->FirstChildElement(); e; e = e->NextSiblingElement()) {
     const std::string tag = e->Name();
     if (tag != "model" && tag != "include") continue;
-    ModelPlacement placement;
-    TriangleMesh triangles_W;
+    Part part;
+    ModelPlacement& placement = part.placement;
     if (tag == "model") {
       placement.name = trimmed(e->Attribute("name"));
       placement.T_W_M = pose(*e);
@@ -268,11 +344,21 @@ void Parser::loadFile(const fs::path& path, World& world) {
       placement.is_static = s == "1" || s == "true";
       const auto* inner = e->FirstChildElement("include");
       placement.source = inner != nullptr ? trimmed(childText(*inner, "uri")) : "inline";
-      addModel(*e, Eigen::Isometry3d::Identity(), triangles_W, 0);
+      addModel(*e, Eigen::Isometry3d::Identity(), part.triangles_W, 0);
     } else {
-      addInclude(*e, Eigen::Isometry3d::Identity(), triangles_W, &placement, 0);
+      const BuiltinModel* b = builtin(trimmed(childText(*e, "uri")));
+      part.ground = b != nullptr && b->ground;
+      if (!addInclude(*e, Eigen::Isometry3d::Identity(), part.triangles_W, &placement, 0)) continue;
     }
-    world.addModel(std::move(placement), triangles_W);
+    parts.push_back(std::move(part));
+  }
+  Eigen::AlignedBox3d others_W;
+  for (const Part& part : parts) {
+    if (!part.ground) others_W.extend(part.triangles_W.bounds());
+  }
+  for (Part& part : parts) {
+    if (part.ground) clipGround(part.placement, part.triangles_W, others_W);
+    world.addModel(std::move(part.placement), part.triangles_W);
   }
   if (world.models.empty()) throw WorldLoadError("no <model> or <include> in " + path.string());
 }

@@ -16,7 +16,11 @@ Eigen::Isometry3d poseFromXyzRpy(double x, double y, double z, double roll, doub
 /// Loads a Gazebo SDF world (or a single SDF model file) into a World, as Gazebo would place it:
 /// <include> of model://NAME resolved against model_paths, inline and nested models,
 /// model * link * visual pose composition, <visual> geometry (mesh, box, cylinder, sphere, plane)
-/// with <scale>. One ModelPlacement per top-level model or include. Not thread-safe per call.
+/// with <scale>. One ModelPlacement per top-level model or include. The standard Gazebo includes
+/// model://sun (a light: skipped), model://ground_plane (a 100 x 100 m plane at z = 0) and
+/// model://asphalt_plane (a 200 x 200 x 0.1 m box) resolve without a Gazebo install when no model
+/// path holds them; such a ground is cut to the other models' footprint plus 1 m (with a warning).
+/// Not thread-safe per call.
 class SdfWorldLoader {
  public:
   struct Config {

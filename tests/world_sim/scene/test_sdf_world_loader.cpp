@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -84,6 +85,45 @@ TEST(SdfWorldLoader, UnsupportedGeometryIsSkippedWithAWarning) {
   ASSERT_EQ(world.warnings.size(), 1U);
   EXPECT_NE(world.warnings[0].find("heightmap"), std::string::npos) << world.warnings[0];
   EXPECT_NE(world.warnings[0].find("ground"), std::string::npos) << world.warnings[0];
+}
+
+TEST(SdfWorldLoader, GazeboDefaultIncludesNeedNoInstall) {
+  const World world = SdfWorldLoader().load(kData + "worlds/gazebo_defaults.world");
+  ASSERT_EQ(world.models.size(), 2U);  // the sun and the lamp are lights: nothing to draw
+  expectBox(world, "crate", {3.5, -2.5, 1.25}, {5.5, -1.5, 1.75});
+  // The 100 x 100 m plane is cut to the crate's footprint plus 1 m.
+  const ModelPlacement& ground = find(world, "ground_plane");
+  EXPECT_EQ(ground.source, "model://ground_plane");
+  EXPECT_EQ(ground.triangle_count, 2U);
+  const Eigen::AlignedBox3d box = modelBounds(world, ground);
+  EXPECT_LT((box.min() - Eigen::Vector3d(2.5, -3.5, 0.0)).norm(), kVertexTolM) << box.min().transpose();
+  EXPECT_LT((box.max() - Eigen::Vector3d(6.5, -0.5, 0.0)).norm(), kVertexTolM) << box.max().transpose();
+  ASSERT_EQ(world.warnings.size(), 1U);
+  EXPECT_NE(world.warnings[0].find("ground_plane"), std::string::npos) << world.warnings[0];
+}
+
+TEST(SdfWorldLoader, GroundsAloneKeepTheirGazeboSizes) {
+  const World world = SdfWorldLoader().load(kData + "worlds/asphalt_only.world");
+  ASSERT_EQ(world.models.size(), 2U);
+  expectBox(world, "asphalt_plane", {-100.0, -100.0, -0.05}, {100.0, 100.0, 0.05});
+  const Eigen::AlignedBox3d lower = modelBounds(world, find(world, "lower_ground"));
+  EXPECT_LT((lower.min() - Eigen::Vector3d(-50.0, -50.0, -1.0)).norm(), kVertexTolM) << lower.min().transpose();
+  EXPECT_LT((lower.max() - Eigen::Vector3d(50.0, 50.0, -1.0)).norm(), kVertexTolM) << lower.max().transpose();
+  EXPECT_TRUE(world.warnings.empty());
+}
+
+TEST(SdfWorldLoader, AModelFolderOfTheSameNameWinsOverABuiltin) {
+  const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / ("models_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir / "ground_plane");
+  std::ofstream(dir / "ground_plane" / "model.sdf")
+      << "<sdf version='1.6'><model name='ground_plane'><link name='l'><visual name='v'><geometry><box><size>2 2 2</size>"
+         "</box></geometry></visual></link></model></sdf>";
+  SdfWorldLoader::Config config;
+  config.model_paths = {dir.string()};
+  const World world = SdfWorldLoader(config).load(kData + "worlds/gazebo_defaults.world");
+  expectBox(world, "ground_plane", {-1.0, -1.0, -1.0}, {1.0, 1.0, 1.0});
+  EXPECT_TRUE(world.warnings.empty());
+  std::filesystem::remove_all(dir);
 }
 
 TEST(SdfWorldLoader, ModelConfigNamesTheSdfFile) {
