@@ -3,7 +3,8 @@
 // 330 m and 11 east-west tunnels of 250 m, 6.05 km in all), walls faceted at 1 m and roughened
 // by up to 5 cm (and at 0.25 m: a mesh as dense as a scanned or meshed mine), at the evaluation
 // grid's 0.1 m (256 million cells in the box) and the default body radius 0.3 m. Time and memory
-// of one computation from one seed; the mesh is built once, outside the timing.
+// of one computation from one seed; the mesh is built once, outside the timing. Also the shipped
+// scenarios' worlds, set up as the monitor sets them up.
 #include <cmath>
 #include <fstream>
 #include <string>
@@ -78,22 +79,27 @@ void BM_ReachableTunnelGrid(benchmark::State& state) {
   state.counters["kept_MB"] = static_cast<double>(s.kept_bytes) / 1e6;
   state.counters["peak_rss_growth_MB"] = rss_growth_MB;  // the process's peak resident set over the computation
 }
-/// The experiments' procedural large warehouse (60 x 40 x 10 m: shelf rows, offices, a mezzanine)
-/// as the monitor sets it up: the scenario's world, geofence and body radius, seeded in a free aisle.
-void BM_ReachableLargeWarehouse(benchmark::State& state) {
+/// A scenario's world as the monitor sets it up (its world, geofence and body radius; `overrides`
+/// as --set gives them), seeded at the centre of the world's start region, or at `seed_W` for a
+/// world without one.
+void BM_ReachableScenario(benchmark::State& state, const std::string& scenario, Eigen::Vector3d seed_W,
+                          const std::vector<std::string>& overrides) {
   murmur::monitor::MonitorConfig config;
-  murmur::config::ScenarioDocument::loadFile(MURMUR_SOURCE_DIR "/deploy/scenarios/experiment_large_warehouse.yaml").read(config);
+  murmur::config::ScenarioDocument::loadFile(MURMUR_SOURCE_DIR "/deploy/scenarios/" + scenario, overrides).read(config);
   const murmur::scene::World world = murmur::scene::loadWorld(config.world);
   CellLattice lattice;
   lattice.origin_W = world.bounds_W.min();
   lattice.resolution_m = 0.1;
   for (int a = 0; a < 3; ++a) lattice.dims[static_cast<std::size_t>(a)] = static_cast<long>(std::ceil(world.bounds_W.sizes()[a] / 0.1));
-  const Eigen::AlignedBox3d fence(config.planning.geofence_min_m, config.planning.geofence_max_m);
-  const std::vector<Eigen::Vector3d> seeds{{-27.0, -17.0, 1.0}};
+  const Eigen::AlignedBox3d region = config.planning.hasGeofence()
+                                         ? Eigen::AlignedBox3d(config.planning.geofence_min_m, config.planning.geofence_max_m)
+                                         : world.bounds_W;
+  if (world.start_region_W) seed_W = world.start_region_W->center();
+  const std::vector<Eigen::Vector3d> seeds{seed_W};
   std::optional<ReachableVolume> volume;
   for (auto _ : state) {
     volume.reset();
-    volume = ReachableVolume::compute(world.mesh, lattice, fence, seeds, ReachableVolume::Config{config.sim.collision.radius_m});
+    volume = ReachableVolume::compute(world.mesh, lattice, region, seeds, ReachableVolume::Config{config.sim.collision.radius_m});
   }
   if (volume->stats().seeds_used != 1) state.SkipWithError("the seed is not in free space");
   const murmur::monitor::ReachableStats& s = volume->stats();
@@ -103,7 +109,18 @@ void BM_ReachableLargeWarehouse(benchmark::State& state) {
   state.counters["blocks_kept"] = static_cast<double>(s.blocks_reachable);
   state.counters["peak_MB"] = static_cast<double>(s.peak_bytes) / 1e6;
 }
-BENCHMARK(BM_ReachableLargeWarehouse)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
+BENCHMARK_CAPTURE(BM_ReachableScenario, large_warehouse, "experiment_large_warehouse.yaml", Eigen::Vector3d(-27.0, -17.0, 1.0),
+                  std::vector<std::string>{})
+    ->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
+BENCHMARK_CAPTURE(BM_ReachableScenario, tunnels, "tunnels.yaml", Eigen::Vector3d::Zero(), std::vector<std::string>{})
+    ->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
+// The same mine with every ceiling closed: its open ceilings let the flood out into the rock,
+// which carries no triangles (docs/evaluation.md, "Worlds whose rock is empty").
+BENCHMARK_CAPTURE(BM_ReachableScenario, tunnels_closed, "tunnels.yaml", Eigen::Vector3d::Zero(),
+                  std::vector<std::string>{"world.tunnels.open_ceiling_fraction=0"})
+    ->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
+BENCHMARK_CAPTURE(BM_ReachableScenario, office, "office.yaml", Eigen::Vector3d::Zero(), std::vector<std::string>{})
+    ->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
 
 BENCHMARK(BM_ReachableTunnelGrid)->Args({100, 1})->Args({100, 4})->Args({25, 1})->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
 
