@@ -1,6 +1,7 @@
 # A procedural mine: 1.16 km of tunnels 2.4-3.6 m wide and 2.8-3.7 m tall on a 7 x 7 grid of
-# junctions 16 m apart (loops, dead ends, ramps up to 15 degrees), three chambers, a tenth of the
-# tunnels without ceiling triangles; 104 x 102 x 8.9 m, 126 k triangles (docs/worlds.md). Three
+# junctions 16 m apart (loops, dead ends, ramps up to 15 degrees), three chambers, four tunnels
+# whose ceiling opens into a stope rising 10.5 m above their floor (beyond the camera's range);
+# 104 x 102 x 10.9 m, 133 k triangles (docs/worlds.md). Three
 # robots start in the start chamber (sampled from sim.start_seed inside the world's start
 # region); configuration E1 as in experiment_large_warehouse.yaml.
 name: tunnels
@@ -20,7 +21,7 @@ sim:
 planning:
   # The world's box (rock outside the tunnels holds no triangles; the fence keeps plans inside the box).
   geofence_min_m: [-52.2, -50.3, 0.0]
-  geofence_max_m: [52.0, 52.3, 8.9]
+  geofence_max_m: [52.0, 52.3, 10.9]
 clock:
   mode: lockstep
   max_real_time_factor: 0.0

@@ -12,6 +12,8 @@ namespace murmur::scene {
 namespace {
 
 constexpr double kRockM = 2.0;  // least rock between the air of two passages that do not meet
+constexpr double kStopeSetbackM = 1.0;    // rock between a stope's end and the shaft or chamber beyond the flat
+constexpr double kStopeMinLengthM = 3.0;  // shorter openings are not made
 
 double deg(double rad) { return rad * 180.0 / std::numbers::pi; }
 double rad(double deg) { return deg * std::numbers::pi / 180.0; }
@@ -268,16 +270,30 @@ class NetworkBuilder {
     }
   }
 
-  /// A share of the tunnels (none touching the start chamber) lose their ceiling.
+  /// A share of the tunnels (none touching the start chamber) open their ceiling into a stope over
+  /// their ramp span, kStopeSetbackM clear of the shafts and chambers at the ends. The lowest
+  /// caps are taken first (ties in random order): each cap is stope_clear_height_m above the
+  /// highest floor under it, and the lowest keep the world's box least tall.
   void openCeilings() {
     const int start_node = net_.chambers.empty() ? -1 : net_.chambers.front().node;
-    std::vector<std::size_t> eligible;
+    std::vector<TunnelStope> eligible;
     for (std::size_t k = 0; k < net_.segments.size(); ++k) {
-      if (net_.segments[k].from != start_node && net_.segments[k].to != start_node) eligible.push_back(k);
+      const TunnelSegment& s = net_.segments[k];
+      if (s.from == start_node || s.to == start_node) continue;
+      TunnelStope st;
+      st.segment = static_cast<int>(k);
+      st.from_m = s.flat_start_m + kStopeSetbackM;
+      st.to_m = s.horizontalLengthM() - s.flat_end_m - kStopeSetbackM;
+      st.cap_z_m = std::max(s.floorZ(st.from_m), s.floorZ(st.to_m)) + c_.stope_clear_height_m;
+      if (st.to_m - st.from_m >= kStopeMinLengthM) eligible.push_back(st);
     }
     for (std::size_t k = eligible.size(); k > 1; --k) std::swap(eligible[k - 1], eligible[rng_.below(k)]);
+    std::stable_sort(eligible.begin(), eligible.end(), [](const TunnelStope& a, const TunnelStope& b) { return a.cap_z_m < b.cap_z_m; });
     const auto count = static_cast<std::size_t>(std::lround(c_.open_ceiling_fraction * static_cast<double>(net_.segments.size())));
-    for (std::size_t k = 0; k < std::min(count, eligible.size()); ++k) net_.segments[eligible[k]].open_ceiling = true;
+    for (std::size_t k = 0; k < std::min(count, eligible.size()); ++k) {
+      net_.segments[static_cast<std::size_t>(eligible[k].segment)].open_ceiling = true;
+      net_.stopes.push_back(eligible[k]);
+    }
   }
 
   const ProceduralTunnels::Config& c_;
@@ -342,12 +358,14 @@ void ProceduralTunnels::Config::validate(murmur::config::Issues& issues) const {
                "width_max_m / 2 - 2 roughness_m - 2))");
   issues.check(chamber_size_max_m.z() <= 20.0, "chamber_size_max_m", "z must be <= 20 m");
   issues.check(open_ceiling_fraction >= 0.0 && open_ceiling_fraction <= 1.0, "open_ceiling_fraction", "must be in [0, 1]");
+  issues.check(stope_clear_height_m >= height_max_m + 1.0 && stope_clear_height_m <= 30.0, "stope_clear_height_m",
+               "must be in [height_max_m + 1, 30] m");
   issues.check(roughness_m >= 0.0 && roughness_m <= 0.1 * width_min_m, "roughness_m", "must be in [0, 0.1 width_min_m]");
   issues.check(roughness_wavelength_m >= 0.5, "roughness_wavelength_m", "must be >= 0.5 m");
   issues.check(mesh_cell_m >= 0.1 && mesh_cell_m <= 0.25 * width_min_m, "mesh_cell_m", "must be in [0.1, 0.25 width_min_m]");
   // The distance field is sampled densely over the whole box: keep it within a few hundred MB.
   const double span_x = (nodes_x - 1) * node_spacing_m + 30.0, span_y = (nodes_y - 1) * node_spacing_m + 30.0;
-  const double span_z = elevation_range_m + chamber_size_max_m.z() + 3.0;
+  const double span_z = elevation_range_m + std::max(chamber_size_max_m.z(), stope_clear_height_m) + 3.0;
   issues.check(span_x * span_y * span_z / std::pow(std::max(mesh_cell_m, 0.01), 3) <= 2e8, "mesh_cell_m",
                "samples the box too finely (over 2e8 samples): raise it or shrink the grid");
 }

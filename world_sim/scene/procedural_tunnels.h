@@ -26,7 +26,7 @@ struct TunnelSegment {
   double width_m = 0.0;   ///< wall to wall, before roughness
   double height_m = 0.0;  ///< floor to ceiling, before roughness
   double flat_start_m = 0.0, flat_end_m = 0.0;
-  bool open_ceiling = false;  ///< its ceiling has no triangles (a hole, as in scanned mine meshes)
+  bool open_ceiling = false;  ///< its ceiling opens into a stope (TunnelNetwork::stopes): no ceiling triangles there
   bool dead_end = false;      ///< `to` is a dead end
 
   /// Horizontal length between the node centres.
@@ -51,11 +51,22 @@ struct TunnelChamber {
   }
 };
 
-/// The generated network: nodes joined by segments, chambers at some nodes.
+/// The void above an open ceiling: the tunnel's walls carried straight up from half its height
+/// to a cap, between two square ends across the tunnel (frame W, metres along the segment's
+/// horizontal axis from its start_W).
+struct TunnelStope {
+  int segment = 0;        ///< index into TunnelNetwork::segments
+  double from_m = 0.0;    ///< start of the opening along the segment
+  double to_m = 0.0;      ///< its end
+  double cap_z_m = 0.0;   ///< height of the cap in W, before roughness
+};
+
+/// The generated network: nodes joined by segments, chambers at some nodes, stopes over the open ceilings.
 struct TunnelNetwork {
   std::vector<TunnelNode> nodes;
   std::vector<TunnelSegment> segments;
   std::vector<TunnelChamber> chambers;
+  std::vector<TunnelStope> stopes;  ///< one per segment with open_ceiling
   int start_chamber = 0;  ///< index into chambers
 
   /// Sum of the segments' centreline lengths.
@@ -64,11 +75,12 @@ struct TunnelNetwork {
 
 /// Seeded, deterministic mine: tunnels on a jittered grid of junctions (a random spanning tree
 /// plus a share of the remaining grid edges, so there are loops), dead-end spurs, ramps, a few
-/// chambers (one is the start chamber), some tunnels without ceiling triangles. The surface is
-/// one closed skin around the air (rock outside carries no triangles), extracted from a signed
-/// distance field with surface nets, with value-noise roughness on walls and ceilings (floors
-/// stay flat across). Frame W: z up, floors between 0 and elevation_range_m. The same Config gives
-/// byte-identical triangles on every platform (own RNG, no std distributions).
+/// chambers (one is the start chamber), some tunnels whose ceiling opens into a stope rising beyond
+/// the camera's range. The surface is one closed skin around the air (rock outside carries no
+/// triangles), extracted from a signed distance field with surface nets, with value-noise
+/// roughness on walls and ceilings (floors stay flat across). Frame W: z up, floors between 0 and
+/// elevation_range_m. The same Config gives byte-identical triangles on every platform (own RNG,
+/// no std distributions).
 class ProceduralTunnels {
  public:
   struct Config {
@@ -89,7 +101,8 @@ class ProceduralTunnels {
     int chambers = 3;                  ///< including the start chamber
     Eigen::Vector3d chamber_size_min_m{8.0, 8.0, 4.5};
     Eigen::Vector3d chamber_size_max_m{12.0, 12.0, 5.5};
-    double open_ceiling_fraction = 0.1;  ///< share of the tunnels whose ceiling is left out
+    double open_ceiling_fraction = 0.05;  ///< share of the tunnels whose ceiling opens into a stope (the lowest first)
+    double stope_clear_height_m = 10.5;   ///< floor to cap under an opening; above the camera's max_range_m (10 m)
     double roughness_m = 0.15;         ///< amplitude of the wall and ceiling noise
     double roughness_wavelength_m = 2.0;
     double mesh_cell_m = 0.5;          ///< sampling of the distance field (triangles are about this size)
@@ -102,7 +115,7 @@ class ProceduralTunnels {
       v("width_min_m", width_min_m); v("width_max_m", width_max_m); v("height_min_m", height_min_m);
       v("height_max_m", height_max_m); v("max_slope_deg", max_slope_deg); v("elevation_range_m", elevation_range_m);
       v("chambers", chambers); v("chamber_size_min_m", chamber_size_min_m); v("chamber_size_max_m", chamber_size_max_m);
-      v("open_ceiling_fraction", open_ceiling_fraction); v("roughness_m", roughness_m);
+      v("open_ceiling_fraction", open_ceiling_fraction); v("stope_clear_height_m", stope_clear_height_m); v("roughness_m", roughness_m);
       v("roughness_wavelength_m", roughness_wavelength_m); v("mesh_cell_m", mesh_cell_m);
     }
     void validate(murmur::config::Issues& issues) const;

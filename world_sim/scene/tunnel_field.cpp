@@ -56,7 +56,7 @@ double roundedRect(double u, double v, double hu, double hv, double r) {
 }
 
 struct Primitive {
-  enum class Kind { kSegment, kNode, kChamber } kind;
+  enum class Kind { kSegment, kNode, kChamber, kStope } kind;
   int index;
   Eigen::AlignedBox3d bounds_W;  // every sample within two cells of its surface
 };
@@ -71,6 +71,7 @@ class AirField {
       case Primitive::Kind::kSegment: return segment(net_.segments[static_cast<std::size_t>(p.index)], x);
       case Primitive::Kind::kNode: return node(net_.nodes[static_cast<std::size_t>(p.index)], x);
       case Primitive::Kind::kChamber: return chamber(net_.chambers[static_cast<std::size_t>(p.index)], x);
+      case Primitive::Kind::kStope: return stope(net_.stopes[static_cast<std::size_t>(p.index)], x);
     }
     return kRock;
   }
@@ -107,6 +108,20 @@ class AirField {
     return q.cwiseMax(0.0).norm() + std::min(q.maxCoeff(), 0.0) - kChamberCornerM;
   }
 
+  /// A box over the opening in (along, lateral u, z): ends square across the tunnel, sides the
+  /// tunnel's own walls (same half width, same noise), from half the tunnel's height above its
+  /// floor (inside its air, so the two join without a seam) up to the cap; edges rounded.
+  double stope(const TunnelStope& st, const Eigen::Vector3d& x) const {
+    const TunnelSegment& s = net_.segments[static_cast<std::size_t>(st.segment)];
+    const Eigen::Vector2d a = s.start_W.head<2>(), dir = (s.end_W - s.start_W).head<2>().normalized(), side(-dir.y(), dir.x());
+    const double along = (x.head<2>() - a).dot(dir), u = (x.head<2>() - a).dot(side);
+    const double bottom = s.floorZ(std::clamp(along, st.from_m, st.to_m)) + 0.5 * s.height_m, top = st.cap_z_m + roof(x);
+    const Eigen::Vector3d half(0.5 * (st.to_m - st.from_m) + wall(x), 0.5 * s.width_m + wall(x), 0.5 * (top - bottom));
+    const Eigen::Vector3d p(along - 0.5 * (st.from_m + st.to_m), u, x.z() - 0.5 * (bottom + top));
+    const Eigen::Vector3d q = p.cwiseAbs() - (half.array() - kTunnelCornerM).matrix();
+    return q.cwiseMax(0.0).norm() + std::min(q.maxCoeff(), 0.0) - kTunnelCornerM;
+  }
+
   const TunnelNetwork& net_;
   const TunnelCarving& c_;
   ValueNoise noise_;
@@ -134,6 +149,19 @@ std::vector<Primitive> primitives(const TunnelNetwork& net, const TunnelCarving&
     const Eigen::AlignedBox3d b = net.chambers[k].box();
     out.push_back({Primitive::Kind::kChamber, static_cast<int>(k),
                    {b.min() - Eigen::Vector3d::Constant(pad), b.max() + Eigen::Vector3d::Constant(pad)}});
+  }
+  for (std::size_t k = 0; k < net.stopes.size(); ++k) {
+    const TunnelStope& st = net.stopes[k];
+    const TunnelSegment& s = net.segments[static_cast<std::size_t>(st.segment)];
+    const Eigen::Vector2d dir = (s.end_W - s.start_W).head<2>().normalized();
+    Eigen::AlignedBox3d b;
+    for (double along : {st.from_m, st.to_m}) {
+      const Eigen::Vector2d xy = s.start_W.head<2>() + along * dir;
+      b.extend(Eigen::Vector3d(xy.x(), xy.y(), s.floorZ(along)));
+    }
+    b.max().z() = st.cap_z_m;
+    const double r = 0.5 * s.width_m + pad;
+    out.push_back({Primitive::Kind::kStope, static_cast<int>(k), {b.min() - Eigen::Vector3d(r, r, pad), b.max() + Eigen::Vector3d(r, r, pad)}});
   }
   return out;
 }
@@ -173,22 +201,7 @@ World carveTunnels(const TunnelNetwork& net, const TunnelCarving& c) {
     }
   }
 
-  // An open tunnel loses the faces between its air and the rock right above its ceiling's flat
-  // span (over the upper half of the section, inside the rounded corners): walls are never cut.
-  const auto route = [&](const CrossingEdge& e) {
-    const std::uint16_t g = owner[e.inside];
-    if (g == kNoOwner) return -1;
-    const Primitive& p = prims[g];
-    if (p.kind != Primitive::Kind::kSegment || !net.segments[static_cast<std::size_t>(p.index)].open_ceiling) return static_cast<int>(g);
-    const TunnelSegment& s = net.segments[static_cast<std::size_t>(p.index)];
-    const Eigen::Vector3d rock = grid.pointAt(e.outside);
-    const Eigen::Vector2d dir = (s.end_W - s.start_W).head<2>().normalized();
-    const double along = (rock.head<2>() - s.start_W.head<2>()).dot(dir);
-    const double u = (rock.head<2>() - s.start_W.head<2>()).dot(Eigen::Vector2d(-dir.y(), dir.x()));
-    const double v = rock.z() - s.floorZ(std::clamp(along, 0.0, s.horizontalLengthM()));
-    const bool above_ceiling = v > 0.5 * s.height_m && std::abs(u) < 0.5 * s.width_m - kTunnelCornerM;
-    return above_ceiling ? -1 : static_cast<int>(g);
-  };
+  const auto route = [&](const CrossingEdge& e) { return owner[e.inside] == kNoOwner ? -1 : static_cast<int>(owner[e.inside]); };
   const std::vector<TriangleMesh> meshes = extractSurfaceNets(grid, static_cast<int>(prims.size()), route);
   for (std::size_t g = 0; g < prims.size(); ++g) {
     if (meshes[g].triangleCount() == 0) continue;
@@ -197,6 +210,10 @@ World carveTunnels(const TunnelNetwork& net, const TunnelCarving& c) {
       case Primitive::Kind::kSegment: world.addGenerated("tunnel_" + index, "procedural:tunnel", meshes[g]); break;
       case Primitive::Kind::kNode: world.addGenerated("junction_" + index, "procedural:junction", meshes[g]); break;
       case Primitive::Kind::kChamber: world.addGenerated("chamber_" + index, "procedural:chamber", meshes[g]); break;
+      case Primitive::Kind::kStope:
+        world.addGenerated("stope_" + std::to_string(net.stopes[static_cast<std::size_t>(prims[g].index)].segment), "procedural:stope",
+                           meshes[g]);
+        break;
     }
   }
   return world;

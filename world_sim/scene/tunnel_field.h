@@ -16,12 +16,13 @@ struct TunnelCarving {
 };
 
 /// The skin of the network's air, facing into it: a signed distance field (negative in the air)
-/// of rounded-rectangle tunnels along their floors, round shafts at the nodes and rounded boxes
-/// for the chambers, their union sampled every cell_m and extracted with surface nets. Walls and
-/// ceilings move by value noise of amplitude roughness_m; floors stay flat across. Tunnels with
-/// open_ceiling lose the faces above the flat span of their ceiling (walls stay whole). One
-/// model per segment ("procedural:tunnel"), node ("procedural:junction") and chamber
-/// ("procedural:chamber"), owning the faces whose air sample is closest to it. No start region.
+/// of rounded-rectangle tunnels along their floors, round shafts at the nodes, rounded boxes for
+/// the chambers and for the stopes over open ceilings (the tunnel's walls carried up to the cap,
+/// so the tunnel has no ceiling there), their union sampled every cell_m and extracted with
+/// surface nets. Walls and ceilings move by value noise of amplitude roughness_m; floors stay flat
+/// across. The skin is closed. One model per segment ("procedural:tunnel"), node
+/// ("procedural:junction"), chamber ("procedural:chamber") and stope ("procedural:stope", named
+/// after its tunnel), owning the faces whose air sample is closest to it. No start region.
 World carveTunnels(const TunnelNetwork& network, const TunnelCarving& carving);
 
 }  // namespace murmur::scene

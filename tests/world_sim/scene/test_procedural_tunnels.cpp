@@ -6,6 +6,7 @@
 
 #include "tests/world_sim/scene/world_oracles.h"
 #include "world_sim/motion/start_pose_sampler.h"
+#include "world_sim/render/camera_model.h"
 #include "world_sim/render/depth_renderer.h"
 #include "world_sim/scene/procedural_tunnels.h"
 
@@ -18,6 +19,7 @@ constexpr double kLengthStepM = 0.05;
 constexpr double kSlopeTolDeg = 0.5;  // floors measured on the mesh, vertices within a few cm of the plan
 constexpr double kContainTolM = 0.5;  // roughness plus a flood cell
 constexpr double kFarM = 300.0;
+constexpr double kVolumeFactor = 1.25;  // reachable volume with stopes over that of the closed mine
 
 Eigen::Vector2d sideOf(const TunnelSegment& s) {
   const Eigen::Vector2d d = (s.end_W - s.start_W).head<2>().normalized();
@@ -39,9 +41,20 @@ bool inChamber(const TunnelNetwork& net, const Eigen::Vector3d& p, double grow_m
   return false;
 }
 
-/// True if p lies in the planned air (segments, shafts, chambers) grown by tol_m.
+/// True if p lies in the stope's planned box (over the opening, up to its cap) grown by tol_m.
+bool inStope(const TunnelNetwork& net, const TunnelStope& st, const Eigen::Vector3d& p, double tol_m) {
+  const TunnelSegment& s = net.segments[static_cast<std::size_t>(st.segment)];
+  const Eigen::Vector2d d = (s.end_W - s.start_W).head<2>().normalized();
+  const double along = (p.head<2>() - s.start_W.head<2>()).dot(d), u = (p.head<2>() - s.start_W.head<2>()).dot(sideOf(s));
+  return along >= st.from_m - tol_m && along <= st.to_m + tol_m && std::abs(u) <= 0.5 * s.width_m + tol_m &&
+         p.z() >= s.floorZ(std::clamp(along, 0.0, s.horizontalLengthM())) - tol_m && p.z() <= st.cap_z_m + tol_m;
+}
+
+/// True if p lies in the planned air (segments, shafts, chambers, stopes) grown by tol_m.
 bool inPlannedAir(const TunnelNetwork& net, const Eigen::Vector3d& p, double tol_m) {
   if (inChamber(net, p, tol_m)) return true;
+  for (const TunnelStope& st : net.stopes)
+    if (inStope(net, st, p, tol_m)) return true;
   for (const TunnelNode& n : net.nodes) {
     const double v = p.z() - n.floor_W.z();
     if ((p - n.floor_W).head<2>().norm() <= n.radius_m + tol_m && v >= -tol_m && v <= n.height_m + tol_m) return true;
@@ -112,6 +125,7 @@ TEST(ProceduralTunnels, DefaultMineHasAKilometreOfTunnelsWithJunctionsLoopsDeadE
     EXPECT_GE(static_cast<int>(net.segments.size()) - static_cast<int>(degree.size()) + 1, 5) << "seed " << seed;
     EXPECT_EQ(net.chambers.size(), 3U) << "seed " << seed;
     EXPECT_NEAR(open, c.open_ceiling_fraction * static_cast<double>(net.segments.size()), 1.0) << "seed " << seed;
+    EXPECT_EQ(net.stopes.size(), static_cast<std::size_t>(open)) << "seed " << seed;
   }
 }
 
@@ -132,8 +146,9 @@ TEST(ProceduralTunnels, SectionsAndSlopesMeasuredOnTheMeshAreInBounds) {
     ASSERT_TRUE(left && right && down) << "segment " << s.from << "-" << s.to;
     EXPECT_GE(*left + *right, 2.0);
     EXPECT_LE(*left + *right, 4.0);
-    EXPECT_EQ(up.has_value(), !s.open_ceiling) << "segment " << s.from << "-" << s.to;
-    if (up) {
+    ASSERT_TRUE(up) << "segment " << s.from << "-" << s.to;  // a ceiling or a stope's cap
+    EXPECT_EQ(*up + *down > render::CameraModel::Config{}.max_range_m, s.open_ceiling) << "segment " << s.from << "-" << s.to;
+    if (!s.open_ceiling) {
       EXPECT_GE(*up + *down, 2.5);
       EXPECT_LE(*up + *down, 4.0);
     }
@@ -185,33 +200,70 @@ TEST(ProceduralTunnels, HorizontalRaysAcrossATunnelHitItsWall) {
   }
 }
 
-// Without open ceilings the skin is closed: no ray from inside gets out, in any direction.
-TEST(ProceduralTunnels, AClosedMineHasNoWayOut) {
-  ProceduralTunnels::Config c;
-  c.open_ceiling_fraction = 0.0;
-  const ProceduralTunnels tunnels(c);
-  const TunnelNetwork net = tunnels.network();
-  const World world = tunnels.generate();
-  const render::DepthRenderer rays(world.mesh, {});
-  Rng rng(6);
-  for (int k = 0; k < 20000; ++k) {
-    const Eigen::Vector3d p = pointIn(net.segments[rng.below(net.segments.size())], rng, false);
-    EXPECT_TRUE(rays.castRay(p, testing::randomDirection(rng, k % 2 == 0), kFarM)) << p.transpose();
+// The skin is closed, stopes included: no ray from inside gets out, in any direction.
+TEST(ProceduralTunnels, NoRayFromInsideGetsOut) {
+  for (double open : {0.0, 0.2}) {
+    ProceduralTunnels::Config c;
+    c.open_ceiling_fraction = open;
+    const ProceduralTunnels tunnels(c);
+    const TunnelNetwork net = tunnels.network();
+    const World world = tunnels.generate();
+    const render::DepthRenderer rays(world.mesh, {});
+    Rng rng(6);
+    for (int k = 0; k < 20000; ++k) {
+      const Eigen::Vector3d p = pointIn(net.segments[rng.below(net.segments.size())], rng, false);
+      ASSERT_TRUE(rays.castRay(p, testing::randomDirection(rng, k % 2 == 0), kFarM)) << "open " << open << " at " << p.transpose();
+    }
   }
 }
 
-TEST(ProceduralTunnels, FloodFromTheStartReachesEveryTunnelAndStaysInTheTubes) {
-  ProceduralTunnels::Config c;
-  c.open_ceiling_fraction = 0.0;  // with holes the air above them is open too: see OpenCeilings
-  const ProceduralTunnels tunnels(c);
-  const TunnelNetwork net = tunnels.network();
-  const World world = tunnels.generate();
+// Straight up from the floor under an opening the camera gets no return: the cap lies beyond its
+// range (and the stope is closed above).
+TEST(ProceduralTunnels, RaysStraightUpThroughAnOpeningGetNoReturnWithinTheCameraRange) {
+  const double range_m = render::CameraModel::Config{}.max_range_m;
+  for (std::uint64_t seed : {1ULL, 2ULL, 3ULL, 6ULL}) {
+    ProceduralTunnels::Config c;
+    c.seed = seed;
+    const ProceduralTunnels tunnels(c);
+    const TunnelNetwork net = tunnels.network();
+    const World world = tunnels.generate();
+    const render::DepthRenderer rays(world.mesh, {});
+    int cast = 0;
+    for (const TunnelStope& st : net.stopes) {
+      const TunnelSegment& s = net.segments[static_cast<std::size_t>(st.segment)];
+      const Eigen::Vector3d side(sideOf(s).x(), sideOf(s).y(), 0.0);
+      for (double a = st.from_m + 1.0; a <= st.to_m - 1.0; a += 0.5) {
+        for (double u : {-0.25 * s.width_m, 0.0, 0.25 * s.width_m}) {
+          // From the floor as meshed: 1 cm above where a ray down from 1 m meets it.
+          const Eigen::Vector3d above = floorPoint(s, a) + u * side + Eigen::Vector3d(0.0, 0.0, 1.0);
+          const auto floor = rays.castRay(above, -Eigen::Vector3d::UnitZ(), kFarM);
+          ASSERT_TRUE(floor) << above.transpose();
+          const Eigen::Vector3d o = above - Eigen::Vector3d(0.0, 0.0, *floor - 0.01);
+          EXPECT_FALSE(rays.castRay(o, Eigen::Vector3d::UnitZ(), range_m)) << "seed " << seed << " at " << o.transpose();
+          const auto cap = rays.castRay(o, Eigen::Vector3d::UnitZ(), kFarM);
+          ASSERT_TRUE(cap) << "seed " << seed << " at " << o.transpose();
+          EXPECT_NEAR(o.z() + *cap, st.cap_z_m, 2.0 * c.roughness_m) << "seed " << seed << " at " << o.transpose();  // the cap
+          ++cast;
+        }
+      }
+    }
+    EXPECT_GE(cast, 30) << "seed " << seed;
+  }
+}
+
+/// Free cells (kFloodCellM) reached from the centre of the start region.
+testing::FreeSpaceFlood floodFromStart(const World& world) {
   motion::CollisionChecker::Config cc;
   cc.radius_m = kRobotRadiusM;
   const motion::CollisionChecker checker(world.mesh, cc);
-  ASSERT_TRUE(world.start_region_W.has_value());
-  const Eigen::Vector3d start = world.start_region_W->center();
-  const testing::FreeSpaceFlood flood(checker, world.bounds_W, kFloodCellM, start);
+  EXPECT_TRUE(world.start_region_W.has_value());
+  return testing::FreeSpaceFlood(checker, world.bounds_W, kFloodCellM, world.start_region_W->center());
+}
+
+TEST(ProceduralTunnels, FloodFromTheStartReachesEveryTunnelAndStopeAndStaysInThem) {
+  const ProceduralTunnels tunnels;
+  const TunnelNetwork net = tunnels.network();
+  const testing::FreeSpaceFlood flood = floodFromStart(tunnels.generate());
   ASSERT_GT(flood.reached().size(), 100000U);
   std::size_t outside = 0;
   for (const Eigen::Vector3d& p : flood.reached()) outside += inPlannedAir(net, p, kContainTolM) ? 0 : 1;
@@ -222,6 +274,25 @@ TEST(ProceduralTunnels, FloodFromTheStartReachesEveryTunnelAndStaysInTheTubes) {
     for (double z = 0.4; z < s.height_m - 0.4 && !found; z += kFloodCellM) found = flood.reachedAt(mid + Eigen::Vector3d(0.0, 0.0, z));
     EXPECT_TRUE(found) << "segment " << s.from << "-" << s.to << " at " << mid.transpose();
   }
+  // Each stope is entered: its middle is reached well above its tunnel's ceiling.
+  for (const TunnelStope& st : net.stopes) {
+    const TunnelSegment& s = net.segments[static_cast<std::size_t>(st.segment)];
+    const Eigen::Vector3d mid = floorPoint(s, 0.5 * (st.from_m + st.to_m));
+    EXPECT_TRUE(flood.reachedAt({mid.x(), mid.y(), st.cap_z_m - 1.0})) << "stope over " << s.from << "-" << s.to;
+  }
+}
+
+// The stopes keep the flood in the mine: it grows by their air, not by the rock's.
+TEST(ProceduralTunnels, StopesAddLittleToTheFreeVolume) {
+  ProceduralTunnels::Config closed;
+  closed.open_ceiling_fraction = 0.0;
+  const double cell_m3 = std::pow(kFloodCellM, 3);
+  const double closed_m3 = static_cast<double>(floodFromStart(ProceduralTunnels(closed).generate()).reached().size()) * cell_m3;
+  const double open_m3 = static_cast<double>(floodFromStart(ProceduralTunnels().generate()).reached().size()) * cell_m3;
+  ::testing::Test::RecordProperty("closed_m3", std::to_string(closed_m3));
+  ::testing::Test::RecordProperty("with_stopes_m3", std::to_string(open_m3));
+  EXPECT_GT(open_m3, closed_m3);
+  EXPECT_LT(open_m3, kVolumeFactor * closed_m3) << "closed " << closed_m3 << " m3, with stopes " << open_m3 << " m3";
 }
 
 TEST(ProceduralTunnels, StartsAreSampledFreeInTheStartChamber) {
@@ -254,7 +325,7 @@ TEST(ProceduralTunnels, TriangleCountAndBoxStayModerate) {
   EXPECT_GE(world.mesh.triangleCount(), 20000U);
   EXPECT_LE(world.mesh.triangleCount(), 250000U);
   EXPECT_LE(world.bounds_W.sizes().head<2>().maxCoeff(), 120.0);
-  EXPECT_LE(world.bounds_W.sizes().z(), 12.0);
+  EXPECT_LE(world.bounds_W.sizes().z(), 11.5);
 }
 
 }  // namespace
