@@ -49,6 +49,7 @@ PlanningNode::PlanningNode(const PlanningSection& config, const mapping::Occupan
       library_(config.planner.view_library, robot, incarnation),
       seed_(seed),
       graph_(config.roadmap),
+      evidence_(config.own_evidence),
       contacts_(config.bumper) {}
 
 PlanningNode::~PlanningNode() {
@@ -75,6 +76,21 @@ void PlanningNode::addTeamPlaces(std::span<const TeamPlace> places) {
     return;
   }
   for (const TeamPlace& p : places) graph_.addPlace(p.trail, p.order, p.position_W);
+}
+
+void PlanningNode::observe(const planning::DepthImage& frame, const Eigen::Vector3d& body_W, double now_s) {
+  if (!config_.confirm_with_own_evidence) return;
+  if (pending_) {
+    HeldFrame held{{frame.depth_mm.begin(), frame.depth_mm.end()}, frame, body_W, now_s};
+    held.image.depth_mm = held.depth_mm;
+    held_frames_.push_back(std::move(held));
+    return;
+  }
+  // The launch site and the body's own volume are free without having been seen (as in the
+  // planner's snapshot, carveKnownFree).
+  if (!start_W_) evidence_.markFree(body_W, config_.start_free_radius_m, now_s);
+  evidence_.markFree(body_W, config_.trail_free_radius_m, now_s);
+  evidence_.integrate(frame, now_s);
 }
 
 std::optional<motion::FlatState> PlanningNode::onPlan(double now_s) const {
@@ -174,6 +190,7 @@ PlanningNode::Searched PlanningNode::search(const motion::FlatState& start, doub
                                       .seed = seed,
                                       .outside_frontiers_W = outside_frontiers_W_,
                                       .must_leave = leave,
+                                      .evidence = config_.confirm_with_own_evidence ? &evidence_ : nullptr,
                                       .graph = roadmap ? &graph_ : nullptr};
   planning::PlanResult result = planner_.plan(snapshot_, library_, request);
   if (result.status != planning::PlannerStatus::kNoSafePlan || config_.escape_collision_radius_m <= 0.0)
@@ -224,6 +241,9 @@ ReplanOutcome PlanningNode::replan(const mapping::OccupancyGrid& grid, const Eig
     held_views_.clear();
     for (const TeamPlace& p : held_places_) graph_.addPlace(p.trail, p.order, p.position_W);
     held_places_.clear();
+    std::vector<HeldFrame> frames = std::move(held_frames_);
+    held_frames_.clear();
+    for (const HeldFrame& f : frames) observe(f.image, f.body_W, f.now_s);
     // The search started from where the plan would be now; if the robot is elsewhere (it
     // collided), that plan is stale: plan again from the true state.
     const bool on_track =
@@ -334,10 +354,14 @@ ReplanOutcome PlanningNode::finish(Searched searched, double now_s, const std::o
         return out;
       }
     }
-    // Flying, but nothing is safe from here and the plan now leads closer to what the map
-    // shows: stop rather than fly on into it.
-    if (result.status == planning::PlannerStatus::kNoSafePlan && flying && !out.stuck && searched.safe &&
-        planLeadsCloser(*searched.safe, now_s)) {
+    // Flying without a new plan: the rest of the plan was never confirmed by the robot's own
+    // evidence (only its first action was), so stop, along the braking path that action was
+    // confirmed with. Without that confirmation: stop when nothing is safe from here and the
+    // plan now leads closer to what the map shows, rather than fly on into it.
+    const bool unconfirmed = config_.confirm_with_own_evidence;
+    if (flying && !out.stuck &&
+        (unconfirmed || (result.status == planning::PlannerStatus::kNoSafePlan && searched.safe &&
+                         planLeadsCloser(*searched.safe, now_s)))) {
       plan_ = planning::brakeToRest(*on_plan, now_s, config_.planner.primitives.max_acceleration_mps2);
       replan_at_s_ = now_s + kRetryS;
       out.command = plan_;

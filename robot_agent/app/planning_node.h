@@ -13,6 +13,7 @@
 #include "robot_agent/planning/contact_map.h"
 #include "robot_agent/planning/exploration_planner.h"
 #include "robot_agent/planning/grid_snapshot_builder.h"
+#include "robot_agent/planning/own_evidence.h"
 #include "robot_agent/planning/travel_graph.h"
 #include "robot_agent/planning/view_library.h"
 
@@ -80,6 +81,11 @@ struct PlanningSection {
   /// sensor origins), not in a straight line from the grid's faces (the paper's rule, false).
   bool roadmap_distance = true;
   planning::TravelGraph::Config roadmap;
+  /// The shared map proposes, the robot's own recent depth frames dispose: a plan's first
+  /// action must keep planner.evidence against what the robot itself saw (planning::OwnEvidence),
+  /// and a robot without a new plan brakes rather than fly on into actions that were not.
+  bool confirm_with_own_evidence = true;
+  planning::OwnEvidence::Config own_evidence;
 
   template <class V>
   void visitFields(V& v) {
@@ -104,6 +110,8 @@ struct PlanningSection {
     v("geofence_max_m", geofence_max_m);
     v("roadmap_distance", roadmap_distance);
     v("roadmap", roadmap);
+    v("confirm_with_own_evidence", confirm_with_own_evidence);
+    v("own_evidence", own_evidence);
   }
   /// True when a geofence is set.
   bool hasGeofence() const { return (geofence_min_m.array() <= geofence_max_m.array()).all(); }
@@ -114,6 +122,7 @@ struct PlanningSection {
     issues.check(plan_ahead_s >= 0.0, "plan_ahead_s", "must be >= 0");
     issues.nested("bumper", bumper);
     issues.nested("roadmap", roadmap);
+    issues.nested("own_evidence", own_evidence);
     issues.check(give_up_after_s >= 0.0, "give_up_after_s", "must be >= 0");
     issues.check(retreat_m >= 0.0, "retreat_m", "must be >= 0");
     issues.check(retreat_duration_s > 0.0, "retreat_duration_s", "must be > 0");
@@ -187,6 +196,9 @@ class PlanningNode {
   };
   /// Adds teammates' places to the roadmap (held while a search runs).
   void addTeamPlaces(std::span<const TeamPlace> places);
+  /// Takes one of the robot's own depth frames (at now_s, the body at body_W) into its own
+  /// evidence (held while a search runs).
+  void observe(const planning::DepthImage& frame, const Eigen::Vector3d& body_W, double now_s);
   /// The roadmap (only while no search runs).
   const planning::TravelGraph& roadmap() const { return graph_; }
 
@@ -274,6 +286,15 @@ class PlanningNode {
   std::vector<planning::ViewLibraryDelta> held_views_;
   planning::TravelGraph graph_;            ///< the worker's while a search runs
   std::vector<TeamPlace> held_places_;     ///< teammates' places that came during a search
+  planning::OwnEvidence evidence_;         ///< the worker's while a search runs
+  /// An own frame that came during a search: its pixels, image and body position, time.
+  struct HeldFrame {
+    std::vector<std::uint16_t> depth_mm;
+    planning::DepthImage image;
+    Eigen::Vector3d body_W;
+    double now_s = 0.0;
+  };
+  std::vector<HeldFrame> held_frames_;
   std::uint64_t trail_places_ = 0;         ///< own trail places added to graph_
   planning::ContactMap contacts_;                ///< what the robot ran into
   std::unordered_set<std::int64_t> unresolved_;  ///< cells (packed world indices) settled as occupied

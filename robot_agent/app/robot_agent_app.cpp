@@ -296,6 +296,9 @@ void RobotAgentApp::processFrame(const SensorFrame& frame) {
   view.cy = frame.cy;
   view.max_range_m = frame.max_range_m;
   view.depth_mm = frame.depth_mm;
+  const planning::DepthImage own{frame.width, frame.height, frame.fx,         frame.fy,      frame.cx,
+                                 frame.cy,    frame.max_range_m, frame.depth_mm, frame.T_W_C};
+  planning_.observe(own, position_W_, static_cast<double>(frame.stamp_ns) * 1e-9);
   if (full_data_) {
     full_data_->onFrame(view, frame.T_W_C, position_W_, frame.stamp_ns, frame.tick);
     return;
@@ -327,9 +330,9 @@ void RobotAgentApp::plan(std::uint32_t tick, double now_s) {
                                 outcome.reward, outcome.information_nats, outcome.distance_gain_m,
                                 fmt::join(outcome.actions, " "));
     if (outcome.brake)
-      log_->info("braking at t = {:.1f} s at ({:.2f}, {:.2f}, {:.2f}): nothing is safe from here and its plan led closer "
-                 "to what its map now holds",
-                 now_s, position_W_.x(), position_W_.y(), position_W_.z());
+      log_->info("braking at t = {:.1f} s at ({:.2f}, {:.2f}, {:.2f}): no new plan ({}), so it stops where its own "
+                 "camera confirmed the way",
+                 now_s, position_W_.x(), position_W_.y(), position_W_.z(), planning::toString(outcome.status));
     log_->debug("{} at t = {:.1f} s from ({:.2f}, {:.2f}, {:.2f}): {}, {} iterations",
                 outcome.retreat ? "retreat" : (outcome.brake ? "brake" : (outcome.escape ? "escape plan" : "plan")),
                 now_s, position_W_.x(), position_W_.y(), position_W_.z(), last_command_, outcome.iterations);

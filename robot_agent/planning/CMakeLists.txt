@@ -17,6 +17,7 @@ murmur_add_library(murmur_planning ALIAS murmur::planning
     trail_retreat.cpp
     travel_graph.cpp
     guided_motion.cpp
+    own_evidence.cpp
   PUBLIC_LINK murmur::motion Eigen3::Eigen)
 
 # Adapter from the mapping's sliding grid to the planner's GridSnapshot (kept out of

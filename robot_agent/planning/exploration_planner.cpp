@@ -71,6 +71,7 @@ InformationReward::Config ExplorationPlanner::Config::defaultInformation() {
 void ExplorationPlanner::Config::validate(config::Issues& issues) const {
   issues.nested("primitives", primitives);
   issues.nested("guided", guided);
+  issues.nested("evidence", evidence);
   issues.nested("safe_set", safe_set);
   issues.nested("information", information);
   issues.nested("distance", distance);
@@ -249,6 +250,9 @@ PlanResult ExplorationPlanner::plan(const GridSnapshot& grid, ViewLibrary& libra
   }
 
   PlanConstraints constraints{request.must_leave};
+  if (request.evidence)
+    constraints.first_action = FirstActionEvidence{request.evidence, config_.evidence, now_s,
+                                                   config_.primitives.max_acceleration_mps2, start.position_m};
   if (config_.never_closer_up_to_m > config_.safe_set.collision_radius_m)
     constraints.min_clearance_m = std::min(safe_.clearance_m(start.position_m).value_or(0.0), config_.never_closer_up_to_m);
   ExplorationProblem problem(config_.problem, grid, primitives_, safe_, information_, distance, constraints, &guided_);

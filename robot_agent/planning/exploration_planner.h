@@ -58,6 +58,9 @@ struct PlanRequest {
   /// With it, every action that starts inside this ball must end outside it (kNoSafePlan if
   /// none can): the stall watchdog's constraint.
   std::optional<LeaveRegion> must_leave;
+  /// The robot's own recent depth evidence, which the plan's first action must keep
+  /// (Config::evidence); nullptr: the shared map alone decides.
+  const OwnEvidence* evidence = nullptr;
   /// DistanceSource::kViewLibrary: the roadmap that carries the travel distance to views
   /// beyond the grid (nodes inside the grid seed the field at their travel distance); the
   /// plan links the start and verifies views on it. nullptr: the paper's boundary values
@@ -90,6 +93,7 @@ class ExplorationPlanner {
   struct Config {
     MotionPrimitiveLibrary::Config primitives;  ///< actions and limits
     GuidedMotion::Config guided;                ///< actions down the distance field, beside the primitives
+    EvidenceRule evidence;                      ///< what the first action keeps of the robot's own evidence
     SafeSet::Config safe_set;                   ///< collision radius, obstacle threshold
     InformationReward::Config information = defaultInformation();  ///< camera beams, CSQMI, known thresholds
     DistanceField::Config distance;             ///< boundary distance scale
@@ -109,6 +113,7 @@ class ExplorationPlanner {
     void visitFields(V& v) {
       v("primitives", primitives);
       v("guided", guided);
+      v("evidence", evidence);
       v("safe_set", safe_set);
       v("information", information);
       v("distance", distance);

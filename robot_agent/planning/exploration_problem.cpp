@@ -22,6 +22,7 @@ ExplorationProblem::ExplorationProblem(Config config, const GridSnapshot& grid, 
       information_(information),
       distance_(distance),
       leave_(constraints.leave),
+      first_action_(constraints.first_action),
       clearance_m_(std::max(safe.config().collision_radius_m, constraints.min_clearance_m)),
       cache_(static_cast<std::size_t>(config.view_cache_entries)) {}
 
@@ -36,6 +37,9 @@ std::optional<ExplorationProblem::State> ExplorationProblem::step(const State& s
   if (!seg || !safe_.keeps(*seg, clearance_m_)) return std::nullopt;
   State end = seg->evaluate(seg->duration_s);
   if (leave_ && leave_->contains(s.position_m) && leave_->contains(end.position_m)) return std::nullopt;
+  if (first_action_ && first_action_->evidence && s.position_m == first_action_->root_W &&
+      !confirms(*first_action_->evidence, *seg, first_action_->rule, first_action_->now_s, first_action_->brake_mps2))
+    return std::nullopt;
   return end;
 }
 

@@ -11,6 +11,7 @@
 #include "robot_agent/planning/guided_motion.h"
 #include "robot_agent/planning/information_reward.h"
 #include "robot_agent/planning/motion_primitives.h"
+#include "robot_agent/planning/own_evidence.h"
 #include "robot_agent/planning/safe_set.h"
 
 namespace murmur::planning {
@@ -24,10 +25,21 @@ struct LeaveRegion {
   bool contains(const Eigen::Vector3d& p_W) const { return (p_W - centre_W).norm() <= radius_m; }
 };
 
+/// The robot's own evidence that a plan's first action (the one flown before the next
+/// replan) must keep (confirms()).
+struct FirstActionEvidence {
+  const OwnEvidence* evidence = nullptr;
+  EvidenceRule rule;
+  double now_s = 0.0;
+  double brake_mps2 = 2.0;
+  Eigen::Vector3d root_W = Eigen::Vector3d::Zero();  ///< where the first action starts (the plan's x_0)
+};
+
 /// What a plan's actions must do besides keeping the safe set's collision radius.
 struct PlanConstraints {
   std::optional<LeaveRegion> leave;  ///< an action that starts inside this ball must end outside it
   double min_clearance_m = 0.0;      ///< every sample keeps at least this clearance (counts above the radius)
+  std::optional<FirstActionEvidence> first_action;  ///< the first action also keeps the robot's own evidence
 };
 
 /// Problem (2) of the paper for Mcts: states are flat states, actions the motion primitives
@@ -67,8 +79,8 @@ class ExplorationProblem {
   /// Number of actions: the primitives, then the guided actions (with a distance field).
   int numActions() const { return primitives_.size() + guidedActions(); }
   /// End state of action `a` from `s`, std::nullopt if infeasible, unsafe (closer than the
-  /// larger of the collision radius and min_clearance_m), or starting and ending inside the
-  /// LeaveRegion.
+  /// larger of the collision radius and min_clearance_m), starting and ending inside the
+  /// LeaveRegion, or, from the plan's start, not confirmed by the robot's own evidence.
   std::optional<State> step(const State& s, int a, bool last) const;
   /// The segment of action `a` from `s` (feasible, not checked against the safe set).
   std::optional<motion::PolySegment> segment(const State& s, int a, bool last) const;
@@ -92,6 +104,7 @@ class ExplorationProblem {
   InformationReward& information_;
   const DistanceField* distance_;
   std::optional<LeaveRegion> leave_;
+  std::optional<FirstActionEvidence> first_action_;
   double clearance_m_;  // the larger of the safe set's collision radius and min_clearance_m
   std::vector<ViewPose> views_;
   ViewPrefixCache cache_;

@@ -55,6 +55,9 @@ SoloResult runSolo(const scene::World& world, const SoloConfig& config,
     const double map_start = wallSeconds();
     mapper.process(view, T_W_C, T_W_B.translation(), 1);
     result.mapping_wall_s += wallSeconds() - map_start;
+    const planning::DepthImage own{camera.width, camera.height, camera.fx, camera.fy, camera.cx,
+                                   camera.cy,    camera.max_range_m, depth, T_W_C};
+    planner.observe(own, T_W_B.translation(), t_s);
 
     monitor::DepthFrameView truth;
     truth.width = camera.width;

@@ -48,6 +48,7 @@ PlanningSection section(double plan_ahead_s) {
   s.settle_unresolved = false;           // so would the settled cells
   s.planner.view_library.visit_radius_m = 0.0;  // and the views taken
   s.planner.mcts.iterations = 200;
+  s.confirm_with_own_evidence = false;   // these grids are made without frames (OwnEvidence has its own tests)
   return s;
 }
 

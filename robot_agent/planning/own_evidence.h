@@ -1,0 +1,116 @@
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "common/config/config_issues.h"
+#include "common/motion/poly_trajectory.h"
+
+namespace murmur::planning {
+
+/// A depth image as the planner's safety layer reads it: pixel (u, v) looks along
+/// ((u + 0.5 - cx) / fx, (v + 0.5 - cy) / fy, 1) in the optical frame C; depth is z in C in
+/// millimetres, 0 = no return within max_range_m. Non-owning.
+struct DepthImage {
+  int width = 0;
+  int height = 0;
+  double fx = 0.0, fy = 0.0, cx = 0.0, cy = 0.0;
+  double max_range_m = 0.0;
+  std::span<const std::uint16_t> depth_mm;
+  Eigen::Isometry3d T_W_C = Eigen::Isometry3d::Identity();
+};
+
+/// What the robot itself has recently seen, kept apart from the shared map: the cells its own
+/// depth frames crossed (free) or ended in (hit) within the last window_s, near the robot. The
+/// shared map proposes motion; this evidence disposes (ExplorationProblem's first action): a
+/// body never comes near a cell the robot's own camera saw occupied, and flies only through
+/// cells its camera (or its body) found free. A hit outweighs any number of misses within the
+/// window (a grazing beam of the same or a later frame does not erase a surface). Cells live in
+/// a circular buffer of size_xy x size_xy x size_z cells, tagged with their world index, so the
+/// buffer follows the robot without copying. Pure; not thread-safe while integrating.
+class OwnEvidence {
+ public:
+  struct Config {
+    double resolution_m = 0.1;  ///< cell edge (the mapping grid's)
+    int size_xy_cells = 96;     ///< buffer extent along x and y (9.6 m at 0.1 m)
+    int size_z_cells = 80;      ///< buffer extent along z
+    double max_range_m = 4.0;   ///< beams are integrated this far (the next seconds of flight)
+    int pixel_stride = 1;       ///< every n-th pixel in u and v
+    double window_s = 6.0;      ///< evidence older than this is forgotten (simulated seconds)
+
+    template <class V>
+    void visitFields(V& v) {
+      v("resolution_m", resolution_m);
+      v("size_xy_cells", size_xy_cells);
+      v("size_z_cells", size_z_cells);
+      v("max_range_m", max_range_m);
+      v("pixel_stride", pixel_stride);
+      v("window_s", window_s);
+    }
+    void validate(config::Issues& issues) const;
+  };
+
+  explicit OwnEvidence(Config config);
+
+  const Config& config() const { return config_; }
+  /// Integrates one own depth frame taken at now_s. A malformed image changes nothing.
+  void integrate(const DepthImage& frame, double now_s);
+  /// Marks the cells whose centre lies within radius_m of centre_W as seen free at now_s
+  /// (space the body itself occupied: the launch site, the trail).
+  void markFree(const Eigen::Vector3d& centre_W, double radius_m, double now_s);
+  /// True if a cell the robot saw occupied within the window has its centre within radius_m
+  /// of p_W.
+  bool occupiedNear(const Eigen::Vector3d& p_W, double radius_m, double now_s) const;
+  /// True if p_W's cell was seen free within the window and not occupied since.
+  bool seenFree(const Eigen::Vector3d& p_W, double now_s) const;
+
+ private:
+  struct Slot {
+    std::int64_t key = -1;  ///< packed world cell, -1: empty
+    float hit_s = -1e30F;   ///< last own hit
+    float free_s = -1e30F;  ///< last own pass (or body)
+  };
+  static std::int64_t pack(const Eigen::Vector3i& cell);
+  Eigen::Vector3i cellOf(const Eigen::Vector3d& p_W) const;
+  std::size_t slotOf(const Eigen::Vector3i& cell) const;
+  Slot& touch(const Eigen::Vector3i& cell);
+  const Slot* find(const Eigen::Vector3i& cell) const;
+  /// Walks the cells from origin_W along unit dir_W for length_m; marks them free and, with
+  /// `hit`, the last one occupied.
+  void traceBeam(const Eigen::Vector3d& origin_W, const Eigen::Vector3d& dir_W, double length_m, bool hit, float now_s);
+
+  Config config_;
+  std::vector<Slot> slots_;
+};
+
+/// How a motion is confirmed against the robot's own evidence (confirms()).
+struct EvidenceRule {
+  /// No own hit within this of any sample: the body's radius plus half a cell diagonal, so a
+  /// surface the camera saw keeps the body off (below the safe set's radius: a map that agrees
+  /// with the camera never trips it).
+  double veto_radius_m = 0.39;
+  bool require_seen_free = true;  ///< every sample's cell was seen free by the robot (or its body)
+  double sample_interval_s = 0.05;  ///< time between samples along the segment
+  double brake_step_m = 0.1;        ///< spacing of the samples along each stopping path
+
+  template <class V>
+  void visitFields(V& v) {
+    v("veto_radius_m", veto_radius_m);
+    v("require_seen_free", require_seen_free);
+    v("sample_interval_s", sample_interval_s);
+    v("brake_step_m", brake_step_m);
+  }
+  void validate(config::Issues& issues) const;
+};
+
+/// True if every sample of `segment`, and of the straight stop (at brake_mps2) from its end,
+/// keeps the rule against `evidence` at now_s: a robot that flies it and finds no plan at its
+/// end stops inside space it has itself observed free.
+bool confirms(const OwnEvidence& evidence, const motion::PolySegment& segment, const EvidenceRule& rule, double now_s,
+              double brake_mps2);
+
+}  // namespace murmur::planning
