@@ -5,7 +5,7 @@ endif()
 
 murmur_add_library(murmur_launch_lib ALIAS murmur::launch
   SOURCES process_supervisor.cpp launcher.cpp netns_session.cpp
-  PUBLIC_LINK murmur::config murmur::dds murmur::util murmur::cli murmur::netns)
+  PUBLIC_LINK murmur::config murmur::dds murmur::util murmur::cli murmur::netns murmur::world_scene)
 
 add_executable(murmur_launch main.cpp)
 target_link_libraries(murmur_launch PRIVATE murmur::launch murmur::warnings)

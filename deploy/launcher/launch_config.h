@@ -1,6 +1,7 @@
 #pragma once
 
 #include "common/config/scenario_common.h"
+#include "world_sim/scene/world_config.h"
 #include "common/dds/dds_config.h"
 #include "deploy/netns/emulation_config.h"
 
@@ -26,17 +27,37 @@ struct LaunchSection {
   }
 };
 
+/// The keys of the robots' `planning` section the launcher reads (the robots check the rest):
+/// without a geofence the launcher gives the world's bounds as one.
+struct PlanningFenceKeys {
+  static constexpr bool kPartOfSection = true;
+  Eigen::Vector3d geofence_min_m{1.0, 1.0, 1.0};  ///< min > max on every axis (the default): no fence
+  Eigen::Vector3d geofence_max_m{-1.0, -1.0, -1.0};
+
+  template <class V>
+  void visitFields(V& v) {
+    v("geofence_min_m", geofence_min_m);
+    v("geofence_max_m", geofence_max_m);
+  }
+  /// True when a fence is set (the robots' rule: min <= max on every axis).
+  bool hasGeofence() const { return (geofence_min_m.array() <= geofence_max_m.array()).all(); }
+};
+
 /// The scenario sections the launcher reads (each process validates its own in full).
 struct LaunchConfig {
   config::ScenarioCommon common;
   dds::DdsConfig dds;
   LaunchSection launch;
+  scene::WorldConfig world;    ///< world_sim's world: its bounds are the default geofence
+  PlanningFenceKeys planning;  ///< the scenario's geofence, if any
 
   template <class V>
   void visitFields(V& v) {
     common.visitFields(v);
     v("dds", dds);
     v("launch", launch);
+    v("world", world);
+    v("planning", planning);
   }
   void validate(config::Issues& issues) const {
     common.validate(issues);

@@ -13,12 +13,15 @@
 #include <ctime>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
 #include <iostream>
+#include <sstream>
 
 #include "common/cli/process_options.h"
 #include "common/config/scenario_document.h"
 #include "common/util/shutdown.h"
 #include "common/util/steady_clock.h"
+#include "world_sim/scene/world_config.h"
 
 namespace murmur::launch {
 namespace fs = std::filesystem;
@@ -84,6 +87,17 @@ nlohmann::json readJsonOrNull(const std::string& path) {
 
 }  // namespace
 
+std::vector<std::string> defaultGeofence(const scene::WorldConfig& world, const PlanningFenceKeys& planning) {
+  if (planning.hasGeofence()) return {};
+  const scene::World loaded = scene::loadWorld(world);
+  const auto vec = [](const Eigen::Vector3d& v) {
+    std::ostringstream out;
+    out << std::setprecision(9) << "[" << v.x() << ", " << v.y() << ", " << v.z() << "]";
+    return out.str();
+  };
+  return {"planning.geofence_min_m=" + vec(loaded.bounds_W.min()), "planning.geofence_max_m=" + vec(loaded.bounds_W.max())};
+}
+
 Launcher::Launcher(LauncherOptions options) : options_(std::move(options)) {}
 
 std::vector<std::string> Launcher::commonArgs() const {
@@ -116,6 +130,17 @@ void Launcher::prepare() {
     } else {
       std::cout << "[launch] loopback multicast does not work here: TEAM user data goes once per reader (unicast)\n" << std::flush;
     }
+  }
+  // Without a geofence the robots would value what lies outside the world (an open-topped
+  // building, a mine's rock): the world's bounds are the default, for the robots and the monitor.
+  const std::vector<std::string> fence = defaultGeofence(
+      config_.world.resolved([&](const std::string& p) { return doc.resolvePath(p); }), config_.planning);
+  if (!fence.empty()) {
+    overrides.insert(overrides.end(), fence.begin(), fence.end());
+    doc = load();
+    doc.read(config_);
+    std::cout << "[launch] no geofence in the scenario: the world's bounds are the robots' geofence (" << fence[0] << ", "
+              << fence[1] << ")\n" << std::flush;
   }
   // The monitor owns its section; the launcher only needs the dashboard's port to print its URL.
   try {

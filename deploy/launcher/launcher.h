@@ -28,6 +28,10 @@ enum class RunStatus : int { kOk = 0, kWorldSimFailed = 1, kRobotDied = 2, kMoni
 
 /// Starts world_sim, the robots and the monitor of one scenario, supervises them and writes
 /// the run folder (scenario copy, one log per process, summary.json).
+/// Overrides that set the robots' geofence to the bounds of `world` (paths resolved) when the
+/// scenario gives none; empty when it gives one. Throws scene::WorldLoadError.
+std::vector<std::string> defaultGeofence(const scene::WorldConfig& world, const PlanningFenceKeys& planning);
+
 class Launcher {
  public:
   explicit Launcher(LauncherOptions options);
