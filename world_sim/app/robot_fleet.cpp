@@ -1,5 +1,6 @@
 #include "world_sim/app/robot_fleet.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -40,7 +41,7 @@ RobotFleet::RobotFleet(const motion::CollisionChecker& checker, const BodiesSect
       p = sampled[static_cast<std::size_t>(i - given)];
       yaw_rad = 0.0;
     }
-    bodies_[robot].body = std::make_unique<motion::RobotBody>(checker, p, yaw_rad, 0.0);
+    bodies_[robot].body = std::make_unique<motion::RobotBody>(checker, p, yaw_rad, 0.0, config.contact);
   }
 }
 
@@ -62,8 +63,10 @@ std::vector<CollisionEvent> RobotFleet::step(const std::vector<std::uint16_t>& r
   for (std::uint16_t robot : robots) {
     auto it = bodies_.find(robot);
     if (it == bodies_.end()) continue;
-    if (it->second.body->step(t_s) == motion::RobotBody::StepStatus::kCollided)
-      events.push_back({robot, it->second.body->state().position_W, t_s});
+    motion::RobotBody& body = *it->second.body;
+    const std::size_t before = body.contacts().size();
+    body.step(t_s);
+    if (body.contacts().size() > before) events.push_back({robot, body.contacts().back()});
   }
   return events;
 }
@@ -72,6 +75,15 @@ int RobotFleet::totalCollisions() const {
   int total = 0;
   for (const auto& [robot, entry] : bodies_) total += entry.body->state().collisions;
   return total;
+}
+
+std::vector<CollisionEvent> RobotFleet::collisionEvents() const {
+  std::vector<CollisionEvent> events;
+  for (const auto& [robot, entry] : bodies_)
+    for (const motion::Contact& c : entry.body->contacts()) events.push_back({robot, c});
+  std::stable_sort(events.begin(), events.end(),
+                   [](const CollisionEvent& a, const CollisionEvent& b) { return a.contact.start_s < b.contact.start_s; });
+  return events;
 }
 
 }  // namespace murmur::world_sim

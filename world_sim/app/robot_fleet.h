@@ -15,11 +15,10 @@
 
 namespace murmur::world_sim {
 
-/// A robot touched the world during a step.
+/// One contact of a robot with the world (motion::ContactTracker: one however many ticks it lasts).
 struct CollisionEvent {
-  std::uint16_t robot;
-  Eigen::Vector3d stopped_at_W;
-  double time_s;
+  std::uint16_t robot = 0;
+  motion::Contact contact;
 };
 
 /// The team's true bodies: where each robot starts, which command it tracks, where it is.
@@ -36,13 +35,17 @@ class RobotFleet {
   bool command(std::uint16_t robot, std::uint32_t seq, motion::PolyTrajectory trajectory);
   /// Seq of the last command applied to `robot` (0 = none).
   std::uint32_t lastCommandSeq(std::uint16_t robot) const;
-  /// Advances the given robots to simulated time t_s; returns the collisions that happened.
+  /// Advances the given robots to simulated time t_s; returns the contacts that began in this step.
   std::vector<CollisionEvent> step(const std::vector<std::uint16_t>& robots, double t_s);
 
   bool contains(std::uint16_t robot) const { return bodies_.count(robot) > 0; }
   const motion::RobotBody& body(std::uint16_t robot) const { return *bodies_.at(robot).body; }
+  /// Contacts of `robot` so far.
   int collisions(std::uint16_t robot) const { return bodies_.at(robot).body->state().collisions; }
+  /// Contacts of the whole team so far.
   int totalCollisions() const;
+  /// Every robot's contacts so far (open ones with their ticks up to now), by start time, then robot.
+  std::vector<CollisionEvent> collisionEvents() const;
 
  private:
   struct Entry {

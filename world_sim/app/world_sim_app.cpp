@@ -29,6 +29,12 @@ double processCpuSeconds() {
          1e-6 * static_cast<double>(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
 }
 
+nlohmann::json collisionJson(const CollisionEvent& c) {
+  const Eigen::Vector3d& p = c.contact.position_W;
+  return {{"event", "collision"}, {"robot", c.robot}, {"time_s", c.contact.start_s}, {"position", {p.x(), p.y(), p.z()}},
+          {"nearest_triangle_m", c.contact.nearest_triangle_m}, {"ticks", c.contact.ticks}, {"open", c.contact.open}};
+}
+
 const char* stateName(RobotRecord::State state) {
   switch (state) {
     case RobotRecord::State::kPending: return "pending";
@@ -142,10 +148,9 @@ void WorldSimApp::moveRobots(double t_s, const std::vector<std::uint16_t>& live)
     last_rejection_logged_ = bus_.lastRejection();
   }
   for (const CollisionEvent& c : fleet_->step(live, t_s)) {
-    log_->warn("robot {} collided at t = {:.2f} s; stopped at ({:.2f}, {:.2f}, {:.2f})", c.robot, c.time_s, c.stopped_at_W.x(),
-               c.stopped_at_W.y(), c.stopped_at_W.z());
-    events_.push_back({{"event", "collision"}, {"robot", c.robot}, {"time_s", c.time_s},
-                       {"position", {c.stopped_at_W.x(), c.stopped_at_W.y(), c.stopped_at_W.z()}}});
+    const Eigen::Vector3d& p = c.contact.position_W;
+    log_->warn("robot {} touched the world at t = {:.2f} s at ({:.2f}, {:.2f}, {:.2f}), {:.3f} m from the nearest triangle", c.robot,
+               c.contact.start_s, p.x(), p.y(), p.z(), c.contact.nearest_triangle_m);
   }
 }
 
@@ -244,6 +249,16 @@ nlohmann::json WorldSimApp::summary() const {
                       {"restarts", r.restarts},
                       {"dead_at_tick", r.dead_at_tick ? nlohmann::json(*r.dead_at_tick) : nlohmann::json(nullptr)}});
   }
+  // The robots' lifecycle events and their contacts (one event each), in time order.
+  nlohmann::json events = nlohmann::json::array();
+  const std::vector<CollisionEvent> collisions = fleet_->collisionEvents();
+  std::size_t next = 0;
+  for (const nlohmann::json& e : events_) {
+    const double tick_s = e["tick"].get<double>() * config_.common.clock.tick_period_s;
+    while (next < collisions.size() && collisions[next].contact.start_s < tick_s) events.push_back(collisionJson(collisions[next++]));
+    events.push_back(e);
+  }
+  while (next < collisions.size()) events.push_back(collisionJson(collisions[next++]));
   const char* outcome = outcome_ == RunOutcome::kCompleted   ? "completed"
                         : outcome_ == RunOutcome::kExplored  ? "explored"
                         : outcome_ == RunOutcome::kInterrupted ? "interrupted"
@@ -267,7 +282,7 @@ nlohmann::json WorldSimApp::summary() const {
                      {"bounds_min", {world_.bounds_W.min().x(), world_.bounds_W.min().y(), world_.bounds_W.min().z()}},
                      {"bounds_max", {world_.bounds_W.max().x(), world_.bounds_W.max().y(), world_.bounds_W.max().z()}}}},
           {"robots", robots},
-          {"events", events_}};
+          {"events", events}};
 }
 
 }  // namespace murmur::world_sim

@@ -34,7 +34,7 @@ class WorldSimApp {
 
   /// Runs to the scenario's duration or until a stop is requested.
   RunOutcome run();
-  /// Run summary (ticks, real-time factor, per-robot lockstep records and collisions).
+  /// Run summary (ticks, real-time factor, per-robot lockstep records and contacts, events).
   nlohmann::json summary() const;
 
  private:
@@ -68,7 +68,7 @@ class WorldSimApp {
   std::uint32_t ticks_done_ = 0;
   std::uint64_t clock_failures_ = 0;
   std::string last_rejection_logged_;
-  nlohmann::json events_ = nlohmann::json::array();
+  nlohmann::json events_ = nlohmann::json::array();  // robots joining, leaving, restarting, declared dead (contacts: the fleet)
   RunOutcome outcome_ = RunOutcome::kCompleted;
 };
 

@@ -8,6 +8,7 @@
 #include "common/config/scenario_common.h"
 #include "common/dds/dds_config.h"
 #include "world_sim/motion/collision_checker.h"
+#include "world_sim/motion/contact_tracker.h"
 #include "world_sim/motion/start_pose_sampler.h"
 #include "world_sim/render/camera_model.h"
 #include "world_sim/render/depth_renderer.h"
@@ -33,6 +34,7 @@ struct SensorSection {
 /// The `sim` section: robot bodies and where they start.
 struct BodiesSection {
   motion::CollisionChecker::Config collision;
+  motion::ContactTracker::Config contact;  ///< when a contact with the world ends (collision events)
   /// Start poses [x, y, z, yaw_deg] per robot (robot i takes entry i-1); robots beyond the
   /// list are sampled in free space near the floor.
   std::vector<std::vector<double>> start_poses;
@@ -46,6 +48,7 @@ struct BodiesSection {
   template <class V>
   void visitFields(V& v) {
     v("collision", collision);
+    v("contact", contact);
     v("start_poses", start_poses);
     v("start_sampler", start_sampler);
     v("start_seed", start_seed);

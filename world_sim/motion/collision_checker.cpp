@@ -115,8 +115,20 @@ CollisionChecker::SweepResult CollisionChecker::sweep(const Eigen::Vector3d& a_W
   for (int i = 1; i <= samples; ++i) {
     const Eigen::Vector3d p = a_W + (b_W - a_W) * (static_cast<double>(i) / samples);
     if (!isFree(p)) {
+      // Bisect between the last free sample and this one: the sphere stops against the wall,
+      // not up to a sample spacing short of it.
+      double free_t = static_cast<double>(i - 1) / samples, blocked_t = static_cast<double>(i) / samples;
+      while ((blocked_t - free_t) * length > kStopResolutionM) {
+        const double mid_t = 0.5 * (free_t + blocked_t);
+        if (isFree(a_W + (b_W - a_W) * mid_t)) {
+          free_t = mid_t;
+        } else {
+          blocked_t = mid_t;
+        }
+      }
       result.collided = true;
-      result.free_fraction = static_cast<double>(i - 1) / samples;
+      result.free_fraction = free_t;
+      result.last_free_W = a_W + (b_W - a_W) * free_t;
       return result;
     }
     result.last_free_W = p;

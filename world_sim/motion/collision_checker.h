@@ -39,10 +39,13 @@ class CollisionChecker {
     void validate(murmur::config::Issues& issues) const;
   };
 
+  /// A stopped sphere rests at most this far along the segment before its first blocked point.
+  static constexpr double kStopResolutionM = 0.005;
+
   /// Outcome of moving the sphere along a segment.
   struct SweepResult {
     bool collided = false;
-    Eigen::Vector3d last_free_W = Eigen::Vector3d::Zero();  ///< last sample free of contact (the start if none)
+    Eigen::Vector3d last_free_W = Eigen::Vector3d::Zero();  ///< last free point before contact (the end if none, the start if the first step is blocked)
     double free_fraction = 1.0;                             ///< of the segment travelled before contact
   };
 
@@ -53,7 +56,9 @@ class CollisionChecker {
   bool isFree(const Eigen::Vector3d& p_W) const { return clearance(p_W, config_.radius_m) > config_.radius_m; }
   /// Distance from p_W to the nearest triangle, searched up to search_m (returns > search_m if none closer).
   double clearance(const Eigen::Vector3d& p_W, double search_m) const;
-  /// Moves the sphere from a_W to b_W; stops at the last free sample on contact. a_W is assumed free.
+  /// Moves the sphere from a_W to b_W; on contact stops at a free point within kStopResolutionM
+  /// before the first blocked sample (bisected between it and the free sample before it), so a
+  /// stopped sphere's clearance is at most radius_m + kStopResolutionM. a_W is assumed free.
   SweepResult sweep(const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W) const;
   /// The configuration it was built with.
   const Config& config() const { return config_; }

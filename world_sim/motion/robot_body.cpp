@@ -3,8 +3,8 @@
 namespace murmur::motion {
 
 RobotBody::RobotBody(const CollisionChecker& checker, const Eigen::Vector3d& start_W, double start_yaw_rad,
-                     double start_time_s)
-    : checker_(&checker) {
+                     double start_time_s, const ContactTracker::Config& contact)
+    : checker_(&checker), contacts_(checker.config().radius_m, contact) {
   state_.position_W = start_W;
   state_.yaw_rad = start_yaw_rad;
   state_.time_s = start_time_s;
@@ -21,22 +21,25 @@ void RobotBody::setTrajectory(PolyTrajectory trajectory) {
 RobotBody::StepStatus RobotBody::step(double t_s) {
   state_.time_s = t_s;
   const std::optional<FlatState> target = trajectory_ ? trajectory_->evaluate(t_s) : std::nullopt;
+  StepStatus status = StepStatus::kHovering;
   if (!target) {
     state_.velocity_W.setZero();
-    return StepStatus::kHovering;
-  }
-  const CollisionChecker::SweepResult sweep = checker_->sweep(state_.position_W, target->position_m);
-  if (sweep.collided) {
+  } else if (const CollisionChecker::SweepResult sweep = checker_->sweep(state_.position_W, target->position_m); sweep.collided) {
     state_.position_W = sweep.last_free_W;
     state_.velocity_W.setZero();
-    ++state_.collisions;
     trajectory_.reset();
-    return StepStatus::kCollided;
+    status = StepStatus::kCollided;
+  } else {
+    state_.position_W = target->position_m;
+    state_.velocity_W = target->velocity_mps;
+    state_.yaw_rad = target->yaw_rad;
+    status = StepStatus::kMoved;
   }
-  state_.position_W = target->position_m;
-  state_.velocity_W = target->velocity_mps;
-  state_.yaw_rad = target->yaw_rad;
-  return StepStatus::kMoved;
+  const double clearance = checker_->clearance(state_.position_W, contacts_.searchM());  // exact up to there, larger beyond
+  contacts_.update(t_s, state_.position_W, status == StepStatus::kCollided, clearance);
+  state_.collisions = static_cast<int>(contacts_.contacts().size());
+  state_.in_contact = contacts_.inContact();
+  return status;
 }
 
 Eigen::Isometry3d RobotBody::T_W_B() const {

@@ -82,8 +82,29 @@ TEST(CollisionChecker, SweepThroughAThinWallStopsBeforeIt) {
   const auto r = checker.sweep({0.0, 0.0, 0.0}, {5.0, 0.0, 0.0});
   EXPECT_TRUE(r.collided);
   EXPECT_LT(r.last_free_W.x(), 2.0 - cc.radius_m);
-  EXPECT_GT(r.last_free_W.x(), 2.0 - cc.radius_m - cc.sweep_spacing_fraction * cc.radius_m - 1e-9);
+  EXPECT_GE(r.last_free_W.x(), 2.0 - cc.radius_m - CollisionChecker::kStopResolutionM);  // against the wall, not a sample short
+  EXPECT_NEAR(r.free_fraction, r.last_free_W.x() / 5.0, 1e-12);
   EXPECT_FALSE(checker.sweep({0.0, 0.0, 0.0}, {1.5, 3.0, 0.0}).collided);
+}
+
+// Stops at random angles onto the wall: the sphere rests free, within the stop resolution of it.
+TEST(CollisionChecker, AStoppedSphereRestsAgainstTheWall) {
+  scene::TriangleMesh wall = scene::makePlane(Eigen::Vector3d::UnitX(), {10.0, 10.0});
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.translation() = Eigen::Vector3d(2.0, 0.0, 0.0);
+  wall.transform(T);
+  const CollisionChecker checker(wall, CollisionChecker::Config{});
+  std::uint64_t s = 5;
+  for (int trial = 0; trial < 100; ++trial) {
+    s = s * 6364136223846793005ULL + 1442695040888963407ULL;
+    const double y = static_cast<double>((s >> 20) & 0xfff) / 0xfff * 4.0 - 2.0, z = static_cast<double>((s >> 40) & 0xfff) / 0xfff * 4.0 - 2.0;
+    const Eigen::Vector3d a(0.5, 0.0, 0.0), b(2.0 + static_cast<double>(trial % 5) * 0.3, y, z);
+    const CollisionChecker::SweepResult r = checker.sweep(a, b);
+    ASSERT_TRUE(r.collided) << b.transpose();
+    EXPECT_TRUE(checker.isFree(r.last_free_W)) << b.transpose();
+    EXPECT_LE(checker.clearance(r.last_free_W, 1.0), checker.config().radius_m + CollisionChecker::kStopResolutionM) << b.transpose();
+    EXPECT_NEAR((r.last_free_W - a).norm(), r.free_fraction * (b - a).norm(), 1e-9);
+  }
 }
 
 }  // namespace

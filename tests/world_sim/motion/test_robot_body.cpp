@@ -4,6 +4,7 @@
 
 #include "world_sim/motion/robot_body.h"
 #include "world_sim/motion/start_pose_sampler.h"
+#include "world_sim/scene/primitives.h"
 #include "world_sim/scene/procedural_warehouse.h"
 
 namespace murmur::motion {
@@ -12,6 +13,7 @@ namespace {
 constexpr double kTickS = 0.1;
 constexpr double kJointTolM = 1e-9;     // position jump allowed at a joint
 constexpr double kJointSpeedMps = 2.0;  // bounds the test trajectory's speed near the joints
+constexpr double kWallX = 2.0;          // the plane of WallFixture
 
 scene::ProceduralWarehouse::Config smallWarehouse() {
   scene::ProceduralWarehouse::Config c;
@@ -34,6 +36,32 @@ struct Fixture {
   scene::ProceduralWarehouse generator{smallWarehouse()};
   scene::World world = generator.generate();
   CollisionChecker checker{world.mesh, CollisionChecker::Config{}};
+};
+
+/// One wall, the plane x = kWallX (20 x 20 m), and a body of radius 0.3 m starting 1 m before it.
+struct WallFixture {
+  static scene::TriangleMesh wall() {
+    scene::TriangleMesh m = scene::makePlane(Eigen::Vector3d::UnitX(), {20.0, 20.0});
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    T.translation() = Eigen::Vector3d(kWallX, 0.0, 0.0);
+    m.transform(T);
+    return m;
+  }
+  CollisionChecker checker{wall(), CollisionChecker::Config{}};
+  RobotBody body{checker, {kWallX - 1.0, 0.0, 0.0}, 0.0};
+  int tick = 0;
+  int stops = 0;
+
+  /// Commands a one-tick move to `to` and steps; counts the steps the world stopped.
+  void moveTo(const Eigen::Vector3d& to) {
+    body.setTrajectory(line(body.state().position_W, to, tick * kTickS, kTickS));
+    ++tick;
+    stops += body.step(tick * kTickS) == RobotBody::StepStatus::kCollided ? 1 : 0;
+  }
+  /// Commands a one-tick move by `delta`.
+  void moveBy(const Eigen::Vector3d& delta) { moveTo(body.state().position_W + delta); }
+  /// Distance from the body's centre to the wall minus its radius.
+  double gapM() const { return kWallX - body.state().position_W.x() - checker.config().radius_m; }
 };
 
 TEST(RobotBody, HoversWithoutTrajectory) {
@@ -65,6 +93,81 @@ TEST(RobotBody, TrajectoryIntoAWallIsStoppedBeforeTheWallAndCounted) {
   EXPECT_EQ(robot.state().collisions, 1);
   EXPECT_FALSE(robot.hasTrajectory());
   EXPECT_LT(robot.state().position_W.x(), wall_inner_x + 1.0);  // got close before stopping
+}
+
+// A robot pressed into a wall again and again (each command stopped, as a replanning robot's
+// would be) is in one contact the whole time.
+TEST(RobotBody, CommandedIntoAWallForManyTicksIsOneContact) {
+  WallFixture f;
+  for (int k = 0; k < 60; ++k) f.moveBy({0.2, 0.0, 0.0});
+  EXPECT_GT(f.stops, 50);
+  EXPECT_EQ(f.body.state().collisions, 1);
+  EXPECT_TRUE(f.body.state().in_contact);
+  ASSERT_EQ(f.body.contacts().size(), 1U);
+  const Contact& c = f.body.contacts().front();
+  EXPECT_TRUE(c.open);
+  EXPECT_EQ(c.ticks, f.stops);  // from the first stop on, every push was stopped
+  EXPECT_GT(f.gapM(), 0.0);
+  EXPECT_LE(f.gapM(), CollisionChecker::kStopResolutionM);  // resting against the wall
+}
+
+TEST(RobotBody, LeavingAndHittingAgainIsTwoContacts) {
+  WallFixture f;
+  for (int k = 0; k < 10; ++k) f.moveBy({0.2, 0.0, 0.0});
+  ASSERT_EQ(f.body.state().collisions, 1);
+  const int first_stop_tick = f.tick - f.stops + 1;
+  // Backing off 1 cm stays within the release margin: the same contact.
+  f.moveBy({-0.01, 0.0, 0.0});
+  f.moveBy({0.2, 0.0, 0.0});
+  EXPECT_EQ(f.body.state().collisions, 1);
+  // Backing off 0.5 m ends it (after the step that found the body clear) ...
+  f.moveBy({-0.5, 0.0, 0.0});
+  EXPECT_FALSE(f.body.state().in_contact);
+  ASSERT_EQ(f.body.contacts().size(), 1U);
+  EXPECT_FALSE(f.body.contacts().front().open);
+  EXPECT_EQ(f.body.contacts().front().ticks, f.tick - first_stop_tick);
+  for (int k = 0; k < 5; ++k) f.moveBy({0.0, 0.1, 0.0});
+  EXPECT_EQ(f.body.state().collisions, 1);
+  // ... and the next hit is a new one.
+  for (int k = 0; k < 10; ++k) f.moveBy({0.2, 0.0, 0.0});
+  EXPECT_EQ(f.body.state().collisions, 2);
+  ASSERT_EQ(f.body.contacts().size(), 2U);
+  EXPECT_TRUE(f.body.contacts().back().open);
+  EXPECT_GT(f.body.contacts().back().start_s, f.body.contacts().front().start_s);
+}
+
+// Sliding along a wall within the release margin, pushed into it now and then, is one contact.
+TEST(RobotBody, BrushingAlongAWallIsOneContact) {
+  WallFixture f;
+  while (f.stops == 0) f.moveBy({0.2, 0.0, 0.0});
+  const double start_y = f.body.state().position_W.y();
+  const double radius = f.checker.config().radius_m;
+  for (int k = 0; k < 40; ++k) {
+    const double gap_m = k % 4 == 3 ? -0.02 : 0.01;  // into the wall every fourth tick, else 1 cm off it
+    f.moveTo({kWallX - radius - gap_m, f.body.state().position_W.y() + 0.05, 0.0});
+    ASSERT_LT(f.gapM(), 0.02) << "tick " << f.tick;
+  }
+  EXPECT_GT(f.body.state().position_W.y() - start_y, 1.5);
+  EXPECT_GT(f.stops, 10);
+  EXPECT_EQ(f.body.state().collisions, 1);
+  ASSERT_EQ(f.body.contacts().size(), 1U);
+  EXPECT_EQ(f.body.contacts().front().ticks, 41);
+}
+
+// A contact records where the body stopped and the checker's distance from there to the wall.
+TEST(RobotBody, AContactRecordsTheCheckersDistance) {
+  WallFixture f;
+  f.body.setTrajectory(line(f.body.state().position_W, {kWallX + 1.0, 0.5, 0.2}, 0.0, 1.0));
+  for (int k = 1; k <= 20; ++k) f.body.step(k * kTickS);
+  ASSERT_EQ(f.body.contacts().size(), 1U);
+  const Contact& c = f.body.contacts().front();
+  EXPECT_EQ(c.position_W, f.body.state().position_W);  // it stopped there and hovered
+  EXPECT_DOUBLE_EQ(c.nearest_triangle_m, f.checker.clearance(c.position_W, 1.0));
+  EXPECT_NEAR(c.nearest_triangle_m, kWallX - c.position_W.x(), 1e-9);  // the wall is a plane
+  EXPECT_GT(c.nearest_triangle_m, f.checker.config().radius_m);
+  EXPECT_LE(c.nearest_triangle_m, f.checker.config().radius_m + CollisionChecker::kStopResolutionM);
+  EXPECT_GT(c.start_s, 0.0);
+  EXPECT_LT(c.start_s, 1.0);
 }
 
 TEST(RobotBody, TrajectoryAlongEveryAisleIsFree) {
