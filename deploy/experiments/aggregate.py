@@ -176,29 +176,34 @@ def run_end_s(run_dir):
 
 
 def collision_events(run_dir):
-    """world_sim's collision events of a run: [(robot, time_s, [x, y, z])], in time order."""
+    """world_sim's collision events of a run, one per contact (docs/worlds.md):
+    [(robot, time_s, [x, y, z], ticks, nearest_triangle_m)] in time order (ticks and distance
+    None when the file predates them)."""
     w = read_json(os.path.join(run_dir, "world_sim.json"))
     out = []
     for e in w.get("events") or []:
         if isinstance(e, dict) and e.get("event") == "collision":
-            out.append((e.get("robot"), e.get("time_s"), e.get("position")))
+            out.append((e.get("robot"), e.get("time_s"), e.get("position"), e.get("ticks"), e.get("nearest_triangle_m")))
     return sorted(out, key=lambda e: (e[1] if isinstance(e[1], (int, float)) else 0.0))
 
 
 def collision_spots(events, radius_m=0.5):
     """Collision events grouped per robot and spot (within radius_m of the group's first event):
-    [{robot, count, first_s, last_s, position}] in order of the first event."""
+    [{robot, count, first_s, last_s, position, ticks}] in order of the first event; ticks is the
+    sum of the contacts' ticks (None if any is unknown)."""
     groups = []
-    for robot, t, pos in events:
+    for robot, t, pos, ticks, _ in events:
         if not isinstance(pos, list) or len(pos) != 3:
             continue
         for g in groups:
             if g["robot"] == robot and math.dist(g["position"], pos) <= radius_m:
                 g["count"] += 1
                 g["last_s"] = t
+                g["ticks"] = g["ticks"] + ticks if isinstance(g["ticks"], int) and isinstance(ticks, int) else None
                 break
         else:
-            groups.append({"robot": robot, "count": 1, "first_s": t, "last_s": t, "position": list(pos)})
+            groups.append({"robot": robot, "count": 1, "first_s": t, "last_s": t, "position": list(pos),
+                           "ticks": ticks if isinstance(ticks, int) else None})
     return groups
 
 

@@ -4,10 +4,10 @@
     /usr/bin/python3 deploy/experiments/collisions.py EXP [--configs E1,E2] [--radius 0.5] [--before 3.0]
 
 For every finished run (EXP/<config>/trial_<k>/ with summary.json): world_sim's collision
-events (world_sim.json), grouped per robot and spot (within --radius of the group's first
-event), with the robot's motion over the --before simulated seconds ahead of the spot's first
-event (robots.csv, telemetry once per second) and its telemetry state then. Prints a markdown
-table; writes nothing.
+events (world_sim.json, one per contact however many ticks it lasts), grouped per robot and spot
+(within --radius of the group's first event), with the ticks the spot's contacts lasted, the
+robot's motion over the --before simulated seconds ahead of the spot's first event (robots.csv,
+telemetry once per second) and its telemetry state then. Prints a markdown table; writes nothing.
 """
 import argparse
 import os
@@ -65,18 +65,20 @@ def main(argv):
         print("collisions: no such folder: %s" % args.exp_dir, file=sys.stderr)
         return 2
     configs = args.configs.split(",") if args.configs else aggregate.configs_in(args.exp_dir)
-    print("| config | trial | robot | events | first s | last s | position (x, y, z) m | motion in the %.0f s before (dx, dy, dz) m | state |"
-          % args.before)
-    print("|---|---|---|---|---|---|---|---|---|")
+    print("| config | trial | robot | contacts | ticks in contact | first s | last s | position (x, y, z) m "
+          "| motion in the %.0f s before (dx, dy, dz) m | state |" % args.before)
+    print("|---|---|---|---|---|---|---|---|---|---|")
     total = 0
     for c in configs:
         for d in aggregate.trial_dirs(args.exp_dir, c):
             for g in spots_of(d, args.radius, args.before):
                 total += g["count"]
                 m = "(%.2f, %.2f, %.2f)" % g["motion"] if g["motion"] else "-"
-                print("| %s | %s | %s | %d | %.1f | %.1f | (%.2f, %.2f, %.2f) | %s | %s |" % (
-                    c, os.path.basename(d), g["robot"], g["count"], g["first_s"], g["last_s"], *g["position"], m, g["state"]))
-    print("\n%d collision events." % total)
+                ticks = "-" if g["ticks"] is None else str(g["ticks"])
+                print("| %s | %s | %s | %d | %s | %.1f | %.1f | (%.2f, %.2f, %.2f) | %s | %s |" % (
+                    c, os.path.basename(d), g["robot"], g["count"], ticks, g["first_s"], g["last_s"], *g["position"], m,
+                    g["state"]))
+    print("\n%d collision events (contacts)." % total)
     return 0
 
 

@@ -124,6 +124,12 @@ class AggregateTest(unittest.TestCase):
         self.assertEqual((spots[1]["robot"], spots[1]["count"]), (1, 1))
         self.assertIn("| C | trial_1 | 2 | 2 | 3.0 | 4.0 | (1.00, 0.00, 1.00) |", aggregate.markdown(self.result))
 
+    def test_a_spot_sums_its_contacts_ticks(self):
+        spots = aggregate.collision_spots([(1, 1.0, [0.0, 0.0, 1.0], 5, 0.301), (1, 2.0, [0.1, 0.0, 1.0], 7, 0.304),
+                                           (2, 2.5, [0.0, 0.0, 1.0], 3, 0.302)])
+        self.assertEqual([(g["robot"], g["count"], g["ticks"]) for g in spots], [(1, 2, 12), (2, 1, 3)])
+        self.assertIsNone(aggregate.collision_spots([(1, 1.0, [0.0, 0.0, 1.0], None, None)])[0]["ticks"])
+
     def test_run_table(self):
         a = self.result["runs"]["A"]
         self.assertEqual(a["trials"], 2)
