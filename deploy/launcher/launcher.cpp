@@ -271,7 +271,7 @@ void Launcher::writeSummary(RunStatus status, double wall_s) {
                             {"monitor", readJsonOrNull(run_dir_ + "/monitor.json")},
                             {"network", readJsonOrNull(run_dir_ + "/network.json")}};
   // The run report (docs/monitor.md) at the top level: the monitor's summary plus what only
-  // world_sim knows (collisions, the outcome).
+  // world_sim knows (collisions and each of them, the outcome).
   const nlohmann::json& monitor = summary["monitor"];
   if (monitor.is_object() && monitor.contains("summary") && monitor["summary"].is_object()) {
     for (const auto& [key, value] : monitor["summary"].items())
@@ -281,6 +281,15 @@ void Launcher::writeSummary(RunStatus status, double wall_s) {
   if (world.is_object()) {
     if (world.contains("collisions")) summary["collisions"] = world["collisions"];
     if (world.contains("outcome")) summary["outcome"] = world["outcome"];
+    // Each contact: world_sim.json's collision events without their "event" tag.
+    nlohmann::json contacts = nlohmann::json::array();
+    for (const nlohmann::json& e : world.value("events", nlohmann::json::array())) {
+      if (!e.is_object() || e.value("event", "") != "collision") continue;
+      nlohmann::json contact = e;
+      contact.erase("event");
+      contacts.push_back(std::move(contact));
+    }
+    summary["collision_events"] = std::move(contacts);
   }
   cli::writeJson(run_dir_ + "/summary.json", summary);
 }

@@ -84,6 +84,9 @@ TEST(Launch, TwoRobotsRunFiftyLockstepTicks) {
   const nlohmann::json& world = summary["world_sim"];
   EXPECT_EQ(world["outcome"], "completed");
   EXPECT_EQ(world["ticks_done"], 50);
+  // One listed event per counted contact.
+  ASSERT_TRUE(summary["collision_events"].is_array());
+  EXPECT_EQ(summary["collision_events"].size(), summary["collisions"].get<std::size_t>());
   for (int robot : {1, 2}) {
     const nlohmann::json* r = robotRecord(world, robot);
     ASSERT_NE(r, nullptr) << "robot " << robot << " never joined";
@@ -149,6 +152,9 @@ TEST(Launch, AKilledRobotIsDeclaredDeadAndTheOtherFinishes) {
   const nlohmann::json& world = summary["world_sim"];
   EXPECT_EQ(world["outcome"], "completed");
   EXPECT_EQ(world["ticks_done"], 50);
+  // One listed event per counted contact.
+  ASSERT_TRUE(summary["collision_events"].is_array());
+  EXPECT_EQ(summary["collision_events"].size(), summary["collisions"].get<std::size_t>());
   const nlohmann::json* dead = robotRecord(world, 2);
   ASSERT_NE(dead, nullptr);
   EXPECT_EQ((*dead)["state"], "dead");
