@@ -18,6 +18,7 @@ murmur_add_library(murmur_planning ALIAS murmur::planning
     travel_graph.cpp
     guided_motion.cpp
     own_evidence.cpp
+    geofence.cpp
   PUBLIC_LINK murmur::motion Eigen3::Eigen)
 
 # Adapter from the mapping's sliding grid to the planner's GridSnapshot (kept out of

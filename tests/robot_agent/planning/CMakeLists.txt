@@ -17,3 +17,4 @@ murmur_add_test(test_planning_map_safety SOURCES test_map_safety.cpp LINK murmur
 murmur_add_test(test_planning_travel_graph SOURCES test_travel_graph.cpp LINK murmur::planning)
 murmur_add_test(test_planning_guided_motion SOURCES test_guided_motion.cpp LINK murmur::planning)
 murmur_add_test(test_planning_own_evidence SOURCES test_own_evidence.cpp LINK murmur::planning)
+murmur_add_test(test_planning_geofence SOURCES test_geofence.cpp LINK murmur::planning)
