@@ -1,5 +1,6 @@
 #include "robot_agent/app/planning_node.h"
 
+#include "robot_agent/planning/geofence.h"
 #include "robot_agent/planning/trail_retreat.h"
 
 #include <algorithm>
@@ -125,18 +126,7 @@ void PlanningNode::carveKnownFree(planning::GridSnapshot& snapshot) const {
 }
 
 void PlanningNode::fenceOutside(planning::GridSnapshot& snapshot) const {
-  if (!config_.hasGeofence()) return;
-  const auto inside = [&](int axis, int i) {
-    const double c = snapshot.origin_W[axis] + (i + 0.5) * snapshot.resolution_m;
-    return c >= config_.geofence_min_m[axis] && c <= config_.geofence_max_m[axis];
-  };
-  std::size_t index = 0;
-  for (int z = 0; z < snapshot.dims.z(); ++z)
-    for (int y = 0; y < snapshot.dims.y(); ++y) {
-      const bool row_inside = inside(2, z) && inside(1, y);
-      for (int x = 0; x < snapshot.dims.x(); ++x, ++index)
-        if (!row_inside || !inside(0, x)) snapshot.occupancy[index] = 1.0F;
-    }
+  planning::fenceOutside(snapshot, config_.geofence_min_m, config_.geofence_max_m);
 }
 
 void PlanningNode::prepareSnapshot(const mapping::OccupancyGrid& grid, const Eigen::Vector3d& position_W) {
