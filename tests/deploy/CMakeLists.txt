@@ -12,3 +12,14 @@ endif()
 murmur_add_test(test_launcher_geofence
   SOURCES test_launcher_geofence.cpp
   LINK murmur::launch)
+murmur_add_test(test_map_safety
+  SOURCES test_map_safety.cpp test_mesh_solids.cpp test_component_filter.cpp
+  LINK murmur::map_safety murmur::world_scene)
+murmur_add_test(test_map_safety_cli
+  SOURCES test_map_safety_cli.cpp
+  LINK murmur::map_safety murmur::world_scene)
+if(MURMUR_BUILD_TESTS)
+  # The test runs the built executable and checks its --version.
+  add_dependencies(test_map_safety_cli map_safety)
+  target_compile_definitions(test_map_safety_cli PRIVATE MURMUR_VERSION="${PROJECT_VERSION}")
+endif()

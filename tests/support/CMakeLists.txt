@@ -8,9 +8,3 @@ add_library(murmur::test_solo ALIAS murmur_test_solo)
 target_include_directories(murmur_test_solo PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(murmur_test_solo PUBLIC murmur::robot_agent_app murmur::monitor_evaluation murmur::world_render
                       murmur::world_motion murmur::world_scene)
-
-# A saved map's refilled grid against the world's mesh (the map_safety tool and its test).
-add_library(murmur_test_map_safety STATIC map_safety.cpp)
-add_library(murmur::test_map_safety ALIAS murmur_test_map_safety)
-target_include_directories(murmur_test_map_safety PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(murmur_test_map_safety PUBLIC murmur::planning_grid_adapter murmur::mapping_update murmur::world_motion)

@@ -13,7 +13,6 @@ murmur_add_test(test_planning_exploration_loop SOURCES test_exploration_loop.cpp
 murmur_add_test(test_planning_solo_exploration SOURCES test_solo_exploration.cpp LINK murmur::test_solo LABELS integration)
 murmur_add_test(test_planning_contact_map SOURCES test_contact_map.cpp LINK murmur::planning)
 murmur_add_test(test_planning_trail_retreat SOURCES test_trail_retreat.cpp LINK murmur::planning)
-murmur_add_test(test_planning_map_safety SOURCES test_map_safety.cpp LINK murmur::test_map_safety murmur::world_scene)
 murmur_add_test(test_planning_travel_graph SOURCES test_travel_graph.cpp LINK murmur::planning)
 murmur_add_test(test_planning_guided_motion SOURCES test_guided_motion.cpp LINK murmur::planning)
 murmur_add_test(test_planning_own_evidence SOURCES test_own_evidence.cpp LINK murmur::planning)
