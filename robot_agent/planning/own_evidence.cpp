@@ -61,6 +61,14 @@ void OwnEvidence::traceBeam(const Eigen::Vector3d& origin_W, const Eigen::Vector
   const double h = config_.resolution_m;
   Eigen::Vector3i cell = cellOf(origin_W);
   const Eigen::Vector3i last = cellOf(origin_W + dir_W * length_m);
+  const int n_xy = config_.size_xy_cells;
+  const int dims[3] = {n_xy, n_xy, config_.size_z_cells};
+  const std::size_t slot_stride[3] = {1, static_cast<std::size_t>(n_xy), static_cast<std::size_t>(n_xy) * n_xy};
+  constexpr std::int64_t kKeyStride[3] = {std::int64_t{1} << 42, std::int64_t{1} << 21, 1};
+  // The walk keeps its buffer coordinates and key incrementally (no modulo or packing per cell).
+  Eigen::Vector3i slot_c(floorMod(cell.x(), dims[0]), floorMod(cell.y(), dims[1]), floorMod(cell.z(), dims[2]));
+  std::size_t slot = slot_c.x() + slot_stride[1] * slot_c.y() + slot_stride[2] * slot_c.z();
+  std::int64_t key = pack(cell);
   Eigen::Vector3i step;
   Eigen::Vector3d t_max, t_delta;
   constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -79,16 +87,32 @@ void OwnEvidence::traceBeam(const Eigen::Vector3d& origin_W, const Eigen::Vector
       t_delta[a] = kInf;
     }
   }
+  const auto mark = [&](bool as_hit) {
+    Slot& s = slots_[slot];
+    if (s.key != key) s = Slot{key};  // another world cell lived here: forget it
+    (as_hit ? s.hit_s : s.free_s) = now_s;
+  };
   // Cells before the end are free; the end's cell is the hit (or free, for a beam that ran
   // out of range).
   const int max_steps = 3 * static_cast<int>(std::ceil(length_m / h)) + 3;
   for (int i = 0; i < max_steps && cell != last; ++i) {
-    touch(cell).free_s = now_s;
+    mark(false);
     int a = 0;
     if (t_max[1] < t_max[a]) a = 1;
     if (t_max[2] < t_max[a]) a = 2;
     if (t_max[a] > length_m) break;
     cell[a] += step[a];
+    key += step[a] * kKeyStride[a];
+    slot_c[a] += step[a];
+    if (slot_c[a] == dims[a]) {
+      slot_c[a] = 0;
+      slot -= slot_stride[a] * (dims[a] - 1);
+    } else if (slot_c[a] < 0) {
+      slot_c[a] = dims[a] - 1;
+      slot += slot_stride[a] * (dims[a] - 1);
+    } else {
+      slot = step[a] > 0 ? slot + slot_stride[a] : slot - slot_stride[a];
+    }
     t_max[a] += t_delta[a];
   }
   Slot& end = touch(last);

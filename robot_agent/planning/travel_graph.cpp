@@ -37,6 +37,7 @@ void TravelGraph::Config::validate(config::Issues& issues) const {
   issues.check(verify_m >= 0.0, "verify_m", "must be >= 0");
   issues.check(attach_scale >= 1.0, "attach_scale", "must be >= 1");
   issues.check(max_target_links >= 1, "max_target_links", "must be >= 1");
+  issues.check(max_sight_tries >= 1, "max_sight_tries", "must be >= 1");
 }
 
 std::int64_t TravelGraph::keyOf(const Eigen::Vector3i& cube) const { return pack(cube); }
@@ -125,9 +126,15 @@ int TravelGraph::linkInSight(const Eigen::Vector3d& p_W, const SafeSet& safe) {
   std::vector<int> near;
   nodesNear(p_W, config_.sight_m, near);
   const std::int64_t before = edges_;
+  int tried = 0;
   for (const int n : near) {
+    if (n == node || tried >= config_.max_sight_tries) continue;
+    const auto& edges = nodes_[static_cast<std::size_t>(node)].edges;
+    if (std::any_of(edges.begin(), edges.end(), [n](const auto& e) { return e.first == n; })) continue;
     const Eigen::Vector3d& q = nodes_[static_cast<std::size_t>(n)].position_W;
-    if (n != node && safe.geometry().containsPoint(q) && clearWay(p_W, q, safe)) join(node, n);
+    if (!safe.geometry().containsPoint(q)) continue;
+    ++tried;
+    if (clearWay(p_W, q, safe)) join(node, n);
   }
   return static_cast<int>(edges_ - before);
 }
@@ -139,12 +146,14 @@ void TravelGraph::verify(std::span<const Target> targets, const SafeSet& safe) {
     std::vector<std::pair<int, float>>& links = verified_[t.id];
     if (static_cast<int>(links.size()) >= config_.max_target_links) continue;
     nodesNear(t.position_W, config_.verify_m, near);
+    int tried = 0;
     for (const int n : near) {
-      if (static_cast<int>(links.size()) >= config_.max_target_links) break;
+      if (static_cast<int>(links.size()) >= config_.max_target_links || tried >= config_.max_sight_tries) break;
       if (std::any_of(links.begin(), links.end(), [n](const auto& e) { return e.first == n; })) continue;
       const Eigen::Vector3d& q = nodes_[static_cast<std::size_t>(n)].position_W;
-      if (safe.geometry().containsPoint(q) && clearWay(t.position_W, q, safe))
-        links.emplace_back(n, static_cast<float>((q - t.position_W).norm()));
+      if (!safe.geometry().containsPoint(q)) continue;
+      ++tried;
+      if (clearWay(t.position_W, q, safe)) links.emplace_back(n, static_cast<float>((q - t.position_W).norm()));
     }
   }
 }

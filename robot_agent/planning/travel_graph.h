@@ -38,6 +38,7 @@ class TravelGraph {
     double attach_m = 6.0;         ///< an unverified target attaches to nodes this near
     double attach_scale = 1.5;     ///< and costs this much per straight metre
     int max_target_links = 4;      ///< nearest nodes a target attaches to (verified or not)
+    int max_sight_tries = 16;      ///< straight ways tried per place or target and call, nearest first
 
     template <class V>
     void visitFields(V& v) {
@@ -50,6 +51,7 @@ class TravelGraph {
       v("attach_m", attach_m);
       v("attach_scale", attach_scale);
       v("max_target_links", max_target_links);
+      v("max_sight_tries", max_sight_tries);
     }
     void validate(config::Issues& issues) const;
   };

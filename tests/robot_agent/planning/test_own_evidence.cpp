@@ -35,8 +35,14 @@ struct WallFrame {
   }
 };
 
+OwnEvidence::Config everyPixel() {
+  OwnEvidence::Config c;
+  c.pixel_stride = 1;  // the test camera has 64 pixels across 90 degrees
+  return c;
+}
+
 TEST(OwnEvidence, WhatTheCameraSawIsFreeUpToTheWallAndOccupiedAtIt) {
-  OwnEvidence e(OwnEvidence::Config{});
+  OwnEvidence e(everyPixel());
   const WallFrame f({0.05, 0.05, 1.05}, 3.0);
   e.integrate(f.image, 10.0);
   EXPECT_TRUE(e.seenFree({1.0, 0.0, 1.0}, 10.0));
@@ -52,7 +58,7 @@ TEST(OwnEvidence, WhatTheCameraSawIsFreeUpToTheWallAndOccupiedAtIt) {
 }
 
 TEST(OwnEvidence, AHitOutweighsLaterMissesWithinTheWindowAndIsForgottenAfterIt) {
-  OwnEvidence::Config c;
+  const OwnEvidence::Config c = everyPixel();
   OwnEvidence e(c);
   e.integrate(WallFrame({0.05, 0.05, 1.05}, 2.0).image, 0.0);
   // The wall is gone (a later frame sees nothing there): the earlier hit still holds.
@@ -65,7 +71,7 @@ TEST(OwnEvidence, AHitOutweighsLaterMissesWithinTheWindowAndIsForgottenAfterIt) 
 }
 
 TEST(OwnEvidence, TheBufferFollowsTheRobotWithoutAliasing) {
-  OwnEvidence::Config c;
+  const OwnEvidence::Config c = everyPixel();
   OwnEvidence e(c);
   e.integrate(WallFrame({0.05, 0.05, 1.05}, 2.0).image, 0.0);
   // One buffer extent further on, the same slots hold other world cells.
@@ -86,7 +92,7 @@ TEST(OwnEvidence, AMalformedFrameChangesNothing) {
 }
 
 TEST(OwnEvidence, AMotionIsConfirmedOnlyWhereItCanStopInsideWhatTheRobotSawFree) {
-  OwnEvidence e(OwnEvidence::Config{});
+  OwnEvidence e(everyPixel());
   const Eigen::Vector3d p0(0.05, 0.05, 1.05);
   e.markFree(p0, 0.3, 0.0);  // the body
   e.integrate(WallFrame(p0, 3.0).image, 0.0);
