@@ -22,9 +22,11 @@ namespace murmur::planning {
 class GuidedMotion {
  public:
   struct Config {
-    /// Speeds at the end of each guided action (one action per entry; empty: none). The path
-    /// length is the mean of the start's and this speed times the action's duration.
-    std::vector<double> end_speeds_mps{0.5, 1.0};
+    /// Speeds at the end of each guided action (one action per entry; empty, the default:
+    /// none). The path length is the mean of the start's and this speed times the action's
+    /// duration. Off by default: in a 10 x 10 m room and the procedural office the robots with
+    /// them chased the nearest view along known space and finished later (docs/planning.md).
+    std::vector<double> end_speeds_mps{};
     /// The horizontal velocity keeps within this of the heading (the camera's half field of
     /// view is 45 degrees): a guided action flies where the robot looks.
     double max_heading_offset_rad = 0.6;

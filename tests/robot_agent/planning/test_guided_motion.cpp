@@ -33,6 +33,12 @@ struct Corridor {
   }
 };
 
+GuidedMotion::Config twoSpeeds() {
+  GuidedMotion::Config c;
+  c.end_speeds_mps = {0.5, 1.0};
+  return c;
+}
+
 TEST(GuidedMotion, TheDescentPathGoesDownhillToTheSourceRoundTheCorner) {
   Corridor c;
   const Eigen::Vector3d start(1.5, 1.0, 1.0);
@@ -53,7 +59,7 @@ TEST(GuidedMotion, TheDescentPathGoesDownhillToTheSourceRoundTheCorner) {
 
 TEST(GuidedMotion, AGuidedActionFollowsTheCorridorAndArrivesAlongIt) {
   Corridor c;
-  const GuidedMotion guided(GuidedMotion::Config{}, c.primitives);
+  const GuidedMotion guided(twoSpeeds(), c.primitives);
   ASSERT_EQ(guided.size(), 2);
   const motion::FlatState start = restState({1.5, 1.0, 1.0}, 0.0);
   for (int g = 0; g < guided.size(); ++g)
@@ -78,7 +84,7 @@ TEST(GuidedMotion, AGuidedActionFollowsTheCorridorAndArrivesAlongIt) {
 
 TEST(GuidedMotion, ItFliesOnlyWhereTheCameraLooks) {
   Corridor c;
-  const GuidedMotion guided(GuidedMotion::Config{}, c.primitives);
+  const GuidedMotion guided(twoSpeeds(), c.primitives);
   // Facing the corridor's wall (+y) at rest: the way down the field runs 90 degrees off the
   // heading, so no guided action; facing along it, both.
   const motion::FlatState sideways = restState({1.5, 1.0, 1.0}, M_PI / 2);
@@ -89,7 +95,7 @@ TEST(GuidedMotion, ItFliesOnlyWhereTheCameraLooks) {
 
 TEST(GuidedMotion, TheProblemOffersThemOnlyWithADistanceField) {
   Corridor c;
-  const GuidedMotion guided(GuidedMotion::Config{}, c.primitives);
+  const GuidedMotion guided(twoSpeeds(), c.primitives);
   InformationReward information(InformationReward::Config{});
   const ExplorationProblem with(ExplorationProblem::Config{}, c.grid, c.primitives, c.safe, information, &c.field, {},
                                 &guided);
