@@ -182,9 +182,21 @@ DistanceField::Stats ExplorationPlanner::computeGraphDistances(const GridSnapsho
       ++stats.roadmap_seeds;
     }
   }
+  const std::size_t roadmap_seed_count = seeds.size();
   stats.boundary_seeds = distance_.appendBoundarySeeds(grid, traversable, unreached_outside, seeds);
   stats.roadmap_nodes = graph.nodeCount();
   stats.accepted_cells = distance_.solve(grid, traversable, seeds);
+  // The roadmap may not join the robot to the views it reaches (a teammate's trail it never
+  // came near): then every view outside sets the paper's boundary values, so no reachable
+  // view is missed.
+  if (!std::isfinite(distance_.distance_m(start_W)) && stats.outside_views > static_cast<int>(unreached_outside.size())) {
+    std::vector<Eigen::Vector3d> outside;
+    for (std::size_t i = 0; i < targets.size(); ++i)
+      if (!inside[i]) outside.push_back(targets[i].position_W);
+    seeds.resize(roadmap_seed_count);
+    stats.boundary_seeds = distance_.appendBoundarySeeds(grid, traversable, outside, seeds);
+    stats.accepted_cells = distance_.solve(grid, traversable, seeds);
+  }
   return stats;
 }
 

@@ -12,15 +12,15 @@ constexpr float kInf = std::numeric_limits<float>::infinity();
 
 // Felzenszwalb & Huttenlocher (2012), 1D lower envelope of parabolas f(q) + (p - q)^2 over a
 // strided line. Entries at +inf are not sites and are skipped. With `nearest`, each entry's
-// nearest site (a linear cell index, carried along the line) follows its parabola. Scratch
-// arrays are reused.
+// nearest site (a packed offset from the entry, packSiteOffset) follows its parabola, moved
+// by the line's offset (`unit` per step along the line). Scratch arrays are reused.
 struct Envelope1d {
   std::vector<float> f;
   std::vector<std::int32_t> g;
   std::vector<int> v;
   std::vector<double> z;
 
-  void run(float* data, std::int32_t* nearest, int n, std::int64_t stride) {
+  void run(float* data, std::int32_t* nearest, int n, std::int64_t stride, std::int32_t unit) {
     f.resize(static_cast<std::size_t>(n));
     g.resize(static_cast<std::size_t>(n));
     v.resize(static_cast<std::size_t>(n));
@@ -62,10 +62,19 @@ struct Envelope1d {
       const int r = v[static_cast<std::size_t>(k)];
       const double dq = q - r;
       data[q * stride] = static_cast<float>(dq * dq + f[static_cast<std::size_t>(r)]);
-      if (nearest) nearest[q * stride] = g[static_cast<std::size_t>(r)];
+      if (nearest) nearest[q * stride] = g[static_cast<std::size_t>(r)] + (r - q) * unit;
     }
   }
 };
+
+// A nearest site's offset from its cell, 10 bits per axis with a bias of 512 (grids up to 512
+// cells along an axis); offsets add as packed values while no field overflows.
+constexpr std::int32_t kOffsetBias = 512;
+constexpr std::int32_t kUnitY = 1 << 10, kUnitZ = 1 << 20;
+constexpr std::int32_t kZeroOffset = kOffsetBias | (kOffsetBias << 10) | (kOffsetBias << 20);
+Eigen::Vector3i unpackSiteOffset(std::int32_t packed) {
+  return {(packed & 1023) - kOffsetBias, ((packed >> 10) & 1023) - kOffsetBias, ((packed >> 20) & 1023) - kOffsetBias};
+}
 
 // Half the diagonal of a cell, in cells: how far a point of a cell lies from its centre.
 constexpr double kHalfDiagonalCells = 0.8660254037844386;
@@ -85,9 +94,10 @@ std::vector<float> squaredEdt(const std::vector<std::uint8_t>& sites, const Eige
   const std::int64_t nxy = std::int64_t{nx} * ny;
   std::vector<float> d2(sites.size(), kInf);
   assert(static_cast<std::int64_t>(sites.size()) == nxy * nz);
+  assert(!nearest || (nx < kOffsetBias && ny < kOffsetBias && nz < kOffsetBias));
   std::int32_t* near = nullptr;
   if (nearest) {
-    nearest->assign(sites.size(), -1);
+    nearest->assign(sites.size(), kZeroOffset);
     near = nearest->data();
   }
   // Pass 1 (x): distance to the nearest site on the row, two sweeps.
@@ -98,7 +108,7 @@ std::vector<float> squaredEdt(const std::vector<std::uint8_t>& sites, const Eige
       if (sites[static_cast<std::size_t>(base + i)]) last = i;
       if (last >= 0) {
         d2[static_cast<std::size_t>(base + i)] = static_cast<float>(i - last);
-        if (near) near[base + i] = static_cast<std::int32_t>(base + last);
+        if (near) near[base + i] = kZeroOffset + (last - i);
       }
     }
     last = -1;
@@ -107,7 +117,7 @@ std::vector<float> squaredEdt(const std::vector<std::uint8_t>& sites, const Eige
       float& cell = d2[static_cast<std::size_t>(base + i)];
       if (last >= 0 && static_cast<float>(last - i) < cell) {
         cell = static_cast<float>(last - i);
-        if (near) near[base + i] = static_cast<std::int32_t>(base + last);
+        if (near) near[base + i] = kZeroOffset + (last - i);
       }
       if (cell < kInf) cell *= cell;
     }
@@ -115,8 +125,8 @@ std::vector<float> squaredEdt(const std::vector<std::uint8_t>& sites, const Eige
   // Passes 2 (y) and 3 (z): parabola envelopes on the squared distances.
   Envelope1d env;
   for (int k = 0; k < nz; ++k)
-    for (int i = 0; i < nx; ++i) env.run(d2.data() + k * nxy + i, near ? near + k * nxy + i : nullptr, ny, nx);
-  for (std::int64_t ij = 0; ij < nxy; ++ij) env.run(d2.data() + ij, near ? near + ij : nullptr, nz, nxy);
+    for (int i = 0; i < nx; ++i) env.run(d2.data() + k * nxy + i, near ? near + k * nxy + i : nullptr, ny, nx, kUnitY);
+  for (std::int64_t ij = 0; ij < nxy; ++ij) env.run(d2.data() + ij, near ? near + ij : nullptr, nz, nxy, kUnitZ);
   return d2;
 }
 
@@ -150,8 +160,8 @@ void SafeSet::update(const GridSnapshot& grid) {
           sq = std::min(sq, static_cast<float>(face) * static_cast<float>(face));
         }
         distance_m_[idx] = std::min(trunc, std::sqrt(sq) * h);
-        if (const std::int32_t s = nearest[idx]; s >= 0) {
-          const Eigen::Vector3i off = grid.unlinear(s) - Eigen::Vector3i(i, j, k);
+        if (d2[idx] < kInf) {
+          const Eigen::Vector3i off = unpackSiteOffset(nearest[idx]);
           if (off.cwiseAbs().maxCoeff() <= limit)
             site_offset_[idx] = {static_cast<std::int8_t>(off.x()), static_cast<std::int8_t>(off.y()),
                                  static_cast<std::int8_t>(off.z()), 1};

@@ -91,7 +91,8 @@ class SafeSet {
 
 /// Squared exact Euclidean distance transform, in cell units, of a binary 3D grid (sites = 1),
 /// x fastest. Cells farther than any site (no site at all) get +infinity. With `nearest`, also
-/// the linear index of one nearest site of every cell (-1 without sites).
+/// the offset of one nearest site from every cell that has one, packed 10 bits per axis with a
+/// bias of 512 (dx + 512 | (dy + 512) << 10 | (dz + 512) << 20); dims below 512.
 std::vector<float> squaredEdt(const std::vector<std::uint8_t>& sites, const Eigen::Vector3i& dims,
                               std::vector<std::int32_t>* nearest = nullptr);
 

@@ -38,6 +38,7 @@ void TravelGraph::Config::validate(config::Issues& issues) const {
   issues.check(attach_scale >= 1.0, "attach_scale", "must be >= 1");
   issues.check(max_target_links >= 1, "max_target_links", "must be >= 1");
   issues.check(max_sight_tries >= 1, "max_sight_tries", "must be >= 1");
+  issues.check(max_tries_per_trail >= 1, "max_tries_per_trail", "must be >= 1");
 }
 
 std::int64_t TravelGraph::keyOf(const Eigen::Vector3i& cube) const { return pack(cube); }
@@ -49,10 +50,10 @@ int TravelGraph::nodeAt(const Eigen::Vector3d& p_W) const {
   return it == cubes_.end() ? -1 : it->second;
 }
 
-int TravelGraph::nodeFor(const Eigen::Vector3d& p_W) {
+int TravelGraph::nodeFor(const Eigen::Vector3d& p_W, std::uint32_t trail) {
   const auto [it, inserted] = cubes_.try_emplace(keyOf(cubeOf(p_W)), static_cast<int>(nodes_.size()));
   if (!inserted) return it->second;
-  nodes_.push_back(Node{p_W, {}});
+  nodes_.push_back(Node{p_W, {}, trail});
   buckets_[pack(floorDiv(p_W, kBucketM))].push_back(it->second);
   return it->second;
 }
@@ -94,7 +95,7 @@ void TravelGraph::nodesNear(const Eigen::Vector3d& p_W, double radius_m, std::ve
 
 void TravelGraph::addPlace(std::uint32_t trail, std::uint64_t order, const Eigen::Vector3d& p_W) {
   if (!p_W.allFinite()) return;
-  const int node = nodeFor(p_W);
+  const int node = nodeFor(p_W, trail);
   std::map<std::uint64_t, Place>& places = trails_[trail];
   const auto [it, inserted] = places.try_emplace(order, Place{p_W, node});
   if (!inserted) return;
@@ -122,18 +123,24 @@ bool TravelGraph::clearWay(const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_
 
 int TravelGraph::linkInSight(const Eigen::Vector3d& p_W, const SafeSet& safe) {
   if (!safe.geometry().containsPoint(p_W)) return 0;
-  const int node = nodeFor(p_W);
+  const int node = nodeFor(p_W, kNoTrail);
   std::vector<int> near;
   nodesNear(p_W, config_.sight_m, near);
   const std::int64_t before = edges_;
   int tried = 0;
+  // Nearest first, but a few per trail: the nearest are the robot's own trail, already chained,
+  // while a teammate's trail a metre away is what a link joins the roadmap to.
+  std::map<std::uint32_t, int> per_trail;
   for (const int n : near) {
     if (n == node || tried >= config_.max_sight_tries) continue;
+    int& of_trail = per_trail[nodes_[static_cast<std::size_t>(n)].trail];
+    if (of_trail >= config_.max_tries_per_trail) continue;
     const auto& edges = nodes_[static_cast<std::size_t>(node)].edges;
     if (std::any_of(edges.begin(), edges.end(), [n](const auto& e) { return e.first == n; })) continue;
     const Eigen::Vector3d& q = nodes_[static_cast<std::size_t>(n)].position_W;
     if (!safe.geometry().containsPoint(q)) continue;
     ++tried;
+    ++of_trail;
     if (clearWay(p_W, q, safe)) join(node, n);
   }
   return static_cast<int>(edges_ - before);

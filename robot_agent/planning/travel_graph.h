@@ -39,6 +39,7 @@ class TravelGraph {
     double attach_scale = 1.5;     ///< and costs this much per straight metre
     int max_target_links = 4;      ///< nearest nodes a target attaches to (verified or not)
     int max_sight_tries = 16;      ///< straight ways tried per place or target and call, nearest first
+    int max_tries_per_trail = 3;   ///< of those, per trail (linkInSight: teammates' trails, not only the own)
 
     template <class V>
     void visitFields(V& v) {
@@ -52,6 +53,7 @@ class TravelGraph {
       v("attach_scale", attach_scale);
       v("max_target_links", max_target_links);
       v("max_sight_tries", max_sight_tries);
+      v("max_tries_per_trail", max_tries_per_trail);
     }
     void validate(config::Issues& issues) const;
   };
@@ -98,14 +100,16 @@ class TravelGraph {
   struct Node {
     Eigen::Vector3d position_W;
     std::vector<std::pair<int, float>> edges;
+    std::uint32_t trail = kNoTrail;  ///< the trail of its first place
   };
+  static constexpr std::uint32_t kNoTrail = 0xFFFFFFFEU;
   struct Place {
     Eigen::Vector3d position_W;
     int node = -1;
   };
   std::int64_t keyOf(const Eigen::Vector3i& cube) const;
   Eigen::Vector3i cubeOf(const Eigen::Vector3d& p_W) const;
-  int nodeFor(const Eigen::Vector3d& p_W);
+  int nodeFor(const Eigen::Vector3d& p_W, std::uint32_t trail);
   /// Joins two nodes by the straight distance between their positions.
   void join(int a, int b);
   /// Nodes within radius_m of p_W (by node position), nearest first.

@@ -70,11 +70,12 @@ TEST(SafeSet, NearestSitesAreSitesAtTheTransformsDistance) {
     std::vector<std::int32_t> nearest;
     const std::vector<float> d2 = squaredEdt(sites, dims, &nearest);
     for (std::int64_t i = 0; i < g.size(); ++i) {
-      const std::int32_t s = nearest[static_cast<std::size_t>(i)];
-      ASSERT_GE(s, 0);
-      ASSERT_TRUE(sites[static_cast<std::size_t>(s)]) << "seed " << seed << " cell " << i;
-      ASSERT_EQ(static_cast<float>((g.unlinear(i) - g.unlinear(s)).cast<double>().squaredNorm()),
-                d2[static_cast<std::size_t>(i)]);
+      const std::int32_t packed = nearest[static_cast<std::size_t>(i)];
+      const Eigen::Vector3i off((packed & 1023) - 512, ((packed >> 10) & 1023) - 512, ((packed >> 20) & 1023) - 512);
+      const Eigen::Vector3i site = g.unlinear(i) + off;
+      ASSERT_TRUE(g.contains(site));
+      ASSERT_TRUE(sites[static_cast<std::size_t>(g.linear(site))]) << "seed " << seed << " cell " << i;
+      ASSERT_EQ(static_cast<float>(off.cast<double>().squaredNorm()), d2[static_cast<std::size_t>(i)]);
     }
   }
 }

@@ -121,6 +121,21 @@ TEST(TravelGraph, SightLinksAndVerifiedTargetsNeverCrossWhatTheSafeSetHolds) {
   EXPECT_TRUE(std::isinf(g.distanceAt(g.nodeAt({1, 1, 1}))));
 }
 
+TEST(TravelGraph, SightLinksReachATeammatesTrailBesideTheOwnOne) {
+  GridSnapshot grid = GridSnapshot::filled({0, -2, 0}, 0.1, {100, 40, 20}, 0.1F);
+  SafeSet safe(SafeSet::Config{});
+  safe.update(grid);
+  TravelGraph g(TravelGraph::Config{});
+  addPolyline(g, 1, {{0.5, 0.0, 1.0}, {9.5, 0.0, 1.0}}, 0.05);   // the own trail, dense
+  addPolyline(g, 2, {{0.5, 1.5, 1.0}, {9.5, 1.5, 1.0}}, 0.2);    // a teammate's, 1.5 m beside it
+  const Eigen::Vector3d here(5.0, 0.0, 1.0);
+  // Far more than max_sight_tries own nodes lie nearer than the teammate's trail.
+  g.linkInSight(here, safe);
+  bool joined = false;
+  for (const auto& [n, length] : g.neighbours(g.nodeAt(here))) joined = joined || std::abs(g.position(n).y() - 1.5) < 1e-9;
+  EXPECT_TRUE(joined);
+}
+
 TEST(TravelGraph, ConfigRejectsNodesThatCouldJoinBothSidesOfAWall) {
   TravelGraph::Config c;
   config::Issues ok;
