@@ -20,6 +20,16 @@ GridSnapshot openEndedCorridor() {
   return g;
 }
 
+PlanRequest from(const Eigen::Vector3d& start_W, TravelGraph* graph) {
+  return PlanRequest{.start = restState(start_W, 0.0),
+                     .now_s = 1.0,
+                     .seed = 3,
+                     .outside_frontiers_W = {},
+                     .must_leave = std::nullopt,
+                     .evidence = nullptr,
+                     .graph = graph};
+}
+
 // A teammate's view 3 m beyond the corridor's x = 0 end, reachable only the long way round:
 // out of the x = 8 m end and back along a loop the teammate flew (the x = 0 end leads nowhere).
 struct LongWayRound : ::testing::Test {
@@ -50,14 +60,14 @@ struct LongWayRound : ::testing::Test {
 TEST_F(LongWayRound, TheRoadmapLeadsTheLongWayRoundWhereTheStraightLineLeadsIntoTheDeadEnd) {
   {
     ExplorationPlanner planner(config);
-    planner.plan(grid, library, PlanRequest{.start = restState({4.0, 2.0, 1.0}, 0.0), .now_s = 1.0, .seed = 3, .graph = &graph});
+    planner.plan(grid, library, from({4.0, 2.0, 1.0}, &graph));
     const DistanceField& d = planner.distanceField();
     EXPECT_LT(d.distance_m({7.0, 2.0, 1.0}), d.distance_m({1.0, 2.0, 1.0}));
     // About 8 + 8 + 15 + 7.5 m of loop from the corridor's far end, then the last half metre.
     EXPECT_GT(d.distance_m({7.0, 2.0, 1.0}), 30.0);
   }
   ExplorationPlanner paper(config);
-  paper.plan(grid, library, PlanRequest{.start = restState({4.0, 2.0, 1.0}, 0.0), .now_s = 1.0, .seed = 3});
+  paper.plan(grid, library, from({4.0, 2.0, 1.0}, nullptr));
   const DistanceField& d = paper.distanceField();
   EXPECT_LT(d.distance_m({1.0, 2.0, 1.0}), d.distance_m({7.0, 2.0, 1.0}));
 }
@@ -69,7 +79,7 @@ TEST_F(LongWayRound, AViewOnARoadmapTheRobotIsNotJoinedToStillCounts) {
   for (int k = 0; k < 40; ++k) apart.addPlace(2 << 16 | 1, k, {-3.0 + 0.2 * k, 10.0, 1.0});
   ExplorationPlanner planner(config);
   const PlanResult r =
-      planner.plan(grid, library, PlanRequest{.start = restState({4.0, 2.0, 1.0}, 0.0), .now_s = 1.0, .seed = 3, .graph = &apart});
+      planner.plan(grid, library, from({4.0, 2.0, 1.0}, &apart));
   EXPECT_TRUE(std::isfinite(planner.distanceField().distance_m({4.0, 2.0, 1.0})));
   EXPECT_NE(r.status, PlannerStatus::kNothingToGain);
 }
