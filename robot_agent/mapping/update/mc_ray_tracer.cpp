@@ -142,6 +142,25 @@ void McRayTracer::sample(const GaussianComponent& c, std::uint64_t seed, std::ve
   }
 }
 
+void McRayTracer::stopAtCore(const GaussianComponent& c, std::span<Eigen::Vector3f> ends) const {
+  // The core is the slab |n . (x - mean)| <= core_sigma sigma_n about the thinnest axis n; a
+  // beam from the origin enters it at the face on the origin's side. An end beyond that face
+  // (in the core, or behind it) moves back along its beam onto the face.
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3f> eig(c.covariance);
+  const Eigen::Vector3f normal = eig.eigenvectors().col(0);
+  const float half = config_.surface_core_sigma * std::sqrt(std::max(eig.eigenvalues()(0), 0.0F));
+  const float d_origin = normal.dot(c.origin_W - c.mean_W);
+  if (std::abs(d_origin) <= half) return;  // the sensor stood inside the slab: no front face
+  const float face = d_origin > 0.0F ? half : -half;
+  for (Eigen::Vector3f& end : ends) {
+    const float d_end = normal.dot(end - c.mean_W);
+    if ((d_origin > 0.0F && d_end >= face) || (d_origin < 0.0F && d_end <= face)) continue;  // in front of the face
+    if (std::abs(d_origin - d_end) < 1e-9F) continue;
+    const float t = (d_origin - face) / (d_origin - d_end);  // in (0, 1]: the face lies between origin and end
+    end = c.origin_W + t * (end - c.origin_W);
+  }
+}
+
 void McRayTracer::traceFrames(std::span<const GaussianComponent* const> components, std::uint64_t seed,
                               const CellBox& cells, OccupancyGrid& grid, Stats& stats) const {
   // Out-of-range components model no-return beams: free space only (Sec. IV-A). Only the
@@ -169,6 +188,7 @@ void McRayTracer::traceFrames(std::span<const GaussianComponent* const> componen
     for (; i < components.size() && components[i]->origin_W == origin_W; ++i) {
       const std::size_t first = samples.size();
       sample(*components[i], seed, samples);
+      if (config_.stop_at_surface_core && components[i]->in_range) stopAtCore(*components[i], std::span(samples).subspan(first));
       in_range.resize(samples.size(), components[i]->in_range ? 1 : 0);
       appendSurfaceCore(*components[i], std::span(samples).subspan(first), config_.surface_core_sigma, protects);
       ++stats.components;
@@ -228,6 +248,7 @@ McRayTracer::Stats McRayTracer::traceSupportRaise(const GaussianComponent& c, fl
     stats.beams_hitting += integrateOneByOne(grid, c.origin_W, std::span(samples).subspan(first), c.in_range, nullptr);
     return stats;
   }
+  if (config_.stop_at_surface_core && c.in_range) stopAtCore(c, samples);
   const std::vector<std::uint8_t> in_range(samples.size(), c.in_range ? 1 : 0);
   std::vector<std::uint8_t> protects;
   appendSurfaceCore(c, samples, config_.surface_core_sigma, protects);

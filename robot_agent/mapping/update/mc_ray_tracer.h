@@ -35,6 +35,13 @@ class McRayTracer {
     /// standard deviations of their component's surface (along its thinnest axis) protect their
     /// cells from the batch's misses. 0: every beam is integrated alone, in order (the paper's).
     float surface_core_sigma = 1.0F;
+    /// With surface_core_sigma > 0 (hits first): a surface component's sampled beam ends where
+    /// it enters the component's core (the slab
+    /// of surface_core_sigma standard deviations about its mean along its thinnest axis, on the
+    /// sensor's side): the part of the Gaussian behind the surface, as seen from where it was
+    /// observed, frees nothing beyond the surface and marks no hit inside the solid. false:
+    /// every sample is a beam's end (the paper's).
+    bool stop_at_surface_core = true;
 
     /// Lists every field with its YAML key.
     template <class V>
@@ -43,6 +50,7 @@ class McRayTracer {
       v("max_samples_per_component", max_samples_per_component);
       v("truncate_sigma", truncate_sigma);
       v("surface_core_sigma", surface_core_sigma);
+      v("stop_at_surface_core", stop_at_surface_core);
     }
     /// Reports out-of-range values.
     void validate(config::Issues& issues) const;
@@ -78,6 +86,9 @@ class McRayTracer {
 
   /// Number of beams cast for a component of this support (>= 1 for positive support).
   int sampleCount(float support) const;
+  /// Moves the ends of a surface component's beams that lie beyond its core's face on the
+  /// origin's side back onto that face (Config::stop_at_surface_core).
+  void stopAtCore(const GaussianComponent& c, std::span<Eigen::Vector3f> ends) const;
   /// The component's samples in W, drawn from the Gaussian truncated at truncate_sigma so that
   /// every beam stays inside the store's beam box; appended to `out` (deterministic in seed, id).
   void sample(const GaussianComponent& component, std::uint64_t seed, std::vector<Eigen::Vector3f>& out) const;

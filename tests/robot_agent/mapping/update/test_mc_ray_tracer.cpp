@@ -145,7 +145,10 @@ TEST(McRayTracer, ASurfaceSeenAtAGrazingAngleStaysOccupied) {
   for (const auto& f : frames) {
     for (const auto& c : test::tileComponents(f, 13, 1, counter)) components.push_back(c);
   }
-  const McRayTracer tracer;
+  // The paper's sample ends (this is about the batch's hits first, not where a beam stops).
+  McRayTracer::Config ends_as_sampled;
+  ends_as_sampled.stop_at_surface_core = false;
+  const McRayTracer tracer(ends_as_sampled);
   OccupancyGrid hits_first(roomGridConfig(), center);
   tracer.traceComponents(components, kSeed, hits_first);
   OccupancyGrid by_option(roomGridConfig(), center);
@@ -222,6 +225,59 @@ TEST(McRayTracer, TraceComponentsMatchesStoreTraceAndSamplesAreDeterministic) {
   EXPECT_EQ(tracer.sampleCount(0.0F), 0);
   EXPECT_EQ(tracer.sampleCount(0.2F), 1);
   EXPECT_EQ(tracer.sampleCount(160.0F), 160);
+}
+
+}  // namespace
+}  // namespace murmur::mapping
+
+namespace murmur::mapping {
+namespace {
+
+// A wall patch at x = 2 m seen from the origin: 5 cm thick (1 sigma along x), 0.5 m across.
+GaussianComponent wallPatch() {
+  GaussianComponent c;
+  c.id = ComponentId::make(1, 1, 1);
+  c.support = 2000.0F;
+  c.origin_W = Eigen::Vector3f(0.0F, 0.0F, 1.0F);
+  c.mean_W = Eigen::Vector3f(2.0F, 0.0F, 1.0F);
+  c.covariance = Eigen::Vector3f(0.05F * 0.05F, 0.5F * 0.5F, 0.5F * 0.5F).asDiagonal();
+  c.in_range = true;
+  return c;
+}
+
+TEST(McRayTracer, ASurfaceFreesNothingBehindItsCoreAsSeenFromItsOrigin) {
+  const std::vector<GaussianComponent> wall{wallPatch()};
+  const Eigen::Vector3f center(2.0F, 0.0F, 1.0F);
+  McRayTracer::Config stop;
+  McRayTracer::Config paper;
+  paper.stop_at_surface_core = false;
+  OccupancyGrid stopped(roomGridConfig(), center), sampled(roomGridConfig(), center);
+  McRayTracer(stop).traceComponents(wall, kSeed, stopped);
+  McRayTracer(paper).traceComponents(wall, kSeed, sampled);
+  // Cells from x = 2.0 m on (index 20) lie behind the core's face at 1.95 m.
+  long long freed_behind_stopped = 0, freed_behind_sampled = 0, hit_behind_stopped = 0, hits_off_face = 0, hits = 0;
+  const CellBox b = stopped.box();
+  for (int z = b.min.z(); z < b.max.z(); ++z)
+    for (int y = b.min.y(); y < b.max.y(); ++y)
+      for (int x = b.min.x(); x < b.max.x(); ++x) {
+        const Eigen::Vector3i cell(x, y, z);
+        if (x >= 20) {
+          freed_behind_stopped += stopped.rawLogOdds(cell) < 0;
+          freed_behind_sampled += sampled.rawLogOdds(cell) < 0;
+          hit_behind_stopped += stopped.rawLogOdds(cell) > 0;
+        }
+        if (stopped.rawLogOdds(cell) > 0) {
+          ++hits;
+          hits_off_face += x != 19;  // the face's cells, x in [1.9, 2.0) m
+        }
+      }
+  EXPECT_EQ(freed_behind_stopped, 0);
+  EXPECT_EQ(hit_behind_stopped, 0);
+  // The Gaussian's far tail: beams through the surface free the cells in front of their ends.
+  EXPECT_GT(freed_behind_sampled, 10);
+  EXPECT_GT(hits, 100);
+  // Samples in front of the face keep their place (tail hits in free space): few of them.
+  EXPECT_LT(static_cast<double>(hits_off_face), 0.2 * static_cast<double>(hits));
 }
 
 }  // namespace
