@@ -12,10 +12,14 @@ world:
   kind: mesh
   path: ../../../shared/data/worlds/cpr_office/cpr_office_gazebo/meshes/office.dae
 sim:
-  start_poses:
-    - [-1.5, 3.2, 1.0, 0.0]
-    - [0.5, 3.2, 1.0, 0.0]
-    - [-0.5, 1.7, 1.0, 0.0]
+  # Starts sampled from sim.start_seed inside the building's central open area (the mesh's box
+  # also holds the outdoors, so the world gives no start region of its own).
+  start_seed: 101
+  start_sampler:
+    region_min_m: [-3.0, 0.5, 0.0]
+    region_max_m: [2.0, 4.5, 2.4]
+    height_above_floor_m: 1.0
+    min_separation_m: 1.5
 planning:
   # The mesh's box, topped below the walls (2.51 m).
   geofence_min_m: [-15.0, -12.2, 0.0]

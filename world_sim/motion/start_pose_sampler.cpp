@@ -18,6 +18,11 @@ void StartPoseSampler::Config::validate(murmur::config::Issues& issues) const {
   issues.check(min_separation_m >= 0.0, "min_separation_m", "must be >= 0");
   issues.check(border_m >= 0.0, "border_m", "must be >= 0");
   issues.check(max_attempts > 0, "max_attempts", "must be > 0");
+  const bool off = (region_min_m.array() > region_max_m.array()).all();
+  issues.check(hasRegion() || off, "region_max_m", "must be >= region_min_m on every axis (or min > max on all: no region)");
+  if (hasRegion())
+    issues.check((region_max_m - region_min_m).head<2>().minCoeff() > 2.0 * border_m, "region_max_m",
+                 "the region must be wider than twice border_m along x and y");
 }
 
 std::vector<Eigen::Vector3d> StartPoseSampler::sample(const CollisionChecker& checker,
@@ -43,7 +48,8 @@ std::vector<Eigen::Vector3d> StartPoseSampler::sample(const CollisionChecker& ch
 
 std::vector<Eigen::Vector3d> StartPoseSampler::sampleInWorld(const CollisionChecker& checker, const scene::World& world,
                                                              int count, std::uint64_t seed, Config config) {
-  const Eigen::AlignedBox3d box = world.start_region_W.value_or(world.bounds_W);
+  const Eigen::AlignedBox3d box = config.hasRegion() ? Eigen::AlignedBox3d(config.region_min_m, config.region_max_m)
+                                                    : world.start_region_W.value_or(world.bounds_W);
   if (config.floor_z_m == 0.0) config.floor_z_m = box.min().z();
   return sample(checker, box, count, seed, config);
 }

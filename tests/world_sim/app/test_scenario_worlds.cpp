@@ -92,18 +92,25 @@ TEST(ScenarioWorlds, CprOfficeStartsInsideTheBuildingBelowTheWallTops) {
   EXPECT_LT((s.fence_W.min() - s.world.bounds_W.min()).head<2>().cwiseAbs().maxCoeff(), kFenceTolM);
   EXPECT_LT((s.fence_W.max() - s.world.bounds_W.max()).head<2>().cwiseAbs().maxCoeff(), kFenceTolM);
   EXPECT_LT(s.fence_W.max().z(), s.world.bounds_W.max().z() - 0.05);
-  ASSERT_EQ(s.config.sim.start_poses.size(), 3U);
+  EXPECT_TRUE(s.config.sim.start_poses.empty());
+  ASSERT_TRUE(s.config.sim.start_sampler.hasRegion());
+  const Eigen::AlignedBox3d region(s.config.sim.start_sampler.region_min_m, s.config.sim.start_sampler.region_max_m);
   const motion::CollisionChecker checker(s.world.mesh, s.config.sim.collision);
-  const RobotFleet fleet(checker, s.config.sim, s.world, 3);  // throws if a start pose is not free
   const render::DepthRenderer rays(s.world.mesh, {});
-  for (std::uint16_t r = 1; r <= 3; ++r) {
-    const Eigen::Vector3d p = fleet.body(r).state().position_W;
-    EXPECT_TRUE(s.fence_W.contains(p)) << "robot " << r;
-    // Clear of furniture by the launch margin, and over the building's floor.
-    EXPECT_GT(checker.clearance(p, 2.0), checker.config().radius_m + s.config.sim.start_sampler.clearance_margin_m);
-    const auto down = rays.castRay(p, -Eigen::Vector3d::UnitZ(), 10.0);
-    ASSERT_TRUE(down) << "robot " << r;
-    EXPECT_NEAR(p.z() - *down, 0.0, 0.01) << "robot " << r;
+  for (std::uint64_t seed = 101; seed <= 105; ++seed) {  // the experiment's trials
+    BodiesSection sim = s.config.sim;
+    sim.start_seed = seed;
+    const RobotFleet fleet(checker, sim, s.world, 3);  // throws if fewer than 3 starts are found
+    for (std::uint16_t r = 1; r <= 3; ++r) {
+      const Eigen::Vector3d p = fleet.body(r).state().position_W;
+      EXPECT_TRUE(s.fence_W.contains(p)) << "seed " << seed << " robot " << r;
+      EXPECT_TRUE(region.contains(p)) << "seed " << seed << " robot " << r;
+      // Clear of furniture by the launch margin, and over the building's floor.
+      EXPECT_GT(checker.clearance(p, 2.0), checker.config().radius_m + sim.start_sampler.clearance_margin_m);
+      const auto down = rays.castRay(p, -Eigen::Vector3d::UnitZ(), 10.0);
+      ASSERT_TRUE(down) << "seed " << seed << " robot " << r;
+      EXPECT_NEAR(p.z() - *down, 0.0, 0.01) << "seed " << seed << " robot " << r;
+    }
   }
 }
 

@@ -232,5 +232,26 @@ TEST(StartPoseSampler, SeededFreeSeparatedStarts) {
   EXPECT_NE(a, StartPoseSampler::sample(f.checker, f.world.bounds_W, 8, 43, sc));
 }
 
+TEST(StartPoseSampler, AConfiguredRegionOverridesTheWorldsOwn) {
+  Fixture f;
+  scene::World world = f.world;
+  world.start_region_W = f.world.bounds_W;
+  StartPoseSampler::Config sc;
+  const Eigen::Vector3d lo = f.world.bounds_W.min(), hi = f.world.bounds_W.max();
+  sc.region_min_m = lo;
+  sc.region_max_m = Eigen::Vector3d(0.5 * (lo.x() + hi.x()), hi.y(), hi.z());  // the -x half
+  const auto starts = StartPoseSampler::sampleInWorld(f.checker, world, 4, 7, sc);
+  ASSERT_EQ(starts.size(), 4U);
+  for (const Eigen::Vector3d& p : starts) {
+    EXPECT_LE(p.x(), sc.region_max_m.x() - sc.border_m + 1e-12);
+    EXPECT_NEAR(p.z(), lo.z() + sc.height_above_floor_m, 1e-12);  // the region's floor
+    EXPECT_TRUE(f.checker.isFree(p));
+  }
+  config::Issues issues;
+  sc.region_max_m.x() = sc.region_min_m.x() + 0.5;  // narrower than twice the border
+  sc.validate(issues);
+  EXPECT_FALSE(issues.empty());
+}
+
 }  // namespace
 }  // namespace murmur::motion
