@@ -5,3 +5,6 @@ murmur_add_test(test_robot_agent_config SOURCES test_robot_agent_config.cpp LINK
 murmur_add_test(test_support_threshold_bytes
   SOURCES test_support_threshold_bytes.cpp
   LINK murmur::robot_agent_app murmur::world_render murmur::world_scene murmur::test_support)
+murmur_add_test(test_team_digest_replay
+  SOURCES test_team_digest_replay.cpp
+  LINK murmur::robot_agent_app murmur::world_render murmur::world_scene murmur::world_sim_core)
