@@ -18,6 +18,7 @@
 #include "common/config/scenario_document.h"
 #include "robot_agent/app/mapping_node.h"
 #include "robot_agent/sharing/store_checkpoint.h"
+#include "robot_agent/sharing/store_digest.h"
 #include "world_sim/app/world_sim_config.h"
 #include "world_sim/motion/collision_checker.h"
 #include "world_sim/motion/start_pose_sampler.h"
@@ -84,6 +85,8 @@ const Inputs& inputs() {
   return out;
 }
 
+mapping::DepthFrameView viewOf(const Rendered& r);
+
 /// The team in memory, as test_mapping_node_team wires it.
 class Team {
  public:
@@ -97,11 +100,7 @@ class Team {
   MappingNode& node(std::uint16_t robot) { return *nodes_.at(robot); }
 
   void frame(std::uint16_t robot, const Rendered& r) {
-    const render::CameraModel& c = inputs().camera;
-    const mapping::DepthFrameView view{c.width, c.height, static_cast<float>(c.fx), static_cast<float>(c.fy),
-                                       static_cast<float>(c.cx), static_cast<float>(c.cy),
-                                       static_cast<float>(c.max_range_m), r.depth_mm};
-    node(robot).onFrame(view, r.T_W_C, r.body_W, static_cast<std::uint64_t>(now_s_ * 1e9));
+    node(robot).onFrame(viewOf(r), r.T_W_C, r.body_W, static_cast<std::uint64_t>(now_s_ * 1e9));
   }
   void step() {
     now_s_ += kTickS;
@@ -122,14 +121,14 @@ class Team {
     }
     for (auto& [robot, node] : nodes_) EXPECT_EQ(node->digest(), node->scanDigest()) << "robot " << robot;
   }
-  /// One line per robot: (count, digest).
+  /// One entry per robot: (count, digest) of the store and the local grid's entropy (hex float: every bit).
   std::string digests() {
     std::string line;
     for (auto& [robot, node] : nodes_) {
       const auto [count, digest] = node->digest();
-      char buf[64];
-      std::snprintf(buf, sizeof buf, " r%u=%llu:%016llx", robot, static_cast<unsigned long long>(count),
-                    static_cast<unsigned long long>(digest));
+      char buf[96];
+      std::snprintf(buf, sizeof buf, " r%u=%llu:%016llx grid %a", robot, static_cast<unsigned long long>(count),
+                    static_cast<unsigned long long>(digest), node->mapper().grid().totalEntropyBits());
       line += buf;
     }
     return line;
@@ -142,6 +141,25 @@ class Team {
   double now_s_ = 0.0;
   int ticks_ = 0;
 };
+
+/// The view of one rendered frame.
+mapping::DepthFrameView viewOf(const Rendered& r) {
+  const render::CameraModel& c = inputs().camera;
+  return {c.width, c.height, static_cast<float>(c.fx), static_cast<float>(c.fy), static_cast<float>(c.cx),
+          static_cast<float>(c.cy), static_cast<float>(c.max_range_m), r.depth_mm};
+}
+
+TEST(TeamDigestReplay, OneRobotAloneMapsItsFramesAndPrintsItsDigest) {
+  const Inputs& in = inputs();
+  ASSERT_EQ(in.frames.size(), static_cast<std::size_t>(kTeam));
+  mapping::FrameMapper mapper(mapping::FrameMapper::Config{}, 1, 1);
+  for (const Rendered& r : in.frames.at(1)) mapper.process(viewOf(r), r.T_W_C, r.body_W, 1);
+  sharing::StoreDigest digest;
+  for (const mapping::GmmStore::Entry* e : mapper.store().all()) digest.add(e->component);
+  std::printf("solo: %llu:%016llx grid %a\n", static_cast<unsigned long long>(digest.count()),
+              static_cast<unsigned long long>(digest.value()), mapper.grid().totalEntropyBits());
+  EXPECT_GT(digest.count(), 0U);
+}
 
 TEST(TeamDigestReplay, ThreeRobotsOfTheQuickScenarioConvergeAndPrintTheirDigests) {
   const Inputs& in = inputs();
