@@ -18,8 +18,6 @@ constexpr double kVisitSampleS = 0.1;
 /// After a replan without a new plan, try again this much later; once done, less often.
 constexpr double kRetryS = 0.5;
 constexpr double kDoneRecheckS = 2.0;
-/// The roadmap's trail key of the robot's own trail (teammates' keys are robot << 16 | incarnation).
-constexpr std::uint32_t kOwnTrail = 0xFFFFFFFFU;
 /// World cell (i, j, k) of a snapshot cell, packed 21 bits per axis (+-1e6 cells).
 std::int64_t packCell(const Eigen::Vector3i& w) {
   constexpr std::int64_t kBias = 1 << 20;
@@ -133,7 +131,7 @@ void PlanningNode::prepareSnapshot(const mapping::OccupancyGrid& grid, const Eig
   if (!start_W_) start_W_ = position_W;
   if (trail_W_.empty() || (trail_W_.back() - position_W).norm() > 0.05) {
     trail_W_.push_back(position_W);
-    graph_.addPlace(kOwnTrail, trail_places_++, position_W);
+    graph_.addPlace(planning::TravelGraph::kOwnTrail, trail_places_++, position_W);
   }
   while (static_cast<int>(trail_W_.size()) > std::max(1, config_.trail_length)) trail_W_.pop_front();
   builder_.fill(grid, snapshot_);

@@ -83,6 +83,7 @@ void ExplorationPlanner::Config::validate(config::Issues& issues) const {
                "must be in [0, 0.5)");
   issues.check(nothing_to_gain_nats >= 0.0, "nothing_to_gain_nats", "must be >= 0");
   issues.check(never_closer_up_to_m >= 0.0, "never_closer_up_to_m", "must be >= 0 (0: off)");
+  issues.check(start_traversable_m >= 0.0, "start_traversable_m", "must be >= 0");
   // The primitives may climb only inside the camera's vertical field of view (square pixels).
   const CameraModel::Config& cam = information.camera;
   if (cam.width_px > 0 && cam.height_px > 0) {
@@ -116,7 +117,7 @@ DistanceField::Stats ExplorationPlanner::computeViewDistances(const GridSnapshot
   // outside views, and far views rarely win at any face.
   for (const LibraryView& v : library.nearestOutsideBox(lo, hi, static_cast<std::size_t>(config_.boundary_views)))
     sources_W.push_back(v.pose.position_W);
-  return distance_.compute(grid, safe_.safeMask(), sources_W);
+  return distance_.compute(grid, traversable_, sources_W);
 }
 
 DistanceField::Stats ExplorationPlanner::computeGraphDistances(const GridSnapshot& grid, const ViewLibrary& library,
@@ -131,9 +132,10 @@ DistanceField::Stats ExplorationPlanner::computeGraphDistances(const GridSnapsho
     inside.push_back(grid.indexOf(v.pose.position_W).has_value());
   }
   graph.verify(targets, safe_);
+  graph.claim(start_W);
   const std::vector<bool> reached = graph.solve(targets, inside);
 
-  const std::vector<std::uint8_t> traversable = safe_.safeMask();
+  const std::vector<std::uint8_t>& traversable = traversable_;
   DistanceField::Stats stats;
   std::vector<DistanceField::Seed> seeds;
   std::vector<Eigen::Vector3d> unreached_outside;
@@ -141,7 +143,7 @@ DistanceField::Stats ExplorationPlanner::computeGraphDistances(const GridSnapsho
     if (inside[i]) {
       const std::int64_t idx = *grid.indexOf(targets[i].position_W);
       if (traversable[static_cast<std::size_t>(idx)]) {
-        seeds.push_back({idx, 0.0});
+        seeds.push_back({idx, graph.claimPenaltyOf(targets[i].id)});  // a view a teammate is nearer to counts farther
         ++stats.interior_sources;
       }
     } else {
@@ -218,7 +220,7 @@ std::int64_t ExplorationPlanner::computeFrontierDistances(const GridSnapshot& gr
   frontier_free_.solve(grid, free_mask, seeds);
   seeds.clear();
   const double reach_m = config_.safe_set.collision_radius_m + 2.0 * grid.resolution_m;
-  const std::vector<std::uint8_t> safe_mask = safe_.safeMask();
+  const std::vector<std::uint8_t>& safe_mask = traversable_;
   for (std::int64_t i = 0; i < grid.size(); ++i) {
     const double d = frontier_free_.distanceAt(i);
     if (safe_mask[static_cast<std::size_t>(i)] && d <= reach_m) seeds.push_back({i, d});
@@ -238,6 +240,21 @@ PlanResult ExplorationPlanner::plan(const GridSnapshot& grid, ViewLibrary& libra
   const double now_s = request.now_s;
   PlanResult result;
   safe_.update(grid);
+  // The distance fields run over the safe cells and over the free cells the body stands in: a
+  // robot that came closer to a surface than the collision radius (it saw the surface only on
+  // arrival) is still where its distances start, not cut off from every view.
+  traversable_ = safe_.safeMask();
+  const auto p_free = static_cast<float>(config_.safe_set.free_max_probability);
+  const Eigen::Vector3i c0 = grid.cellOf(start.position_m);
+  const int reach = static_cast<int>(std::ceil(config_.start_traversable_m / grid.resolution_m));
+  for (int dz = -reach; dz <= reach; ++dz)
+    for (int dy = -reach; dy <= reach; ++dy)
+      for (int dx = -reach; dx <= reach; ++dx) {
+        const Eigen::Vector3i c = c0 + Eigen::Vector3i(dx, dy, dz);
+        if (!grid.contains(c) || (grid.cellCenter_W(c) - start.position_m).norm() > config_.start_traversable_m) continue;
+        const std::int64_t i = grid.linear(c);
+        if (grid.occupancy[static_cast<std::size_t>(i)] <= p_free) traversable_[static_cast<std::size_t>(i)] = 1;
+      }
 
   bool has_target = false;  // somewhere for the distance reward to lead
   const DistanceField* distance = nullptr;

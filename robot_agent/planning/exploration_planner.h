@@ -108,6 +108,10 @@ class ExplorationPlanner {
     /// start has, up to this, so a plan never leads closer to what the map holds than the
     /// robot already is (the escape planner, whose radius is below the safe one). 0: off.
     double never_closer_up_to_m = 0.0;
+    /// The distance fields' domain holds the free cells within this of the plan's start besides
+    /// the safe set (the body's own sphere): a robot nearer a surface than the collision radius
+    /// still has distances to its views (and is not done while it has some).
+    double start_traversable_m = 0.3;
 
     template <class V>
     void visitFields(V& v) {
@@ -125,6 +129,7 @@ class ExplorationPlanner {
       v("frontier_unknown_band", frontier_unknown_band);
       v("nothing_to_gain_nats", nothing_to_gain_nats);
       v("never_closer_up_to_m", never_closer_up_to_m);
+      v("start_traversable_m", start_traversable_m);
     }
     /// Reports out-of-range values, nested keys prefixed.
     void validate(config::Issues& issues) const;
@@ -167,6 +172,7 @@ class ExplorationPlanner {
   InformationReward information_;
   DistanceField distance_;
   DistanceField frontier_free_;  // first pass of the frontier baseline, over free cells
+  std::vector<std::uint8_t> traversable_;  // the distance fields' domain of the last replan
   Mcts mcts_;
 };
 

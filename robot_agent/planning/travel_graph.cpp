@@ -5,6 +5,7 @@
 #include <functional>
 #include <limits>
 #include <queue>
+#include <tuple>
 
 #include "robot_agent/planning/safe_set.h"
 
@@ -165,6 +166,40 @@ void TravelGraph::verify(std::span<const Target> targets, const SafeSet& safe) {
   }
 }
 
+int TravelGraph::claim(const Eigen::Vector3d& own_W, std::uint32_t own_trail) {
+  owner_.assign(nodes_.size(), -1);
+  if (config_.claim_penalty_m <= 0.0) return 0;
+  std::vector<double> reach(nodes_.size(), std::numeric_limits<double>::infinity());
+  using Entry = std::tuple<double, int, int>;  // distance, node, owner
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<>> queue;
+  const int own = nodeAt(own_W);
+  if (own < 0) return 0;
+  queue.emplace(0.0, own, 0);
+  reach[static_cast<std::size_t>(own)] = 0.0;
+  int teammates = 0;
+  for (const auto& [trail, places] : trails_) {
+    if (trail == own_trail || places.empty()) continue;
+    const int n = places.rbegin()->second.node;
+    ++teammates;
+    if (reach[static_cast<std::size_t>(n)] > 0.0) {  // the robot keeps its own node
+      reach[static_cast<std::size_t>(n)] = 0.0;
+      queue.emplace(0.0, n, teammates);
+    }
+  }
+  while (!queue.empty()) {
+    const auto [d, n, who] = queue.top();
+    queue.pop();
+    if (d > reach[static_cast<std::size_t>(n)] || owner_[static_cast<std::size_t>(n)] >= 0) continue;
+    owner_[static_cast<std::size_t>(n)] = who;
+    for (const auto& [m, length] : nodes_[static_cast<std::size_t>(n)].edges)
+      if (d + length < reach[static_cast<std::size_t>(m)]) {
+        reach[static_cast<std::size_t>(m)] = d + length;
+        queue.emplace(d + length, m, who);
+      }
+  }
+  return teammates;
+}
+
 std::vector<bool> TravelGraph::solve(std::span<const Target> targets, const std::vector<bool>& local_only) {
   distance_.assign(nodes_.size(), std::numeric_limits<double>::infinity());
   using Entry = std::pair<double, int>;
@@ -181,7 +216,8 @@ std::vector<bool> TravelGraph::solve(std::span<const Target> targets, const std:
   for (std::size_t i = 0; i < targets.size(); ++i) {
     const Target& t = targets[i];
     if (const auto it = verified_.find(t.id); it != verified_.end() && !it->second.empty()) {
-      for (const auto& [n, length] : it->second) seed(n, length);
+      const double extra = claimPenalty(it->second);
+      for (const auto& [n, length] : it->second) seed(n, length + extra);
       reached[i] = true;
       kept.emplace(t.id, std::move(it->second));
       continue;
@@ -189,7 +225,9 @@ std::vector<bool> TravelGraph::solve(std::span<const Target> targets, const std:
     if (i < local_only.size() && local_only[i]) continue;
     nodesNear(t.position_W, config_.attach_m, near);
     if (static_cast<int>(near.size()) > config_.max_target_links) near.resize(static_cast<std::size_t>(config_.max_target_links));
-    for (const int n : near) seed(n, config_.attach_scale * (nodes_[static_cast<std::size_t>(n)].position_W - t.position_W).norm());
+    const double extra = !near.empty() && claimed(near.front()) ? config_.claim_penalty_m : 0.0;
+    for (const int n : near)
+      seed(n, config_.attach_scale * (nodes_[static_cast<std::size_t>(n)].position_W - t.position_W).norm() + extra);
     reached[i] = !near.empty();
   }
   verified_ = std::move(kept);
@@ -200,6 +238,17 @@ std::vector<bool> TravelGraph::solve(std::span<const Target> targets, const std:
     for (const auto& [m, length] : nodes_[static_cast<std::size_t>(n)].edges) seed(m, d + length);
   }
   return reached;
+}
+
+double TravelGraph::claimPenalty(const std::vector<std::pair<int, float>>& links) const {
+  if (links.empty()) return 0.0;
+  const auto nearest = std::min_element(links.begin(), links.end(), [](const auto& a, const auto& b) { return a.second < b.second; });
+  return claimed(nearest->first) ? config_.claim_penalty_m : 0.0;
+}
+
+double TravelGraph::claimPenaltyOf(std::uint64_t id) const {
+  const auto it = verified_.find(id);
+  return it == verified_.end() ? 0.0 : claimPenalty(it->second);
 }
 
 std::vector<int> TravelGraph::nodesInBox(const Eigen::Vector3d& min_W, const Eigen::Vector3d& max_W) const {

@@ -40,6 +40,10 @@ class TravelGraph {
     int max_target_links = 4;      ///< nearest nodes a target attaches to (verified or not)
     int max_sight_tries = 16;      ///< straight ways tried per place or target and call, nearest first
     int max_tries_per_trail = 3;   ///< of those, per trail (linkInSight: teammates' trails, not only the own)
+    /// A target nearer, by travel, to a teammate's latest place than to the robot counts this
+    /// much farther (claim()): teammates spread over branches instead of racing to the same
+    /// view. 0: off.
+    double claim_penalty_m = 10.0;
 
     template <class V>
     void visitFields(V& v) {
@@ -54,6 +58,7 @@ class TravelGraph {
       v("max_target_links", max_target_links);
       v("max_sight_tries", max_sight_tries);
       v("max_tries_per_trail", max_tries_per_trail);
+      v("claim_penalty_m", claim_penalty_m);
     }
     void validate(config::Issues& issues) const;
   };
@@ -63,6 +68,9 @@ class TravelGraph {
     std::uint64_t id = 0;
     Eigen::Vector3d position_W = Eigen::Vector3d::Zero();
   };
+
+  /// The trail key of the robot's own trail (teammates' are robot << 16 | incarnation).
+  static constexpr std::uint32_t kOwnTrail = 0xFFFFFFFFU;
 
   explicit TravelGraph(Config config) : config_(config) {}
 
@@ -78,6 +86,18 @@ class TravelGraph {
   /// target leaves the grid).
   void verify(std::span<const Target> targets, const SafeSet& safe);
 
+  /// Splits the nodes among the robots by travel distance (one multi-source Dijkstra): from
+  /// the node at own_W (the robot) and from the latest place of every trail but `own_trail`
+  /// (its teammates, as their sensor origins last told). solve() then adds claim_penalty_m to
+  /// the targets that attach nearest at a node a teammate is nearer to. Returns the teammates'
+  /// places it used.
+  int claim(const Eigen::Vector3d& own_W, std::uint32_t own_trail = kOwnTrail);
+  /// claim_penalty_m if the target `id`'s nearest verified link is a teammate's node, else 0.
+  double claimPenaltyOf(std::uint64_t id) const;
+  /// True if the last claim() gave node `node` to a teammate.
+  bool claimed(int node) const {
+    return static_cast<std::size_t>(node) < owner_.size() && owner_[static_cast<std::size_t>(node)] > 0;
+  }
   /// Multi-source shortest travel distances from `targets` to every node. Targets listed in
   /// `local_only` (inside the local grid, where the grid's own field finds them) count only
   /// through verified links. Returns, per target, whether it reached a node. Verified links of
@@ -115,6 +135,7 @@ class TravelGraph {
   /// Nodes within radius_m of p_W (by node position), nearest first.
   void nodesNear(const Eigen::Vector3d& p_W, double radius_m, std::vector<int>& out) const;
   bool clearWay(const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W, const SafeSet& safe) const;
+  double claimPenalty(const std::vector<std::pair<int, float>>& links) const;
 
   Config config_;
   std::vector<Node> nodes_;
@@ -123,6 +144,7 @@ class TravelGraph {
   std::map<std::uint32_t, std::map<std::uint64_t, Place>> trails_;
   std::unordered_map<std::uint64_t, std::vector<std::pair<int, float>>> verified_;
   std::vector<double> distance_;
+  std::vector<int> owner_;  ///< per node after claim(): 0 the robot, k > 0 a teammate, -1 none
   std::int64_t edges_ = 0;
 };
 

@@ -84,5 +84,20 @@ TEST_F(LongWayRound, AViewOnARoadmapTheRobotIsNotJoinedToStillCounts) {
   EXPECT_NE(r.status, PlannerStatus::kNothingToGain);
 }
 
+TEST_F(LongWayRound, ARobotNearerAWallThanTheRadiusStillHasItsDistances) {
+  // 0.3 m from the corridor's side wall (y = 1 m): its own cell is not safe, the cells of the
+  // body's sphere towards the corridor's middle are.
+  const Eigen::Vector3d start(4.0, 1.3, 1.0);
+  ExplorationPlanner planner(config);
+  const PlanResult r = planner.plan(grid, library, from(start, &graph));
+  EXPECT_TRUE(std::isfinite(planner.distanceField().distance_m(start)));
+  EXPECT_NE(r.status, PlannerStatus::kNothingToGain);
+  ExplorationPlanner::Config strict = config;
+  strict.start_traversable_m = 0.0;
+  ExplorationPlanner cut_off(strict);
+  cut_off.plan(grid, library, from(start, &graph));
+  EXPECT_FALSE(std::isfinite(cut_off.distanceField().distance_m(start)));
+}
+
 }  // namespace
 }  // namespace murmur::planning

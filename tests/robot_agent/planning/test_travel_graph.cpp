@@ -136,6 +136,33 @@ TEST(TravelGraph, SightLinksReachATeammatesTrailBesideTheOwnOne) {
   EXPECT_TRUE(joined);
 }
 
+TEST(TravelGraph, TargetsATeammateIsNearerToCountFarther) {
+  TravelGraph g(TravelGraph::Config{});
+  // One corridor along x from 0 to 20 m: the robot's trail from 0 to 8 m, a teammate's from 20
+  // down to 12 m (its latest place at 12 m).
+  addPolyline(g, TravelGraph::kOwnTrail, {{0.0, 0.0, 1.0}, {8.0, 0.0, 1.0}}, 0.2);
+  addPolyline(g, 2 << 16 | 1, {{20.0, 0.0, 1.0}, {12.0, 0.0, 1.0}}, 0.2);
+  addPolyline(g, 9, {{8.0, 0.0, 1.0}, {12.0, 0.0, 1.0}}, 0.2);  // someone flew the gap between
+  EXPECT_EQ(g.claim({8.0, 0.0, 1.0}), 2);  // trail 9 counts as a teammate too
+  const double penalty = g.config().claim_penalty_m;
+  // A view by the corridor's start is the robot's; one by its end the teammate's.
+  const std::vector<TravelGraph::Target> ends{{1, {-0.5, 0.0, 1.0}}, {2, {20.5, 0.0, 1.0}}};
+  g.solve(std::span(ends).first(1), {false});
+  const double to_start = g.distanceAt(g.nodeAt({8.0, 0.0, 1.0}));
+  g.solve(std::span(ends).last(1), {false});
+  const double to_end = g.distanceAt(g.nodeAt({8.0, 0.0, 1.0}));
+  EXPECT_NEAR(to_start, 8.0 + g.config().attach_scale * 0.5, 0.3);
+  EXPECT_NEAR(to_end, 12.0 + g.config().attach_scale * 0.5 + penalty, 0.3);
+  // Without teammates' claims the far view is just farther.
+  TravelGraph::Config off;
+  off.claim_penalty_m = 0.0;
+  TravelGraph plain(off);
+  addPolyline(plain, TravelGraph::kOwnTrail, {{0.0, 0.0, 1.0}, {20.0, 0.0, 1.0}}, 0.2);
+  EXPECT_EQ(plain.claim({8.0, 0.0, 1.0}), 0);
+  plain.solve(std::span(ends).last(1), {false});
+  EXPECT_NEAR(plain.distanceAt(plain.nodeAt({8.0, 0.0, 1.0})), 12.0 + off.attach_scale * 0.5, 0.3);
+}
+
 TEST(TravelGraph, ConfigRejectsNodesThatCouldJoinBothSidesOfAWall) {
   TravelGraph::Config c;
   config::Issues ok;
