@@ -1,7 +1,7 @@
 # Tests mirror the source tree; benchmarks live in tests/benchmarks.
 add_subdirectory(support)
 set(MURMUR_TEST_DIRS
-  common idl
+  common common/geometry idl
   world_sim/app world_sim/scene world_sim/render world_sim/motion world_sim/tools
   robot_agent/app robot_agent/dds robot_agent/mapping robot_agent/planning robot_agent/sharing robot_agent/fulldata experiments
   monitor/traffic monitor/evaluation monitor/dashboard
