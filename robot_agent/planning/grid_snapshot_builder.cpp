@@ -38,7 +38,7 @@ float GridSnapshotBuilder::probabilityOfRaw(int q) const {
 
 void GridSnapshotBuilder::fill(const mapping::OccupancyGrid& grid, GridSnapshot& out) const {
   assert(grid.config().resolution_m == resolution_m_);
-  const mapping::CellBox& box = grid.box();
+  const geometry::CellBox& box = grid.box();
   out.resolution_m = resolution_m_;
   out.origin_W = box.min.cast<double>() * static_cast<double>(resolution_m_);
   out.dims = box.max - box.min;

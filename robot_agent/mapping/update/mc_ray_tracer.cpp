@@ -9,15 +9,10 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 
+#include "common/geometry/splitmix64.h"
+
 namespace murmur::mapping {
 namespace {
-
-std::uint64_t splitmix64(std::uint64_t& state) {
-  std::uint64_t z = (state += 0x9E3779B97F4A7C15ULL);
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-  return z ^ (z >> 31);
-}
 
 // Standard-normal quantiles at u = i / kSize, for inverse-CDF sampling with linear
 // interpolation: portable and bit-reproducible (std::normal_distribution is not specified
@@ -76,7 +71,7 @@ class NormalStream {
       has_spare_ = false;
       return table_(static_cast<std::uint32_t>(spare_bits_));
     }
-    const std::uint64_t bits = splitmix64(state_);
+    const std::uint64_t bits = geometry::splitmix64(state_);
     spare_bits_ = bits;
     has_spare_ = true;
     return table_(static_cast<std::uint32_t>(bits >> 32));
@@ -92,7 +87,7 @@ class NormalStream {
 // Beam by beam, in order (the paper's tracing): the number of beams that met the grid, or
 // `cells` when given (only cells inside it are updated).
 std::uint64_t integrateOneByOne(OccupancyGrid& grid, const Eigen::Vector3f& origin_W,
-                                std::span<const Eigen::Vector3f> ends_W, bool in_range, const CellBox* cells) {
+                                std::span<const Eigen::Vector3f> ends_W, bool in_range, const geometry::CellBox* cells) {
   std::uint64_t hitting = 0;
   for (const Eigen::Vector3f& end_W : ends_W) {
     const bool met = cells ? grid.integrateBeam(origin_W, end_W, in_range, *cells)
@@ -133,7 +128,7 @@ void McRayTracer::sample(const GaussianComponent& c, std::uint64_t seed, std::ve
   if (llt.info() != Eigen::Success) return;  // store-validated components never take this path
   const Eigen::Matrix3f L = llt.matrixL();
   std::uint64_t mix = seed ^ (c.id.value * 0xD1B54A32D192ED03ULL);
-  NormalStream normals(splitmix64(mix));
+  NormalStream normals(geometry::splitmix64(mix));
   const float max_sq = config_.truncate_sigma * config_.truncate_sigma;
   for (int k = 0; k < n; ++k) {
     Eigen::Vector3f z(normals.next(), normals.next(), normals.next());
@@ -162,7 +157,7 @@ void McRayTracer::stopAtCore(const GaussianComponent& c, std::span<Eigen::Vector
 }
 
 void McRayTracer::traceFrames(std::span<const GaussianComponent* const> components, std::uint64_t seed,
-                              const CellBox& cells, OccupancyGrid& grid, Stats& stats) const {
+                              const geometry::CellBox& cells, OccupancyGrid& grid, Stats& stats) const {
   // Out-of-range components model no-return beams: free space only (Sec. IV-A). Only the
   // part of each beam inside `cells` is walked (Fig. 3).
   std::vector<Eigen::Vector3f> samples;
@@ -198,10 +193,10 @@ void McRayTracer::traceFrames(std::span<const GaussianComponent* const> componen
   }
 }
 
-McRayTracer::Stats McRayTracer::traceCells(const GmmStore& store, const CellBox& cells, std::uint64_t seed,
+McRayTracer::Stats McRayTracer::traceCells(const GmmStore& store, const geometry::CellBox& cells, std::uint64_t seed,
                                            OccupancyGrid& grid) const {
   Stats stats;
-  const CellBox target = cells.intersect(grid.box());
+  const geometry::CellBox target = cells.intersect(grid.box());
   if (target.empty()) return stats;
   assert(config_.truncate_sigma <= store.config().sigma_extent * 1.0001F);
   std::vector<const GmmStore::Entry*> entries;

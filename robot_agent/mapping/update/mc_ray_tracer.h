@@ -72,7 +72,7 @@ class McRayTracer {
   Stats traceExposed(const GmmStore& store, const ExposedSlabs& slabs, std::uint64_t seed, OccupancyGrid& grid) const;
   /// Traces every stored component whose beams can meet `cells` into those cells only.
   /// Asserts truncate_sigma <= the store's sigma_extent (else the box query could miss beams).
-  Stats traceCells(const GmmStore& store, const CellBox& cells, std::uint64_t seed, OccupancyGrid& grid) const;
+  Stats traceCells(const GmmStore& store, const geometry::CellBox& cells, std::uint64_t seed, OccupancyGrid& grid) const;
   /// Traces the given components (e.g. teammates' new ones) into the whole current box.
   Stats traceComponents(std::span<const GaussianComponent> components, std::uint64_t seed, OccupancyGrid& grid) const;
   /// Traces, into the whole current box, the beams that a raise of `component`'s support from
@@ -94,7 +94,7 @@ class McRayTracer {
   void sample(const GaussianComponent& component, std::uint64_t seed, std::vector<Eigen::Vector3f>& out) const;
 
  private:
-  void traceFrames(std::span<const GaussianComponent* const> components, std::uint64_t seed, const CellBox& cells,
+  void traceFrames(std::span<const GaussianComponent* const> components, std::uint64_t seed, const geometry::CellBox& cells,
                    OccupancyGrid& grid, Stats& stats) const;
 
   Config config_;

@@ -144,7 +144,7 @@ BENCHMARK(BM_GridSnapshotBuilder)->Unit(benchmark::kMillisecond);
 // Baseline: OccupancyGrid::probability() per cell (an exp each).
 void BM_GridSnapshotPerCellProbability(benchmark::State& state) {
   const mapping::OccupancyGrid& grid = mappingGrid();
-  const mapping::CellBox& box = grid.box();
+  const geometry::CellBox& box = grid.box();
   GridSnapshot snap = GridSnapshot::filled(Eigen::Vector3d::Zero(), 0.1, box.max - box.min, 0.5F);
   for (auto _ : state) {
     std::size_t i = 0;

@@ -40,7 +40,7 @@ GmmStore storeFrom(const std::vector<test::Frame>& frames) {
 int sign(int v) { return (v > 0) - (v < 0); }
 
 // Cells (of `box`) where the two grids differ in stored log-odds.
-long long countDifferences(const OccupancyGrid& a, const OccupancyGrid& b, const CellBox& box) {
+long long countDifferences(const OccupancyGrid& a, const OccupancyGrid& b, const geometry::CellBox& box) {
   long long n = 0;
   for (int z = box.min.z(); z < box.max.z(); ++z)
     for (int y = box.min.y(); y < box.max.y(); ++y)
@@ -70,7 +70,7 @@ TEST(McRayTracer, OccupancyFromGmmAgreesWithDirectIntegration) {
   EXPECT_EQ(stats.components, store.size());
   long long either = 0;
   long long agree = 0;
-  const CellBox b = direct.box();
+  const geometry::CellBox b = direct.box();
   for (int z = b.min.z(); z < b.max.z(); ++z)
     for (int y = b.min.y(); y < b.max.y(); ++y)
       for (int x = b.min.x(); x < b.max.x(); ++x) {
@@ -96,7 +96,7 @@ void expectMoveAndMoveBackEqualsFreshRebuild(const McRayTracer& tracer) {
   const Eigen::Vector3f center(0.0F, 0.0F, 1.5F);
   OccupancyGrid grid(roomGridConfig(), center);
   tracer.traceCells(store, grid.box(), kSeed, grid);
-  const CellBox b0 = grid.box();
+  const geometry::CellBox b0 = grid.box();
   const Eigen::Vector3i b1_min = b0.min + Eigen::Vector3i(7, -4, 3);
 
   const ExposedSlabs out = grid.shiftTo(b1_min);
@@ -164,7 +164,7 @@ TEST(McRayTracer, ASurfaceSeenAtAGrazingAngleStaysOccupied) {
   long long floor = 0;
   long long kept = 0;
   long long kept_beam_by_beam = 0;
-  const CellBox b = direct.box();
+  const geometry::CellBox b = direct.box();
   for (int y = b.min.y(); y < b.max.y(); ++y)
     for (int x = b.min.x(); x < b.max.x(); ++x) {
       const Eigen::Vector3i cell(x, y, -1);
@@ -256,7 +256,7 @@ TEST(McRayTracer, ASurfaceFreesNothingBehindItsCoreAsSeenFromItsOrigin) {
   McRayTracer(paper).traceComponents(wall, kSeed, sampled);
   // Cells from x = 2.0 m on (index 20) lie behind the core's face at 1.95 m.
   long long freed_behind_stopped = 0, freed_behind_sampled = 0, hit_behind_stopped = 0, hits_off_face = 0, hits = 0;
-  const CellBox b = stopped.box();
+  const geometry::CellBox b = stopped.box();
   for (int z = b.min.z(); z < b.max.z(); ++z)
     for (int y = b.min.y(); y < b.max.y(); ++y)
       for (int x = b.min.x(); x < b.max.x(); ++x) {
