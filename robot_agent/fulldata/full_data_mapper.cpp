@@ -82,7 +82,7 @@ void FullDataMapper::queueNovel(const std::vector<std::uint32_t>& novel, std::ui
 std::optional<PointReject> FullDataMapper::check(const PointBatch& batch) const {
   if (batch.robot == 0 || batch.robot == robot_ || static_cast<int>(batch.robot) > team_size_) return PointReject::kBadSender;
   if (static_cast<long long>(batch.size()) > config_.max_points_received) return PointReject::kTooLarge;
-  const mapping::CellBox& bounds = global_.bounds();
+  const geometry::CellBox& bounds = global_.bounds();
   const auto inside = [&](const Eigen::Vector3f& p) { return bounds.contains(global_.cellOf(p)); };
   if (!batch.origin_W.allFinite()) return PointReject::kNonFinite;
   if (!inside(batch.origin_W)) return PointReject::kOutOfBounds;

@@ -8,7 +8,7 @@
 
 #include "common/config/config_issues.h"
 #include "robot_agent/fulldata/global_occupancy_grid.h"
-#include "robot_agent/mapping/grid/cell_box.h"
+#include "common/geometry/cell_box.h"
 #include "robot_agent/mapping/grid/occupancy_grid.h"
 
 namespace murmur::fulldata {
@@ -60,7 +60,7 @@ class GlobalFrontiers {
   /// sorted by cube (z, y, x).
   std::vector<FrontierCluster> clusters(const GlobalOccupancyGrid& grid, const Settled& settled = {}) const;
   /// The region in global cells (cells whose centres lie in [region_min_m, region_max_m]).
-  const mapping::CellBox& region() const { return region_; }
+  const geometry::CellBox& region() const { return region_; }
 
  private:
   bool isFree(int q) const;
@@ -68,7 +68,7 @@ class GlobalFrontiers {
 
   mapping::OccupancyGrid::Config cells_;
   Config config_;
-  mapping::CellBox region_;
+  geometry::CellBox region_;
   int min_q_;
   std::vector<std::uint8_t> free_;     // per q - min_q_
   std::vector<std::uint8_t> unknown_;  // per q - min_q_

@@ -4,7 +4,7 @@
 #include <cassert>
 #include <cmath>
 
-#include "robot_agent/mapping/grid/voxel_traversal.h"
+#include "common/geometry/voxel_traversal.h"
 
 namespace murmur::fulldata {
 namespace {
@@ -89,8 +89,9 @@ bool GlobalOccupancyGrid::integrateBeam(const Eigen::Vector3f& origin_W, const E
   Block* cached = nullptr;
   Eigen::Vector3i cached_block(0, 0, 0);
   const int end_delta = in_range ? hit_q_ : miss_q_;
-  const auto visit = [&](int x, int y, int z, std::size_t /*index*/, bool at_end) {
-    const Eigen::Vector3i cell(x, y, z);
+  const auto visit = [&](const geometry::CellStep<float>& s) {
+    const bool at_end = s.ends_here;
+    const Eigen::Vector3i cell(s.x, s.y, s.z);
     const Eigen::Vector3i block = blockOf(cell);
     if (cached == nullptr || block != cached_block) {
       cached = blockFor(cell);
@@ -100,7 +101,7 @@ bool GlobalOccupancyGrid::integrateBeam(const Eigen::Vector3f& origin_W, const E
     const int v = c + (at_end ? end_delta : miss_q_);
     c = static_cast<std::int16_t>(std::clamp(v, min_q_, max_q_));
   };
-  return mapping::traverseSegment(origin_W, end_W, cells_.resolution_m, bounds_, Eigen::Vector3i(1, 1, 1), visit);
+  return geometry::traverseSegment(origin_W, end_W, cells_.resolution_m, bounds_, Eigen::Vector3i(1, 1, 1), visit);
 }
 
 void GlobalOccupancyGrid::integrate(const mapping::BeamBatch& beams) {
@@ -126,8 +127,9 @@ void GlobalOccupancyGrid::integrate(const mapping::BeamBatch& beams) {
   for (std::size_t i = 0; i < beams.ends_W.size(); ++i) {
     const bool in_range = beams.in_range[i] != 0;
     const int end_delta = in_range ? hit_q_ : miss_q_;
-    const auto visit = [&](int x, int y, int z, std::size_t /*index*/, bool at_end) {
-      const Eigen::Vector3i cell(x, y, z);
+    const auto visit = [&](const geometry::CellStep<float>& s) {
+      const bool at_end = s.ends_here;
+      const Eigen::Vector3i cell(s.x, s.y, s.z);
       const Eigen::Vector3i block = blockOf(cell);
       if (cached == nullptr || block != cached_block) {
         cached = blockFor(cell);
@@ -140,7 +142,7 @@ void GlobalOccupancyGrid::integrate(const mapping::BeamBatch& beams) {
       const int v = c + (at_end ? end_delta : miss_q_);
       c = static_cast<std::int16_t>(std::clamp(v, min_q_, max_q_));
     };
-    mapping::traverseSegment(beams.origin_W, beams.ends_W[i], cells_.resolution_m, bounds_, Eigen::Vector3i(1, 1, 1), visit);
+    geometry::traverseSegment(beams.origin_W, beams.ends_W[i], cells_.resolution_m, bounds_, Eigen::Vector3i(1, 1, 1), visit);
   }
   for (const auto& [b, k] : marked_) b->hit_marks[static_cast<std::size_t>(k >> 6)] &= ~(1ULL << (k & 63));
 }
@@ -152,7 +154,7 @@ long long GlobalOccupancyGrid::observedCellCount() const {
   return n;
 }
 
-void GlobalOccupancyGrid::copyBox(const mapping::CellBox& box, std::vector<std::int16_t>& out) const {
+void GlobalOccupancyGrid::copyBox(const geometry::CellBox& box, std::vector<std::int16_t>& out) const {
   out.assign(static_cast<std::size_t>(std::max(0LL, box.volume())), 0);
   if (box.empty()) return;
   std::size_t index = 0;

@@ -10,7 +10,7 @@
 
 #include "common/config/config_issues.h"
 #include "robot_agent/mapping/grid/beam_batch.h"
-#include "robot_agent/mapping/grid/cell_box.h"
+#include "common/geometry/cell_box.h"
 #include "robot_agent/mapping/grid/occupancy_grid.h"
 
 namespace murmur::fulldata {
@@ -56,7 +56,7 @@ class GlobalOccupancyGrid {
   /// Global cell holding `p_W` (OccupancyGrid::cellOf).
   Eigen::Vector3i cellOf(const Eigen::Vector3f& p_W) const;
   /// The bounds in global cells.
-  const mapping::CellBox& bounds() const { return bounds_; }
+  const geometry::CellBox& bounds() const { return bounds_; }
   /// The cell arithmetic in use.
   const mapping::OccupancyGrid::Config& cellConfig() const { return cells_; }
   /// Number of allocated blocks.
@@ -66,7 +66,7 @@ class GlobalOccupancyGrid {
   /// Number of cells whose log-odds is not 0 (scans every block).
   long long observedCellCount() const;
   /// Copies the cells of `box` into `out` (x fastest, then y, then z), unknown = 0.
-  void copyBox(const mapping::CellBox& box, std::vector<std::int16_t>& out) const;
+  void copyBox(const geometry::CellBox& box, std::vector<std::int16_t>& out) const;
   /// The cells of the block holding global cell `cell` (layout as forEachBlock), or nullptr
   /// where none is allocated (every cell unknown).
   const std::array<std::int16_t, kBlockCells>* findBlockCells(const Eigen::Vector3i& cell) const {
@@ -93,7 +93,7 @@ class GlobalOccupancyGrid {
   const Block* findBlock(const Eigen::Vector3i& cell) const;
 
   mapping::OccupancyGrid::Config cells_;
-  mapping::CellBox bounds_;
+  geometry::CellBox bounds_;
   int hit_q_;
   int miss_q_;
   int min_q_;

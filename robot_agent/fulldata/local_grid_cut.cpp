@@ -55,7 +55,7 @@ bool LocalGridCut::setFromUnknown(const Eigen::Vector3i& cell, int q) {
   if (length < 0) return false;
   const std::uint64_t bits = path_bits_[static_cast<std::size_t>(q - min_q_)];
   const Eigen::Vector3f c = grid_.cellCenter(cell);
-  const mapping::CellBox only{cell, cell + Eigen::Vector3i::Ones()};
+  const geometry::CellBox only{cell, cell + Eigen::Vector3i::Ones()};
   // A zero-length beam at the cell centre visits only that cell, as its end: a hit when
   // in range, else a miss.
   for (int i = 0; i < length; ++i) grid_.integrateBeam(c, c, ((bits >> i) & 1ULL) != 0, only);
@@ -66,7 +66,7 @@ CutMoveStats LocalGridCut::moveTo(const Eigen::Vector3f& center_W, const GlobalO
   CutMoveStats stats;
   const mapping::ExposedSlabs slabs = grid_.moveTo(center_W);
   for (int s = 0; s < slabs.count; ++s) {
-    const mapping::CellBox& box = slabs.boxes[static_cast<std::size_t>(s)];
+    const geometry::CellBox& box = slabs.boxes[static_cast<std::size_t>(s)];
     stats.cells_exposed += box.volume();
     global.copyBox(box, scratch_);
     std::size_t index = 0;

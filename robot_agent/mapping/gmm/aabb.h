@@ -2,7 +2,7 @@
 
 #include <Eigen/Core>
 
-#include "robot_agent/mapping/grid/cell_box.h"
+#include "common/geometry/cell_box.h"
 
 namespace murmur::mapping {
 
@@ -22,7 +22,7 @@ struct Aabb {
     return Aabb{(min_W.array() - margin_m).matrix(), (max_W.array() + margin_m).matrix()};
   }
   /// The region of W a box of cells of `resolution_m` covers.
-  static Aabb ofCells(const CellBox& cells, float resolution_m) {
+  static Aabb ofCells(const geometry::CellBox& cells, float resolution_m) {
     return Aabb{cells.min.cast<float>() * resolution_m, cells.max.cast<float>() * resolution_m};
   }
 };

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <string>
 
-#include "robot_agent/mapping/grid/voxel_traversal.h"
+#include "common/geometry/voxel_traversal.h"
 
 namespace murmur::mapping {
 namespace {
@@ -31,9 +31,9 @@ struct Update {
   int lo;
   int hi;
 
-  void operator()(int /*x*/, int /*y*/, int /*z*/, std::size_t index, bool at_end) const {
-    std::int16_t& c = cells[index];
-    const int v = c + (at_end ? end_delta : miss);
+  void operator()(const geometry::CellStep<float>& s) const {
+    std::int16_t& c = cells[s.index];
+    const int v = c + (s.ends_here ? end_delta : miss);
     c = static_cast<std::int16_t>(v < lo ? lo : (v > hi ? hi : v));
   }
 };
@@ -50,11 +50,11 @@ struct UpdateHitsFirst {
   int lo;
   int hi;
 
-  void operator()(int /*x*/, int /*y*/, int /*z*/, std::size_t index, bool at_end) const {
-    const bool hit = at_end && end_is_hit;
-    if (!hit && hit_marks[index] != 0) return;
-    std::int16_t& c = cells[index];
-    const int v = c + (at_end ? end_delta : miss);
+  void operator()(const geometry::CellStep<float>& s) const {
+    const bool hit = s.ends_here && end_is_hit;
+    if (!hit && hit_marks[s.index] != 0) return;
+    std::int16_t& c = cells[s.index];
+    const int v = c + (s.ends_here ? end_delta : miss);
     c = static_cast<std::int16_t>(v < lo ? lo : (v > hi ? hi : v));
   }
 };
@@ -69,8 +69,9 @@ struct EntropyReduction {
   int hi;
   BeamEntropyChange change;
 
-  void operator()(int /*x*/, int /*y*/, int /*z*/, std::size_t index, bool at_end) {
-    const int before = cells[index];
+  void operator()(const geometry::CellStep<float>& s) {
+    const bool at_end = s.ends_here;
+    const int before = cells[s.index];
     const int sum = before + (at_end ? end_delta : miss);
     const int after = sum < lo ? lo : (sum > hi ? hi : sum);
     const float delta = grid->entropyOfRaw(before) - grid->entropyOfRaw(after);
@@ -97,7 +98,9 @@ struct UpdateAndMeasure {
   int hi;
   BeamEntropyChange change;
 
-  void operator()(int /*x*/, int /*y*/, int /*z*/, std::size_t index, bool at_end) {
+  void operator()(const geometry::CellStep<float>& s) {
+    const std::size_t index = s.index;
+    const bool at_end = s.ends_here;
     const std::uint8_t m = marks[index];
     const int now = cells[index];
     const int pre = (m & kTouchedMark) != 0 ? before[index] : now;
@@ -163,17 +166,17 @@ Eigen::Vector3f OccupancyGrid::cellCenter(const Eigen::Vector3i& cell) const {
   return (cell.cast<float>().array() + 0.5F).matrix() * config_.resolution_m;
 }
 
-CellBox OccupancyGrid::boxCenteredOn(const Eigen::Vector3f& center_W) const {
+geometry::CellBox OccupancyGrid::boxCenteredOn(const Eigen::Vector3f& center_W) const {
   const Eigen::Vector3i min = cellOf(center_W) - size_ / 2;
-  return CellBox{min, min + size_};
+  return geometry::CellBox{min, min + size_};
 }
 
 ExposedSlabs OccupancyGrid::moveTo(const Eigen::Vector3f& center_W) { return shiftTo(boxCenteredOn(center_W).min); }
 
 ExposedSlabs OccupancyGrid::shiftTo(const Eigen::Vector3i& new_min) {
   ExposedSlabs out;
-  const CellBox old_box = box_;
-  const CellBox new_box{new_min, new_min + size_};
+  const geometry::CellBox old_box = box_;
+  const geometry::CellBox new_box{new_min, new_min + size_};
   box_ = new_box;
   if (new_min == old_box.min) return out;
   if (old_box.intersect(new_box).empty()) {
@@ -184,9 +187,9 @@ ExposedSlabs OccupancyGrid::shiftTo(const Eigen::Vector3i& new_min) {
   }
   // Peel the new box axis by axis: the part outside the old box on x, then on y within the
   // x-overlap, then on z within the xy-overlap. The pieces are disjoint and cover B_new \ B_old.
-  CellBox rest = new_box;
+  geometry::CellBox rest = new_box;
   for (int axis = 0; axis < 3; ++axis) {
-    CellBox slab = rest;
+    geometry::CellBox slab = rest;
     if (new_min[axis] > old_box.min[axis]) {
       slab.min[axis] = old_box.max[axis];
       rest.max[axis] = old_box.max[axis];
@@ -204,7 +207,7 @@ ExposedSlabs OccupancyGrid::shiftTo(const Eigen::Vector3i& new_min) {
 
 void OccupancyGrid::clear() { std::fill(cells_.begin(), cells_.end(), std::int16_t{0}); }
 
-void OccupancyGrid::clearBox(const CellBox& cells) {
+void OccupancyGrid::clearBox(const geometry::CellBox& cells) {
   for (int z = cells.min.z(); z < cells.max.z(); ++z) {
     for (int y = cells.min.y(); y < cells.max.y(); ++y) {
       const std::size_t row = storageIndex(Eigen::Vector3i(0, y, z));
@@ -225,19 +228,19 @@ bool OccupancyGrid::integrateBeam(const Eigen::Vector3f& origin_W, const Eigen::
 }
 
 bool OccupancyGrid::integrateBeam(const Eigen::Vector3f& origin_W, const Eigen::Vector3f& end_W, bool in_range,
-                                  const CellBox& restrict_to) {
-  const CellBox keep = restrict_to.intersect(box_);
+                                  const geometry::CellBox& restrict_to) {
+  const geometry::CellBox keep = restrict_to.intersect(box_);
   // Walk only the part of the beam inside `keep` (Fig. 3). Crossing times depend on the
-  // segment alone (voxel_traversal.h), so these are the cells the whole-box walk would give
+  // segment alone (common/geometry/voxel_traversal.h), so these are the cells the whole-box walk would give
   // there, up to the measure-zero entry cases documented with traverseSegment.
   const Update update{cells_.data(), miss_q_, in_range ? hit_q_ : miss_q_, min_q_, max_q_};
-  return traverseSegment(origin_W, end_W, config_.resolution_m, keep, size_, update);
+  return geometry::traverseSegment(origin_W, end_W, config_.resolution_m, keep, size_, update);
 }
 
 bool OccupancyGrid::integrateClipped(const Eigen::Vector3f& origin_W, const Eigen::Vector3f& end_W, bool in_range,
-                                     const CellBox& clip) {
+                                     const geometry::CellBox& clip) {
   const Update update{cells_.data(), miss_q_, in_range ? hit_q_ : miss_q_, min_q_, max_q_};
-  return traverseSegment(origin_W, end_W, config_.resolution_m, clip, size_, update);
+  return geometry::traverseSegment(origin_W, end_W, config_.resolution_m, clip, size_, update);
 }
 
 void OccupancyGrid::markHits(const BeamBatch& beams) {
@@ -262,9 +265,9 @@ void OccupancyGrid::clearMarks() {
 
 void OccupancyGrid::integrate(const BeamBatch& beams) { integrate(beams, box_); }
 
-std::size_t OccupancyGrid::integrate(const BeamBatch& beams, const CellBox& restrict_to, std::size_t walk_from) {
+std::size_t OccupancyGrid::integrate(const BeamBatch& beams, const geometry::CellBox& restrict_to, std::size_t walk_from) {
   assert(beams.in_range.size() == beams.ends_W.size());
-  const CellBox keep = restrict_to.intersect(box_);
+  const geometry::CellBox keep = restrict_to.intersect(box_);
   if (keep.empty() || walk_from >= beams.size()) return 0;
   // Pass 1 marks the cells holding the batch's returns; pass 2 walks the beams (only the part
   // inside `keep`, as integrateBeam), misses skipping the marked cells; then the marks are
@@ -275,7 +278,7 @@ std::size_t OccupancyGrid::integrate(const BeamBatch& beams, const CellBox& rest
     const bool in_range = beams.in_range[i] != 0;
     const UpdateHitsFirst update{cells_.data(), hit_marks_.data(), miss_q_, in_range ? hit_q_ : miss_q_, in_range,
                                  min_q_, max_q_};
-    met += traverseSegment(beams.origin_W, beams.ends_W[i], config_.resolution_m, keep, size_, update) ? 1 : 0;
+    met += geometry::traverseSegment(beams.origin_W, beams.ends_W[i], config_.resolution_m, keep, size_, update) ? 1 : 0;
   }
   clearMarks();
   return met;
@@ -292,7 +295,7 @@ void OccupancyGrid::integrateWithChanges(const BeamBatch& beams, std::vector<Bea
     const bool in_range = beams.in_range[i] != 0;
     UpdateAndMeasure visit{cells_.data(), hit_marks_.data(), before_.data(), &marked_, entropy_bits_.data(),
                            miss_q_, in_range ? hit_q_ : miss_q_, in_range, min_q_, max_q_, {}};
-    traverseSegment(beams.origin_W, beams.ends_W[i], config_.resolution_m, box_, size_, visit);
+    geometry::traverseSegment(beams.origin_W, beams.ends_W[i], config_.resolution_m, box_, size_, visit);
     changes[i] = visit.change;
   }
   clearMarks();
@@ -301,7 +304,7 @@ void OccupancyGrid::integrateWithChanges(const BeamBatch& beams, std::vector<Bea
 BeamEntropyChange OccupancyGrid::beamEntropyChange(const Eigen::Vector3f& origin_W, const Eigen::Vector3f& end_W,
                                                    bool in_range) const {
   EntropyReduction e{cells_.data(), this, miss_q_, in_range ? hit_q_ : miss_q_, min_q_, max_q_, {}};
-  traverseSegment(origin_W, end_W, config_.resolution_m, box_, size_, e);
+  geometry::traverseSegment(origin_W, end_W, config_.resolution_m, box_, size_, e);
   return e.change;
 }
 

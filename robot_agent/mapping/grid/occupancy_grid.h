@@ -8,13 +8,13 @@
 
 #include "common/config/config_issues.h"
 #include "robot_agent/mapping/grid/beam_batch.h"
-#include "robot_agent/mapping/grid/cell_box.h"
+#include "common/geometry/cell_box.h"
 
 namespace murmur::mapping {
 
 /// Cells that entered the box in one move: up to three disjoint slabs (x, then y, then z).
 struct ExposedSlabs {
-  std::array<CellBox, 3> boxes{};  ///< the first `count` are valid, pairwise disjoint
+  std::array<geometry::CellBox, 3> boxes{};  ///< the first `count` are valid, pairwise disjoint
   int count = 0;                    ///< 0 when the box did not move
 };
 
@@ -67,13 +67,13 @@ class OccupancyGrid {
   /// The config in use.
   const Config& config() const { return config_; }
   /// The current box in global cells.
-  const CellBox& box() const { return box_; }
+  const geometry::CellBox& box() const { return box_; }
   /// Global cell holding `p_W`.
   Eigen::Vector3i cellOf(const Eigen::Vector3f& p_W) const;
   /// Centre of global cell `cell` in W.
   Eigen::Vector3f cellCenter(const Eigen::Vector3i& cell) const;
   /// Box that centres the grid on `center_W` (what moveTo would adopt).
-  CellBox boxCenteredOn(const Eigen::Vector3f& center_W) const;
+  geometry::CellBox boxCenteredOn(const Eigen::Vector3f& center_W) const;
 
   /// Re-centres on `center_W` by whole cells; returns the slabs that entered (now unknown).
   ExposedSlabs moveTo(const Eigen::Vector3f& center_W);
@@ -87,7 +87,7 @@ class OccupancyGrid {
   bool integrateBeam(const Eigen::Vector3f& origin_W, const Eigen::Vector3f& end_W, bool in_range);
   /// As integrateBeam, but only cells inside `restrict_to` (global cells) are updated.
   bool integrateBeam(const Eigen::Vector3f& origin_W, const Eigen::Vector3f& end_W, bool in_range,
-                     const CellBox& restrict_to);
+                     const geometry::CellBox& restrict_to);
   /// Integrates a frame: every beam of `beams`, except that cells holding one of the frame's
   /// returns take no misses from it (hits first, as OctoMap's insertPointCloud), so beams
   /// grazing a thin surface do not erase it.
@@ -96,7 +96,7 @@ class OccupancyGrid {
   /// only beams from index `walk_from` on are walked: the returns of the earlier ones still
   /// take precedence over the walked beams' misses. Returns the number of walked beams that
   /// met those cells.
-  std::size_t integrate(const BeamBatch& beams, const CellBox& restrict_to, std::size_t walk_from = 0);
+  std::size_t integrate(const BeamBatch& beams, const geometry::CellBox& restrict_to, std::size_t walk_from = 0);
   /// integrate(beams), also writing into `changes` (resized to the batch) what beamEntropyChange
   /// gives for each beam against the grid before the frame, in one walk per beam instead of
   /// two: bit-identical to beamEntropyChange on every beam first, then integrate.
@@ -125,13 +125,13 @@ class OccupancyGrid {
 
  private:
   std::size_t storageIndex(const Eigen::Vector3i& cell) const;
-  void clearBox(const CellBox& cells);
+  void clearBox(const geometry::CellBox& cells);
   bool integrateClipped(const Eigen::Vector3f& origin_W, const Eigen::Vector3f& end_W, bool in_range,
-                        const CellBox& clip);
+                        const geometry::CellBox& clip);
 
   Config config_;
   Eigen::Vector3i size_;
-  CellBox box_;
+  geometry::CellBox box_;
   int hit_q_;
   int miss_q_;
   int min_q_;

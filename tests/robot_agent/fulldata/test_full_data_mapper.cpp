@@ -49,7 +49,7 @@ FullDataMapper makeMapper(std::uint16_t robot, int max_points_per_batch) {
   return FullDataMapper(config, {}, gridConfig(), {}, robot, 1, 3, 0.0);
 }
 
-long long differingCells(const GlobalOccupancyGrid& a, const GlobalOccupancyGrid& b, const mapping::CellBox& box) {
+long long differingCells(const GlobalOccupancyGrid& a, const GlobalOccupancyGrid& b, const geometry::CellBox& box) {
   std::vector<std::int16_t> ca;
   std::vector<std::int16_t> cb;
   a.copyBox(box, ca);
@@ -79,7 +79,7 @@ TEST(FullDataMapper, ATeammatesPointsRebuildTheSendersFirstFrame) {
   EXPECT_EQ(receiver.onRemote(*batch), std::nullopt);
   EXPECT_EQ(receiver.totals().remote_points, 1200U);
   EXPECT_EQ(receiver.remotePointsBySender().at(1), 1200U);
-  const mapping::CellBox region{Eigen::Vector3i(-20, -50, -20), Eigen::Vector3i(90, 90, 60)};
+  const geometry::CellBox region{Eigen::Vector3i(-20, -50, -20), Eigen::Vector3i(90, 90, 60)};
   EXPECT_GT(sender.globalGrid().observedCellCount(), 5000);
   EXPECT_EQ(differingCells(sender.globalGrid(), receiver.globalGrid(), region), 0);
   EXPECT_EQ(receiver.globalGrid().observedCellCount(), sender.globalGrid().observedCellCount());

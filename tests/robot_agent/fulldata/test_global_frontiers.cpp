@@ -46,7 +46,7 @@ void integrateRandomFrames(std::mt19937& rng, int frames, GlobalOccupancyGrid& g
 auto zyx(const Eigen::Vector3i& c) { return std::make_tuple(c.z(), c.y(), c.x()); }
 
 // The obvious scan: every region cell through rawLogOdds, the planner's float thresholds.
-std::vector<Eigen::Vector3i> bruteForce(const GlobalOccupancyGrid& grid, const mapping::CellBox& region,
+std::vector<Eigen::Vector3i> bruteForce(const GlobalOccupancyGrid& grid, const geometry::CellBox& region,
                                         const GlobalFrontiers::Config& config, const GlobalFrontiers::Settled& settled = {}) {
   const auto p = [&](const Eigen::Vector3i& c) {
     return 1.0F / (1.0F + std::exp(-static_cast<float>(grid.rawLogOdds(c)) / mapping::OccupancyGrid::kLogOddsScale));

@@ -59,7 +59,7 @@ TEST(GlobalOccupancyGrid, EqualsTheSlidingGridOnTheSameBeams) {
     }
   }
   long long differing = 0;
-  const mapping::CellBox& box = oracle.box();
+  const geometry::CellBox& box = oracle.box();
   Eigen::Vector3i c;
   for (c.z() = box.min.z(); c.z() < box.max.z(); ++c.z())
     for (c.y() = box.min.y(); c.y() < box.max.y(); ++c.y())
@@ -118,7 +118,7 @@ TEST(LocalGridCut, EqualsTheGlobalRegionAfterMovesAndBeams) {
     const Frame remote = randomFrame(rng, robot_W + Eigen::Vector3f(6.0F, 3.0F, 0.0F), 6.0F, 2.0F, 250);
     global.integrate(remote.view());
     cut.integrate(remote.view());
-    const mapping::CellBox& box = cut.grid().box();
+    const geometry::CellBox& box = cut.grid().box();
     Eigen::Vector3i c;
     for (c.z() = box.min.z(); c.z() < box.max.z(); ++c.z())
       for (c.y() = box.min.y(); c.y() < box.max.y(); ++c.y())

@@ -8,7 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "robot_agent/mapping/grid/occupancy_grid.h"
-#include "robot_agent/mapping/grid/voxel_traversal.h"
+#include "common/geometry/voxel_traversal.h"
 
 namespace murmur::mapping {
 namespace {
@@ -18,11 +18,11 @@ int fixedPoint(float v) { return static_cast<int>(std::lround(v * OccupancyGrid:
 // Oracle: a plain dense box that copies its overlap into a fresh array on every move.
 class CopyShiftGrid {
  public:
-  CopyShiftGrid(const OccupancyGrid::Config& c, const CellBox& box)
+  CopyShiftGrid(const OccupancyGrid::Config& c, const geometry::CellBox& box)
       : c_(c), box_(box), cells_(static_cast<std::size_t>(box.volume()), 0) {}
 
   void shiftTo(const Eigen::Vector3i& new_min) {
-    const CellBox nb{new_min, new_min + (box_.max - box_.min)};
+    const geometry::CellBox nb{new_min, new_min + (box_.max - box_.min)};
     std::vector<std::int16_t> next(cells_.size(), 0);
     for (int z = nb.min.z(); z < nb.max.z(); ++z)
       for (int y = nb.min.y(); y < nb.max.y(); ++y)
@@ -33,32 +33,32 @@ class CopyShiftGrid {
     cells_.swap(next);
     box_ = nb;
   }
-  void integrate(const Eigen::Vector3f& a, const Eigen::Vector3f& b, bool in_range, const CellBox& keep) {
+  void integrate(const Eigen::Vector3f& a, const Eigen::Vector3f& b, bool in_range, const geometry::CellBox& keep) {
     struct W {
       CopyShiftGrid* g;
-      CellBox keep;
+      geometry::CellBox keep;
       int end_delta;
-      void operator()(int x, int y, int z, std::size_t /*index*/, bool at_end) {
-        const Eigen::Vector3i cell(x, y, z);
+      void operator()(const geometry::CellStep<float>& step) {
+        const Eigen::Vector3i cell(step.x, step.y, step.z);
         if (!keep.contains(cell)) return;
         std::int16_t& v = g->cells_[index(g->box_, cell)];
-        const int s = v + (at_end ? end_delta : fixedPoint(g->c_.miss_log_odds));
+        const int s = v + (step.ends_here ? end_delta : fixedPoint(g->c_.miss_log_odds));
         v = static_cast<std::int16_t>(std::clamp(s, fixedPoint(g->c_.min_log_odds), fixedPoint(g->c_.max_log_odds)));
       }
     } w{this, keep, in_range ? fixedPoint(c_.hit_log_odds) : fixedPoint(c_.miss_log_odds)};
-    traverseSegment(a, b, c_.resolution_m, box_, w);
+    geometry::traverseSegment(a, b, c_.resolution_m, box_, w);
   }
   std::int16_t at(const Eigen::Vector3i& g) const { return cells_[index(box_, g)]; }
-  const CellBox& box() const { return box_; }
+  const geometry::CellBox& box() const { return box_; }
 
  private:
-  static std::size_t index(const CellBox& b, const Eigen::Vector3i& g) {
+  static std::size_t index(const geometry::CellBox& b, const Eigen::Vector3i& g) {
     const Eigen::Vector3i l = g - b.min;
     const Eigen::Vector3i n = b.max - b.min;
     return (static_cast<std::size_t>(l.z()) * n.y() + l.y()) * n.x() + l.x();
   }
   OccupancyGrid::Config c_;
-  CellBox box_;
+  geometry::CellBox box_;
   std::vector<std::int16_t> cells_;
 };
 
@@ -84,7 +84,7 @@ TEST(OccupancyGrid, CircularBufferMatchesCopyAndShiftOracle) {
       Eigen::Vector3i delta(small_move(rng), small_move(rng), small_move(rng));
       if (a == 0 && step % 50 == 0) delta.x() += 30;  // now and then a jump beyond the box
       const Eigen::Vector3i new_min = grid.box().min + delta;
-      const CellBox old_box = grid.box();
+      const geometry::CellBox old_box = grid.box();
       const ExposedSlabs slabs = grid.shiftTo(new_min);
       oracle.shiftTo(new_min);
       // The slabs are disjoint and cover exactly B_new \ B_old.
@@ -95,7 +95,7 @@ TEST(OccupancyGrid, CircularBufferMatchesCopyAndShiftOracle) {
     } else {
       const Eigen::Vector3f center = grid.cellCenter((grid.box().min + grid.box().max) / 2);
       const bool restricted = a == 9;
-      CellBox keep = grid.box();
+      geometry::CellBox keep = grid.box();
       if (restricted) {
         keep.min = grid.box().min + Eigen::Vector3i(3, 2, 1);
         keep.max = keep.min + Eigen::Vector3i(5, 20, 4);
@@ -112,7 +112,7 @@ TEST(OccupancyGrid, CircularBufferMatchesCopyAndShiftOracle) {
     if (step % 20 == 0 || step == 599) {
       ASSERT_EQ(grid.box().min, oracle.box().min);
       long long observed = 0;
-      const CellBox b = grid.box();
+      const geometry::CellBox b = grid.box();
       for (int z = b.min.z(); z < b.max.z(); ++z)
         for (int y = b.min.y(); y < b.max.y(); ++y)
           for (int x = b.min.x(); x < b.max.x(); ++x) {
@@ -156,12 +156,12 @@ TEST(OccupancyGrid, FrameReturnsTakeNoMissesFromTheirFrame) {
     struct Collect {
       std::map<std::tuple<int, int, int>, int>* misses;
       bool in_range;
-      void operator()(int x, int y, int z, std::size_t, bool at_end) const {
-        int& n = (*misses)[{x, y, z}];  // every visited cell gets an entry
-        if (!(at_end && in_range)) ++n;
+      void operator()(const geometry::CellStep<float>& s) const {
+        int& n = (*misses)[{s.x, s.y, s.z}];  // every visited cell gets an entry
+        if (!(s.ends_here && in_range)) ++n;
       }
     } collect{&misses, in_range[i] != 0};
-    traverseSegment(origin, ends[i], c.resolution_m, grid.box(), collect);
+    geometry::traverseSegment(origin, ends[i], c.resolution_m, grid.box(), collect);
   }
   int checked_hit_cells = 0;
   for (const auto& [cell, n] : misses) {
@@ -217,7 +217,7 @@ TEST(OccupancyGrid, EntropyOfUnknownAndObservedCells) {
 
 TEST(OccupancyGrid, MoveClearsOnlyTheSlabThatLeft) {
   OccupancyGrid grid(smallConfig(), Eigen::Vector3f::Zero());
-  const CellBox b = grid.box();
+  const geometry::CellBox b = grid.box();
   for (int y = b.min.y(); y < b.max.y(); ++y) {
     const Eigen::Vector3f a = grid.cellCenter(Eigen::Vector3i(b.min.x(), y, 0));
     const Eigen::Vector3f e = grid.cellCenter(Eigen::Vector3i(b.max.x() - 1, y, 0));

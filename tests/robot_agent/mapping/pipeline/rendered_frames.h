@@ -121,7 +121,7 @@ inline Eigen::Vector3d awsAislePoint(double y_m) { return {0.75, y_m, 1.2}; }
 /// Agreement metric of tests/robot_agent/mapping/update: over the cells of `box` observed
 /// (log-odds != 0) in either grid, the fraction whose state (occupied l > 0, free l < 0,
 /// unknown) is the same in both. `observed` gets the number of those cells.
-inline double gridAgreement(const OccupancyGrid& a, const OccupancyGrid& b, const CellBox& box, long long& observed) {
+inline double gridAgreement(const OccupancyGrid& a, const OccupancyGrid& b, const geometry::CellBox& box, long long& observed) {
   const auto sign = [](int v) { return (v > 0) - (v < 0); };
   long long agree = 0;
   observed = 0;

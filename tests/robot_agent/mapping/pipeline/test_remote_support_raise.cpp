@@ -36,7 +36,7 @@ GaussianComponent wallPatch(std::uint32_t counter, float y_m, float support) {
 /// Number of cells of the box whose stored log-odds differ between the two grids.
 long long differingCells(const OccupancyGrid& a, const OccupancyGrid& b) {
   long long n = 0;
-  const CellBox& box = a.box();
+  const geometry::CellBox& box = a.box();
   for (int z = box.min.z(); z < box.max.z(); ++z)
     for (int y = box.min.y(); y < box.max.y(); ++y)
       for (int x = box.min.x(); x < box.max.x(); ++x) n += a.rawLogOdds({x, y, z}) != b.rawLogOdds({x, y, z}) ? 1 : 0;

@@ -72,7 +72,7 @@ TEST(NoveltyFilter, OneWalkEqualsNoveltyThenIntegrate) {
     EXPECT_EQ(got.free_space, expected.free_space) << "frame " << k;
     EXPECT_EQ(got.total_bits, expected.total_bits) << "frame " << k;
     novel_total += got.novel.size();
-    const CellBox& b = two_walks.box();
+    const geometry::CellBox& b = two_walks.box();
     ASSERT_EQ(b.min, one_walk.box().min);
     std::size_t differing = 0;
     for (int z = b.min.z(); z < b.max.z(); ++z)
