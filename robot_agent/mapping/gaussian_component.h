@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 
+#include "common/geometry/splitmix64.h"
 namespace murmur::mapping {
 
 /// Globally unique component id: robot (16 bits) | incarnation (16 bits) | counter (32 bits).
@@ -38,8 +39,6 @@ struct GaussianComponent {
 template <>
 struct std::hash<murmur::mapping::ComponentId> {
   std::size_t operator()(murmur::mapping::ComponentId id) const noexcept {
-    std::uint64_t x = id.value;  // splitmix64 finaliser: ids are sequential, spread them
-    x ^= x >> 30; x *= 0xbf58476d1ce4e5b9ULL; x ^= x >> 27; x *= 0x94d049bb133111ebULL; x ^= x >> 31;
-    return static_cast<std::size_t>(x);
+    return static_cast<std::size_t>(murmur::geometry::mix64(id.value));  // ids are sequential: spread them
   }
 };

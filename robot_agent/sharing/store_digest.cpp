@@ -2,19 +2,12 @@
 
 #include <cstring>
 
+#include "common/geometry/splitmix64.h"
 namespace murmur::sharing {
 namespace {
 
-std::uint64_t mix(std::uint64_t h, std::uint64_t v) {
-  // splitmix64 of the running value: cheap and well spread.
-  h ^= v + 0x9e3779b97f4a7c15ULL + (h << 6) + (h >> 2);
-  h ^= h >> 30;
-  h *= 0xbf58476d1ce4e5b9ULL;
-  h ^= h >> 27;
-  h *= 0x94d049bb133111ebULL;
-  h ^= h >> 31;
-  return h;
-}
+// Cheap and well spread; the order of the fields is part of the hash.
+constexpr std::uint64_t mix(std::uint64_t h, std::uint64_t v) { return geometry::hashCombine(h, v); }
 
 std::uint64_t bits(float f) {
   std::uint32_t u = 0;

@@ -1,16 +1,8 @@
 #include "world_sim/motion/start_pose_sampler.h"
 
+#include "common/geometry/splitmix64.h"
+
 namespace murmur::motion {
-namespace {
-
-std::uint64_t splitmix(std::uint64_t& state) {
-  std::uint64_t z = (state += 0x9e3779b97f4a7c15ULL);
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-  return z ^ (z >> 31);
-}
-
-}  // namespace
 
 void StartPoseSampler::Config::validate(murmur::config::Issues& issues) const {
   issues.check(height_above_floor_m > 0.0, "height_above_floor_m", "must be > 0");
@@ -29,13 +21,13 @@ std::vector<Eigen::Vector3d> StartPoseSampler::sample(const CollisionChecker& ch
                                                       const Eigen::AlignedBox3d& bounds_W, int count,
                                                       std::uint64_t seed, const Config& config) {
   std::vector<Eigen::Vector3d> out;
-  std::uint64_t state = seed;
+  geometry::SplitMix64 rng(seed);
   const double need = checker.config().radius_m + config.clearance_margin_m;
   const Eigen::Vector2d lo = bounds_W.min().head<2>().array() + config.border_m;
   const Eigen::Vector2d hi = bounds_W.max().head<2>().array() - config.border_m;
   for (int attempt = 0; attempt < config.max_attempts && static_cast<int>(out.size()) < count; ++attempt) {
-    const double ux = static_cast<double>(splitmix(state) >> 11) * 0x1.0p-53;
-    const double uy = static_cast<double>(splitmix(state) >> 11) * 0x1.0p-53;
+    const double ux = rng.unit();
+    const double uy = rng.unit();
     const Eigen::Vector3d p(lo.x() + ux * (hi.x() - lo.x()), lo.y() + uy * (hi.y() - lo.y()),
                             config.floor_z_m + config.height_above_floor_m);
     if (checker.clearance(p, need) <= need) continue;

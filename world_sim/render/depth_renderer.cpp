@@ -9,6 +9,7 @@
 
 #include <embree3/rtcore.h>
 
+#include "common/geometry/splitmix64.h"
 #include "world_sim/render/thread_pool.h"
 
 namespace murmur::render {
@@ -16,12 +17,7 @@ namespace {
 
 /// Counter-based noise: each pixel's draws depend only on (seed, pixel), so images do not depend
 /// on the thread count or the tile order.
-std::uint64_t mix(std::uint64_t x) {
-  x += 0x9e3779b97f4a7c15ULL;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-  return x ^ (x >> 31);
-}
+std::uint64_t mix(std::uint64_t x) { return geometry::mix64(x + geometry::kGoldenGamma); }
 double unit(std::uint64_t x) { return (static_cast<double>(x >> 11) + 0.5) * 0x1.0p-53; }
 
 std::uint16_t encode(double z_m, double max_range_m, const DepthNoise& noise, std::uint64_t seed, std::size_t pixel) {

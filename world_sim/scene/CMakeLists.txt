@@ -16,5 +16,5 @@ murmur_add_library(murmur_world_scene ALIAS murmur::world_scene
     tunnel_field.cpp
     surface_nets.cpp
     world_config.cpp
-  PUBLIC_LINK Eigen3::Eigen
+  PUBLIC_LINK murmur::geometry Eigen3::Eigen
   PRIVATE_LINK assimp::assimp tinyxml2::tinyxml2)

@@ -42,7 +42,7 @@ Eigen::AlignedBox3d toWorld(const Eigen::AlignedBox2d& room, int side, double al
   return box;
 }
 
-Piece desk(Rng& rng) {
+Piece desk(geometry::SplitMix64& rng) {
   const double l = rng.uniform(1.2, 1.6), m = 0.5 * l;
   return {l, 1.05, {{0.0, l, 0.0, 0.7, 0.71, 0.74}, {0.0, 0.03, 0.02, 0.68, 0.0, 0.71}, {l - 0.03, l, 0.02, 0.68, 0.0, 0.71},
                     {0.03, l - 0.03, 0.02, 0.04, 0.3, 0.71},
@@ -51,12 +51,12 @@ Piece desk(Rng& rng) {
                     {m - 0.23, m + 0.23, 0.99, 1.03, 0.47, 0.9}}};
 }
 
-Piece cabinet(Rng& rng) {
+Piece cabinet(geometry::SplitMix64& rng) {
   const double l = rng.uniform(0.8, 1.2);
   return {l, 0.47, {{0.0, l, 0.01, 0.46, 0.0, rng.uniform(0.9, 1.3)}}};
 }
 
-Piece shelf(Rng& rng) {
+Piece shelf(geometry::SplitMix64& rng) {
   const double l = rng.uniform(0.8, 1.0), h = rng.uniform(1.8, 2.0);
   Piece p{l, 0.37, {{0.0, 0.02, 0.01, 0.36, 0.0, h}, {l - 0.02, l, 0.01, 0.36, 0.0, h}, {0.02, l - 0.02, 0.01, 0.03, 0.0, h}}};
   for (int k = 0; k < 5; ++k) {
@@ -66,7 +66,7 @@ Piece shelf(Rng& rng) {
   return p;
 }
 
-Piece boxStack(Rng& rng) {
+Piece boxStack(geometry::SplitMix64& rng) {
   Piece p;
   double z = 0.0;
   const int n = 1 + static_cast<int>(rng.below(3));
@@ -150,7 +150,7 @@ Eigen::AlignedBox2d flat(const Eigen::AlignedBox3d& b) { return {b.min().head<2>
 
 }  // namespace
 
-TriangleMesh furnishRoom(const OfficePlan& plan, int room, const FurnitureRules& rules, Rng& rng) {
+TriangleMesh furnishRoom(const OfficePlan& plan, int room, const FurnitureRules& rules, geometry::SplitMix64& rng) {
   const OfficeRoom& r = plan.rooms[static_cast<std::size_t>(room)];
   const Eigen::AlignedBox2d& box = r.clear_W;
   std::vector<Eigen::AlignedBox2d> keep_out, footprints;
@@ -224,7 +224,7 @@ TriangleMesh furnishRoom(const OfficePlan& plan, int room, const FurnitureRules&
   return mesh;
 }
 
-TriangleMesh furnishHall(const Eigen::AlignedBox2d& hall_W, Rng& rng) {
+TriangleMesh furnishHall(const Eigen::AlignedBox2d& hall_W, geometry::SplitMix64& rng) {
   TriangleMesh mesh;
   const double wall = hall_W.sizes().y();
   const double counter = rng.uniform(2.4, 3.2);

@@ -3,7 +3,7 @@
 #include <Eigen/Geometry>
 
 #include "world_sim/scene/procedural_office.h"
-#include "world_sim/scene/rng.h"
+#include "common/geometry/splitmix64.h"
 #include "world_sim/scene/triangle_mesh.h"
 
 namespace murmur::scene {
@@ -19,9 +19,9 @@ struct FurnitureRules {
 /// on a 0.1 m grid of the room, the cells at least body_radius_m from the walls and from every
 /// item's footprint join all the room's doors and hold at least 60 % of the empty room's such
 /// cells. Nothing stands in the 1 m in front of a door.
-TriangleMesh furnishRoom(const OfficePlan& plan, int room, const FurnitureRules& rules, Rng& rng);
+TriangleMesh furnishRoom(const OfficePlan& plan, int room, const FurnitureRules& rules, geometry::SplitMix64& rng);
 
 /// A reception counter, sofas and plants along the hall's -x wall (within 1 m of it).
-TriangleMesh furnishHall(const Eigen::AlignedBox2d& hall_W, Rng& rng);
+TriangleMesh furnishHall(const Eigen::AlignedBox2d& hall_W, geometry::SplitMix64& rng);
 
 }  // namespace murmur::scene

@@ -6,7 +6,7 @@
 
 #include "world_sim/scene/office_furniture.h"
 #include "world_sim/scene/primitives.h"
-#include "world_sim/scene/rng.h"
+#include "common/geometry/splitmix64.h"
 
 namespace murmur::scene {
 namespace {
@@ -34,7 +34,7 @@ struct Layout {
 Eigen::AlignedBox2d rect(double x0, double y0, double x1, double y1) { return {Eigen::Vector2d(x0, y0), Eigen::Vector2d(x1, y1)}; }
 
 /// Splits [x0, x1] into rooms of about [w_min, w_max] separated by walls of thickness t.
-std::vector<std::pair<double, double>> splitRooms(double x0, double x1, double t, double w_min, double w_max, Rng& rng) {
+std::vector<std::pair<double, double>> splitRooms(double x0, double x1, double t, double w_min, double w_max, geometry::SplitMix64& rng) {
   const double length = x1 - x0;
   const int n_lo = std::max(1, static_cast<int>(std::ceil((length + t) / (w_max + t))));
   const int n_hi = std::max(n_lo, static_cast<int>(std::floor((length + t) / (w_min + t))));
@@ -54,7 +54,7 @@ std::vector<std::pair<double, double>> splitRooms(double x0, double x1, double t
 }
 
 Layout makeLayout(const ProceduralOffice::Config& c) {
-  Rng rng(c.seed);
+  geometry::SplitMix64 rng(c.seed);
   Layout out;
   OfficePlan& plan = out.plan;
   const double t = c.wall_thickness_m;
@@ -222,7 +222,7 @@ World ProceduralOffice::generate() const {
   world.addGenerated("walls", "procedural:office_wall", walls);
 
   // Furniture draws from its own stream, so the plan does not depend on it.
-  Rng rng(c.seed ^ 0xf0f1c3a5d2b4e697ULL);
+  geometry::SplitMix64 rng(c.seed ^ 0xf0f1c3a5d2b4e697ULL);
   const FurnitureRules rules{c.furniture_per_m2, c.body_radius_m};
   for (std::size_t r = 0; r < plan.rooms.size(); ++r) {
     const TriangleMesh items = furnishRoom(plan, static_cast<int>(r), rules, rng);

@@ -5,7 +5,7 @@
 #include <numbers>
 #include <numeric>
 
-#include "world_sim/scene/rng.h"
+#include "common/geometry/splitmix64.h"
 #include "world_sim/scene/tunnel_field.h"
 
 namespace murmur::scene {
@@ -297,7 +297,7 @@ class NetworkBuilder {
   }
 
   const ProceduralTunnels::Config& c_;
-  Rng rng_;
+  geometry::SplitMix64 rng_;
   TunnelNetwork net_;
   int grid_nodes_ = 0;
   std::size_t loops_ = 0;

@@ -5,7 +5,7 @@
 #include <string>
 
 #include "world_sim/scene/primitives.h"
-#include "world_sim/scene/rng.h"
+#include "common/geometry/splitmix64.h"
 
 namespace murmur::scene {
 namespace {
@@ -46,7 +46,7 @@ Layout makeLayout(const ProceduralWarehouse::Config& c) {
 }
 
 /// One shelf segment: uprights, a board per level, boxes on the boards.
-TriangleMesh shelf(const ProceduralWarehouse::Config& c, double x0, double x1, double y0, Rng& rng) {
+TriangleMesh shelf(const ProceduralWarehouse::Config& c, double x0, double x1, double y0, geometry::SplitMix64& rng) {
   TriangleMesh mesh;
   constexpr double kPost = 0.08, kBoard = 0.04;
   const double y1 = y0 + c.shelf_depth_m;
@@ -136,7 +136,7 @@ void ProceduralWarehouse::Config::validate(murmur::config::Issues& issues) const
 World ProceduralWarehouse::generate() const {
   const Config& c = config_;
   const Layout l = makeLayout(c);
-  Rng rng(c.seed);
+  geometry::SplitMix64 rng(c.seed);
   World world;
   const double hx = 0.5 * c.size_m.x(), hy = 0.5 * c.size_m.y(), h = c.size_m.z(), t = c.wall_thickness_m;
   world.addGenerated("floor", "procedural:floor", makeBoxBetween({-hx, -hy, -0.1}, {hx, hy, 0.0}));

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "world_sim/scene/rng.h"
+#include "common/geometry/splitmix64.h"
 #include "world_sim/scene/surface_nets.h"
 
 namespace murmur::scene {
@@ -39,7 +39,7 @@ class ValueNoise {
 
  private:
   double lattice(std::int64_t x, std::int64_t y, std::int64_t z, std::uint64_t channel) const {
-    Rng rng(seed_ ^ (static_cast<std::uint64_t>(x) * 0x9e3779b97f4a7c15ULL) ^ (static_cast<std::uint64_t>(y) * 0xc2b2ae3d27d4eb4fULL) ^
+    geometry::SplitMix64 rng(seed_ ^ (static_cast<std::uint64_t>(x) * geometry::kGoldenGamma) ^ (static_cast<std::uint64_t>(y) * 0xc2b2ae3d27d4eb4fULL) ^
             (static_cast<std::uint64_t>(z) * 0x165667b19e3779f9ULL) ^ (channel * 0x27d4eb2f165667c5ULL));
     return rng.uniform(-1.0, 1.0);
   }

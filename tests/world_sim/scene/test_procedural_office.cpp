@@ -103,7 +103,7 @@ TEST(ProceduralOffice, FloorAndCeilingCloseTheBuilding) {
   cc.radius_m = kRobotRadiusM;
   const motion::CollisionChecker checker(world.mesh, cc);
   const testing::FreeSpaceFlood flood(checker, world.bounds_W, kFloodCellM, hall);
-  Rng rng(11);
+  geometry::SplitMix64 rng(11);
   for (int k = 0; k < 2000; ++k) {
     const Eigen::Vector3d& p = flood.reached()[rng.below(flood.reached().size())];
     EXPECT_TRUE(rays.castRay(p, testing::randomDirection(rng, false), kFarM)) << p.transpose();

@@ -171,7 +171,7 @@ TEST(ProceduralTunnels, SectionsAndSlopesMeasuredOnTheMeshAreInBounds) {
 /// A random point of a segment's air within 30 % of its width of the axis, 0.3-2.2 m up: anywhere
 /// along it, or (`between_nodes`) at least a width beyond the flats at its ends, away from shafts
 /// and chambers (such segments have ramps of more than two widths).
-Eigen::Vector3d pointIn(const TunnelSegment& s, Rng& rng, bool between_nodes) {
+Eigen::Vector3d pointIn(const TunnelSegment& s, geometry::SplitMix64& rng, bool between_nodes) {
   const Eigen::Vector3d side(sideOf(s).x(), sideOf(s).y(), 0.0);
   const double a = between_nodes ? rng.uniform(s.flat_start_m + s.width_m, s.horizontalLengthM() - s.flat_end_m - s.width_m)
                                  : rng.uniform(0.0, s.horizontalLengthM());
@@ -189,7 +189,7 @@ TEST(ProceduralTunnels, HorizontalRaysAcrossATunnelHitItsWall) {
     if (s.horizontalLengthM() - s.flat_start_m - s.flat_end_m > 2.0 * s.width_m) long_ones.push_back(&s);
   }
   ASSERT_GT(long_ones.size(), net.segments.size() / 2);
-  Rng rng(5);
+  geometry::SplitMix64 rng(5);
   for (int k = 0; k < 5000; ++k) {
     const TunnelSegment& s = *long_ones[rng.below(long_ones.size())];
     const Eigen::Vector3d p = pointIn(s, rng, true);
@@ -209,7 +209,7 @@ TEST(ProceduralTunnels, NoRayFromInsideGetsOut) {
     const TunnelNetwork net = tunnels.network();
     const World world = tunnels.generate();
     const render::DepthRenderer rays(world.mesh, {});
-    Rng rng(6);
+    geometry::SplitMix64 rng(6);
     for (int k = 0; k < 20000; ++k) {
       const Eigen::Vector3d p = pointIn(net.segments[rng.below(net.segments.size())], rng, false);
       ASSERT_TRUE(rays.castRay(p, testing::randomDirection(rng, k % 2 == 0), kFarM)) << "open " << open << " at " << p.transpose();

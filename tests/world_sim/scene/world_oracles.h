@@ -12,7 +12,7 @@
 #include <Eigen/Geometry>
 
 #include "world_sim/motion/collision_checker.h"
-#include "world_sim/scene/rng.h"
+#include "common/geometry/splitmix64.h"
 
 namespace murmur::scene::testing {
 
@@ -72,7 +72,7 @@ class FreeSpaceFlood {
 };
 
 /// A unit vector uniform on the sphere (horizontal only if `horizontal`), from the generators' RNG.
-inline Eigen::Vector3d randomDirection(Rng& rng, bool horizontal) {
+inline Eigen::Vector3d randomDirection(geometry::SplitMix64& rng, bool horizontal) {
   if (horizontal) {
     const double a = rng.uniform(0.0, 2.0 * M_PI);
     return {std::cos(a), std::sin(a), 0.0};
