@@ -39,9 +39,12 @@ class McRayTracer {
     /// it enters the component's core (the slab
     /// of surface_core_sigma standard deviations about its mean along its thinnest axis, on the
     /// sensor's side): the part of the Gaussian behind the surface, as seen from where it was
-    /// observed, frees nothing beyond the surface and marks no hit inside the solid. false:
-    /// every sample is a beam's end (the paper's).
-    bool stop_at_surface_core = true;
+    /// observed, frees nothing beyond the surface and marks no hit inside the solid. false (the
+    /// default): every sample is a beam's end (the paper's). Off because the hits it moves onto
+    /// the core's face shrink the free space (the office's safe cells 0.66x in map_safety) and a
+    /// team with it covered 0.50 of the office's reachable volume in 300 s against 0.80 without.
+    /// The safety layer (the robot's own evidence) guards flight instead.
+    bool stop_at_surface_core = false;
 
     /// Lists every field with its YAML key.
     template <class V>

@@ -249,6 +249,7 @@ TEST(McRayTracer, ASurfaceFreesNothingBehindItsCoreAsSeenFromItsOrigin) {
   const std::vector<GaussianComponent> wall{wallPatch()};
   const Eigen::Vector3f center(2.0F, 0.0F, 1.0F);
   McRayTracer::Config stop;
+  stop.stop_at_surface_core = true;
   McRayTracer::Config paper;
   paper.stop_at_surface_core = false;
   OccupancyGrid stopped(roomGridConfig(), center), sampled(roomGridConfig(), center);
