@@ -89,10 +89,10 @@ class OwnEvidence {
 
 /// How a motion is confirmed against the robot's own evidence (confirms()).
 struct EvidenceRule {
-  /// No own hit within this of any sample: the body's radius plus half a cell diagonal, so a
-  /// surface the camera saw keeps the body off (below the safe set's radius: a map that agrees
-  /// with the camera never trips it).
-  double veto_radius_m = 0.39;
+  /// No own hit's cell centre within this of any sample: the safe set's collision radius, so
+  /// whatever the camera saw keeps a 0.3 m body 0.333 m off, as the map's obstacles do (a map
+  /// that agrees with the camera never trips it).
+  double veto_radius_m = 0.42;
   bool require_seen_free = true;  ///< every sample's cell was seen free by the robot (or its body)
   double sample_interval_s = 0.05;  ///< time between samples along the segment
   double brake_step_m = 0.1;        ///< spacing of the samples along each stopping path

@@ -99,7 +99,7 @@ TEST(OwnEvidence, AMotionIsConfirmedOnlyWhereItCanStopInsideWhatTheRobotSawFree)
   const MotionPrimitiveLibrary lib{MotionPrimitiveLibrary::Config{}};
   const EvidenceRule rule;
   // Straight ahead from rest to 1 m/s: 0.75 m, then 0.25 m of braking, well short of the
-  // wall's 0.39 m veto: confirmed.
+  // wall's 0.42 m veto: confirmed.
   int straight_fast = -1;  // 1 m/s, no turn, no climb
   for (int a = 0; a < lib.size(); ++a)
     if (lib.action(a).forward_speed_mps == 1.0 && lib.action(a).yaw_rate_radps == 0.0 && lib.action(a).climb_rate_mps == 0.0)
