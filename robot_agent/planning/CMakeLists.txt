@@ -19,7 +19,7 @@ murmur_add_library(murmur_planning ALIAS murmur::planning
     guided_motion.cpp
     own_evidence.cpp
     geofence.cpp
-  PUBLIC_LINK murmur::motion Eigen3::Eigen)
+  PUBLIC_LINK murmur::motion murmur::geometry Eigen3::Eigen)
 
 # Adapter from the mapping's sliding grid to the planner's GridSnapshot (kept out of
 # murmur::planning so that the planner does not depend on the mapping code).

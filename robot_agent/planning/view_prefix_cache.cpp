@@ -4,17 +4,12 @@
 #include <cassert>
 #include <limits>
 
+#include "common/geometry/splitmix64.h"
+
 namespace murmur::planning {
 namespace {
 
-std::uint64_t mix(std::uint64_t h, double v) {
-  std::uint64_t x = h ^ (std::bit_cast<std::uint64_t>(v) + 0x9e3779b97f4a7c15ULL + (h << 6) + (h >> 2));
-  x ^= x >> 30;  // splitmix64 finaliser
-  x *= 0xbf58476d1ce4e5b9ULL;
-  x ^= x >> 27;
-  x *= 0x94d049bb133111ebULL;
-  return x ^ (x >> 31);
-}
+std::uint64_t mix(std::uint64_t h, double v) { return geometry::hashCombine(h, std::bit_cast<std::uint64_t>(v)); }
 
 bool samePrefix(std::span<const ViewPose> a, const std::vector<ViewPose>& b) {
   if (a.size() != b.size()) return false;
