@@ -1,9 +1,12 @@
 # common: the DDS layer and shared infrastructure, and the small pure pieces every process
-# shares (geometry/: the cell box, the voxel walk, the seeded generator).
-add_library(murmur_geometry INTERFACE)
-add_library(murmur::geometry ALIAS murmur_geometry)
-target_include_directories(murmur_geometry INTERFACE ${PROJECT_SOURCE_DIR})
-target_link_libraries(murmur_geometry INTERFACE Eigen3::Eigen)
+# shares (geometry/: the cell box, the voxel walk, the seeded generator; sensor/: the pinhole
+# camera and the depth image).
+foreach(part geometry sensor)
+  add_library(murmur_${part} INTERFACE)
+  add_library(murmur::${part} ALIAS murmur_${part})
+  target_include_directories(murmur_${part} INTERFACE ${PROJECT_SOURCE_DIR})
+  target_link_libraries(murmur_${part} INTERFACE Eigen3::Eigen)
+endforeach()
 
 murmur_add_library(murmur_motion ALIAS murmur::motion
   SOURCES motion/poly_trajectory.cpp

@@ -13,7 +13,7 @@ murmur_add_library(murmur_logging ALIAS murmur::logging
 
 murmur_add_library(murmur_dds ALIAS murmur::dds
   SOURCES dds/dds_config.cpp dds/qos_presets.cpp dds/participant_qos.cpp dds/dds_node.cpp dds/security_qos.cpp
-  PUBLIC_LINK murmur::msgs murmur::config murmur::util fastrtps fastcdr)
+  PUBLIC_LINK murmur::msgs murmur::config murmur::util murmur::sensor fastrtps fastcdr)
 
 find_package(nlohmann_json 3 REQUIRED)
 murmur_add_library(murmur_cli ALIAS murmur::cli

@@ -25,17 +25,7 @@ std::size_t FrameBacklog::evaluate(const std::function<bool()>& keep_going) {
   double latest_s = 0.0;
   while (!queue_.empty() && keep_going()) {
     const dds::SensorFrame& f = queue_.front();
-    DepthFrameView view;
-    view.width = f.width;
-    view.height = f.height;
-    view.fx = f.fx;
-    view.fy = f.fy;
-    view.cx = f.cx;
-    view.cy = f.cy;
-    view.max_range_m = f.max_range_m;
-    view.depth_mm = f.depth_mm;
-    view.T_W_C = f.T_W_C;
-    grid_.integrate(view);
+    grid_.integrate(f.image());
     if (coverage_ != nullptr) coverage_->addKnownCells(grid_.newlyKnownCells());
     latest_s = std::max(latest_s, static_cast<double>(f.stamp_ns) * 1e-9);
     queue_.pop_front();

@@ -10,6 +10,6 @@ murmur_add_library(murmur_monitor_evaluation ALIAS murmur::monitor_evaluation
     grid_file.cpp
     reachable_volume.cpp
     coverage_metrics.cpp
-  PUBLIC_LINK murmur::geometry Eigen3::Eigen nlohmann_json::nlohmann_json murmur::world_scene ${OCTOMAP_LIBRARIES}
+  PUBLIC_LINK murmur::geometry murmur::sensor Eigen3::Eigen nlohmann_json::nlohmann_json murmur::world_scene ${OCTOMAP_LIBRARIES}
   PRIVATE_LINK murmur::world_motion)
 target_include_directories(murmur_monitor_evaluation SYSTEM PUBLIC ${OCTOMAP_INCLUDE_DIRS})

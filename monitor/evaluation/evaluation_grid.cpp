@@ -188,16 +188,14 @@ const octomap::OcTree& EvaluationGrid::tree() const {
   return *tree_;
 }
 
-FrameIntegrationStats EvaluationGrid::integrate(const DepthFrameView& frame) {
+FrameIntegrationStats EvaluationGrid::integrate(const sensor::DepthImage& frame) {
   FrameIntegrationStats stats;
   scratch_->newly_known.clear();
-  const bool valid = frame.width > 0 && frame.height > 0 && frame.fx > 0.0 && frame.fy > 0.0 &&
-                     frame.max_range_m > 0.0 &&
-                     frame.depth_mm.size() == static_cast<std::size_t>(frame.width) * static_cast<std::size_t>(frame.height);
-  if (!valid) return stats;
+  if (!frame.valid()) return stats;
+  const sensor::PinholeCamera& camera = frame.camera;
   const double range_depth_m =
-      config_.max_depth_m > 0.0 ? std::min(config_.max_depth_m, frame.max_range_m) : frame.max_range_m;
-  const double hit_cap_m = config_.max_depth_m > 0.0 ? config_.max_depth_m : frame.max_range_m;
+      config_.max_depth_m > 0.0 ? std::min(config_.max_depth_m, camera.max_range_m) : camera.max_range_m;
+  const double hit_cap_m = config_.max_depth_m > 0.0 ? config_.max_depth_m : camera.max_range_m;
   scratch_->free_cells.clear();
   scratch_->occupied_cells.clear();
   if (free_tag_ >= 0xFFFD) {  // tags about to wrap: forget old tags once every 32767 frames
@@ -208,12 +206,10 @@ FrameIntegrationStats EvaluationGrid::integrate(const DepthFrameView& frame) {
   const Eigen::Vector3d origin_W = frame.T_W_C.translation();
   const Eigen::Matrix3d R_W_C = frame.T_W_C.linear();
   const int stride = config_.pixel_stride;
-  for (int v = 0; v < frame.height; v += stride) {
-    for (int u = 0; u < frame.width; u += stride) {
-      const std::uint16_t d = frame.depth_mm[static_cast<std::size_t>(v) * static_cast<std::size_t>(frame.width) +
-                                             static_cast<std::size_t>(u)];
-      const Eigen::Vector3d ray_W =
-          R_W_C * Eigen::Vector3d((u + 0.5 - frame.cx) / frame.fx, (v + 0.5 - frame.cy) / frame.fy, 1.0);
+  for (int v = 0; v < camera.height; v += stride) {
+    for (int u = 0; u < camera.width; u += stride) {
+      const std::uint16_t d = frame.at(u, v);
+      const Eigen::Vector3d ray_W = R_W_C * camera.ray_C(u, v);
       ++stats.beams;
       double depth_m = 0.0;
       bool hit = false;

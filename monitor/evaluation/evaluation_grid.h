@@ -12,6 +12,7 @@
 #include <Eigen/Geometry>
 
 #include "common/config/config_issues.h"
+#include "common/sensor/depth_image.h"
 #include "monitor/evaluation/cell_lattice.h"
 
 #include <octomap/OcTreeKey.h>
@@ -21,21 +22,6 @@ class OcTree;
 }
 
 namespace murmur::monitor {
-
-/// One depth image with its TRUE camera pose, conventions of idl/depth_frame.idl: the ray of
-/// pixel (u, v) in the optical frame C is ((u + 0.5 - cx) / fx, (v + 0.5 - cy) / fy, 1); depth
-/// is z in C in millimetres, 0 = no return within max_range_m. Non-owning view.
-struct DepthFrameView {
-  int width = 0;   ///< pixels
-  int height = 0;  ///< pixels
-  double fx = 0.0;  ///< focal length, pixels
-  double fy = 0.0;
-  double cx = 0.0;  ///< principal point, pixels
-  double cy = 0.0;
-  double max_range_m = 0.0;                                 ///< sensor max range on depth z
-  std::span<const std::uint16_t> depth_mm;                  ///< row-major, width * height entries
-  Eigen::Isometry3d T_W_C = Eigen::Isometry3d::Identity();  ///< true optical frame pose in W
-};
 
 /// What one integrate() call did (for telemetry; no logging in the core).
 struct FrameIntegrationStats {
@@ -87,9 +73,10 @@ class EvaluationGrid {
   EvaluationGrid(const EvaluationGrid&) = delete;
   EvaluationGrid& operator=(const EvaluationGrid&) = delete;
 
-  /// Integrates one frame: beams clipped to the box, hits occupied, the cells before them free.
-  /// A frame with mismatched sizes or non-positive intrinsics is ignored (stats all zero).
-  FrameIntegrationStats integrate(const DepthFrameView& frame);
+  /// Integrates one frame seen from its TRUE camera pose: beams clipped to the box, hits
+  /// occupied, the cells before them free. An invalid image (sensor::DepthImage::valid) is
+  /// ignored (stats all zero).
+  FrameIntegrationStats integrate(const sensor::DepthImage& frame);
 
   /// Number of cells in the box at the grid resolution (the cells whose entropy counts).
   std::size_t cellCount() const { return cell_count_; }

@@ -31,9 +31,9 @@ FullDataNode::FullDataNode(const RobotAgentConfig& config, dds::DdsNode& team, s
              frontiers_ ? "; frontiers of the team's map beyond the local grid (E4)" : "");
 }
 
-void FullDataNode::onFrame(const mapping::DepthFrameView& view, const Eigen::Isometry3d& T_W_C,
-                           const Eigen::Vector3d& position_W, std::uint64_t stamp_ns, std::uint32_t tick) {
-  const fulldata::FullDataFrameStats stats = mapper_.onFrame(view, T_W_C, position_W, stamp_ns);
+void FullDataNode::onFrame(const sensor::DepthImage& image, const Eigen::Vector3d& position_W, std::uint64_t stamp_ns,
+                           std::uint32_t tick) {
+  const fulldata::FullDataFrameStats stats = mapper_.onFrame(image, position_W, stamp_ns);
   log_->debug("frame {}: {} points, {} novel hits and {} novel misses shared in {} batches", tick, stats.points_in,
               stats.novel_hits, stats.novel_misses, stats.batches);
 }

@@ -27,9 +27,9 @@ class FullDataNode {
   FullDataNode(const RobotAgentConfig& config, dds::DdsNode& team, std::uint16_t robot, std::uint16_t incarnation,
                std::shared_ptr<spdlog::logger> log);
 
-  /// Integrates one own frame seen from camera pose T_W_C; queues its novel points.
-  void onFrame(const mapping::DepthFrameView& view, const Eigen::Isometry3d& T_W_C, const Eigen::Vector3d& position_W,
-               std::uint64_t stamp_ns, std::uint32_t tick);
+  /// Integrates one own depth image; queues its novel points.
+  void onFrame(const sensor::DepthImage& image, const Eigen::Vector3d& position_W, std::uint64_t stamp_ns,
+               std::uint32_t tick);
   /// Integrates the teammates' point batches and publishes the own ones due now.
   std::vector<PlanningNode::TeamPlace> exchange();
   /// True when no own point batch waits to be sent.

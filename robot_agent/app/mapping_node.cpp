@@ -51,10 +51,10 @@ void MappingNode::keepTotal(mapping::ComponentId id, float total, bool raised_by
   touch(id);
 }
 
-mapping::FrameStats MappingNode::onFrame(const mapping::DepthFrameView& frame, const Eigen::Isometry3d& T_W_C,
-                                         const Eigen::Vector3d& robot_position_W, std::uint64_t stamp_ns) {
+mapping::FrameStats MappingNode::onFrame(const sensor::DepthImage& image, const Eigen::Vector3d& robot_position_W,
+                                         std::uint64_t stamp_ns) {
   last_stamp_ns_ = stamp_ns;
-  const mapping::FrameResult result = mapper_.process(frame, T_W_C, robot_position_W, kMcSeed);
+  const mapping::FrameResult result = mapper_.process(image, robot_position_W, kMcSeed);
   ++totals_.frames;
   if (result.status != mapping::FrameResult::Status::kOk) {
     ++totals_.bad_frames;

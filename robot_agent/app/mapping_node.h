@@ -8,7 +8,7 @@
 #include <unordered_map>
 #include <vector>
 
-#include "robot_agent/mapping/frame/depth_frame_view.h"
+#include "common/sensor/depth_image.h"
 #include "robot_agent/mapping/pipeline/frame_mapper.h"
 #include "robot_agent/sharing/map_outbox.h"
 #include "robot_agent/sharing/store_checkpoint.h"
@@ -56,9 +56,9 @@ class MappingNode {
               const sharing::MapOutbox::Config& outbox, const sharing::TeamSync::Config& sync, double link_bytes_per_s,
               std::uint16_t robot, std::uint16_t incarnation, int team_size, mapping::FrameMapper::TimeSource now_s);
 
-  /// Maps one frame; queues its new components and raised supports for the team.
-  mapping::FrameStats onFrame(const mapping::DepthFrameView& frame, const Eigen::Isometry3d& T_W_C,
-                              const Eigen::Vector3d& robot_position_W, std::uint64_t stamp_ns);
+  /// Maps one depth image; queues its new components and raised supports for the team.
+  mapping::FrameStats onFrame(const sensor::DepthImage& image, const Eigen::Vector3d& robot_position_W,
+                              std::uint64_t stamp_ns);
   /// Merges a teammate's delta (`undecodable` records already dropped by the codec).
   sharing::MergeResult onRemote(const sharing::TeamDelta& delta, std::uint32_t undecodable, double now_s);
   /// A teammate's telemetry report (catch-up decisions).

@@ -287,23 +287,16 @@ void RobotAgentApp::processFrame(const SensorFrame& frame) {
   ++frames_;
   position_W_ = frame.T_W_B.translation();
   yaw_rad_ = std::atan2(frame.T_W_B.linear()(1, 0), frame.T_W_B.linear()(0, 0));
-  mapping::DepthFrameView view;
-  view.width = frame.width;
-  view.height = frame.height;
-  view.fx = frame.fx;
-  view.fy = frame.fy;
-  view.cx = frame.cx;
-  view.cy = frame.cy;
-  view.max_range_m = frame.max_range_m;
-  view.depth_mm = frame.depth_mm;
-  const planning::DepthImage own{frame.width, frame.height, frame.fx,         frame.fy,      frame.cx,
-                                 frame.cy,    frame.max_range_m, frame.depth_mm, frame.T_W_C};
+  const sensor::DepthImage image = frame.image();
+  const planning::DepthImage own{frame.camera.width, frame.camera.height, frame.camera.fx, frame.camera.fy,
+                                 frame.camera.cx,    frame.camera.cy,     frame.camera.max_range_m,
+                                 frame.depth_mm,     frame.T_W_C};
   planning_.observe(own, position_W_, static_cast<double>(frame.stamp_ns) * 1e-9);
   if (full_data_) {
-    full_data_->onFrame(view, frame.T_W_C, position_W_, frame.stamp_ns, frame.tick);
+    full_data_->onFrame(image, position_W_, frame.stamp_ns, frame.tick);
     return;
   }
-  const mapping::FrameStats stats = mapping_.onFrame(view, frame.T_W_C, position_W_, frame.stamp_ns);
+  const mapping::FrameStats stats = mapping_.onFrame(image, position_W_, frame.stamp_ns);
   log_->debug("frame {}: {} points, {} novel, {} matched, {} new components, {:.1f} ms", frame.tick, stats.points_in,
               stats.novel, stats.matched, stats.new_components, 1000.0 * stats.timings.total_s);
 }

@@ -26,15 +26,15 @@ FullDataMapper::FullDataMapper(const Config& config, const mapping::DepthToPoint
       cut_(grid),
       outbox_(config.outbox, link_bytes_per_s) {}
 
-FullDataFrameStats FullDataMapper::onFrame(const mapping::DepthFrameView& frame, const Eigen::Isometry3d& T_W_C,
-                                           const Eigen::Vector3d& robot_position_W, std::uint64_t stamp_ns) {
+FullDataFrameStats FullDataMapper::onFrame(const sensor::DepthImage& image, const Eigen::Vector3d& robot_position_W,
+                                           std::uint64_t stamp_ns) {
   FullDataFrameStats stats;
   ++totals_.frames;
-  totals_.raw_depth_bytes += static_cast<std::uint64_t>(std::max(0, frame.width)) *
-                             static_cast<std::uint64_t>(std::max(0, frame.height)) * sizeof(std::uint16_t);
+  totals_.raw_depth_bytes += static_cast<std::uint64_t>(std::max(0, image.camera.width)) *
+                             static_cast<std::uint64_t>(std::max(0, image.camera.height)) * sizeof(std::uint16_t);
   stats.cut = cut_.moveTo(robot_position_W.cast<float>(), global_);
   totals_.unreachable_cells += static_cast<std::uint64_t>(stats.cut.unreachable);
-  if (to_points_.convert(frame, T_W_C, cloud_) != mapping::DepthToPoints::Status::kOk) {
+  if (to_points_.convert(image, cloud_) != mapping::DepthToPoints::Status::kOk) {
     ++totals_.bad_frames;
     stats.ok = false;
     return stats;

@@ -12,7 +12,7 @@
 #include "robot_agent/fulldata/local_grid_cut.h"
 #include "robot_agent/fulldata/point_batch.h"
 #include "robot_agent/fulldata/point_outbox.h"
-#include "robot_agent/mapping/frame/depth_frame_view.h"
+#include "common/sensor/depth_image.h"
 #include "robot_agent/mapping/frame/depth_to_points.h"
 #include "robot_agent/mapping/frame/point_cloud.h"
 #include "robot_agent/mapping/update/novelty_filter.h"
@@ -82,10 +82,10 @@ class FullDataMapper {
                  const mapping::OccupancyGrid::Config& grid, const mapping::NoveltyFilter::Config& novelty,
                  std::uint16_t robot, std::uint16_t incarnation, int team_size, double link_bytes_per_s);
 
-  /// Integrates one own frame seen from camera pose T_W_C, the cut centred on the robot;
+  /// Integrates one own depth image (seen from its pose T_W_C), the cut centred on the robot;
   /// queues its novel points.
-  FullDataFrameStats onFrame(const mapping::DepthFrameView& frame, const Eigen::Isometry3d& T_W_C,
-                             const Eigen::Vector3d& robot_position_W, std::uint64_t stamp_ns);
+  FullDataFrameStats onFrame(const sensor::DepthImage& image, const Eigen::Vector3d& robot_position_W,
+                             std::uint64_t stamp_ns);
   /// Validates and integrates a teammate's batch; the reason if refused.
   std::optional<PointReject> onRemote(const PointBatch& batch);
   /// Checks a received batch against the bounds (no change).

@@ -43,33 +43,15 @@ SoloResult runSolo(const scene::World& world, const SoloConfig& config,
     const Eigen::Isometry3d T_W_C = T_W_B * camera.T_B_C;
     renderer.render(camera, T_W_C, depth, static_cast<std::uint64_t>(tick));
 
-    mapping::DepthFrameView view;
-    view.width = camera.width;
-    view.height = camera.height;
-    view.fx = static_cast<float>(camera.fx);
-    view.fy = static_cast<float>(camera.fy);
-    view.cx = static_cast<float>(camera.cx);
-    view.cy = static_cast<float>(camera.cy);
-    view.max_range_m = static_cast<float>(camera.max_range_m);
-    view.depth_mm = depth;
+    const sensor::DepthImage image{camera, depth, T_W_C};
     const double map_start = wallSeconds();
-    mapper.process(view, T_W_C, T_W_B.translation(), 1);
+    mapper.process(image, T_W_B.translation(), 1);
     result.mapping_wall_s += wallSeconds() - map_start;
     const planning::DepthImage own{camera.width, camera.height, camera.fx, camera.fy, camera.cx,
                                    camera.cy,    camera.max_range_m, depth, T_W_C};
     planner.observe(own, T_W_B.translation(), t_s);
 
-    monitor::DepthFrameView truth;
-    truth.width = camera.width;
-    truth.height = camera.height;
-    truth.fx = camera.fx;
-    truth.fy = camera.fy;
-    truth.cx = camera.cx;
-    truth.cy = camera.cy;
-    truth.max_range_m = camera.max_range_m;
-    truth.depth_mm = depth;
-    truth.T_W_C = T_W_C;
-    evaluation.integrate(truth);
+    evaluation.integrate(image);
     result.entropy_reduction_bits.emplace_back(t_s, evaluation.entropyReductionBits());
     result.end_s = t_s;
 

@@ -162,8 +162,7 @@ void WorldSimApp::renderFrames(std::uint32_t tick, std::uint64_t stamp_ns, const
     const std::uint64_t seed = config_.sensor.noise_seed ^ (std::uint64_t{robot} << 40) ^ tick;
     renderer_->render(camera_, T_W_C, depth_buffer_, seed);
     render_wall_s_ += util::steadySeconds() - start;
-    FrameOut frame{robot, tick, stamp_ns, T_W_B, T_W_C, camera_.fx, camera_.fy, camera_.cx, camera_.cy, camera_.max_range_m,
-                   camera_.width, camera_.height, depth_buffer_};
+    const FrameOut frame{robot, tick, stamp_ns, T_W_B, {camera_, depth_buffer_, T_W_C}};
     if (bus_.publishFrame(frame)) ++frames_published_;
   }
 }

@@ -50,15 +50,16 @@ bool SimBus::publishFrame(const FrameOut& frame) {
   m.tick(frame.tick);
   m.stamp_ns(frame.stamp_ns);
   m.T_W_B(dds::toPose(frame.T_W_B));
-  m.T_W_C(dds::toPose(frame.T_W_C));
-  m.fx(static_cast<float>(frame.fx));
-  m.fy(static_cast<float>(frame.fy));
-  m.cx(static_cast<float>(frame.cx));
-  m.cy(static_cast<float>(frame.cy));
-  m.max_range_m(static_cast<float>(frame.max_range_m));
-  m.width(static_cast<std::uint16_t>(frame.width));
-  m.height(static_cast<std::uint16_t>(frame.height));
-  m.depth_mm().assign(frame.depth_mm.begin(), frame.depth_mm.end());
+  const sensor::PinholeCamera& camera = frame.image.camera;
+  m.T_W_C(dds::toPose(frame.image.T_W_C));
+  m.fx(static_cast<float>(camera.fx));
+  m.fy(static_cast<float>(camera.fy));
+  m.cx(static_cast<float>(camera.cx));
+  m.cy(static_cast<float>(camera.cy));
+  m.max_range_m(static_cast<float>(camera.max_range_m));
+  m.width(static_cast<std::uint16_t>(camera.width));
+  m.height(static_cast<std::uint16_t>(camera.height));
+  m.depth_mm().assign(frame.image.depth_mm.begin(), frame.image.depth_mm.end());
   return it->second->write(m);
 }
 

@@ -14,6 +14,7 @@
 #include "common/dds/typed_reader.h"
 #include "common/dds/typed_writer.h"
 #include "common/motion/poly_trajectory.h"
+#include "common/sensor/depth_image.h"
 #include "idl/clockPubSubTypes.h"
 #include "idl/depth_framePubSubTypes.h"
 #include "idl/trajectory_cmdPubSubTypes.h"
@@ -44,10 +45,7 @@ struct FrameOut {
   std::uint32_t tick;
   std::uint64_t stamp_ns;
   Eigen::Isometry3d T_W_B;
-  Eigen::Isometry3d T_W_C;
-  double fx, fy, cx, cy, max_range_m;
-  int width, height;
-  std::span<const std::uint16_t> depth_mm;
+  sensor::DepthImage image;  ///< with the camera's pose T_W_C
 };
 
 /// world_sim's side of the SIM domain: publishes the clock and depth frames, receives acks

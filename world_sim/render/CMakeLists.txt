@@ -6,5 +6,5 @@ murmur_add_library(murmur_world_render ALIAS murmur::world_render
     camera_model.cpp
     thread_pool.cpp
     depth_renderer.cpp
-  PUBLIC_LINK murmur::world_scene Eigen3::Eigen Threads::Threads
+  PUBLIC_LINK murmur::world_scene murmur::sensor Eigen3::Eigen Threads::Threads
   PRIVATE_LINK embree)

@@ -16,15 +16,8 @@ void CameraModel::Config::validate(murmur::config::Issues& issues) const {
 }
 
 CameraModel CameraModel::fromFov(int width, int height, double hfov_rad, double max_range_m) {
-  CameraModel c;
-  c.width = width;
-  c.height = height;
-  c.fx = c.fy = 0.5 * width / std::tan(0.5 * hfov_rad);
-  c.cx = 0.5 * width;
-  c.cy = 0.5 * height;
-  c.max_range_m = max_range_m;
-  c.T_B_C = forwardCameraMount(Eigen::Vector3d::Zero(), 0.0);
-  return c;
+  return CameraModel(sensor::PinholeCamera::fromFov(width, height, hfov_rad, max_range_m),
+                     forwardCameraMount(Eigen::Vector3d::Zero(), 0.0));
 }
 
 CameraModel CameraModel::fromConfig(const Config& config) {

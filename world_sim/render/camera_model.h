@@ -4,14 +4,14 @@
 #include <Eigen/Geometry>
 
 #include "common/config/config_issues.h"
+#include "common/sensor/pinhole_camera.h"
 
 namespace murmur::render {
 
-/// Pinhole depth camera, conventions of idl/depth_frame.idl: optical frame C has x right, y down,
-/// z forward; pixel (u, v) (u to the right, v downwards) looks along
-/// ((u + 0.5 - cx) / fx, (v + 0.5 - cy) / fy, 1) in C. Depth is z in C; returns with
-/// z > max_range_m are "no return" (encoded 0). The body frame B is x forward, y left, z up.
-struct CameraModel {
+/// The depth camera world_sim renders: the one pinhole model (sensor::PinholeCamera, conventions
+/// of idl/depth_frame.idl) with its mounting on the body. The body frame B is x forward, y left,
+/// z up.
+struct CameraModel : sensor::PinholeCamera {
   struct Config {
     int width = 160;                ///< pixels
     int height = 120;               ///< pixels
@@ -34,23 +34,18 @@ struct CameraModel {
     void validate(murmur::config::Issues& issues) const;
   };
 
-  int width = 160;
-  int height = 120;
-  double fx = 80.0;  ///< pixels
-  double fy = 80.0;
-  double cx = 80.0;  ///< principal point, pixels (image centre is width / 2)
-  double cy = 60.0;
-  double max_range_m = 10.0;
+  /// 160 x 120 pixels, 90 degrees, 10 m, mounted at the body origin.
+  CameraModel() : sensor::PinholeCamera{160, 120, 80.0, 80.0, 80.0, 60.0, 10.0} {}
+  /// `intrinsics` mounted at `mount` (the optical frame in B).
+  CameraModel(const sensor::PinholeCamera& intrinsics, const Eigen::Isometry3d& mount)
+      : sensor::PinholeCamera(intrinsics), T_B_C(mount) {}
+
   Eigen::Isometry3d T_B_C = Eigen::Isometry3d::Identity();  ///< optical frame in the body frame
 
   /// Intrinsics and mounting from a config (square pixels and centred principal point from the FOV).
   static CameraModel fromConfig(const Config& config);
   /// Centred principal point, square pixels, forward-facing mount at the body origin.
   static CameraModel fromFov(int width, int height, double hfov_rad, double max_range_m);
-  /// Ray of pixel (u, v) in C, scaled so that its z is 1.
-  Eigen::Vector3d ray_C(int u, int v) const { return {(u + 0.5 - cx) / fx, (v + 0.5 - cy) / fy, 1.0}; }
-  /// Number of pixels.
-  std::size_t pixelCount() const { return static_cast<std::size_t>(width) * static_cast<std::size_t>(height); }
 };
 
 /// Optical frame of a forward-facing camera at p_B_C (body FLU), pitched down by pitch_down_rad.

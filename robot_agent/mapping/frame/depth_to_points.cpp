@@ -5,30 +5,24 @@
 #include <cstdint>
 
 namespace murmur::mapping {
-namespace {
 
-bool finitePositive(float x) { return std::isfinite(x) && x > 0.0F; }
-
-bool frameIsValid(const DepthFrameView& f) {
-  if (f.width <= 0 || f.height <= 0 || f.width > 65535 || f.height > 65535) return false;
-  if (f.depth_mm.size() != static_cast<std::size_t>(f.width) * static_cast<std::size_t>(f.height)) return false;
-  return finitePositive(f.fx) && finitePositive(f.fy) && std::isfinite(f.cx) && std::isfinite(f.cy) &&
-         finitePositive(f.max_range_m);
-}
-
-}  // namespace
-
-DepthToPoints::Status DepthToPoints::convert(const DepthFrameView& frame, const Eigen::Isometry3f& T_W_C,
-                                             PointCloud& cloud) const {
+DepthToPoints::Status DepthToPoints::convert(const sensor::DepthImage& image, PointCloud& cloud) const {
+  const sensor::PinholeCamera& camera = image.camera;
+  const Eigen::Isometry3f T_W_C(image.T_W_C.cast<float>());
   cloud.clear();
-  cloud.width = frame.width;
-  cloud.height = frame.height;
+  cloud.width = camera.width;
+  cloud.height = camera.height;
   cloud.origin_W = T_W_C.translation();
-  if (!frameIsValid(frame) || !T_W_C.matrix().allFinite()) return Status::kBadFrame;
+  if (!image.valid() || !T_W_C.matrix().allFinite()) return Status::kBadFrame;
+  const auto fx = static_cast<float>(camera.fx);
+  const auto fy = static_cast<float>(camera.fy);
+  const auto cx = static_cast<float>(camera.cx);
+  const auto cy = static_cast<float>(camera.cy);
+  const auto max_range_m = static_cast<float>(camera.max_range_m);
 
   const int stride = config_.pixel_stride;
-  const std::size_t expected = static_cast<std::size_t>((frame.width + stride - 1) / stride) *
-                               static_cast<std::size_t>((frame.height + stride - 1) / stride);
+  const std::size_t expected = static_cast<std::size_t>((camera.width + stride - 1) / stride) *
+                               static_cast<std::size_t>((camera.height + stride - 1) / stride);
   cloud.points_W.reserve(expected);
   cloud.pixels.reserve(expected);
   cloud.in_range.reserve(expected);
@@ -36,18 +30,18 @@ DepthToPoints::Status DepthToPoints::convert(const DepthFrameView& frame, const 
   const Eigen::Matrix3f R_W_C = T_W_C.linear();
   const Eigen::Vector3f t_W = T_W_C.translation();
   const float min_depth_mm = config_.min_depth_m * 1000.0F;
-  for (int v = 0; v < frame.height; v += stride) {
-    const float ray_y = (static_cast<float>(v) + 0.5F - frame.cy) / frame.fy;
-    const std::size_t row = static_cast<std::size_t>(v) * static_cast<std::size_t>(frame.width);
-    for (int u = 0; u < frame.width; u += stride) {
-      const float ray_x = (static_cast<float>(u) + 0.5F - frame.cx) / frame.fx;
-      const std::uint16_t d_mm = frame.depth_mm[row + static_cast<std::size_t>(u)];
+  for (int v = 0; v < camera.height; v += stride) {
+    const float ray_y = (static_cast<float>(v) + 0.5F - cy) / fy;
+    const std::size_t row = static_cast<std::size_t>(v) * static_cast<std::size_t>(camera.width);
+    for (int u = 0; u < camera.width; u += stride) {
+      const float ray_x = (static_cast<float>(u) + 0.5F - cx) / fx;
+      const std::uint16_t d_mm = image.depth_mm[row + static_cast<std::size_t>(u)];
       const Eigen::Vector3f ray_C(ray_x, ray_y, 1.0F);  // z = 1: depth is the ray parameter
       float z_m = 0.0F;
       std::uint8_t flag = 1;
       if (d_mm == 0) {
         if (!config_.keep_no_return) continue;
-        z_m = frame.max_range_m / ray_C.norm();  // end of the beam at max range along the ray
+        z_m = max_range_m / ray_C.norm();  // end of the beam at max range along the ray
         flag = 0;
       } else {
         if (static_cast<float>(d_mm) < min_depth_mm) continue;

@@ -3,7 +3,7 @@
 #include <Eigen/Geometry>
 
 #include "common/config/config_issues.h"
-#include "robot_agent/mapping/frame/depth_frame_view.h"
+#include "common/sensor/depth_image.h"
 #include "robot_agent/mapping/frame/point_cloud.h"
 
 namespace murmur::mapping {
@@ -38,13 +38,10 @@ class DepthToPoints {
   /// Takes a validated config.
   explicit DepthToPoints(const Config& config) : config_(config) {}
 
-  /// Fills cloud (cleared first) from frame seen from camera pose T_W_C (optical frame C).
-  /// kBadFrame (cloud left empty) if sizes or intrinsics are inconsistent or non-finite.
-  Status convert(const DepthFrameView& frame, const Eigen::Isometry3f& T_W_C, PointCloud& cloud) const;
-  /// Same, with a double-precision pose.
-  Status convert(const DepthFrameView& frame, const Eigen::Isometry3d& T_W_C, PointCloud& cloud) const {
-    return convert(frame, Eigen::Isometry3f(T_W_C.cast<float>()), cloud);
-  }
+  /// Fills cloud (cleared first) from `image`, in single precision (intrinsics and pose rounded
+  /// to float, as they travel). kBadFrame (cloud left empty) if the image is not valid
+  /// (sensor::DepthImage::valid).
+  Status convert(const sensor::DepthImage& image, PointCloud& cloud) const;
 
   /// The config in use.
   const Config& config() const { return config_; }

@@ -51,8 +51,8 @@ FrameMapper::FrameMapper(const Config& config, std::uint16_t robot, std::uint16_
   assert(validated(config).empty());
 }
 
-FrameResult FrameMapper::process(const DepthFrameView& frame, const Eigen::Isometry3d& T_W_C,
-                                 const Eigen::Vector3d& robot_position_W, std::uint64_t seed) {
+FrameResult FrameMapper::process(const sensor::DepthImage& image, const Eigen::Vector3d& robot_position_W,
+                                 std::uint64_t seed) {
   FrameResult result;
   FrameStats& stats = result.stats;
   FrameTimings& t = stats.timings;
@@ -63,11 +63,11 @@ FrameResult FrameMapper::process(const DepthFrameView& frame, const Eigen::Isome
     slot = t_now - t_prev;
     t_prev = t_now;
   };
-  stats.raw_depth_bytes = static_cast<std::size_t>(std::max(0, frame.width)) *
-                          static_cast<std::size_t>(std::max(0, frame.height)) * sizeof(std::uint16_t);
+  stats.raw_depth_bytes = static_cast<std::size_t>(std::max(0, image.camera.width)) *
+                          static_cast<std::size_t>(std::max(0, image.camera.height)) * sizeof(std::uint16_t);
 
   // 1. Depth image -> points (no-return beams at max range).
-  const DepthToPoints::Status converted = to_points_.convert(frame, T_W_C, cloud_);
+  const DepthToPoints::Status converted = to_points_.convert(image, cloud_);
   lap(t.points_s);
 
   // 2. Slide the grid; refill the exposed slabs from the GMM (Sec. IV-B1, Fig. 3).

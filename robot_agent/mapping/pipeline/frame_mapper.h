@@ -9,8 +9,8 @@
 #include <Eigen/Geometry>
 
 #include "common/config/config_issues.h"
+#include "common/sensor/depth_image.h"
 #include "robot_agent/mapping/em/gmm_fitter.h"
-#include "robot_agent/mapping/frame/depth_frame_view.h"
 #include "robot_agent/mapping/frame/depth_to_points.h"
 #include "robot_agent/mapping/frame/point_cloud.h"
 #include "robot_agent/mapping/gaussian_component.h"
@@ -127,11 +127,10 @@ class FrameMapper {
   /// Empty map of robot `robot` in its `incarnation`. Asserts a valid config.
   FrameMapper(const Config& config, std::uint16_t robot, std::uint16_t incarnation, TimeSource now_s = {});
 
-  /// Maps one depth frame seen from camera pose T_W_C (optical frame), the grid centred on
-  /// robot_position_W. `seed` drives MC ray tracing: pass the same seed every frame so that a
-  /// refilled slab equals a fresh rebuild (Fig. 3).
-  FrameResult process(const DepthFrameView& frame, const Eigen::Isometry3d& T_W_C,
-                      const Eigen::Vector3d& robot_position_W, std::uint64_t seed);
+  /// Maps one depth image (seen from its pose T_W_C), the grid centred on robot_position_W.
+  /// `seed` drives MC ray tracing: pass the same seed every frame so that a refilled slab equals
+  /// a fresh rebuild (Fig. 3).
+  FrameResult process(const sensor::DepthImage& image, const Eigen::Vector3d& robot_position_W, std::uint64_t seed);
   /// Re-centres the grid on robot_position_W and refills the exposed slabs from the GMM
   /// (process() does this first; also for moves without a frame, e.g. before integrateRemote).
   SlideResult slideTo(const Eigen::Vector3d& robot_position_W, std::uint64_t seed);

@@ -31,7 +31,7 @@ const PointCloud& frameCloud(int width) {
   if (it == clouds.end()) {
     const auto frame = murmur::mapping::testing::warehouseTestFrame(width, width * 3 / 4);
     PointCloud cloud;
-    murmur::mapping::DepthToPoints().convert(frame.view(), frame.T_W_C, cloud);
+    murmur::mapping::DepthToPoints().convert(frame.view(), cloud);
     it = clouds.emplace(width, std::move(cloud)).first;
   }
   return it->second;

@@ -52,11 +52,7 @@ struct Scene {
   std::vector<Frame> tour;     // two aisles up and down, plus turns on the spot
   bool ok = false;
 
-  DepthFrameView view(const Frame& f) const {
-    return DepthFrameView{camera.width, camera.height, static_cast<float>(camera.fx), static_cast<float>(camera.fy),
-                          static_cast<float>(camera.cx), static_cast<float>(camera.cy),
-                          static_cast<float>(camera.max_range_m), f.depth_mm};
-  }
+  sensor::DepthImage view(const Frame& f) const { return {camera, f.depth_mm, f.T_W_C}; }
 };
 
 Scene makeScene(double max_range_m, bool with_tour) {
@@ -136,7 +132,7 @@ void BM_MappingStepAisle(benchmark::State& state) {
     points.clear(); slide.clear(); novelty.clear(); integrate.clear(); update.clear(); em.clear(); insert.clear();
     novel = added = mc = 0;
     for (const Frame& f : s.aisle) {
-      const FrameResult r = mapper.process(s.view(f), f.T_W_C, f.body_W, kSeed);
+      const FrameResult r = mapper.process(s.view(f), f.body_W, kSeed);
       const FrameTimings& t = r.stats.timings;
       total.push_back(t.total_s);
       points.push_back(t.points_s); slide.push_back(t.slide_s); novelty.push_back(t.novelty_s);
@@ -185,7 +181,7 @@ void BM_MapSizeTour(benchmark::State& state) {
     double octomap_cpu_s = 0.0;
     for (const Frame& f : s.tour) {
       const double t0 = threadCpuSeconds();
-      const FrameResult r = mapper.process(s.view(f), f.T_W_C, f.body_W, kSeed);
+      const FrameResult r = mapper.process(s.view(f), f.body_W, kSeed);
       const double t1 = threadCpuSeconds();
       sum.slide_s += r.stats.timings.slide_s;
       sum.novelty_s += r.stats.timings.novelty_s;

@@ -18,7 +18,6 @@
 
 namespace {
 
-using murmur::monitor::DepthFrameView;
 using murmur::monitor::EvaluationGrid;
 using murmur::render::CameraModel;
 
@@ -31,19 +30,7 @@ struct Frames {
   std::vector<Eigen::Isometry3d> poses_W_C;
   std::vector<std::vector<std::uint16_t>> depth_mm;
 
-  DepthFrameView view(std::size_t i) const {
-    DepthFrameView f;
-    f.width = camera.width;
-    f.height = camera.height;
-    f.fx = camera.fx;
-    f.fy = camera.fy;
-    f.cx = camera.cx;
-    f.cy = camera.cy;
-    f.max_range_m = camera.max_range_m;
-    f.depth_mm = depth_mm[i];
-    f.T_W_C = poses_W_C[i];
-    return f;
-  }
+  murmur::sensor::DepthImage view(std::size_t i) const { return {camera, depth_mm[i], poses_W_C[i]}; }
 };
 
 /// One robot's flight through the warehouse at 1 m/s, 10 Hz (0.1 m per frame), looking where it

@@ -54,13 +54,14 @@ struct Flight {
     f.tick = static_cast<std::uint32_t>(tick);
     f.stamp_ns = static_cast<std::uint64_t>(std::llround(tick * kTickS * 1e9));
     f.T_W_C = poses_W_C[i];
-    f.fx = static_cast<float>(camera.fx);
-    f.fy = static_cast<float>(camera.fy);
-    f.cx = static_cast<float>(camera.cx);
-    f.cy = static_cast<float>(camera.cy);
-    f.max_range_m = static_cast<float>(camera.max_range_m);
-    f.width = camera.width;
-    f.height = camera.height;
+    // As received: the intrinsics travel in single precision.
+    f.camera = murmur::sensor::PinholeCamera{camera.width,
+                                             camera.height,
+                                             static_cast<float>(camera.fx),
+                                             static_cast<float>(camera.fy),
+                                             static_cast<float>(camera.cx),
+                                             static_cast<float>(camera.cy),
+                                             static_cast<float>(camera.max_range_m)};
     f.depth_mm = depth_mm[i];
     return f;
   }

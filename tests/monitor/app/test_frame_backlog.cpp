@@ -13,12 +13,7 @@ dds::SensorFrame frame(int robot, int tick) {
   f.robot = static_cast<std::uint16_t>(robot);
   f.tick = static_cast<std::uint32_t>(tick);
   f.stamp_ns = static_cast<std::uint64_t>(tick) * 100'000'000ULL;  // 10 Hz
-  f.width = 8;
-  f.height = 6;
-  f.fx = f.fy = 4.0F;
-  f.cx = 4.0F;
-  f.cy = 3.0F;
-  f.max_range_m = 3.0F;
+  f.camera = sensor::PinholeCamera{8, 6, 4.0, 4.0, 4.0, 3.0, 3.0};
   f.depth_mm.assign(48, 1500);  // a wall 1.5 m ahead (camera z along +x of nothing: identity pose, z forward)
   return f;
 }

@@ -34,19 +34,7 @@ struct Frame {
   Eigen::Isometry3d T_W_C;
   std::vector<std::uint16_t> depth_mm;
 
-  DepthFrameView view() const {
-    DepthFrameView f;
-    f.width = camera.width;
-    f.height = camera.height;
-    f.fx = camera.fx;
-    f.fy = camera.fy;
-    f.cx = camera.cx;
-    f.cy = camera.cy;
-    f.max_range_m = camera.max_range_m;
-    f.depth_mm = depth_mm;
-    f.T_W_C = T_W_C;
-    return f;
-  }
+  sensor::DepthImage view() const { return {camera, depth_mm, T_W_C}; }
 };
 
 /// Six frames of a robot turning by 60 degrees at a time beside the pillar, 80x60, 90 deg FOV.
@@ -105,7 +93,7 @@ TEST(EvaluationGrid, NewlyKnownCellsListEveryKnownCellOnce) {
   EXPECT_EQ(listed.size(), grid.knownCellCount());
   for (const std::uint32_t c : listed) EXPECT_TRUE(grid.isKnown(c));
   // A bad frame lists nothing (not the last frame's cells again).
-  grid.integrate(DepthFrameView{});
+  grid.integrate(sensor::DepthImage{});
   EXPECT_TRUE(grid.newlyKnownCells().empty());
 }
 

@@ -53,19 +53,7 @@ struct RenderedFrame {
   Eigen::Isometry3d T_W_C;
   std::vector<std::uint16_t> depth_mm;
 
-  DepthFrameView view() const {
-    DepthFrameView f;
-    f.width = camera.width;
-    f.height = camera.height;
-    f.fx = camera.fx;
-    f.fy = camera.fy;
-    f.cx = camera.cx;
-    f.cy = camera.cy;
-    f.max_range_m = camera.max_range_m;
-    f.depth_mm = depth_mm;
-    f.T_W_C = T_W_C;
-    return f;
-  }
+  sensor::DepthImage view() const { return {camera, depth_mm, T_W_C}; }
 };
 
 /// A full turn (12 yaws) at heights 0.9 m and 2.0 m from the room's centre, 80x60, 90 deg FOV.
@@ -171,11 +159,8 @@ TEST(EvaluationGrid, BeamsEndingOutsideTheBoxOnlyClearTheirPartInside) {
   // One beam along +x from x = 2.05 inside the box to a hit at x = 5.05 outside it (mid-cell start:
   // OctoMap's ray traversal may drop a cell when a ray starts exactly on a cell boundary).
   const std::vector<std::uint16_t> depth{3000};
-  DepthFrameView f;
-  f.width = f.height = 1;
-  f.fx = f.fy = 1.0;
-  f.cx = f.cy = 0.5;
-  f.max_range_m = 10.0;
+  sensor::DepthImage f;
+  f.camera = sensor::PinholeCamera{1, 1, 1.0, 1.0, 0.5, 0.5, 10.0};
   f.depth_mm = depth;
   f.T_W_C = render::bodyPose({2.05, 0.05, 1.05}, 0.0) * render::forwardCameraMount(Eigen::Vector3d::Zero(), 0.0);
   const FrameIntegrationStats stats = grid.integrate(f);
@@ -190,11 +175,8 @@ TEST(EvaluationGrid, BeamsEndingOutsideTheBoxOnlyClearTheirPartInside) {
 
 TEST(EvaluationGrid, NoReturnBeamsClearUpToMaxRangeOnlyWhenEnabled) {
   const std::vector<std::uint16_t> depth{0};
-  DepthFrameView f;
-  f.width = f.height = 1;
-  f.fx = f.fy = 1.0;
-  f.cx = f.cy = 0.5;
-  f.max_range_m = 1.0;
+  sensor::DepthImage f;
+  f.camera = sensor::PinholeCamera{1, 1, 1.0, 1.0, 0.5, 0.5, 1.0};
   f.depth_mm = depth;
   f.T_W_C = render::bodyPose({-1.95, 0.05, 1.05}, 0.0) * render::forwardCameraMount(Eigen::Vector3d::Zero(), 0.0);
   EvaluationGrid::Config c = strideOne();
@@ -229,7 +211,7 @@ TEST(EvaluationGrid, StrideSubsamplesBeams) {
 
 TEST(EvaluationGrid, BadFrameIsIgnored) {
   EvaluationGrid grid(roomBox(), strideOne());
-  DepthFrameView f = frames()[0].view();
+  sensor::DepthImage f = frames()[0].view();
   f.depth_mm = f.depth_mm.subspan(1);
   EXPECT_EQ(grid.integrate(f).beams, 0u);
   EXPECT_DOUBLE_EQ(grid.entropyReductionBits(), 0.0);

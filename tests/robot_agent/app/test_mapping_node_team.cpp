@@ -33,7 +33,7 @@ class Team {
     const Eigen::Isometry3d T_W_C = mapping::testing::cameraLookingAlong(position_W, yaw_rad);
     const mapping::testing::TestFrame f =
         mapping::testing::renderSyntheticFrame(scene_, 64, 48, 90.0, 8.0F, T_W_C, 0.005, 11 + robot);
-    node(robot).onFrame(f.view(), T_W_C, position_W, static_cast<std::uint64_t>(now_s_ * 1e9));
+    node(robot).onFrame(f.view(), position_W, static_cast<std::uint64_t>(now_s_ * 1e9));
     step();
   }
   /// Advances one tick: every node sends what waits; reports once a second.

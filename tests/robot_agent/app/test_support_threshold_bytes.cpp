@@ -88,10 +88,7 @@ Measured run(double threshold, int batch_frames) {
   };
   std::uint64_t stamp_ns = 0;
   for (const Frame& fr : f.frames) {
-    const mapping::DepthFrameView view{f.camera.width, f.camera.height, static_cast<float>(f.camera.fx),
-                                       static_cast<float>(f.camera.fy), static_cast<float>(f.camera.cx),
-                                       static_cast<float>(f.camera.cy), static_cast<float>(f.camera.max_range_m), fr.depth_mm};
-    node.onFrame(view, fr.T_W_C, fr.body_W, stamp_ns);
+    node.onFrame(sensor::DepthImage{f.camera, fr.depth_mm, fr.T_W_C}, fr.body_W, stamp_ns);
     deliver();
     now_s += 1.0 / kRateHz;
     stamp_ns += static_cast<std::uint64_t>(1e9 / kRateHz);

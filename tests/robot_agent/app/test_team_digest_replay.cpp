@@ -85,7 +85,7 @@ const Inputs& inputs() {
   return out;
 }
 
-mapping::DepthFrameView viewOf(const Rendered& r);
+sensor::DepthImage viewOf(const Rendered& r);
 
 /// The team in memory, as test_mapping_node_team wires it.
 class Team {
@@ -100,7 +100,7 @@ class Team {
   MappingNode& node(std::uint16_t robot) { return *nodes_.at(robot); }
 
   void frame(std::uint16_t robot, const Rendered& r) {
-    node(robot).onFrame(viewOf(r), r.T_W_C, r.body_W, static_cast<std::uint64_t>(now_s_ * 1e9));
+    node(robot).onFrame(viewOf(r), r.body_W, static_cast<std::uint64_t>(now_s_ * 1e9));
   }
   void step() {
     now_s_ += kTickS;
@@ -143,17 +143,13 @@ class Team {
 };
 
 /// The view of one rendered frame.
-mapping::DepthFrameView viewOf(const Rendered& r) {
-  const render::CameraModel& c = inputs().camera;
-  return {c.width, c.height, static_cast<float>(c.fx), static_cast<float>(c.fy), static_cast<float>(c.cx),
-          static_cast<float>(c.cy), static_cast<float>(c.max_range_m), r.depth_mm};
-}
+sensor::DepthImage viewOf(const Rendered& r) { return {inputs().camera, r.depth_mm, r.T_W_C}; }
 
 TEST(TeamDigestReplay, OneRobotAloneMapsItsFramesAndPrintsItsDigest) {
   const Inputs& in = inputs();
   ASSERT_EQ(in.frames.size(), static_cast<std::size_t>(kTeam));
   mapping::FrameMapper mapper(mapping::FrameMapper::Config{}, 1, 1);
-  for (const Rendered& r : in.frames.at(1)) mapper.process(viewOf(r), r.T_W_C, r.body_W, 1);
+  for (const Rendered& r : in.frames.at(1)) mapper.process(viewOf(r), r.body_W, 1);
   sharing::StoreDigest digest;
   for (const mapping::GmmStore::Entry* e : mapper.store().all()) digest.add(e->component);
   std::printf("solo: %llu:%016llx grid %a\n", static_cast<unsigned long long>(digest.count()),

@@ -15,23 +15,17 @@ namespace {
 // top rows see nothing (no return).
 struct WallView {
   std::vector<std::uint16_t> depth_mm;
-  mapping::DepthFrameView view;
-  Eigen::Isometry3d T_W_C = Eigen::Isometry3d::Identity();
+  sensor::DepthImage view;
 
   WallView(const Eigen::Vector3d& position, double depth_m) {
-    view.width = 40;
-    view.height = 30;
-    view.fx = view.fy = 20.0F;
-    view.cx = 20.0F;
-    view.cy = 15.0F;
-    view.max_range_m = 6.0F;
+    view.camera = sensor::PinholeCamera{40, 30, 20.0, 20.0, 20.0, 15.0, 6.0};
     depth_mm.assign(40 * 30, static_cast<std::uint16_t>(std::lround(depth_m * 1000.0)));
     for (int i = 0; i < 40 * 4; ++i) depth_mm[static_cast<std::size_t>(i)] = 0;
     view.depth_mm = depth_mm;
     Eigen::Matrix3d R;
     R << 0, 0, 1, -1, 0, 0, 0, -1, 0;  // optical z along W x, x right (-y), y down (-z)
-    T_W_C.linear() = R;
-    T_W_C.translation() = position;
+    view.T_W_C.linear() = R;
+    view.T_W_C.translation() = position;
   }
 };
 
@@ -64,7 +58,7 @@ TEST(FullDataMapper, ATeammatesPointsRebuildTheSendersFirstFrame) {
   FullDataMapper receiver = makeMapper(2, 1 << 16);
   const Eigen::Vector3d p(1.0, 2.0, 1.5);
   const WallView wall(p, 3.0);
-  const FullDataFrameStats stats = sender.onFrame(wall.view, wall.T_W_C, p, 1000);
+  const FullDataFrameStats stats = sender.onFrame(wall.view, p, 1000);
   ASSERT_TRUE(stats.ok);
   EXPECT_EQ(stats.points_in, 1200U);
   EXPECT_EQ(stats.novel_hits + stats.novel_misses, 1200U);  // all new in an empty map
@@ -95,7 +89,7 @@ TEST(FullDataMapper, KnownPointsAreNotSentAgainAndTheCutFollowsTheTeam) {
   std::size_t batches = 0;
   std::size_t first_frame_batches = 0;
   for (int look = 0; look < 7; ++look) {
-    a.onFrame(wall.view, wall.T_W_C, p, static_cast<std::uint64_t>(look));
+    a.onFrame(wall.view, p, static_cast<std::uint64_t>(look));
     while (std::optional<PointBatch> batch = a.nextOutgoing(0.0)) {
       EXPECT_LE(batch->size(), 500U);
       EXPECT_EQ(b.onRemote(*batch), std::nullopt);
@@ -106,7 +100,7 @@ TEST(FullDataMapper, KnownPointsAreNotSentAgainAndTheCutFollowsTheTeam) {
   EXPECT_EQ(first_frame_batches, 3U);  // 1200 points in batches of 500
   EXPECT_LT(a.totals().points_novel, 7U * 1200U);  // the later looks carry less
   // b now sees the same wall: its cut already holds a's points, so little is novel.
-  const FullDataFrameStats again = b.onFrame(wall.view, wall.T_W_C, p, 2);
+  const FullDataFrameStats again = b.onFrame(wall.view, p, 2);
   EXPECT_LT(again.novel_hits + again.novel_misses, 1200U / 10);
   // b's local grid (the planner's) knows the wall cell a saw.
   const Eigen::Vector3i wall_cell = b.localGrid().cellOf(Eigen::Vector3f(3.0F, 0.0F, 1.5F));

@@ -102,7 +102,7 @@ std::vector<GaussianComponent> onlyRange(const std::vector<GaussianComponent>& a
 void expectFastMatchesDense(int width, int height, float max_range_m) {
   const testing::TestFrame frame = testing::warehouseTestFrame(width, height, max_range_m);
   PointCloud cloud;
-  ASSERT_EQ(DepthToPoints().convert(frame.view(), frame.T_W_C, cloud), DepthToPoints::Status::kOk);
+  ASSERT_EQ(DepthToPoints().convert(frame.view(), cloud), DepthToPoints::Status::kOk);
   GmmFitter fitter;
   std::vector<GaussianComponent> fast;
   const GmmFitter::FrameStats stats = fitter.fit(cloud, fast);
@@ -146,7 +146,7 @@ TEST(GmmFitter, MatchesDenseTextbookEmOnReturnsAndNoReturnBeams) { expectFastMat
 TEST(GmmFitter, PixelTileInitialisationAlsoMatchesDenseEm) {
   const testing::TestFrame frame = testing::warehouseTestFrame(80, 60);
   PointCloud cloud;
-  ASSERT_EQ(DepthToPoints().convert(frame.view(), frame.T_W_C, cloud), DepthToPoints::Status::kOk);
+  ASSERT_EQ(DepthToPoints().convert(frame.view(), cloud), DepthToPoints::Status::kOk);
   GmmFitter::Config config;
   config.initialisation = EmInitialisation::kPixelTiles;
   GmmFitter fitter(config);
@@ -166,8 +166,8 @@ TEST(GmmFitter, ReusedFitterGivesTheSameResult) {
       testing::cameraLookingAlong(Eigen::Vector3d(15.0, 3.0, 2.5), 2.6), 0.005, 3);
   PointCloud cloud_a;
   PointCloud cloud_b;
-  DepthToPoints().convert(a.view(), a.T_W_C, cloud_a);
-  DepthToPoints().convert(b.view(), b.T_W_C, cloud_b);
+  DepthToPoints().convert(a.view(), cloud_a);
+  DepthToPoints().convert(b.view(), cloud_b);
   GmmFitter reused;
   std::vector<GaussianComponent> first;
   std::vector<GaussianComponent> other;
@@ -187,7 +187,7 @@ TEST(GmmFitter, ReusedFitterGivesTheSameResult) {
 TEST(GmmFitter, FrameWithNanPointsFitsTheRest) {
   const testing::TestFrame frame = testing::warehouseTestFrame(64, 48, 9.0F);
   PointCloud cloud;
-  DepthToPoints().convert(frame.view(), frame.T_W_C, cloud);
+  DepthToPoints().convert(frame.view(), cloud);
   PointCloud dirty = cloud;
   const std::size_t in_range_before = cloud.countInRange();
   for (std::size_t i = 0; i < dirty.size(); i += 97) dirty.points_W[i].x() = std::numeric_limits<float>::quiet_NaN();

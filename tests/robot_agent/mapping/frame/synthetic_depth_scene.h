@@ -12,7 +12,7 @@
 
 #include <Eigen/Geometry>
 
-#include "robot_agent/mapping/frame/depth_frame_view.h"
+#include "common/sensor/depth_image.h"
 
 namespace murmur::mapping::testing {
 
@@ -72,8 +72,12 @@ struct TestFrame {
   Eigen::Isometry3d T_W_C = Eigen::Isometry3d::Identity();
   std::vector<std::uint16_t> depth_mm;
 
-  /// View over the storage (valid while this frame lives).
-  DepthFrameView view() const { return {width, height, fx, fy, cx, cy, max_range_m, depth_mm}; }
+  /// The image over the storage seen from `seen_from` (valid while this frame lives).
+  sensor::DepthImage view(const Eigen::Isometry3d& seen_from) const {
+    return {{width, height, fx, fy, cx, cy, max_range_m}, depth_mm, seen_from};
+  }
+  /// The image seen from the frame's own pose.
+  sensor::DepthImage view() const { return view(T_W_C); }
 };
 
 /// Camera optical frame at position_W looking horizontally along yaw (z_C forward, y_C down).

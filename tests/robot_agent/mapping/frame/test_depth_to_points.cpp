@@ -35,7 +35,7 @@ TEST(DepthToPoints, PlaneAtKnownDepthGivesPointsExactlyOnThePlane) {
   const testing::TestFrame f = constantFrame(40, 30, 2500);
   const Eigen::Isometry3d T_W_C = somePose();
   PointCloud cloud;
-  ASSERT_EQ(DepthToPoints().convert(f.view(), T_W_C, cloud), DepthToPoints::Status::kOk);
+  ASSERT_EQ(DepthToPoints().convert(f.view(T_W_C), cloud), DepthToPoints::Status::kOk);
   ASSERT_EQ(cloud.size(), 40U * 30U);
   EXPECT_EQ(cloud.countInRange(), cloud.size());
   EXPECT_TRUE(cloud.origin_W.isApprox(T_W_C.translation().cast<float>()));
@@ -50,7 +50,7 @@ TEST(DepthToPoints, FollowsThePixelConvention) {
   const testing::TestFrame f = constantFrame(40, 30, 1000);
   const Eigen::Isometry3d T_W_C = somePose();
   PointCloud cloud;
-  ASSERT_EQ(DepthToPoints().convert(f.view(), T_W_C, cloud), DepthToPoints::Status::kOk);
+  ASSERT_EQ(DepthToPoints().convert(f.view(T_W_C), cloud), DepthToPoints::Status::kOk);
   for (std::size_t i = 0; i < cloud.size(); ++i) {
     const int u = cloud.pixels[i].u;
     const int v = cloud.pixels[i].v;
@@ -66,7 +66,7 @@ TEST(DepthToPoints, PrincipalPointLooksAlongTheOpticalAxis) {
   f.cx = 20.5F;  // pixel (20, 15) centre is the principal point
   f.cy = 15.5F;
   PointCloud cloud;
-  ASSERT_EQ(DepthToPoints().convert(f.view(), Eigen::Isometry3f::Identity(), cloud), DepthToPoints::Status::kOk);
+  ASSERT_EQ(DepthToPoints().convert(f.view(Eigen::Isometry3d::Identity()), cloud), DepthToPoints::Status::kOk);
   const Eigen::Vector3f p = cloud.points_W[15 * 41 + 20];
   EXPECT_NEAR(p.x(), 0.0F, kGeometryTolM);
   EXPECT_NEAR(p.y(), 0.0F, kGeometryTolM);
@@ -78,7 +78,7 @@ TEST(DepthToPoints, NoReturnBeamsEndAtMaxRangeAlongTheirRay) {
   f.depth_mm[5] = 1200;  // one return
   const Eigen::Isometry3d T_W_C = somePose();
   PointCloud cloud;
-  ASSERT_EQ(DepthToPoints().convert(f.view(), T_W_C, cloud), DepthToPoints::Status::kOk);
+  ASSERT_EQ(DepthToPoints().convert(f.view(T_W_C), cloud), DepthToPoints::Status::kOk);
   ASSERT_EQ(cloud.size(), 200U);
   EXPECT_EQ(cloud.countInRange(), 1U);
   EXPECT_EQ(cloud.in_range[5], 1);
@@ -99,7 +99,7 @@ TEST(DepthToPoints, DropsNoReturnBeamsAndNearReturnsOnRequest) {
   config.keep_no_return = false;
   config.min_depth_m = 0.2F;
   PointCloud cloud;
-  ASSERT_EQ(DepthToPoints(config).convert(f.view(), somePose(), cloud), DepthToPoints::Status::kOk);
+  ASSERT_EQ(DepthToPoints(config).convert(f.view(somePose()), cloud), DepthToPoints::Status::kOk);
   ASSERT_EQ(cloud.size(), 1U);
   EXPECT_EQ(cloud.pixels[0].u, 4);
 }
@@ -109,7 +109,7 @@ TEST(DepthToPoints, StrideSubsamplesPixelsOnAGrid) {
   DepthToPoints::Config config;
   config.pixel_stride = 4;
   PointCloud cloud;
-  ASSERT_EQ(DepthToPoints(config).convert(f.view(), somePose(), cloud), DepthToPoints::Status::kOk);
+  ASSERT_EQ(DepthToPoints(config).convert(f.view(somePose()), cloud), DepthToPoints::Status::kOk);
   EXPECT_EQ(cloud.size(), 11U * 8U);
   for (const PixelIndex& px : cloud.pixels) {
     EXPECT_EQ(px.u % 4, 0);
@@ -122,22 +122,22 @@ TEST(DepthToPoints, RejectsInconsistentFrames) {
   PointCloud cloud;
   cloud.points_W.emplace_back(1, 2, 3);
   f.depth_mm.pop_back();
-  EXPECT_EQ(DepthToPoints().convert(f.view(), somePose(), cloud), DepthToPoints::Status::kBadFrame);
+  EXPECT_EQ(DepthToPoints().convert(f.view(somePose()), cloud), DepthToPoints::Status::kBadFrame);
   EXPECT_EQ(cloud.size(), 0U);
   f = constantFrame(20, 10, 1000);
   f.fx = std::nanf("");
-  EXPECT_EQ(DepthToPoints().convert(f.view(), somePose(), cloud), DepthToPoints::Status::kBadFrame);
+  EXPECT_EQ(DepthToPoints().convert(f.view(somePose()), cloud), DepthToPoints::Status::kBadFrame);
   f = constantFrame(20, 10, 1000);
   f.max_range_m = 0.0F;
-  EXPECT_EQ(DepthToPoints().convert(f.view(), somePose(), cloud), DepthToPoints::Status::kBadFrame);
+  EXPECT_EQ(DepthToPoints().convert(f.view(somePose()), cloud), DepthToPoints::Status::kBadFrame);
 }
 
 TEST(DepthToPoints, FloatAndDoublePosesAgree) {
   const testing::TestFrame f = constantFrame(20, 10, 1700);
   PointCloud a;
   PointCloud b;
-  DepthToPoints().convert(f.view(), somePose(), a);
-  DepthToPoints().convert(f.view(), Eigen::Isometry3f(somePose().cast<float>()), b);
+  DepthToPoints().convert(f.view(somePose()), a);
+  DepthToPoints().convert(f.view(Eigen::Isometry3d(Eigen::Isometry3f(somePose().cast<float>()).cast<double>())), b);
   ASSERT_EQ(a.size(), b.size());
   for (std::size_t i = 0; i < a.size(); ++i) EXPECT_TRUE(a.points_W[i].isApprox(b.points_W[i]));
 }
@@ -147,7 +147,7 @@ TEST(DepthToPoints, SyntheticScenePointsLieOnTheSceneSurfaces) {
   const Eigen::Isometry3d T_W_C = testing::cameraLookingAlong(Eigen::Vector3d(2.0, 5.5, 1.6), 0.15);
   const testing::TestFrame f = testing::renderSyntheticFrame(scene, 64, 48, 90.0, 12.0F, T_W_C);
   PointCloud cloud;
-  ASSERT_EQ(DepthToPoints().convert(f.view(), T_W_C, cloud), DepthToPoints::Status::kOk);
+  ASSERT_EQ(DepthToPoints().convert(f.view(T_W_C), cloud), DepthToPoints::Status::kOk);
   ASSERT_EQ(cloud.size(), 64U * 48U);
   std::size_t returns = 0;
   for (std::size_t i = 0; i < cloud.size(); ++i) {

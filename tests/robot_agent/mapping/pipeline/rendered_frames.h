@@ -1,7 +1,7 @@
 #pragma once
 
 // Test support: depth frames rendered by world_sim's Embree renderer in a closed box room built
-// here and in the AWS small warehouse (shared data), as DepthFrameViews for the pipeline.
+// here and in the AWS small warehouse (shared data), as depth images for the pipeline.
 
 #include <cstdint>
 #include <cstdlib>
@@ -13,7 +13,7 @@
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
-#include "robot_agent/mapping/frame/depth_frame_view.h"
+#include "common/sensor/depth_image.h"
 #include "robot_agent/mapping/frame/point_cloud.h"
 #include "robot_agent/mapping/grid/occupancy_grid.h"
 #include "tests/support/shared_data.h"
@@ -33,18 +33,7 @@ struct RenderedFrame {
   std::vector<std::uint16_t> depth_mm;
 
   /// The frame as the pipeline takes it.
-  DepthFrameView view() const {
-    DepthFrameView v;
-    v.width = camera.width;
-    v.height = camera.height;
-    v.fx = static_cast<float>(camera.fx);
-    v.fy = static_cast<float>(camera.fy);
-    v.cx = static_cast<float>(camera.cx);
-    v.cy = static_cast<float>(camera.cy);
-    v.max_range_m = static_cast<float>(camera.max_range_m);
-    v.depth_mm = depth_mm;
-    return v;
-  }
+  sensor::DepthImage view() const { return {camera, depth_mm, T_W_C}; }
 };
 
 /// A renderer over a mesh with one camera model (forward-facing, 90 deg, mounted 0.1 m ahead).

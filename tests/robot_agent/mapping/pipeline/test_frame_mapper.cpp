@@ -42,7 +42,7 @@ class FrameMapperRoom : public ::testing::Test {
     return source_->at(body_W, yaw_rad);
   }
   static FrameResult process(FrameMapper& m, const test::RenderedFrame& f) {
-    return m.process(f.view(), f.T_W_C, f.body_W, kSeed);
+    return m.process(f.view(), f.body_W, kSeed);
   }
   static std::unique_ptr<scene::TriangleMesh> mesh_;
   static std::unique_ptr<test::FrameSource> source_;
@@ -160,9 +160,9 @@ TEST_F(FrameMapperRoom, StatsAndInjectedTimeSource) {
 TEST_F(FrameMapperRoom, BadFrameChangesNothing) {
   FrameMapper mapper(roomConfig(), kRobot, kIncarnation);
   test::RenderedFrame f = frame({0.0, 0.0, 1.5}, 0.0);
-  DepthFrameView v = f.view();
+  sensor::DepthImage v = f.view();
   v.depth_mm = v.depth_mm.first(10);  // inconsistent size
-  const FrameResult r = mapper.process(v, f.T_W_C, f.body_W, kSeed);
+  const FrameResult r = mapper.process(v, f.body_W, kSeed);
   EXPECT_EQ(r.status, FrameResult::Status::kBadFrame);
   EXPECT_TRUE(r.added.empty());
   EXPECT_EQ(mapper.store().size(), 0U);
@@ -179,7 +179,7 @@ TEST_F(FrameMapperRoom, IntegrateRemoteShowsATeammatesMap) {
   std::vector<GaussianComponent> shared;
   for (int k = 0; k < 4; ++k) {
     const test::RenderedFrame f = frame(centre, 0.5 * kPi * k + 0.2);
-    const FrameResult r = a.process(f.view(), f.T_W_C, centre, kSeed);
+    const FrameResult r = a.process(f.view(), centre, kSeed);
     test::integrateCloud(a.lastCloud(), direct);
     shared.insert(shared.end(), r.added.begin(), r.added.end());
   }

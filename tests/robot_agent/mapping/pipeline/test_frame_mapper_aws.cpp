@@ -117,7 +117,7 @@ TEST(FrameMapperAws, FastEmMatchesTextbookEmOnARenderedFrame) {
   if (!test::haveAwsWarehouse()) GTEST_SKIP() << "AWS warehouse not found: " << test::awsWarehousePath();
   const test::RenderedFrame f = awsLongRangeSource().at(test::awsAislePoint(-7.0), 0.5 * kPi);
   PointCloud cloud;
-  ASSERT_EQ(DepthToPoints().convert(f.view(), f.T_W_C, cloud), DepthToPoints::Status::kOk);
+  ASSERT_EQ(DepthToPoints().convert(f.view(), cloud), DepthToPoints::Status::kOk);
   std::vector<Eigen::Vector3f> points;
   std::vector<PixelIndex> pixels;
   for (std::size_t i = 0; i < cloud.size(); ++i) {
@@ -159,7 +159,7 @@ TEST(FrameMapperAws, FirstFrameComponentsLieOnTheSurfaces) {
   if (!test::haveAwsWarehouse()) GTEST_SKIP() << "AWS warehouse not found: " << test::awsWarehousePath();
   FrameMapper mapper(FrameMapper::Config{}, 3, 1);
   const test::RenderedFrame f = awsLongRangeSource().at(test::awsAislePoint(-7.0), 0.5 * kPi);
-  const FrameResult r = mapper.process(f.view(), f.T_W_C, f.body_W, kSeed);
+  const FrameResult r = mapper.process(f.view(), f.body_W, kSeed);
   ASSERT_EQ(r.status, FrameResult::Status::kOk);
   const motion::CollisionChecker surfaces(test::awsWarehouseMesh(), motion::CollisionChecker::Config{});
   std::size_t in_range = 0;
@@ -205,7 +205,7 @@ TEST(FrameMapperAws, GridRebuiltAlongAPathAgreesWithDirectIntegration) {
       const double y = leg == 0 ? y0 + kStepM * k : y0 + kTravelM - kStepM * k;
       const double yaw = leg == 0 ? 0.5 * kPi : -0.5 * kPi;
       const test::RenderedFrame f = awsSource().at(test::awsAislePoint(y), yaw);
-      const FrameResult r = mapper.process(f.view(), f.T_W_C, f.body_W, kSeed);
+      const FrameResult r = mapper.process(f.view(), f.body_W, kSeed);
       ASSERT_EQ(r.status, FrameResult::Status::kOk);
       clouds.push_back(mapper.lastCloud());
       refilled += r.stats.slab_cells_refilled;
