@@ -77,7 +77,7 @@ void PlanningNode::addTeamPlaces(std::span<const TeamPlace> places) {
   for (const TeamPlace& p : places) graph_.addPlace(p.trail, p.order, p.position_W);
 }
 
-void PlanningNode::observe(const planning::DepthImage& frame, const Eigen::Vector3d& body_W, double now_s) {
+void PlanningNode::observe(const sensor::DepthImage& frame, const Eigen::Vector3d& body_W, double now_s) {
   if (!config_.confirm_with_own_evidence) return;
   if (pending_) {
     HeldFrame held{{frame.depth_mm.begin(), frame.depth_mm.end()}, frame, body_W, now_s};

@@ -9,6 +9,7 @@
 #include <unordered_set>
 
 #include "common/motion/poly_trajectory.h"
+#include "common/sensor/depth_image.h"
 #include "robot_agent/mapping/grid/occupancy_grid.h"
 #include "robot_agent/planning/contact_map.h"
 #include "robot_agent/planning/exploration_planner.h"
@@ -198,7 +199,7 @@ class PlanningNode {
   void addTeamPlaces(std::span<const TeamPlace> places);
   /// Takes one of the robot's own depth frames (at now_s, the body at body_W) into its own
   /// evidence (held while a search runs).
-  void observe(const planning::DepthImage& frame, const Eigen::Vector3d& body_W, double now_s);
+  void observe(const sensor::DepthImage& frame, const Eigen::Vector3d& body_W, double now_s);
   /// The roadmap (only while no search runs).
   const planning::TravelGraph& roadmap() const { return graph_; }
 
@@ -290,7 +291,7 @@ class PlanningNode {
   /// An own frame that came during a search: its pixels, image and body position, time.
   struct HeldFrame {
     std::vector<std::uint16_t> depth_mm;
-    planning::DepthImage image;
+    sensor::DepthImage image;
     Eigen::Vector3d body_W;
     double now_s = 0.0;
   };

@@ -288,10 +288,7 @@ void RobotAgentApp::processFrame(const SensorFrame& frame) {
   position_W_ = frame.T_W_B.translation();
   yaw_rad_ = std::atan2(frame.T_W_B.linear()(1, 0), frame.T_W_B.linear()(0, 0));
   const sensor::DepthImage image = frame.image();
-  const planning::DepthImage own{frame.camera.width, frame.camera.height, frame.camera.fx, frame.camera.fy,
-                                 frame.camera.cx,    frame.camera.cy,     frame.camera.max_range_m,
-                                 frame.depth_mm,     frame.T_W_C};
-  planning_.observe(own, position_W_, static_cast<double>(frame.stamp_ns) * 1e-9);
+  planning_.observe(image, position_W_, static_cast<double>(frame.stamp_ns) * 1e-9);
   if (full_data_) {
     full_data_->onFrame(image, position_W_, frame.stamp_ns, frame.tick);
     return;

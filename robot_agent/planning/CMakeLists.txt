@@ -18,8 +18,9 @@ murmur_add_library(murmur_planning ALIAS murmur::planning
     travel_graph.cpp
     guided_motion.cpp
     own_evidence.cpp
+    plan_supervisor.cpp
     geofence.cpp
-  PUBLIC_LINK murmur::motion murmur::geometry Eigen3::Eigen)
+  PUBLIC_LINK murmur::motion murmur::geometry murmur::sensor Eigen3::Eigen)
 
 # Adapter from the mapping's sliding grid to the planner's GridSnapshot (kept out of
 # murmur::planning so that the planner does not depend on the mapping code).

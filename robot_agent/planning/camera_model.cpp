@@ -13,15 +13,16 @@ void CameraModel::Config::validate(config::Issues& issues) const {
 }
 
 CameraModel::CameraModel(Config config) : config_(config) {
-  const double f_px = 0.5 * config_.width_px / std::tan(0.5 * config_.horizontal_fov_rad);
-  const double cx = 0.5 * config_.width_px, cy = 0.5 * config_.height_px;
+  const sensor::PinholeCamera camera = sensor::PinholeCamera::fromFov(config_.width_px, config_.height_px,
+                                                                      config_.horizontal_fov_rad, config_.max_range_m);
   const int s = config_.beam_stride_px;
   // Pixel centres u + 0.5 of the subsampled lattice, offset so it is centred in the image.
   const int u0 = (config_.width_px - 1 - ((config_.width_px - 1) / s) * s) / 2;
   const int v0 = (config_.height_px - 1 - ((config_.height_px - 1) / s) * s) / 2;
   for (int v = v0; v < config_.height_px; v += s) {
     for (int u = u0; u < config_.width_px; u += s) {
-      const Eigen::Vector3d d(1.0, -(u + 0.5 - cx) / f_px, -(v + 0.5 - cy) / f_px);
+      const Eigen::Vector3d ray_C = camera.ray_C(u, v);
+      const Eigen::Vector3d d(ray_C.z(), -ray_C.x(), -ray_C.y());  // C (x right, y down, z forward) in B (FLU)
       directions_B_.push_back(d.normalized());
     }
   }

@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 
 #include "common/config/config_issues.h"
+#include "common/sensor/pinhole_camera.h"
 
 namespace murmur::planning {
 
@@ -14,8 +15,9 @@ struct ViewPose {
   double yaw_rad = 0.0;
 };
 
-/// Pinhole depth camera reduced to the subsampled beams the information reward traces.
-/// Body frame B: x forward, y left, z up. Pure value type.
+/// The camera (sensor::PinholeCamera with a centred principal point and square pixels, level
+/// and forward-facing) reduced to the subsampled beams the information reward traces. Body
+/// frame B: x forward, y left, z up. Pure value type.
 class CameraModel {
  public:
   struct Config {

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "common/geometry/voxel_traversal.h"
+
 namespace murmur::planning {
 namespace {
 
@@ -58,81 +60,37 @@ const OwnEvidence::Slot* OwnEvidence::find(const Eigen::Vector3i& c) const {
 
 void OwnEvidence::traceBeam(const Eigen::Vector3d& origin_W, const Eigen::Vector3d& dir_W, double length_m, bool hit,
                             float now_s) {
-  const double h = config_.resolution_m;
-  Eigen::Vector3i cell = cellOf(origin_W);
-  const Eigen::Vector3i last = cellOf(origin_W + dir_W * length_m);
-  const int n_xy = config_.size_xy_cells;
-  const int dims[3] = {n_xy, n_xy, config_.size_z_cells};
-  const std::size_t slot_stride[3] = {1, static_cast<std::size_t>(n_xy), static_cast<std::size_t>(n_xy) * n_xy};
-  constexpr std::int64_t kKeyStride[3] = {std::int64_t{1} << 42, std::int64_t{1} << 21, 1};
-  // The walk keeps its buffer coordinates and key incrementally (no modulo or packing per cell).
-  Eigen::Vector3i slot_c(floorMod(cell.x(), dims[0]), floorMod(cell.y(), dims[1]), floorMod(cell.z(), dims[2]));
-  std::size_t slot = slot_c.x() + slot_stride[1] * slot_c.y() + slot_stride[2] * slot_c.z();
-  std::int64_t key = pack(cell);
-  Eigen::Vector3i step;
-  Eigen::Vector3d t_max, t_delta;
-  constexpr double kInf = std::numeric_limits<double>::infinity();
-  for (int a = 0; a < 3; ++a) {
-    if (dir_W[a] > 0.0) {
-      step[a] = 1;
-      t_max[a] = ((cell[a] + 1) * h - origin_W[a]) / dir_W[a];
-      t_delta[a] = h / dir_W[a];
-    } else if (dir_W[a] < 0.0) {
-      step[a] = -1;
-      t_max[a] = (cell[a] * h - origin_W[a]) / dir_W[a];
-      t_delta[a] = -h / dir_W[a];
-    } else {
-      step[a] = 0;
-      t_max[a] = kInf;
-      t_delta[a] = kInf;
-    }
-  }
-  const auto mark = [&](bool as_hit) {
-    Slot& s = slots_[slot];
+  const Eigen::Vector3d end_W = origin_W + dir_W * length_m;
+  // World cells are unbounded: clip to the beam's own cells, a cell wider on each side (the walk
+  // finds its first and last cells itself). A beam spans at most half the buffer (validate), so
+  // its cells never wrap onto each other.
+  const Eigen::Vector3i a = cellOf(origin_W);
+  const Eigen::Vector3i b = cellOf(end_W);
+  const geometry::CellBox box{a.cwiseMin(b) - Eigen::Vector3i::Ones(), a.cwiseMax(b) + 2 * Eigen::Vector3i::Ones()};
+  const Eigen::Vector3i buffer(config_.size_xy_cells, config_.size_xy_cells, config_.size_z_cells);
+  // Cells before the end are free; the end's cell is the hit (or free, for a beam that ran out of
+  // range).
+  const auto mark = [&](const geometry::CellStep<double>& c) {
+    Slot& s = slots_[c.index];
+    const std::int64_t key = pack({c.x, c.y, c.z});
     if (s.key != key) s = Slot{key};  // another world cell lived here: forget it
-    (as_hit ? s.hit_s : s.free_s) = now_s;
+    (c.last && hit ? s.hit_s : s.free_s) = now_s;
   };
-  // Cells before the end are free; the end's cell is the hit (or free, for a beam that ran
-  // out of range).
-  const int max_steps = 3 * static_cast<int>(std::ceil(length_m / h)) + 3;
-  for (int i = 0; i < max_steps && cell != last; ++i) {
-    mark(false);
-    int a = 0;
-    if (t_max[1] < t_max[a]) a = 1;
-    if (t_max[2] < t_max[a]) a = 2;
-    if (t_max[a] > length_m) break;
-    cell[a] += step[a];
-    key += step[a] * kKeyStride[a];
-    slot_c[a] += step[a];
-    if (slot_c[a] == dims[a]) {
-      slot_c[a] = 0;
-      slot -= slot_stride[a] * (dims[a] - 1);
-    } else if (slot_c[a] < 0) {
-      slot_c[a] = dims[a] - 1;
-      slot += slot_stride[a] * (dims[a] - 1);
-    } else {
-      slot = step[a] > 0 ? slot + slot_stride[a] : slot - slot_stride[a];
-    }
-    t_max[a] += t_delta[a];
-  }
-  Slot& end = touch(last);
-  if (hit) end.hit_s = now_s;
-  else end.free_s = now_s;
+  geometry::traverseSegment(origin_W, end_W, config_.resolution_m, box, buffer, mark);
 }
 
-void OwnEvidence::integrate(const DepthImage& frame, double now_s) {
-  if (frame.width <= 0 || frame.height <= 0 || frame.fx <= 0.0 || frame.fy <= 0.0 ||
-      frame.depth_mm.size() != static_cast<std::size_t>(frame.width) * static_cast<std::size_t>(frame.height))
-    return;
+void OwnEvidence::integrate(const sensor::DepthImage& frame, double now_s) {
+  if (!frame.valid()) return;
+  const sensor::PinholeCamera& camera = frame.camera;
   const Eigen::Vector3d origin = frame.T_W_C.translation();
   const Eigen::Matrix3d R = frame.T_W_C.linear();
   const auto t = static_cast<float>(now_s);
   const int stride = config_.pixel_stride;
-  for (int v = 0; v < frame.height; v += stride)
-    for (int u = 0; u < frame.width; u += stride) {
-      const Eigen::Vector3d ray_C((u + 0.5 - frame.cx) / frame.fx, (v + 0.5 - frame.cy) / frame.fy, 1.0);
-      const std::uint16_t mm = frame.depth_mm[static_cast<std::size_t>(v) * frame.width + u];
-      const double z = mm == 0 ? frame.max_range_m : 1e-3 * mm;  // depth along the optical axis
+  for (int v = 0; v < camera.height; v += stride)
+    for (int u = 0; u < camera.width; u += stride) {
+      const Eigen::Vector3d ray_C = camera.ray_C(u, v);
+      const std::uint16_t mm = frame.at(u, v);
+      const double z = mm == 0 ? camera.max_range_m : 1e-3 * mm;  // depth along the optical axis
       const double range = z * ray_C.norm();
       const Eigen::Vector3d dir = R * ray_C.normalized();
       const bool hit = mm != 0 && range <= config_.max_range_m;

@@ -9,20 +9,9 @@
 
 #include "common/config/config_issues.h"
 #include "common/motion/poly_trajectory.h"
+#include "common/sensor/depth_image.h"
 
 namespace murmur::planning {
-
-/// A depth image as the planner's safety layer reads it: pixel (u, v) looks along
-/// ((u + 0.5 - cx) / fx, (v + 0.5 - cy) / fy, 1) in the optical frame C; depth is z in C in
-/// millimetres, 0 = no return within max_range_m. Non-owning.
-struct DepthImage {
-  int width = 0;
-  int height = 0;
-  double fx = 0.0, fy = 0.0, cx = 0.0, cy = 0.0;
-  double max_range_m = 0.0;
-  std::span<const std::uint16_t> depth_mm;
-  Eigen::Isometry3d T_W_C = Eigen::Isometry3d::Identity();
-};
 
 /// What the robot itself has recently seen, kept apart from the shared map: the cells its own
 /// depth frames crossed (free) or ended in (hit) within the last window_s, near the robot. The
@@ -57,8 +46,9 @@ class OwnEvidence {
   explicit OwnEvidence(Config config);
 
   const Config& config() const { return config_; }
-  /// Integrates one own depth frame taken at now_s. A malformed image changes nothing.
-  void integrate(const DepthImage& frame, double now_s);
+  /// Integrates one own depth frame taken at now_s (a no-return pixel frees its beam up to the
+  /// camera's max_range_m on z). An invalid image (sensor::DepthImage::valid) changes nothing.
+  void integrate(const sensor::DepthImage& frame, double now_s);
   /// Marks the cells whose centre lies within radius_m of centre_W as seen free at now_s
   /// (space the body itself occupied: the launch site, the trail).
   void markFree(const Eigen::Vector3d& centre_W, double radius_m, double now_s);
@@ -79,8 +69,8 @@ class OwnEvidence {
   std::size_t slotOf(const Eigen::Vector3i& cell) const;
   Slot& touch(const Eigen::Vector3i& cell);
   const Slot* find(const Eigen::Vector3i& cell) const;
-  /// Walks the cells from origin_W along unit dir_W for length_m; marks them free and, with
-  /// `hit`, the last one occupied.
+  /// Walks the cells from origin_W along unit dir_W for length_m (geometry::traverseSegment over
+  /// the circular buffer); marks them free and, with `hit`, the last one occupied.
   void traceBeam(const Eigen::Vector3d& origin_W, const Eigen::Vector3d& dir_W, double length_m, bool hit, float now_s);
 
   Config config_;

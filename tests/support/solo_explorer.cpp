@@ -47,9 +47,7 @@ SoloResult runSolo(const scene::World& world, const SoloConfig& config,
     const double map_start = wallSeconds();
     mapper.process(image, T_W_B.translation(), 1);
     result.mapping_wall_s += wallSeconds() - map_start;
-    const planning::DepthImage own{camera.width, camera.height, camera.fx, camera.fy, camera.cx,
-                                   camera.cy,    camera.max_range_m, depth, T_W_C};
-    planner.observe(own, T_W_B.translation(), t_s);
+    planner.observe(image, T_W_B.translation(), t_s);
 
     evaluation.integrate(image);
     result.entropy_reduction_bits.emplace_back(t_s, evaluation.entropyReductionBits());

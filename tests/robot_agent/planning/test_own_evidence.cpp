@@ -14,17 +14,12 @@ namespace {
 // x = wall_x_m (depth is z in C, i.e. the distance along x), or nothing (0) without a wall.
 struct WallFrame {
   std::vector<std::uint16_t> depth;
-  DepthImage image;
+  sensor::DepthImage image;
 
   WallFrame(const Eigen::Vector3d& position_W, double wall_x_m, bool wall = true) {
-    image.width = 64;
-    image.height = 48;
-    image.fx = image.fy = 32.0;
-    image.cx = 32.0;
-    image.cy = 24.0;
-    image.max_range_m = 10.0;
+    image.camera = sensor::PinholeCamera{64, 48, 32.0, 32.0, 32.0, 24.0, 10.0};
     const auto mm = static_cast<std::uint16_t>(std::lround(1000.0 * (wall_x_m - position_W.x())));
-    depth.assign(static_cast<std::size_t>(image.width * image.height), wall ? mm : std::uint16_t{0});
+    depth.assign(image.camera.pixelCount(), wall ? mm : std::uint16_t{0});
     image.depth_mm = depth;
     Eigen::Matrix3d R_W_C;
     R_W_C.col(0) = Eigen::Vector3d(0, -1, 0);
