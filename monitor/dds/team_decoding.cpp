@@ -7,6 +7,8 @@
 
 #include <fastcdr/Cdr.h>
 
+#include "common/wire/map_wire.h"
+
 namespace murmur::monitor {
 
 namespace {
@@ -41,21 +43,6 @@ MapDeltaBytes mapDeltaBytes(const msg::MapDelta& delta) {
   return out;
 }
 
-float halfToFloat(std::uint16_t bits) {
-  const std::uint32_t sign = static_cast<std::uint32_t>(bits & 0x8000U) << 16;
-  const std::uint32_t exponent = (bits >> 10) & 0x1FU;
-  const std::uint32_t mantissa = bits & 0x3FFU;
-  float magnitude;
-  if (exponent == 0) {
-    magnitude = std::ldexp(static_cast<float>(mantissa), -24);  // subnormal (or zero)
-  } else if (exponent == 31) {
-    magnitude = mantissa == 0 ? INFINITY : NAN;
-  } else {
-    magnitude = std::ldexp(static_cast<float>(mantissa | 0x400U), static_cast<int>(exponent) - 25);
-  }
-  return sign != 0 ? -magnitude : magnitude;
-}
-
 std::vector<MapEllipse> ellipsesOf(const msg::MapDelta& delta) {
   std::vector<MapEllipse> out;
   out.reserve(delta.added().size());
@@ -73,12 +60,12 @@ std::vector<MapEllipse> ellipsesOf(const msg::MapDelta& delta) {
                1e-3 * Eigen::Vector3d(c.mean_mm()[0], c.mean_mm()[1], c.mean_mm()[2]);
     const auto& h = c.chol_f16();
     Eigen::Matrix3d L = Eigen::Matrix3d::Zero();
-    L(0, 0) = halfToFloat(h[0]);
-    L(1, 0) = halfToFloat(h[1]);
-    L(1, 1) = halfToFloat(h[2]);
-    L(2, 0) = halfToFloat(h[3]);
-    L(2, 1) = halfToFloat(h[4]);
-    L(2, 2) = halfToFloat(h[5]);
+    L(0, 0) = wire::decodeHalf(h[0]);
+    L(1, 0) = wire::decodeHalf(h[1]);
+    L(1, 1) = wire::decodeHalf(h[2]);
+    L(2, 0) = wire::decodeHalf(h[3]);
+    L(2, 1) = wire::decodeHalf(h[4]);
+    L(2, 2) = wire::decodeHalf(h[5]);
     e.cov_W = L * L.transpose();
     e.in_range = (c.flags() & 1U) != 0;
     if (!e.mean_W.allFinite() || !e.cov_W.allFinite()) continue;

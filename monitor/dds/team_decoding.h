@@ -30,8 +30,6 @@ struct MapDeltaBytes {
 
 /// The split of one MapDelta, computed from its fields with Fast CDR's alignment rules. Never throws.
 MapDeltaBytes mapDeltaBytes(const msg::MapDelta& delta);
-/// IEEE 754 half-precision bits to float (the covariance factors of idl/map_delta.idl).
-float halfToFloat(std::uint16_t bits);
 /// The components of an overheard MapDelta, decoded straight from the wire fields (mean from
 /// its sensor origin, covariance L L^T); records with a bad origin index or non-finite values
 /// are skipped. Never throws.

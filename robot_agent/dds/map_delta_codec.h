@@ -16,7 +16,7 @@ struct DecodedDelta {
 };
 
 /// Converts between sharing::TeamDelta and the compact wire form of idl/map_delta.idl
-/// (28-byte components relative to shared sensor origins, supports grouped by owner).
+/// (components of common/wire's sizes relative to shared sensor origins, supports grouped by owner).
 class MapDeltaCodec {
  public:
   /// Encodes a delta. Components must already be snapped to wire precision (the pipeline does

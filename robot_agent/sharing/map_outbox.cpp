@@ -94,14 +94,14 @@ void MapOutbox::addBulk(std::uint32_t tag, const std::vector<mapping::GaussianCo
     int origins = 0;
     for (const mapping::GaussianComponent* c : list) {
       bool new_origin = chunk.delta.added.empty() || chunk.delta.added.back().origin_W != c->origin_W;
-      int cost = kComponentBytes + (new_origin ? kOriginBytes : 0);
+      int cost = wire::kComponentBytes + (new_origin ? wire::kOriginBytes : 0);
       if (!chunk.delta.added.empty() && (chunk.bytes + cost > limit || (new_origin && origins == kMaxOrigins) ||
                                          chunk.delta.added.size() == kMaxComponents)) {
         push(std::move(chunk));
         start();
         origins = 0;
         new_origin = true;
-        cost = kComponentBytes + kOriginBytes;
+        cost = wire::kComponentBytes + wire::kOriginBytes;
       }
       origins += new_origin ? 1 : 0;
       chunk.bytes += cost;
@@ -117,7 +117,7 @@ void MapOutbox::addBulk(std::uint32_t tag, const std::vector<mapping::GaussianCo
     const auto owner = static_cast<std::uint32_t>(s.id.value >> 32);
     const bool new_owner = std::find(owners.begin(), owners.end(), owner) == owners.end();
     if (!chunk.delta.supports.empty() &&
-        (chunk.bytes + kSupportBytes + kBatchHeaderBytes > limit || (new_owner && owners.size() == kMaxOwners))) {
+        (chunk.bytes + wire::kSupportBytes + wire::kBatchHeaderBytes > limit || (new_owner && owners.size() == kMaxOwners))) {
       push(std::move(chunk));
       chunk = Chunk{tag, config_.overhead_bytes_per_delta, {}};
       chunk.delta.contributor = contributor;
@@ -125,23 +125,23 @@ void MapOutbox::addBulk(std::uint32_t tag, const std::vector<mapping::GaussianCo
     }
     if (std::find(owners.begin(), owners.end(), owner) == owners.end()) {
       owners.push_back(owner);
-      chunk.bytes += kBatchHeaderBytes;
+      chunk.bytes += wire::kBatchHeaderBytes;
     }
-    chunk.bytes += kSupportBytes;
+    chunk.bytes += wire::kSupportBytes;
     chunk.delta.supports.push_back(s);
   }
   if (!chunk.delta.supports.empty()) push(std::move(chunk));
 }
 
 std::size_t MapOutbox::pendingBytes() const {
-  return components_.size() * kComponentBytes + (support_order_.size() + held_.size()) * kSupportBytes + bulk_bytes_;
+  return components_.size() * wire::kComponentBytes + (support_order_.size() + held_.size()) * wire::kSupportBytes + bulk_bytes_;
 }
 
 bool MapOutbox::freshDue(double now_s) const {
   if (components_.empty() && support_order_.empty()) return false;
   if (releasing_ || frames_in_batch_ >= config_.batch_frames) return true;
   // A batch that fills a delta (or an IDL bound) is worth its header now.
-  const std::size_t bytes = components_.size() * kComponentBytes + support_order_.size() * kSupportBytes;
+  const std::size_t bytes = components_.size() * wire::kComponentBytes + support_order_.size() * wire::kSupportBytes;
   if (bytes + static_cast<std::size_t>(config_.overhead_bytes_per_delta) >= static_cast<std::size_t>(config_.max_delta_bytes) ||
       components_.size() >= kMaxComponents || support_order_.size() >= kMaxUpdatesPerOwner)
     return true;
@@ -195,7 +195,7 @@ std::optional<TeamDelta> MapOutbox::next(double now_s) {
 std::optional<TeamDelta> MapOutbox::nextFresh(double budget, bool unlimited, double& bytes) {
   // Release only deltas worth their headers: wait until a minimum batch fits, unless the
   // link is unlimited.
-  const double minimum = config_.overhead_bytes_per_delta + kComponentBytes + kOriginBytes;
+  const double minimum = config_.overhead_bytes_per_delta + wire::kComponentBytes + wire::kOriginBytes;
   if (!unlimited && budget < minimum) return std::nullopt;
 
   TeamDelta delta;
@@ -207,7 +207,7 @@ std::optional<TeamDelta> MapOutbox::nextFresh(double budget, bool unlimited, dou
     // Components of one frame share its sensor origin: the delta lists each origin once.
     const bool new_origin = delta.added.empty() || delta.added.back().origin_W != c.origin_W;
     if (new_origin && origins == kMaxOrigins) break;
-    const double cost = kComponentBytes + (new_origin ? kOriginBytes : 0.0);
+    const double cost = wire::kComponentBytes + (new_origin ? wire::kOriginBytes : 0.0);
     if (bytes + cost > limit) break;
     origins += new_origin ? 1 : 0;
     bytes += cost;
@@ -221,7 +221,7 @@ std::optional<TeamDelta> MapOutbox::nextFresh(double budget, bool unlimited, dou
   // (robot, incarnation) groups and their sizes: IDL bounds of 64 batches of 16384 updates.
   std::vector<std::pair<std::uint32_t, std::size_t>> owners;
   while (!support_order_.empty() && delta.supports.size() < kMaxSupports) {
-    if (bytes + kSupportBytes > limit) break;
+    if (bytes + wire::kSupportBytes > limit) break;
     const mapping::ComponentId id = support_order_.front();
     const auto owner = static_cast<std::uint32_t>(id.value >> 32);
     auto group = std::find_if(owners.begin(), owners.end(), [&](const auto& o) { return o.first == owner; });
@@ -229,7 +229,7 @@ std::optional<TeamDelta> MapOutbox::nextFresh(double budget, bool unlimited, dou
       if (owners.size() == kMaxOwners) break;
       owners.emplace_back(owner, 0);
       group = owners.end() - 1;
-      sent_.support_bytes += kBatchHeaderBytes;
+      sent_.support_bytes += wire::kBatchHeaderBytes;
     }
     if (group->second == kMaxUpdatesPerOwner) break;
     ++group->second;
@@ -238,8 +238,8 @@ std::optional<TeamDelta> MapOutbox::nextFresh(double budget, bool unlimited, dou
     delta.supports.push_back({id, value});
     last_sent_[id] = value;
     supports_.erase(id);
-    bytes += kSupportBytes;
-    sent_.support_bytes += kSupportBytes;
+    bytes += wire::kSupportBytes;
+    sent_.support_bytes += wire::kSupportBytes;
     ++sent_.supports;
   }
   if (delta.added.empty() && delta.supports.empty()) return std::nullopt;

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "common/config/config_issues.h"
+#include "common/wire/map_wire.h"
 #include "robot_agent/sharing/team_delta.h"
 
 namespace murmur::sharing {
@@ -67,12 +68,6 @@ class MapOutbox {
       issues.check(batch_idle_s > 0.0 && batch_idle_s <= 60.0, "batch_idle_s", "must be in (0, 60]");
     }
   };
-
-  /// Wire size estimates of idl/map_delta.idl (bytes).
-  static constexpr int kComponentBytes = 28;
-  static constexpr int kSupportBytes = 8;
-  static constexpr int kOriginBytes = 12;
-  static constexpr int kBatchHeaderBytes = 8;
 
   /// Estimated wire bytes handed out so far, by kind (the sender's split of the map traffic).
   struct SentBytes {

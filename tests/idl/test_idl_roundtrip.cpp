@@ -10,6 +10,7 @@
 #include "common/dds/dds_node.h"
 #include "common/dds/typed_reader.h"
 #include "common/dds/typed_writer.h"
+#include "common/wire/map_wire.h"
 #include "idl/clockPubSubTypes.h"
 #include "idl/depth_framePubSubTypes.h"
 #include "idl/map_deltaPubSubTypes.h"
@@ -250,6 +251,31 @@ TEST(IdlSizes, ComponentIs28BytesAndDeltasGrowLinearly) {
   MapDelta back;
   ASSERT_TRUE(type.deserialize(&payload, &back));
   EXPECT_EQ(back, hundred);
+}
+
+// The sizes every byte estimate uses (common/wire) are those of serialized messages.
+TEST(IdlSizes, TheWireConstantsAreTheSerializedSizes) {
+  MapDeltaPubSubType type;
+  const auto size = [&](MapDelta d) { return type.getSerializedSizeProvider(&d)(); };
+  const MapDelta base = mapDelta(10);
+  MapDelta more_components = mapDelta(20);
+  EXPECT_EQ(size(more_components) - size(base), 10U * wire::kComponentBytes);
+  MapDelta more_origins = base;
+  more_origins.origins().push_back(Vec3f{});
+  EXPECT_EQ(size(more_origins) - size(base), static_cast<std::uint32_t>(wire::kOriginBytes));
+  MapDelta one_batch = base;
+  one_batch.support_batches().push_back(SupportBatch{});
+  MapDelta batch_of_ten = one_batch;
+  batch_of_ten.support_batches().back().updates().assign(10, SupportUpdate{});
+  EXPECT_EQ(size(batch_of_ten) - size(one_batch), 10U * wire::kSupportBytes);
+  MapDelta two_batches = one_batch;
+  two_batches.support_batches().push_back(SupportBatch{});
+  EXPECT_EQ(size(two_batches) - size(one_batch), static_cast<std::uint32_t>(wire::kBatchHeaderBytes));
+  PointDeltaPubSubType points;
+  PointDelta p;
+  const std::uint32_t p0 = points.getSerializedSizeProvider(&p)();
+  p.hits_m().assign(10, Vec3f{});
+  EXPECT_EQ(points.getSerializedSizeProvider(&p)() - p0, 10U * wire::kPointBytes);
 }
 
 }  // namespace

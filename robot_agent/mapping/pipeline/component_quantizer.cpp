@@ -5,6 +5,8 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
 
+#include "common/wire/map_wire.h"
+
 namespace murmur::mapping::component_quantizer {
 namespace {
 
@@ -52,10 +54,6 @@ void polish(const Eigen::Matrix3f& target, std::array<std::uint16_t, 6>& bits) {
 
 }  // namespace
 
-std::uint16_t encodeHalf(float value) { return Eigen::numext::bit_cast<std::uint16_t>(Eigen::half(value)); }
-
-float decodeHalf(std::uint16_t bits) { return static_cast<float>(Eigen::half(Eigen::half_impl::raw_uint16_to_half(bits))); }
-
 std::optional<std::array<std::int16_t, 3>> encodeMeanMm(const Eigen::Vector3f& mean_W, const Eigen::Vector3f& origin_W) {
   std::array<std::int16_t, 3> mm{};
   for (int i = 0; i < 3; ++i) {
@@ -85,7 +83,7 @@ std::optional<std::array<std::uint16_t, 6>> encodeCholesky(const Eigen::Matrix3f
   if (!(L.diagonal().array() > 0.0).all()) return std::nullopt;
   std::array<std::uint16_t, 6> bits{};
   for (std::size_t k = 0; k < kLowerEntries.size(); ++k) {
-    bits[k] = encodeHalf(static_cast<float>(L(kLowerEntries[k].first, kLowerEntries[k].second)));
+    bits[k] = wire::encodeHalf(static_cast<float>(L(kLowerEntries[k].first, kLowerEntries[k].second)));
   }
   if (!decodeCholesky(bits)) return std::nullopt;
   polish(covariance, bits);
@@ -95,7 +93,7 @@ std::optional<std::array<std::uint16_t, 6>> encodeCholesky(const Eigen::Matrix3f
 std::optional<Eigen::Matrix3f> decodeCholesky(const std::array<std::uint16_t, 6>& chol_f16) {
   Eigen::Matrix3d L = Eigen::Matrix3d::Zero();
   for (std::size_t k = 0; k < kLowerEntries.size(); ++k) {
-    const float v = decodeHalf(chol_f16[k]);
+    const float v = wire::decodeHalf(chol_f16[k]);
     if (!std::isfinite(v)) return std::nullopt;
     L(kLowerEntries[k].first, kLowerEntries[k].second) = static_cast<double>(v);
   }

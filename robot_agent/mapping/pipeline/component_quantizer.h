@@ -26,14 +26,6 @@ struct WireComponent {
 /// world coordinates within +-1 km so that float keeps sub-0.1 mm steps).
 namespace component_quantizer {
 
-/// Largest representable |mean - origin| per axis, metres (int16 millimetres).
-inline constexpr float kMaxOffsetM = 32.767F;
-
-/// IEEE 754 half bits of `value` (round to nearest even; overflow gives infinity).
-std::uint16_t encodeHalf(float value);
-/// Float value of IEEE 754 half bits (exact).
-float decodeHalf(std::uint16_t bits);
-
 /// Mean minus origin in whole millimetres (rounded to nearest); nullopt if not finite or beyond +-32.767 m.
 std::optional<std::array<std::int16_t, 3>> encodeMeanMm(const Eigen::Vector3f& mean_W, const Eigen::Vector3f& origin_W);
 /// origin_W + mm / 1000, evaluated in float in a fixed order (the one decoding every robot uses).

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cassert>
 
+#include "common/wire/map_wire.h"
 #include "robot_agent/mapping/gmm/gmm_codec.h"
 #include "robot_agent/mapping/grid/beam_batch.h"
 #include "robot_agent/mapping/pipeline/component_quantizer.h"
@@ -10,10 +11,10 @@
 namespace murmur::mapping {
 namespace {
 
-constexpr std::size_t kBytesPerPoint = 12;          // 3 x f32, the counterfactual point stream
-constexpr std::size_t kBytesPerOrigin = 12;         // one sensor origin per frame
-constexpr std::size_t kBytesPerWireComponent = 28;  // idl/map_delta.idl GmmComponent
-constexpr std::size_t kBytesPerSupportUpdate = 8;   // idl/map_delta.idl SupportUpdate
+constexpr std::size_t kBytesPerPoint = wire::kPointBytes;  // the counterfactual point stream
+constexpr std::size_t kBytesPerOrigin = wire::kOriginBytes;  // one sensor origin per frame
+constexpr std::size_t kBytesPerWireComponent = wire::kComponentBytes;
+constexpr std::size_t kBytesPerSupportUpdate = wire::kSupportBytes;
 
 [[maybe_unused]] config::Issues validated(const FrameMapper::Config& config) {
   config::Issues issues;

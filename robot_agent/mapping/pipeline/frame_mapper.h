@@ -51,10 +51,10 @@ struct FrameStats {
   int em_iterations = 0;                   ///< in-range plus no-return EM iterations
   std::size_t store_components = 0;        ///< components in the global GMM after the frame
   std::size_t map_file_bytes = 0;          ///< the map's size in gmm_codec's binary format (61 B per component + header)
-  std::size_t map_wire_bytes = 0;          ///< the map's size on the wire (28 B per component)
-  std::size_t novel_points_bytes = 0;      ///< counterfactual: 12 B per novel point + 12 B sensor origin
+  std::size_t map_wire_bytes = 0;          ///< the map's size on the wire (wire::kComponentBytes per component)
+  std::size_t novel_points_bytes = 0;      ///< counterfactual: wire::kPointBytes per novel point + a sensor origin
   std::size_t raw_depth_bytes = 0;         ///< counterfactual: the raw uint16 depth image
-  std::size_t delta_bytes = 0;             ///< MapDelta payload estimate: 28 B per new component, 8 B per support update
+  std::size_t delta_bytes = 0;             ///< MapDelta payload estimate: components and support updates at their wire sizes
   FrameTimings timings;                    ///< per-step durations
 };
 

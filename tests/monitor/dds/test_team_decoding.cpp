@@ -4,6 +4,7 @@
 #include <cstring>
 
 #include "idl/map_deltaPubSubTypes.h"
+#include "common/wire/map_wire.h"
 #include "monitor/dds/team_decoding.h"
 #include "tests/monitor/dds/map_delta_samples.h"
 
@@ -23,9 +24,9 @@ std::uint16_t floatToHalf(float f) {
 }
 
 TEST(TeamDecoding, HalfFloatsRoundTrip) {
-  for (float v : {0.5F, 0.1F, -0.25F, 0.0123F, 1.75F}) EXPECT_NEAR(halfToFloat(floatToHalf(v)), v, std::abs(v) * kHalfRelTol);
-  EXPECT_EQ(halfToFloat(0), 0.0F);
-  EXPECT_TRUE(std::isinf(halfToFloat(0x7C00)));
+  for (float v : {0.5F, 0.1F, -0.25F, 0.0123F, 1.75F}) EXPECT_NEAR(wire::decodeHalf(floatToHalf(v)), v, std::abs(v) * kHalfRelTol);
+  EXPECT_EQ(wire::decodeHalf(0), 0.0F);
+  EXPECT_TRUE(std::isinf(wire::decodeHalf(0x7C00)));
 }
 
 TEST(TeamDecoding, ComponentMeanAndCovarianceFromTheWireFields) {

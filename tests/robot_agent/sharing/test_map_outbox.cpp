@@ -63,8 +63,8 @@ TEST(MapOutbox, CapIsRespectedAndNothingIsLostOrReordered) {
         ASSERT_EQ(c.id.counter(), expected) << "components leave in order, none dropped";
         ++expected;
       }
-      sent_bytes += config.overhead_bytes_per_delta + MapOutbox::kComponentBytes * delta->added.size() +
-                    MapOutbox::kSupportBytes * delta->supports.size();
+      sent_bytes += config.overhead_bytes_per_delta + wire::kComponentBytes * delta->added.size() +
+                    wire::kSupportBytes * delta->supports.size();
     }
     if (t > 1.0) {
       ASSERT_LE(sent_bytes, link * config.budget_fraction * t + config.max_delta_bytes) << "at t = " << t;
@@ -125,7 +125,7 @@ TEST(MapOutbox, PendingBytesStayBoundedByTheMapUnderSustainedOverload) {
         for (GaussianComponent& c : fresh) newest[c.id.value] = c.support;
         outbox.addComponents(fresh);
         map.insert(map.end(), fresh.begin(), fresh.end());
-        produced_bytes += kNewPerFrame * MapOutbox::kComponentBytes;
+        produced_bytes += kNewPerFrame * wire::kComponentBytes;
       }
       for (int u = 0; u < kUpdatesPerFrame; ++u) {
         state = state * 1664525U + 1013904223U;
@@ -134,7 +134,7 @@ TEST(MapOutbox, PendingBytesStayBoundedByTheMapUnderSustainedOverload) {
         newest[c.id.value] = c.support;
         outbox.setOwnSupport(c.id, c.support);
       }
-      produced_bytes += kUpdatesPerFrame * MapOutbox::kSupportBytes;
+      produced_bytes += kUpdatesPerFrame * wire::kSupportBytes;
       if (step % 100 == 0) outbox.addBulk(kBulkTag, map, {}, 0);  // a re-send of the whole map
     }
     while (auto d = outbox.next(t)) take(*d);
@@ -146,7 +146,7 @@ TEST(MapOutbox, PendingBytesStayBoundedByTheMapUnderSustainedOverload) {
       bulk_bound_size = map.size();
     }
     const std::size_t bound =
-        outbox.pendingComponents() * MapOutbox::kComponentBytes + map.size() * MapOutbox::kSupportBytes + bulk_bound;
+        outbox.pendingComponents() * wire::kComponentBytes + map.size() * wire::kSupportBytes + bulk_bound;
     ASSERT_LE(outbox.pendingBytes(), bound) << "at t = " << t;
     ASSERT_LE(outbox.pendingSupports(), map.size()) << "at t = " << t;
     if (t < kGrowS) peak_early = std::max(peak_early, outbox.pendingBytes());
@@ -156,7 +156,7 @@ TEST(MapOutbox, PendingBytesStayBoundedByTheMapUnderSustainedOverload) {
   // Production exceeded the budget 2.5-fold for 4 minutes: 13 MB produced, while what waits
   // never exceeded about one map's worth (36,000 components of 28 B + 8 B, plus one catch-up).
   EXPECT_GT(produced_bytes, 10e6);
-  EXPECT_LE(peak_late, map.size() * (MapOutbox::kComponentBytes + MapOutbox::kSupportBytes) * 2);
+  EXPECT_LE(peak_late, map.size() * (wire::kComponentBytes + wire::kSupportBytes) * 2);
   RecordProperty("pending_peak_growing_bytes", std::to_string(peak_early));
   RecordProperty("pending_peak_late_bytes", std::to_string(peak_late));
   // Bandwidth returned (production stopped): everything was delivered at its newest value.

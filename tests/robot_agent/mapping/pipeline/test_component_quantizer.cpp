@@ -10,6 +10,7 @@
 
 #include "robot_agent/mapping/gmm/gmm_store.h"
 #include "robot_agent/mapping/pipeline/component_id_allocator.h"
+#include "common/wire/map_wire.h"
 #include "robot_agent/mapping/pipeline/component_quantizer.h"
 
 namespace murmur::mapping {
@@ -44,9 +45,9 @@ GaussianComponent randomComponent(std::mt19937_64& rng, std::uint32_t counter, f
 }
 
 TEST(ComponentQuantizer, HalfBitsRoundTrip) {
-  for (const float v : {0.0F, 1.0F, -2.5F, 0.0099945068F, 65504.0F}) EXPECT_EQ(cq::decodeHalf(cq::encodeHalf(v)), v);
-  EXPECT_EQ(cq::encodeHalf(1.0F), 0x3C00);
-  EXPECT_TRUE(std::isinf(cq::decodeHalf(cq::encodeHalf(1e6F))));
+  for (const float v : {0.0F, 1.0F, -2.5F, 0.0099945068F, 65504.0F}) EXPECT_EQ(wire::decodeHalf(wire::encodeHalf(v)), v);
+  EXPECT_EQ(wire::encodeHalf(1.0F), 0x3C00);
+  EXPECT_TRUE(std::isinf(wire::decodeHalf(wire::encodeHalf(1e6F))));
 }
 
 // The invariant the DDS codec relies on: what the owner holds is exactly what a peer decodes.
