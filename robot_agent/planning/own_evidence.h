@@ -29,7 +29,7 @@ class OwnEvidence {
     int size_z_cells = 80;      ///< buffer extent along z
     double max_range_m = 4.0;   ///< beams are integrated this far (the next seconds of flight)
     int pixel_stride = 2;       ///< every n-th pixel in u and v (2: 3.9 cm apart at 2 m for a 160-pixel, 90 degree camera)
-    double window_s = 6.0;      ///< evidence older than this is forgotten (simulated seconds)
+    double window_s = 20.0;     ///< evidence older than this is forgotten (simulated seconds)
 
     template <class V>
     void visitFields(V& v) {
