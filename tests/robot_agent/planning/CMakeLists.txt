@@ -18,3 +18,4 @@ murmur_add_test(test_planning_guided_motion SOURCES test_guided_motion.cpp LINK 
 murmur_add_test(test_planning_own_evidence SOURCES test_own_evidence.cpp LINK murmur::planning)
 murmur_add_test(test_planning_geofence SOURCES test_geofence.cpp LINK murmur::planning)
 murmur_add_test(test_planning_exploration_planner_roadmap SOURCES test_exploration_planner_roadmap.cpp LINK murmur::planning)
+murmur_add_test(test_planning_plan_supervisor SOURCES test_plan_supervisor.cpp LINK murmur::planning)
