@@ -8,6 +8,7 @@
 
 #include <Eigen/Core>
 
+#include "common/wire/map_wire.h"
 #include "robot_agent/mapping/grid/beam_batch.h"
 
 namespace murmur::fulldata {
@@ -27,7 +28,10 @@ struct PointBatch {
   /// Number of points.
   std::size_t size() const { return hits_W.size() + misses_W.size(); }
   /// CDR payload of the message (encapsulation, header fields, origin, two sequences), bytes.
-  std::size_t payloadBytes() const { return 4 + 16 + 12 + 4 + 12 * hits_W.size() + 4 + 12 * misses_W.size(); }
+  std::size_t payloadBytes() const {
+    constexpr std::size_t kPoint = wire::kPointBytes;  // the origin too is a Vec3f
+    return 4 + 16 + kPoint + 4 + kPoint * hits_W.size() + 4 + kPoint * misses_W.size();
+  }
 };
 
 /// The beams of a batch as one BeamBatch (storage owned here).
