@@ -285,7 +285,12 @@ PlanResult ExplorationPlanner::plan(const GridSnapshot& grid, ViewLibrary& libra
   if (config_.never_closer_up_to_m > config_.safe_set.collision_radius_m)
     constraints.min_clearance_m = std::min(safe_.clearance_m(start.position_m).value_or(0.0), config_.never_closer_up_to_m);
   ExplorationProblem problem(config_.problem, grid, primitives_, safe_, information_, distance, constraints, &guided_);
-  const auto mcts = mcts_.plan(problem, start, TerminationCondition(config_.mcts.iterationBudget()), request.seed);
+  const std::stop_token stop = request.stop;
+  const auto mcts = mcts_.plan(
+      problem, start,
+      TerminationCondition(config_.mcts.iterationBudget(), stop.stop_possible() ? std::function<bool()>([stop] { return stop.stop_requested(); })
+                                                                                 : std::function<bool()>{}),
+      request.seed);
   result.iterations = mcts.stats.iterations;
   result.status = fromMcts(mcts.status);
   if (mcts.status != PlanStatus::kPlanned) return result;

@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <optional>
 #include <span>
+#include <stop_token>
 #include <utility>
 #include <vector>
 
@@ -66,6 +67,9 @@ struct PlanRequest {
   /// plan links the start and verifies views on it. nullptr: the paper's boundary values
   /// (straight-line distance to the nearest outside view).
   TravelGraph* graph = nullptr;
+  /// Asked to stop (the search's result is no longer wanted): MCTS ends after its current
+  /// iteration and the result is kNoPlanInBudget unless a plan was found. Default: never.
+  std::stop_token stop = {};
 };
 
 /// Result of ExplorationPlanner::plan.

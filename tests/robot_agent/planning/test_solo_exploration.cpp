@@ -12,7 +12,7 @@ namespace {
 constexpr double kDurationS = 240.0;  // an upper bound: it stops when done (measured 129.0 s; 157.5 s before the climb-slope rule, 65 s with beam-by-beam MC tracing)
 constexpr double kMinReducedFraction = 0.8;  // of the room box's entropy (measured 0.887 when done; the rest is inside solids)
 constexpr double kMinPathM = 5.0;            // it flies (measured 18.8 m)
-constexpr int kMaxNoSafePlan = 3;  // a search ahead from the plan's future state may find it unsafe on newer cells (measured 1)
+constexpr int kMaxNoSafePlan = 6;  // a search ahead from the plan's future state may find it unsafe on newer cells, and the own-evidence veto rejects first actions the camera has not confirmed (measured 1 to 4: the single trajectory varies with any change)
 
 scene::ProceduralWarehouse::Config room() {
   scene::ProceduralWarehouse::Config c;
