@@ -13,6 +13,7 @@
 #include <octomap/OcTree.h>
 
 #include "monitor/evaluation/evaluation_grid.h"
+#include "tests/support/shared_data.h"
 #include "world_sim/render/depth_renderer.h"
 #include "world_sim/scene/world_config.h"
 
@@ -21,8 +22,7 @@ namespace {
 using murmur::monitor::EvaluationGrid;
 using murmur::render::CameraModel;
 
-const std::string kAwsWorld =
-    MURMUR_SOURCE_DIR "/../shared/data/worlds/aws_small_warehouse/worlds/small_warehouse.world";
+const std::string kAwsWorld = murmur::testing::sharedDataDir() + "/worlds/aws_small_warehouse/worlds/small_warehouse.world";
 
 struct Frames {
   Eigen::AlignedBox3d bounds_W;

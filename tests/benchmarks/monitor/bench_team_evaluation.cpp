@@ -18,6 +18,7 @@
 #include <benchmark/benchmark.h>
 
 #include "monitor/app/frame_backlog.h"
+#include "tests/support/shared_data.h"
 #include "world_sim/render/depth_renderer.h"
 #include "world_sim/scene/world_config.h"
 
@@ -32,8 +33,7 @@ constexpr int kTicks = 200;               // 20 simulated seconds
 constexpr double kBudgetShare = 0.25;     // of one core (issue 7)
 constexpr int kOffsetFrames = 38;
 
-const std::string kAwsWorld =
-    MURMUR_SOURCE_DIR "/../shared/data/worlds/aws_small_warehouse/worlds/small_warehouse.world";
+const std::string kAwsWorld = murmur::testing::sharedDataDir() + "/worlds/aws_small_warehouse/worlds/small_warehouse.world";
 
 double cpuSeconds() {
   timespec t{};

@@ -10,6 +10,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include "tests/support/shared_data.h"
 #include "world_sim/render/depth_renderer.h"
 #include "world_sim/scene/procedural_warehouse.h"
 #include "world_sim/scene/world_config.h"
@@ -19,8 +20,7 @@ namespace {
 using murmur::render::CameraModel;
 using murmur::render::DepthRenderer;
 
-const std::string kAwsWorld =
-    MURMUR_SOURCE_DIR "/../shared/data/worlds/aws_small_warehouse/worlds/small_warehouse.world";
+const std::string kAwsWorld = murmur::testing::sharedDataDir() + "/worlds/aws_small_warehouse/worlds/small_warehouse.world";
 
 struct Scene {
   murmur::scene::World world;
