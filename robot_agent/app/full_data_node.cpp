@@ -18,13 +18,17 @@ const char* rejectName(fulldata::PointReject reason) {
 
 }  // namespace
 
-FullDataNode::FullDataNode(const RobotAgentConfig& config, dds::DdsNode& team, std::uint16_t robot,
-                           std::uint16_t incarnation, std::shared_ptr<spdlog::logger> log)
+FullDataNode::FullDataNode(const RobotAgentConfig& config, RobotBus& bus, std::uint16_t robot, std::uint16_t incarnation,
+                           std::string run_dir, std::shared_ptr<spdlog::logger> log)
     : robot_(robot),
+      incarnation_(incarnation),
+      team_robots_(config.common.team.robots),
+      run_dir_(std::move(run_dir)),
       log_(std::move(log)),
+      robot_bus_(bus),
       mapper_(config.experiment.full_data, config.mapping.points, config.mapping.grid, config.mapping.novelty, robot,
               incarnation, config.common.team.robots, static_cast<double>(config.dds.team.bandwidth_bytes_per_s)),
-      bus_(team, robot) {
+      bus_(bus.teamNode(), robot) {
   if (config.planning.planner.distance_source == planning::DistanceSource::kFrontiers)
     frontiers_ = std::make_unique<TeamFrontiers>(config.mapping.grid, config.planning, config.experiment.full_data.global);
   log_->info("full-data mapping (baseline E2/E4): global occupancy grid, novel points shared as PointDelta{}",
@@ -39,6 +43,9 @@ void FullDataNode::onFrame(const sensor::DepthImage& image, const Eigen::Vector3
 }
 
 std::vector<PlanningNode::TeamPlace> FullDataNode::exchange() {
+  const double now = util::steadySeconds();
+  for (const sharing::PeerReport& report : robot_bus_.drainPeerReports())
+    if (report.robot != 0 && report.robot <= team_robots_) peers_.record(report, now);
   std::vector<PlanningNode::TeamPlace> places;
   for (const fulldata::PointBatch& batch : bus_.drain()) {
     const std::optional<fulldata::PointReject> reject = mapper_.onRemote(batch);
@@ -62,17 +69,27 @@ std::vector<Eigen::Vector3d> FullDataNode::frontiers(const PlanningNode& planner
   return frontiers_->centroids(mapper_.globalGrid(), planner);
 }
 
-void FullDataNode::fillTelemetry(msg::Telemetry& t, std::uint64_t rejected_elsewhere) const {
+void FullDataNode::fillTelemetry(msg::Telemetry& t, std::uint64_t view_rejects) const {
   const fulldata::FullDataTotals& f = mapper_.totals();
   t.frames(f.frames);
   t.points_in(f.points_in);
   t.points_novel(f.points_novel);
   t.novel_points_bytes(f.novel_points_bytes);
   t.raw_depth_bytes(f.raw_depth_bytes);
-  t.rejected_messages(static_cast<std::uint32_t>(rejected_elsewhere + f.rejected));
+  t.rejected_messages(static_cast<std::uint32_t>(view_rejects + f.rejected));
+  sharing::OwnerView own;  // no mixture: its own entry with nothing in it, as teammates expect one
+  own.robot = robot_;
+  own.incarnation = incarnation_;
+  RobotBus::setTeamView(t, {own});
 }
 
-void FullDataNode::report(const std::string& run_dir) const {
+bool FullDataNode::drainDone(double window_s) const {
+  return mapper_.outbox().empty() && peers_.agree(0, 0, window_s, util::steadySeconds());
+}
+
+void FullDataNode::finish(int flush_timeout_ms) {
+  if (flush_timeout_ms > 0) bus_.flush(flush_timeout_ms);
+  const std::string& run_dir = run_dir_;
   const fulldata::FullDataTotals& t = mapper_.totals();
   const dds::WriterStats sent = bus_.stats();
   nlohmann::json j;

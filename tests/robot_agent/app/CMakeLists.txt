@@ -8,3 +8,4 @@ murmur_add_test(test_support_threshold_bytes
 murmur_add_test(test_team_digest_replay
   SOURCES test_team_digest_replay.cpp
   LINK murmur::robot_agent_app murmur::world_render murmur::world_scene murmur::world_sim_core)
+murmur_add_test(test_map_backend_parts SOURCES test_map_backend_parts.cpp LINK murmur::robot_agent_app)
