@@ -1,4 +1,13 @@
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/launcher/CMakeLists.txt)
-  add_subdirectory(launcher)
-endif()
+add_subdirectory(launcher)
 add_subdirectory(map_safety)
+
+# Everything a run needs and nothing else (`deploy/murmur.sh run` builds only this).
+set(MURMUR_PROGRAMS murmur_launch robot_agent world_sim monitor murmur_link_delayer murmur_netns map_safety)
+add_custom_target(murmur_programs DEPENDS ${MURMUR_PROGRAMS})
+
+# `cmake --install build --prefix DIR`: the programs with the scripts they look for beside
+# themselves (the monitor's plot script, the launcher's PKI script), and the scenarios.
+install(TARGETS ${MURMUR_PROGRAMS} RUNTIME DESTINATION bin)
+install(PROGRAMS ${PROJECT_SOURCE_DIR}/monitor/plots/plot_run.py ${PROJECT_SOURCE_DIR}/deploy/security/make-certs
+        DESTINATION bin)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/deploy/scenarios/ DESTINATION share/murmur/scenarios)

@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # murmur's one entry point: set-up (Debian packages), build, run, test.
 #   bash deploy/murmur.sh setup    install missing Debian packages (as root), nothing else
-#   bash deploy/murmur.sh build    setup + configure + build (Release) into build/
-#   bash deploy/murmur.sh run      build + the default scenario with the live monitor
+#   bash deploy/murmur.sh build    setup + configure + build (Release) into build/, tests included
+#   bash deploy/murmur.sh run      setup + build the programs only + the default scenario with the live monitor
 #   bash deploy/murmur.sh test     build + the whole test suite through ctest
 # Extra arguments after `run` go to murmur_launch (e.g. --set team.robots=5).
 set -euo pipefail
@@ -50,7 +50,9 @@ setup() {
   }
 }
 
+# build [TARGET]: configures if needed and builds TARGET (default: everything, tests included).
 build() {
+  local target="${1:-all}"
   setup
   if [ ! -f "$BUILD_DIR/build.ninja" ]; then
     log "configuring (Release) in $BUILD_DIR"
@@ -59,9 +61,9 @@ build() {
       exit 1
     }
   fi
-  log "building with $JOBS jobs"
+  log "building $target with $JOBS jobs"
   local start=$SECONDS
-  if ! cmake --build "$BUILD_DIR" -j "$JOBS" > "$BUILD_DIR.build.log" 2>&1; then
+  if ! cmake --build "$BUILD_DIR" -j "$JOBS" --target "$target" > "$BUILD_DIR.build.log" 2>&1; then
     grep -E "error|Error|FAILED" -A5 "$BUILD_DIR.build.log" | head -80
     log "build failed (full log: $BUILD_DIR.build.log)"
     exit 1
@@ -75,7 +77,7 @@ case "$cmd" in
   setup) setup ;;
   build) build ;;
   run)
-    build
+    build murmur_programs  # the programs only: the tests and benchmarks are `build` and `test`
     cd "$ROOT"
     exec "$BUILD_DIR/bin/murmur_launch" --scenario "$ROOT/deploy/scenarios/default.yaml" --runs-dir "$ROOT/runs" "$@"
     ;;

@@ -1,18 +1,14 @@
 # robot_agent: one process per robot (mapping, view library, planner).
 foreach(part mapping planning sharing fulldata)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
-    add_subdirectory(${part})
-  endif()
+  add_subdirectory(${part})
 endforeach()
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/app/CMakeLists.txt)
-  add_subdirectory(dds)
-  # Baseline E2's point sharing on TEAM (its own target: dds/CMakeLists.txt is the bus's).
-  murmur_add_library(murmur_point_bus ALIAS murmur::point_bus
-    SOURCES dds/point_bus.cpp
-    PUBLIC_LINK murmur::dds murmur::fulldata)
-  add_subdirectory(app)
+add_subdirectory(dds)
+# Baseline E2's point sharing on TEAM (its own target: dds/CMakeLists.txt is the bus's).
+murmur_add_library(murmur_point_bus ALIAS murmur::point_bus
+  SOURCES dds/point_bus.cpp
+  PUBLIC_LINK murmur::dds murmur::fulldata)
+add_subdirectory(app)
 
-  add_executable(robot_agent main.cpp)
-  target_link_libraries(robot_agent PRIVATE murmur::robot_agent_app murmur::warnings)
-  set_target_properties(robot_agent PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
-endif()
+add_executable(robot_agent main.cpp)
+target_link_libraries(robot_agent PRIVATE murmur::robot_agent_app murmur::warnings)
+set_target_properties(robot_agent PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

@@ -28,11 +28,14 @@ std::string argValue(const std::vector<std::string>& argv, const std::string& fl
   return "";
 }
 
-/// deploy/security/make-certs of the source tree the binaries were built from: $MURMUR_MAKE_CERTS,
-/// else searched upwards from the binaries' folder (build/bin -> the repository).
+/// The PKI script: $MURMUR_MAKE_CERTS, else make-certs beside the binaries (the build copies it
+/// there), else deploy/security/make-certs searched upwards from the binaries' folder.
 std::string findMakeCerts(const std::string& bin_dir) {
   if (const char* env = std::getenv("MURMUR_MAKE_CERTS"); env != nullptr && *env != '\0') return env;
   std::error_code ec;
+  if (const std::filesystem::path beside = std::filesystem::path(bin_dir) / "make-certs";
+      std::filesystem::is_regular_file(beside, ec))
+    return beside.string();
   std::filesystem::path dir = std::filesystem::weakly_canonical(bin_dir, ec);
   for (int up = 0; up < 4 && !dir.empty(); ++up, dir = dir.parent_path()) {
     const std::filesystem::path candidate = dir / "deploy" / "security" / "make-certs";
@@ -122,7 +125,7 @@ const std::string& NetnsSession::ensurePki(const std::vector<std::string>& argv)
   const std::string certs = !emulation_.certs_dir.empty() ? emulation_.certs_dir : (run_dir.empty() ? "runs/pki" : run_dir + "/pki");
   const std::string make_certs = findMakeCerts(bin_dir_);
   if (make_certs.empty())
-    throw netns::NetnsError("launch.network.secure: deploy/security/make-certs not found above " + bin_dir_ +
+    throw netns::NetnsError("launch.network.secure: make-certs not found in " + bin_dir_ + " nor deploy/security/ above it" +
                             " (set MURMUR_MAKE_CERTS, or --set launch.network.secure=false to run unsecured)");
   std::vector<std::string> command = {"/bin/bash", make_certs, "--robots", std::to_string(robots_), "--out", certs};
   if (!scenario.empty()) command.insert(command.end(), {"--scenario", scenario});

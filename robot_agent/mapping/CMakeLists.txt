@@ -3,7 +3,5 @@
 #   grid/   sliding occupancy grid        gmm/    global GMM store, export, MC ray tracing
 #   update/ point novelty, component updates
 foreach(part frame em grid gmm update pipeline)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
-    add_subdirectory(${part})
-  endif()
+  add_subdirectory(${part})
 endforeach()

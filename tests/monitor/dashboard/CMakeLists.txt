@@ -6,13 +6,6 @@ murmur_add_test(test_monitor_dashboard SOURCES test_dashboard_server.cpp
 murmur_add_test(test_monitor_dashboard_browser SOURCES test_dashboard_browser.cpp
   LINK murmur::monitor_dashboard murmur::monitor_app TIMEOUT 240)
 
-# tests/CMakeLists.txt lists monitor/traffic, monitor/evaluation and monitor/dashboard; the
-# other monitor test folders are added from here until that list names them.
-foreach(dir team terminal dds app)
-  if(NOT "monitor/${dir}" IN_LIST MURMUR_TEST_DIRS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/../${dir}/CMakeLists.txt)
-    add_subdirectory(${CMAKE_CURRENT_SOURCE_DIR}/../${dir} ${CMAKE_CURRENT_BINARY_DIR}/../${dir})
-  endif()
-endforeach()
 murmur_add_test(test_monitor_dashboard_run SOURCES test_dashboard_run.cpp
   LINK murmur::monitor_dashboard murmur::test_support nlohmann_json::nlohmann_json PkgConfig::CPP_HTTPLIB TIMEOUT 240)
 if(MURMUR_BUILD_TESTS)
