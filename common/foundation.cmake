@@ -11,11 +11,13 @@ murmur_add_library(murmur_logging ALIAS murmur::logging
   SOURCES logging/logging.cpp
   PUBLIC_LINK spdlog::spdlog)
 
+find_package(tinyxml2 REQUIRED)  # reads the user's Fast DDS profiles file (qos_profiles.cpp)
 murmur_add_library(murmur_dds ALIAS murmur::dds
-  SOURCES dds/dds_config.cpp dds/qos_presets.cpp dds/participant_qos.cpp dds/dds_node.cpp dds/security_qos.cpp
-  PUBLIC_LINK murmur::msgs murmur::config murmur::util murmur::sensor fastrtps fastcdr)
+  SOURCES dds/dds_config.cpp dds/qos_presets.cpp dds/qos_profiles.cpp dds/participant_qos.cpp dds/dds_node.cpp dds/security_qos.cpp
+  PUBLIC_LINK murmur::msgs murmur::config murmur::util murmur::sensor fastrtps fastcdr
+  PRIVATE_LINK tinyxml2::tinyxml2)
 
 find_package(nlohmann_json 3 REQUIRED)
 murmur_add_library(murmur_cli ALIAS murmur::cli
   SOURCES cli/process_options.cpp
-  PUBLIC_LINK murmur::config CLI11::CLI11 nlohmann_json::nlohmann_json)
+  PUBLIC_LINK murmur::config murmur::build_info CLI11::CLI11 nlohmann_json::nlohmann_json)

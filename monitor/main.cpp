@@ -7,10 +7,12 @@
 #include "common/logging/logging.h"
 #include "common/util/shutdown.h"
 #include "monitor/app/monitor_app.h"
+#include "common/util/build_info.h"
 
 int main(int argc, char** argv) {
   using namespace murmur;
   CLI::App app{"monitor: passive ground station measuring team traffic and exploration progress"};
+  app.set_version_flag("--version", util::versionLine("monitor"));
   cli::ProcessOptions options;
   cli::addProcessOptions(app, options);
   CLI11_PARSE(app, argc, argv);

@@ -8,10 +8,12 @@
 #include "common/util/shutdown.h"
 #include "robot_agent/app/incarnation_store.h"
 #include "robot_agent/app/robot_agent_app.h"
+#include "common/util/build_info.h"
 
 int main(int argc, char** argv) {
   using namespace murmur;
   CLI::App app{"robot_agent: one robot of the team (mapping, view library, planner)"};
+  app.set_version_flag("--version", util::versionLine("robot_agent"));
   cli::ProcessOptions options;
   int robot = 0;
   cli::addProcessOptions(app, options);

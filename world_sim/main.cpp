@@ -7,6 +7,7 @@
 #include "common/util/shutdown.h"
 #include "world_sim/app/world_sim_app.h"
 #include "world_sim/tools/world_tools.h"
+#include "common/util/build_info.h"
 
 namespace {
 
@@ -53,6 +54,7 @@ int runSimulation(const cli::ProcessOptions& options) {
 int main(int argc, char** argv) {
   CLI::App app{"world_sim: the simulated world (clock, depth cameras, robot motion).\n"
                "Without a subcommand it runs the scenario's simulation; the subcommands are tools."};
+  app.set_version_flag("--version", util::versionLine("world_sim"));
   app.require_subcommand(0, 1);
   cli::ProcessOptions options;
   cli::addProcessOptions(app, options);

@@ -11,6 +11,8 @@
 #include <fastdds/dds/subscriber/qos/SubscriberQos.hpp>
 
 #include "common/dds/participant_qos.h"
+#include "common/dds/qos_presets.h"
+#include "common/dds/qos_profiles.h"
 #include "common/dds/security_qos.h"
 
 namespace murmur::dds {
@@ -68,10 +70,23 @@ void installSecurityLogFilterOnce() {
 void loadProfilesOnce(const std::string& file) {
   static std::mutex mutex;
   static std::string loaded;
+  static bool unset_loaded = false;
   std::lock_guard<std::mutex> lock(mutex);
   if (file.empty() || file == loaded) return;
-  if (fdds::DomainParticipantFactory::get_instance()->load_XML_profiles_file(file) != eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK)
+  if (const std::vector<std::string> problems = profileFileProblems(file); !problems.empty()) {
+    std::string text = "dds.profiles_file:";
+    for (const std::string& p : problems) text += "\n  " + p;
+    throw DdsError(text);
+  }
+  auto* factory = fdds::DomainParticipantFactory::get_instance();
+  if (factory->load_XML_profiles_file(file) != eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK)
     throw DdsError("cannot load Fast DDS XML profiles from '" + file + "'");
+  if (!unset_loaded) {
+    const std::string unset = unsetProfilesXml();
+    if (factory->load_XML_profiles_string(unset.c_str(), unset.size()) != eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK)
+      throw DdsError("cannot load murmur's reference profiles (Fast DDS refused them)");
+    unset_loaded = true;
+  }
   loaded = file;
 }
 
@@ -195,6 +210,28 @@ fdds::Topic* DdsNode::topic(const std::string& name, const fdds::TypeSupport& ty
   if (created == nullptr) throw DdsError("cannot create topic " + name);
   topics_[name] = created;
   return created;
+}
+
+fdds::DataWriterQos DdsNode::withWriterProfile(Topic topic, const fdds::DataWriterQos& murmur) {
+  if (config_.profiles_file.empty()) return murmur;
+  const std::string name = writerProfileName(topic);
+  fdds::DataWriterQos profile;
+  fdds::DataWriterQos unset;
+  if (data_publisher_->get_datawriter_qos_from_profile(name, profile) != eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK ||
+      data_publisher_->get_datawriter_qos_from_profile(kUnsetWriterProfile, unset) != eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK)
+    return murmur;
+  return mergeWriterProfile(topic, murmur, profile, unset, name);
+}
+
+fdds::DataReaderQos DdsNode::withReaderProfile(Topic topic, const fdds::DataReaderQos& murmur) {
+  if (config_.profiles_file.empty()) return murmur;
+  const std::string name = readerProfileName(topic);
+  fdds::DataReaderQos profile;
+  fdds::DataReaderQos unset;
+  if (data_subscriber_->get_datareader_qos_from_profile(name, profile) != eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK ||
+      data_subscriber_->get_datareader_qos_from_profile(kUnsetReaderProfile, unset) != eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK)
+    return murmur;
+  return mergeReaderProfile(topic, murmur, profile, unset, name);
 }
 
 }  // namespace murmur::dds

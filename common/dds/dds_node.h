@@ -70,6 +70,10 @@ class DdsNode {
   /// Subscriber for murmur topics: partition `robot_*` when secured, else subscriber().
   eprosima::fastdds::dds::Subscriber* dataSubscriber() { return data_subscriber_; }
   const DdsConfig& config() const { return config_; }
+  /// `murmur`, the topic's QoS, with the user's profile of it (dds.profiles_file) merged over it
+  /// (dds::mergeWriterProfile); unchanged without one. Throws DdsError for a profile TEAM refuses.
+  eprosima::fastdds::dds::DataWriterQos withWriterProfile(Topic topic, const eprosima::fastdds::dds::DataWriterQos& murmur);
+  eprosima::fastdds::dds::DataReaderQos withReaderProfile(Topic topic, const eprosima::fastdds::dds::DataReaderQos& murmur);
   Domain domain() const { return domain_; }
   int domainId() const { return domain_ == Domain::kSim ? config_.sim_domain : config_.team_domain; }
   /// True if this participant uses DDS-Security.

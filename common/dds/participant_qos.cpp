@@ -10,6 +10,7 @@
 
 #include "common/dds/dds_node.h"
 #include "common/dds/qos_presets.h"
+#include "common/dds/qos_profiles.h"
 
 namespace murmur::dds {
 
@@ -51,14 +52,11 @@ FlowBudget flowBudget(const TeamTransportConfig& team) {
   return {static_cast<std::uint64_t>(period_ms), static_cast<std::int32_t>(rate * period_ms / 1000)};
 }
 
-fdds::DomainParticipantQos participantQos(Domain domain, const DdsConfig& config, const std::string& name) {
+namespace {
+
+/// murmur's participant QoS, before any user profile.
+fdds::DomainParticipantQos murmurQos(Domain domain, const DdsConfig& config, const std::string& name) {
   fdds::DomainParticipantQos qos = fdds::PARTICIPANT_QOS_DEFAULT;
-  const std::string profile = domain == Domain::kSim ? "murmur.sim.participant" : "murmur.team.participant";
-  if (!config.profiles_file.empty() &&
-      fdds::DomainParticipantFactory::get_instance()->get_participant_qos_from_profile(profile, qos) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
-    qos.name(name);
-    return qos;
-  }
   qos.name(name);
   qos.transport().use_builtin_transports = false;
   auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
@@ -96,6 +94,23 @@ fdds::DomainParticipantQos participantQos(Domain domain, const DdsConfig& config
     qos.flow_controllers().push_back(limiter);
   }
   return qos;
+}
+
+}  // namespace
+
+fdds::DomainParticipantQos participantQos(Domain domain, const DdsConfig& config, const std::string& name) {
+  fdds::DomainParticipantQos qos = murmurQos(domain, config, name);
+  if (config.profiles_file.empty()) return qos;
+  const std::string profile_name = domain == Domain::kSim ? "murmur.sim.participant" : "murmur.team.participant";
+  auto* factory = fdds::DomainParticipantFactory::get_instance();
+  fdds::DomainParticipantQos profile;
+  fdds::DomainParticipantQos unset;
+  if (factory->get_participant_qos_from_profile(profile_name, profile) != eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK ||
+      factory->get_participant_qos_from_profile(kUnsetParticipantProfile, unset) != eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK)
+    return qos;
+  profile.name(name);
+  unset.name(name);
+  return mergeParticipantProfile(qos, profile, unset, profile_name);
 }
 
 }  // namespace murmur::dds

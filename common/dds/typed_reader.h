@@ -88,7 +88,7 @@ class TypedReader : private eprosima::fastdds::dds::DataReaderListener {
     // Only a writer offering TRANSIENT_LOCAL matches such a reader: ask only where they all do.
     if (durability == Durability::kHistory && offersHistory(topic) && node.config().team.map_history)
       qos.durability().kind = eprosima::fastdds::dds::TRANSIENT_LOCAL_DURABILITY_QOS;
-    if (!node.config().profiles_file.empty()) node.dataSubscriber()->get_datareader_qos_from_profile(readerProfileName(topic), qos);
+    qos = node.withReaderProfile(topic, qos);
     reader_ = node.dataSubscriber()->create_datareader(dds_topic, qos, this);
     if (reader_ == nullptr)
       throw DdsError("cannot create reader for " + name_ +

@@ -40,7 +40,7 @@ class TypedWriter {
     // their path opens, e.g. seconds after discovery under DDS-Security or after a partition.
     if (offersHistory(topic) && node.config().team.map_history)
       qos.durability().kind = eprosima::fastdds::dds::TRANSIENT_LOCAL_DURABILITY_QOS;
-    if (!node.config().profiles_file.empty()) node.dataPublisher()->get_datawriter_qos_from_profile(writerProfileName(topic), qos);
+    qos = node.withWriterProfile(topic, qos);
     writer_ = node.dataPublisher()->create_datawriter(dds_topic, qos, &listener_, eprosima::fastdds::dds::StatusMask::publication_matched());
     if (writer_ == nullptr)
       throw DdsError("cannot create writer for " + name_ +

@@ -6,10 +6,12 @@
 #include <CLI/CLI.hpp>
 
 #include "deploy/launcher/launcher.h"
+#include "common/util/build_info.h"
 
 int main(int argc, char** argv) {
   using namespace murmur;
   CLI::App app{"murmur_launch: runs world_sim, N robot_agent processes and the monitor of one scenario"};
+  app.set_version_flag("--version", util::versionLine("murmur_launch"));
   launch::LauncherOptions options;
   app.add_option("--scenario,-s", options.scenario_path, "Scenario YAML (default: built-in defaults)")->check(CLI::ExistingFile);
   app.add_option("--set", options.overrides, "Override a scenario key, e.g. --set team.robots=5 (repeatable)");

@@ -11,8 +11,6 @@ murmur_add_library(murmur_map_safety_lib ALIAS murmur::map_safety
 
 add_executable(map_safety main.cpp)
 # robot_agent_app and world_sim_core for the scenario sections (PlanningSection, BodiesSection).
-target_link_libraries(map_safety PRIVATE murmur::map_safety murmur::robot_agent_app murmur::world_sim_core CLI11::CLI11
+target_link_libraries(map_safety PRIVATE murmur::map_safety murmur::robot_agent_app murmur::world_sim_core murmur::build_info CLI11::CLI11
                       murmur::warnings)
-target_compile_definitions(map_safety PRIVATE MURMUR_VERSION="${PROJECT_VERSION}")
 set_target_properties(map_safety PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
-install(TARGETS map_safety RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -19,6 +19,7 @@
 #include "robot_agent/mapping/pipeline/frame_mapper.h"
 #include "world_sim/app/world_sim_config.h"
 #include "world_sim/scene/world_config.h"
+#include "common/util/build_info.h"
 
 namespace {
 
@@ -148,7 +149,7 @@ int main(int argc, char** argv) {
       "does (MC ray tracing with its seed), builds the planner's safe set on it (geofence, collision radius) and "
       "checks every cell against the world's mesh: a colliding safe cell is one the planner lets the body's centre "
       "occupy where the body touches a surface or sits inside a solid. Prints one JSON document on stdout."};
-  app.set_version_flag("--version", std::string("map_safety ") + MURMUR_VERSION);
+  app.set_version_flag("--version", murmur::util::versionLine("map_safety"));
   app.footer(
       "Exit status: 0 measured, 1 a scenario, world or map file is missing or invalid, 2 bad command line.\n"
       "Example (the map robot 1 saved, around a contact and over the whole geofence):\n"

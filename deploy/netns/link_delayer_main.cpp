@@ -27,6 +27,7 @@
 
 #include "deploy/netns/delay_line.h"
 #include "deploy/netns/frame_checksum.h"
+#include "common/util/build_info.h"
 
 namespace {
 
@@ -93,6 +94,7 @@ ssize_t receiveFrame(int fd, std::vector<std::uint8_t>& buffer) {
 
 int main(int argc, char** argv) {
   CLI::App app{"murmur_link_delayer: delays the frames a tap sends by delay +- jitter on their way to a veth"};
+  app.set_version_flag("--version", murmur::util::versionLine("murmur_link_delayer"));
   std::string tap_name, wire_name;
   murmur::netns::DelayLine::Config config;
   app.add_option("--tap", tap_name, "Existing tap device (carries the robot's address)")->required();

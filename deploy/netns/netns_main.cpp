@@ -10,6 +10,7 @@
 #include "common/util/shutdown.h"
 #include "deploy/netns/command_runner.h"
 #include "deploy/netns/netns_host.h"
+#include "common/util/build_info.h"
 
 namespace {
 
@@ -55,6 +56,7 @@ int hold(const std::string& prefix, int robots, const nn::LinkConfig& link, cons
 
 int main(int argc, char** argv) {
   CLI::App app{"murmur_netns: network-namespace test hosts for murmur"};
+  app.set_version_flag("--version", murmur::util::versionLine("murmur_netns"));
   app.require_subcommand(1);
   std::string prefix = "murmur";
   int robots = 3, robot = 1;

@@ -2,6 +2,8 @@
 
 #include <cstdio>
 
+#include "common/util/build_info.h"
+
 namespace murmur::monitor {
 
 namespace {
@@ -109,6 +111,7 @@ nlohmann::json buildRunSummary(const RunSummaryInputs& in) {
   team_rates["total"] = team_total;
 
   return {{"schema_version", 1},
+          {"build", {{"version", util::buildVersion()}, {"commit", util::buildCommit()}}},
           {"scenario", in.scenario},
           {"config_name", in.config_name},
           {"robots", in.robots},

@@ -19,7 +19,13 @@ murmur_add_test(test_map_safety_cli
   SOURCES test_map_safety_cli.cpp
   LINK murmur::map_safety murmur::world_scene)
 if(MURMUR_BUILD_TESTS)
-  # The test runs the built executable and checks its --version.
+  # The test runs the built executable.
   add_dependencies(test_map_safety_cli map_safety)
-  target_compile_definitions(test_map_safety_cli PRIVATE MURMUR_VERSION="${PROJECT_VERSION}")
+endif()
+murmur_add_test(test_version_flags
+  SOURCES test_version_flags.cpp
+  LINK murmur::build_info)
+if(MURMUR_BUILD_TESTS)
+  # The test runs every built executable.
+  add_dependencies(test_version_flags murmur_programs)
 endif()

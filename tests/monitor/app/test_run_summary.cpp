@@ -2,6 +2,7 @@
 
 #include <fstream>
 
+#include "common/util/build_info.h"
 #include "monitor/app/live_history.h"
 #include "monitor/app/run_summary.h"
 #include "tests/monitor/app/schema_check.h"
@@ -70,6 +71,12 @@ TEST(RunSummary, ValidatesAgainstTheDocumentedSchema) {
   broken.erase("traffic");
   broken["robots"] = "two";
   EXPECT_EQ(check.problems(broken).size(), 2U);
+}
+
+TEST(RunSummary, NamesTheBuildItCameFrom) {
+  const nlohmann::json summary = buildRunSummary(inputs(false, false));
+  EXPECT_EQ(summary["build"]["version"], util::buildVersion());
+  EXPECT_EQ(summary["build"]["commit"], util::buildCommit());
 }
 
 TEST(RunSummary, RatesPerSimulatedSecondAndTotals) {
