@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
 #include <sstream>
 
@@ -58,7 +59,11 @@ TEST(NetnsTeam, ThreeRobotsShareTheirMapsUnderLossAndDelay) {
                                              // Loss and delay are the subject here; secured namespace runs are
                                              // NetnsSecure.* (a secured 8 s lossy run once left robot 3 short of
                                              // the union under CI load: the handshake retries under 10 % loss).
-                                             {"--set", "planning.enabled=false", "--set", "launch.network.secure=false"}, run_dir);
+                                             // The drain ends once the team agrees; its bound is long so that a loaded
+                                             // machine's slower repair still converges.
+                                             {"--set", "planning.enabled=false", "--set", "launch.network.secure=false",
+                                              "--set", "robot.drain_timeout_s=20"},
+                                             run_dir);
   ASSERT_TRUE(summary["network"].is_object()) << logsOf(run_dir);
   EXPECT_EQ(summary["network"]["delay_mechanism"], netns::NetnsHost::netemAvailable(testPrefix() + "q") ? "netem" : "userspace");
   // The monitor (host namespace) heard every robot's telemetry across the TEAM bridge, and
@@ -73,10 +78,13 @@ TEST(NetnsTeam, ThreeRobotsShareTheirMapsUnderLossAndDelay) {
   for (int robot = 1; robot <= 3; ++robot) {
     const nlohmann::json last = lastTelemetry(summary, robot);
     EXPECT_GT(last["components"].get<std::int64_t>(), last["own_components"].get<std::int64_t>()) << "robot " << robot;
-    // Loss was applied: the rule dropped about a tenth of what the robot sent.
+    // Loss was applied: the rule dropped about a tenth of what the robot sent (a binomial
+    // count: within 4.5 standard deviations of 10 % of the packets offered).
     const nlohmann::json& net = summary["network"]["robots"][robot - 1];
-    EXPECT_GT(net["loss_drops"].get<double>(), 0.05 * net["team_tx_packets"].get<double>()) << net.dump();
-    EXPECT_LT(net["loss_drops"].get<double>(), 0.15 * (net["team_tx_packets"].get<double>() + net["loss_drops"].get<double>())) << net.dump();
+    const double offered = net["team_tx_packets"].get<double>() + net["loss_drops"].get<double>();
+    const double sigma = std::sqrt(offered * 0.1 * 0.9);
+    EXPECT_GT(net["loss_drops"].get<double>(), 0.1 * offered - 4.5 * sigma) << net.dump();
+    EXPECT_LT(net["loss_drops"].get<double>(), 0.1 * offered + 4.5 * sigma) << net.dump();
   }
   // Converged: every robot holds exactly the union of what the three created, and all
   // digests agree.

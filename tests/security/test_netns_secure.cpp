@@ -39,7 +39,10 @@ TEST(NetnsSecure, ANamespaceRunIsSecuredByDefaultAndTheTeamConverges) {
                          "--set", "launch.network.link.delay_ms=5", "--set", "launch.network.link.jitter_ms=0",
                          // At most real time: the 8 s run leaves time for discovery and the
                          // handshakes even when a first announcement is lost on a loaded machine.
-                         "--set", "clock.max_real_time_factor=1.0"},
+                         "--set", "clock.max_real_time_factor=1.0",
+                         // A handshake that had to be retried can still complete after the final
+                         // tick: the drain waits for it (it ends as soon as the team agrees).
+                         "--set", "robot.drain_timeout_s=20"},
                         run_dir + ".out");
   const int status = launcher.wait(kLaunchTimeoutS);
   const std::string out = readText(run_dir + ".out");

@@ -43,10 +43,12 @@ struct Scenario {
   scene::World world;
 };
 
-Scenario load(const std::string& name) {
+/// `world_path`: the world file to load instead of the scenario's ("" = the scenario's own).
+Scenario load(const std::string& name, const std::string& world_path = "") {
   const auto doc = config::ScenarioDocument::loadFile(MURMUR_SOURCE_DIR "/deploy/scenarios/" + name);
   Scenario s;
   doc.read(s.config);
+  if (!world_path.empty()) s.config.world.path = world_path;
   FenceSection fence;
   doc.read(fence);
   s.fence_W = Eigen::AlignedBox3d(fence.planning.geofence_min_m, fence.planning.geofence_max_m);
@@ -84,7 +86,7 @@ TEST(ScenarioWorlds, CprOfficeStartsInsideTheBuildingBelowTheWallTops) {
     if (std::getenv("CI") != nullptr) ADD_FAILURE() << "missing test data in CI: " << mesh;
     GTEST_SKIP() << "CPR office not found at " << mesh;
   }
-  const Scenario s = load("cpr_office.yaml");
+  const Scenario s = load("cpr_office.yaml", mesh);  // the shared worlds may be elsewhere ($MURMUR_SHARED_DATA)
   EXPECT_EQ(s.config.common.team.robots, 3);
   EXPECT_DOUBLE_EQ(s.config.common.duration_s, 600.0);
   EXPECT_FALSE(s.world.start_region_W.has_value());
