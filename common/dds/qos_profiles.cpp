@@ -23,6 +23,25 @@ void takeIfSet(T& to, const T& from, const T& default_value) {
   if (!(from == default_value)) to = from;
 }
 
+/// The policies writers and readers both have, each taken from the profile when it set it.
+template <class Qos>
+void takeEndpointPolicies(Qos& q, const Qos& p, const Qos& d) {
+  takeIfSet(q.durability(), p.durability(), d.durability());
+  takeIfSet(q.durability_service(), p.durability_service(), d.durability_service());
+  takeIfSet(q.deadline(), p.deadline(), d.deadline());
+  takeIfSet(q.latency_budget(), p.latency_budget(), d.latency_budget());
+  takeIfSet(q.liveliness(), p.liveliness(), d.liveliness());
+  takeIfSet(q.reliability(), p.reliability(), d.reliability());
+  takeIfSet(q.destination_order(), p.destination_order(), d.destination_order());
+  takeIfSet(q.history(), p.history(), d.history());
+  takeIfSet(q.resource_limits(), p.resource_limits(), d.resource_limits());
+  takeIfSet(q.lifespan(), p.lifespan(), d.lifespan());
+  takeIfSet(q.user_data(), p.user_data(), d.user_data());
+  takeIfSet(q.ownership(), p.ownership(), d.ownership());
+  takeIfSet(q.properties(), p.properties(), d.properties());
+  takeIfSet(q.endpoint(), p.endpoint(), d.endpoint());
+}
+
 /// Every element named `tag` below `node`, depth first.
 void collect(const tinyxml2::XMLElement* node, const char* tag, std::vector<const tinyxml2::XMLElement*>& out) {
   for (const tinyxml2::XMLElement* e = node->FirstChildElement(); e != nullptr; e = e->NextSiblingElement()) {
@@ -113,25 +132,12 @@ std::vector<std::string> profileFileProblems(const std::string& file) {
 
 fdds::DataWriterQos mergeWriterProfile(Topic topic, fdds::DataWriterQos q, const fdds::DataWriterQos& p,
                                        const fdds::DataWriterQos& d, const std::string& profile_name) {
-  takeIfSet(q.durability(), p.durability(), d.durability());
-  takeIfSet(q.durability_service(), p.durability_service(), d.durability_service());
-  takeIfSet(q.deadline(), p.deadline(), d.deadline());
-  takeIfSet(q.latency_budget(), p.latency_budget(), d.latency_budget());
-  takeIfSet(q.liveliness(), p.liveliness(), d.liveliness());
-  takeIfSet(q.reliability(), p.reliability(), d.reliability());
-  takeIfSet(q.destination_order(), p.destination_order(), d.destination_order());
-  takeIfSet(q.history(), p.history(), d.history());
-  takeIfSet(q.resource_limits(), p.resource_limits(), d.resource_limits());
+  takeEndpointPolicies(q, p, d);
   takeIfSet(q.transport_priority(), p.transport_priority(), d.transport_priority());
-  takeIfSet(q.lifespan(), p.lifespan(), d.lifespan());
-  takeIfSet(q.user_data(), p.user_data(), d.user_data());
-  takeIfSet(q.ownership(), p.ownership(), d.ownership());
   takeIfSet(q.ownership_strength(), p.ownership_strength(), d.ownership_strength());
   takeIfSet(q.writer_data_lifecycle(), p.writer_data_lifecycle(), d.writer_data_lifecycle());
   takeIfSet(q.representation(), p.representation(), d.representation());
-  takeIfSet(q.properties(), p.properties(), d.properties());
   takeIfSet(q.reliable_writer_qos(), p.reliable_writer_qos(), d.reliable_writer_qos());
-  takeIfSet(q.endpoint(), p.endpoint(), d.endpoint());
   takeIfSet(q.writer_resource_limits(), p.writer_resource_limits(), d.writer_resource_limits());
   if (domainOf(topic) == Domain::kTeam) {
     if (!(p.data_sharing() == d.data_sharing()) && p.data_sharing().kind() != fdds::OFF)
@@ -153,24 +159,11 @@ fdds::DataWriterQos mergeWriterProfile(Topic topic, fdds::DataWriterQos q, const
 
 fdds::DataReaderQos mergeReaderProfile(Topic topic, fdds::DataReaderQos q, const fdds::DataReaderQos& p,
                                        const fdds::DataReaderQos& d, const std::string& profile_name) {
-  takeIfSet(q.durability(), p.durability(), d.durability());
-  takeIfSet(q.deadline(), p.deadline(), d.deadline());
-  takeIfSet(q.latency_budget(), p.latency_budget(), d.latency_budget());
-  takeIfSet(q.liveliness(), p.liveliness(), d.liveliness());
-  takeIfSet(q.reliability(), p.reliability(), d.reliability());
-  takeIfSet(q.destination_order(), p.destination_order(), d.destination_order());
-  takeIfSet(q.history(), p.history(), d.history());
-  takeIfSet(q.resource_limits(), p.resource_limits(), d.resource_limits());
-  takeIfSet(q.user_data(), p.user_data(), d.user_data());
-  takeIfSet(q.ownership(), p.ownership(), d.ownership());
+  takeEndpointPolicies(q, p, d);
   takeIfSet(q.time_based_filter(), p.time_based_filter(), d.time_based_filter());
   takeIfSet(q.reader_data_lifecycle(), p.reader_data_lifecycle(), d.reader_data_lifecycle());
-  takeIfSet(q.lifespan(), p.lifespan(), d.lifespan());
-  takeIfSet(q.durability_service(), p.durability_service(), d.durability_service());
   takeIfSet(q.reliable_reader_qos(), p.reliable_reader_qos(), d.reliable_reader_qos());
   takeIfSet(q.type_consistency(), p.type_consistency(), d.type_consistency());
-  takeIfSet(q.properties(), p.properties(), d.properties());
-  takeIfSet(q.endpoint(), p.endpoint(), d.endpoint());
   takeIfSet(q.reader_resource_limits(), p.reader_resource_limits(), d.reader_resource_limits());
   if (domainOf(topic) == Domain::kTeam) {
     if (!(p.data_sharing() == d.data_sharing()) && p.data_sharing().kind() != fdds::OFF)
