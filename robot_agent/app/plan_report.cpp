@@ -16,6 +16,10 @@ msg::RobotState PlanReport::onOutcome(const ReplanOutcome& outcome, msg::RobotSt
   } else if (!outcome.left && !outcome.pending) {
     stall_reported_ = false;
   }
+  if (outcome.vetoed)
+    log_->info("its own camera vetoed the plan searched ahead at t = {:.1f} s at ({:.2f}, {:.2f}, {:.2f}); searched "
+               "again from there",
+               now_s, p_W.x(), p_W.y(), p_W.z());
   if (outcome.command) {
     last_command_ = fmt::format("reward {:.3f} (information {:.3f} nats, distance gain {:.3f} m), actions {}",
                                 outcome.reward, outcome.information_nats, outcome.distance_gain_m,

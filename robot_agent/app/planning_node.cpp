@@ -96,6 +96,8 @@ ReplanOutcome PlanningNode::replan(const mapping::OccupancyGrid& grid, const Eig
     pinned_W_ = position_W;
   if (pinned_W_ && (*pinned_W_ - position_W).norm() > config_.bumper.stale_m) pinned_W_.reset();  // moved (e.g. put back)
   supervisor_.watch(position_W, yaw_rad, now_s);
+  planning::ViewLibraryDelta carried;  // a vetoed search's library changes
+  bool vetoed = false;
   if (pending_) {
     Searched searched = worker_.take();
     const Pending pending = *pending_;
@@ -105,21 +107,34 @@ ReplanOutcome PlanningNode::replan(const mapping::OccupancyGrid& grid, const Eig
     // collided), that plan is stale: plan again from the true state.
     const bool on_track =
         !stopped_ && (result.states.empty() || (result.states.front().position_m - position_W).norm() < kStalePlanM);
-    if (on_track) return finish(std::move(searched), pending.start_s, pending.leave);
-    // Stale (the robot collided): publish the library's changes, plan from rest next tick.
-    plan_.reset();
-    views_ = worker_.library().size();
-    return ReplanOutcome{result.status, std::nullopt, std::move(result.view_delta), 0.0, 0.0, 0.0, {}, result.iterations};
+    if (!on_track) {
+      // Stale (the robot collided): publish the library's changes, plan from rest next tick.
+      plan_.reset();
+      views_ = worker_.library().size();
+      return ReplanOutcome{result.status, std::nullopt, std::move(result.view_delta), 0.0, 0.0, 0.0, {}, result.iterations};
+    }
+    if (worker_.stillConfirmed(result, now_s)) return finish(std::move(searched), pending.start_s, pending.leave);
+    // What the camera saw during the search vetoes the first action: search again now, from
+    // here, on the evidence as it is (the library's changes so far go out with that search's).
+    vetoed = true;
+    carried = std::move(result.view_delta);
   }
   if (pinned_W_) {  // stopped here again and again: nothing to search for, command nothing more
     Searched none;
     none.result.status = planning::PlannerStatus::kNoSafePlan;
+    none.result.view_delta = std::move(carried);
     return finish(std::move(none), now_s, std::nullopt);
   }
   prepareSnapshot(grid, position_W, yaw_rad);
   planning::ViewLibraryDelta taken = consumeVisitedViews(position_W, yaw_rad, now_s);
   views_ = worker_.library().size();  // before a search starts: from then on the worker owns the library
   const std::optional<planning::LeaveRegion> leave = supervisor_.leave();
+  if (!carried.empty()) {
+    carried.removed.insert(carried.removed.end(), taken.removed.begin(), taken.removed.end());
+    if (carried.seq == 0) carried.seq = taken.seq;
+    if (carried.stamp_ns == 0) carried.stamp_ns = taken.stamp_ns;
+    taken = std::move(carried);
+  }
   // Stopped short of its plan, even close by: the plan no longer says where the body will be.
   if (config_.plan_ahead_s > 0.0 && plan_ && !stopped_ && replan_at_s_ > now_s + 1e-9) {
     if (const std::optional<motion::FlatState> start = plan_->evaluate(replan_at_s_)) {
@@ -137,10 +152,13 @@ ReplanOutcome PlanningNode::replan(const mapping::OccupancyGrid& grid, const Eig
   Searched searched = worker_.run(*snapshot_, request);
   // One delta for this instant: the views taken and Algorithm 1's changes (same stamp).
   planning::ViewLibraryDelta& delta = searched.result.view_delta;
+  delta.upsert.insert(delta.upsert.begin(), taken.upsert.begin(), taken.upsert.end());
   delta.removed.insert(delta.removed.begin(), taken.removed.begin(), taken.removed.end());
   if (delta.seq == 0) delta.seq = taken.seq;
   if (delta.stamp_ns == 0) delta.stamp_ns = taken.stamp_ns;
-  return finish(std::move(searched), now_s, leave);
+  ReplanOutcome out = finish(std::move(searched), now_s, leave);
+  out.vetoed = vetoed;
+  return out;
 }
 
 bool PlanningNode::planLeadsCloser(const planning::SafeSet& safe, double now_s) const {

@@ -34,6 +34,9 @@ struct ReplanOutcome {
   bool brake = false;    ///< `command` is a stop: no new plan while flying
   bool escape = false;   ///< `command` is a plan of the escape search (nothing was safe at the planner's radius)
   bool pinned = false;   ///< stopped give_up_after_hits times at this spot: stuck, and no command
+  /// The search started ahead found a plan whose first action the robot's own newer frames
+  /// veto (SearchWorker::stillConfirmed); this outcome is a search from now instead.
+  bool vetoed = false;
   /// The search this outcome comes from had to leave the stall ball (PlanningSection::stall_after_s).
   std::optional<planning::LeaveRegion> left = std::nullopt;
   planning::SupervisorState state = planning::SupervisorState::kExploring;  ///< as the supervisor decided

@@ -141,6 +141,13 @@ void SearchWorker::observe(const sensor::DepthImage& frame, const Eigen::Vector3
   state_->evidence.integrate(frame, now_s);
 }
 
+bool SearchWorker::stillConfirmed(const planning::PlanResult& result, double now_s) const {
+  assert(!busy());
+  if (!config_.confirm_with_own_evidence || result.trajectory.empty()) return true;
+  return planning::confirms(state_->evidence, result.trajectory.segments().front(), config_.planner.evidence, now_s,
+                            config_.planner.primitives.max_acceleration_mps2);
+}
+
 planning::ViewLibrary& SearchWorker::library() {
   assert(!busy());
   return state_->library;

@@ -77,6 +77,11 @@ class SearchWorker {
   /// robot's own evidence (held while busy).
   void observe(const sensor::DepthImage& frame, const Eigen::Vector3d& body_W, double now_s, bool launch);
 
+  /// True if `result`'s first action still keeps the robot's own evidence at now_s, frames held
+  /// during its search included (always true without confirm_with_own_evidence or a plan). A
+  /// search started ahead decided on evidence up to plan_ahead_s old. Not while busy.
+  bool stillConfirmed(const planning::PlanResult& result, double now_s) const;
+
   /// The state, only while not busy.
   planning::ViewLibrary& library();
   const planning::ViewLibrary& library() const;

@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "common/geometry/voxel_traversal.h"
+#include "robot_agent/planning/trail_retreat.h"
 
 namespace murmur::planning {
 namespace {
@@ -147,14 +148,15 @@ bool confirms(const OwnEvidence& evidence, const motion::PolySegment& segment, c
   for (int i = 0; i <= n; ++i)
     if (!keeps(segment.evaluate(segment.duration_s * i / n).position_m)) return false;
   // The next replan comes at the segment's end; without a plan then, the robot brakes from
-  // there straight on along its velocity for v^2 / (2 a).
+  // there: the samples follow the very stop it would fly (brakeToRest), not an idealised one.
   const motion::FlatState end = segment.evaluate(segment.duration_s);
   const double speed = end.velocity_mps.norm();
   if (speed <= 0.0 || brake_mps2 <= 0.0) return true;
-  const double stop_m = speed * speed / (2.0 * brake_mps2);
-  const Eigen::Vector3d dir = end.velocity_mps / speed;
-  for (double d = rule.brake_step_m; d < stop_m + rule.brake_step_m; d += rule.brake_step_m)
-    if (!keeps(end.position_m + dir * std::min(d, stop_m))) return false;
+  const motion::PolyTrajectory stop = brakeToRest(end, 0.0, brake_mps2);
+  // The stop never outruns its initial speed, so this many samples keep them brake_step_m apart.
+  const int m = std::max(1, static_cast<int>(std::ceil(speed * stop.duration() / rule.brake_step_m)));
+  for (int i = 1; i <= m; ++i)
+    if (!keeps(stop.evaluate(stop.duration() * i / m)->position_m)) return false;
   return true;
 }
 

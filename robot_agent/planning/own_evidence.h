@@ -97,9 +97,9 @@ struct EvidenceRule {
   void validate(config::Issues& issues) const;
 };
 
-/// True if every sample of `segment`, and of the straight stop (at brake_mps2) from its end,
-/// keeps the rule against `evidence` at now_s: a robot that flies it and finds no plan at its
-/// end stops inside space it has itself observed free.
+/// True if every sample of `segment`, and of the stop from its end that the robot flies when no
+/// plan comes then (brakeToRest at brake_mps2), keeps the rule against `evidence` at now_s: a
+/// robot that flies it and finds no plan at its end stops inside space it has itself observed free.
 bool confirms(const OwnEvidence& evidence, const motion::PolySegment& segment, const EvidenceRule& rule, double now_s,
               double brake_mps2);
 

@@ -5,30 +5,13 @@
 
 #include "robot_agent/planning/motion_primitives.h"
 #include "robot_agent/planning/own_evidence.h"
+#include "robot_agent/planning/trail_retreat.h"
+#include "tests/support/wall_frame.h"
 
 namespace murmur::planning {
 namespace {
 
-// A 64 x 48 pinhole camera (90 degrees horizontally) at `position_W` looking along +x (optical
-// z = world x, optical x = world -y, optical y = world -z), every pixel seeing a wall at
-// x = wall_x_m (depth is z in C, i.e. the distance along x), or nothing (0) without a wall.
-struct WallFrame {
-  std::vector<std::uint16_t> depth;
-  sensor::DepthImage image;
-
-  WallFrame(const Eigen::Vector3d& position_W, double wall_x_m, bool wall = true) {
-    image.camera = sensor::PinholeCamera{64, 48, 32.0, 32.0, 32.0, 24.0, 10.0};
-    const auto mm = static_cast<std::uint16_t>(std::lround(1000.0 * (wall_x_m - position_W.x())));
-    depth.assign(image.camera.pixelCount(), wall ? mm : std::uint16_t{0});
-    image.depth_mm = depth;
-    Eigen::Matrix3d R_W_C;
-    R_W_C.col(0) = Eigen::Vector3d(0, -1, 0);
-    R_W_C.col(1) = Eigen::Vector3d(0, 0, -1);
-    R_W_C.col(2) = Eigen::Vector3d(1, 0, 0);
-    image.T_W_C.linear() = R_W_C;
-    image.T_W_C.translation() = position_W;
-  }
-};
+using testing::WallFrame;
 
 OwnEvidence::Config everyPixel() {
   OwnEvidence::Config c;
@@ -93,7 +76,7 @@ TEST(OwnEvidence, AMotionIsConfirmedOnlyWhereItCanStopInsideWhatTheRobotSawFree)
   e.integrate(WallFrame(p0, 3.0).image, 0.0);
   const MotionPrimitiveLibrary lib{MotionPrimitiveLibrary::Config{}};
   const EvidenceRule rule;
-  // Straight ahead from rest to 1 m/s: 0.75 m, then 0.25 m of braking, well short of the
+  // Straight ahead from rest to 1 m/s: 0.75 m, then 0.375 m of braking, well short of the
   // wall's 0.42 m veto: confirmed.
   int straight_fast = -1;  // 1 m/s, no turn, no climb
   for (int a = 0; a < lib.size(); ++a)
@@ -114,6 +97,40 @@ TEST(OwnEvidence, AMotionIsConfirmedOnlyWhereItCanStopInsideWhatTheRobotSawFree)
   EvidenceRule veto_only = rule;
   veto_only.require_seen_free = false;
   EXPECT_TRUE(confirms(e, *turn, veto_only, 0.0, 2.0));
+}
+
+// The stop a confirmation checks is the one the robot flies (brakeToRest: 0.75 v^2 / a, a
+// smooth stop), not the idealised v^2 / 2a: a wall whose veto lies between the two ends
+// rejects the action.
+TEST(OwnEvidence, TheStopCheckedIsTheStopTheRobotFlies) {
+  OwnEvidence e(everyPixel());
+  const Eigen::Vector3d p0(0.05, 0.05, 1.05);
+  e.markFree(p0, 0.3, 0.0);
+  const WallFrame wall(p0, 3.05);  // hits in the cells centred on x = 3.05
+  e.integrate(wall.image, 0.0);
+  const MotionPrimitiveLibrary lib{MotionPrimitiveLibrary::Config{}};
+  int straight_fast = -1;
+  for (int a = 0; a < lib.size(); ++a)
+    if (lib.action(a).forward_speed_mps == 1.0 && lib.action(a).yaw_rate_radps == 0.0 && lib.action(a).climb_rate_mps == 0.0)
+      straight_fast = a;
+  ASSERT_GE(straight_fast, 0);
+  const double a_brake = 2.0;
+  const EvidenceRule rule;
+  const auto seg = lib.segment(restState(p0 + Eigen::Vector3d(1.52, 0, 0), 0.0), straight_fast, PrimitiveEnding::kMoving);
+  ASSERT_TRUE(seg);
+  const motion::FlatState end = seg->evaluate(seg->duration_s);
+  const double v = end.velocity_mps.norm();
+  ASSERT_GT(v, 0.5);
+  const motion::PolyTrajectory stop = brakeToRest(end, 0.0, a_brake);
+  const double flown_end_x = stop.evaluate(stop.duration())->position_m.x();
+  const double ideal_end_x = end.position_m.x() + v * v / (2.0 * a_brake);
+  ASSERT_LT(3.05 - flown_end_x, rule.veto_radius_m);  // the flown stop ends inside the veto
+  ASSERT_GT(3.05 - ideal_end_x, rule.veto_radius_m);  // the idealised one would not
+  EXPECT_FALSE(confirms(e, *seg, rule, 0.0, a_brake));
+  // 0.2 m further back the flown stop ends outside the veto too: confirmed.
+  const auto back = lib.segment(restState(p0 + Eigen::Vector3d(1.32, 0, 0), 0.0), straight_fast, PrimitiveEnding::kMoving);
+  ASSERT_TRUE(back);
+  EXPECT_TRUE(confirms(e, *back, rule, 0.0, a_brake));
 }
 
 }  // namespace
