@@ -117,8 +117,8 @@ void GmmBackend::dump(const std::string& tag) {
   std::error_code ec;
   std::filesystem::create_directories(run_dir_ + "/maps", ec);
   const std::string base = run_dir_ + "/maps/robot_" + std::to_string(robot_) + (tag == "final" ? "" : "_" + tag);
-  const mapping::GmmFile::Result bin = mapping::GmmFile::save(base + ".gmm", mapping_.mapper().store());
-  const mapping::GmmFile::Result ply = mapping::GmmFile::writePly(base + ".ply", mapping_.mapper().store());
+  const mapping::GmmFile::Result bin = mapping::GmmFile::save(base + ".gmm", mapping_.store());
+  const mapping::GmmFile::Result ply = mapping::GmmFile::writePly(base + ".ply", mapping_.store());
   if (bin.ok && ply.ok) log_->info("map written: {}.gmm and .ply ({} components)", base, bin.components);
   else log_->error("map dump failed: {} {}", bin.message, ply.message);
 }
@@ -143,7 +143,7 @@ void GmmBackend::fillTelemetry(msg::Telemetry& t, std::uint64_t view_rejects) co
   const auto [count, digest] = mapping_.digest();
   t.components(static_cast<std::uint32_t>(count));
   t.own_components(static_cast<std::uint32_t>(mapping_.ownComponents()));
-  t.map_bytes(static_cast<std::uint32_t>(mapping_.mapper().store().memoryBytes()));
+  t.map_bytes(static_cast<std::uint32_t>(mapping_.store().memoryBytes()));
   t.map_digest(digest);
   t.mapping_ms(static_cast<float>(m.last_mapping_ms));
   t.points_ms(static_cast<float>(1000.0 * m.last_timings.points_s));

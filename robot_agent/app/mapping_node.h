@@ -5,7 +5,6 @@
 #include <map>
 #include <optional>
 #include <string>
-#include <unordered_map>
 #include <vector>
 
 #include "common/sensor/depth_image.h"
@@ -13,6 +12,7 @@
 #include "robot_agent/sharing/map_outbox.h"
 #include "robot_agent/sharing/store_checkpoint.h"
 #include "robot_agent/sharing/store_digest.h"
+#include "robot_agent/sharing/team_map.h"
 #include "robot_agent/sharing/team_map_merger.h"
 #include "robot_agent/sharing/team_sync.h"
 
@@ -46,10 +46,12 @@ struct MappingTotals {
 /// Rejects of one sender, per reason (index: sharing::RejectReason).
 using RejectCounts = std::array<std::uint32_t, static_cast<int>(sharing::RejectReason::kCount)>;
 
-/// One robot's map: runs the per-frame pipeline, keeps supports as the team's grow-only
-/// ledger, merges teammates' deltas, queues what to send, runs the catch-up exchange
-/// (sharing::TeamSync) and keeps the store's digests incrementally (no DDS: deltas in and out
-/// are plain values; the bus encodes them).
+/// One robot's map, the adapter between its frames and deltas and the cores: a frame goes
+/// through the pipeline (mapping::FrameMapper, which owns the local grid) and its evidence into
+/// the team map (sharing::TeamMap, which owns the store, the ledger and the digests); teammates'
+/// deltas go into the team map and what they add comes back to the grid; what to send waits in
+/// the outbox; the catch-up exchange is sharing::TeamSync. No DDS: deltas in and out are plain
+/// values; the bus encodes them.
 class MappingNode {
  public:
   MappingNode(const mapping::FrameMapper::Config& mapping, const sharing::TeamMapMerger::Config& merge,
@@ -75,10 +77,11 @@ class MappingNode {
   bool restore(const sharing::Checkpoint& checkpoint);
 
   const mapping::FrameMapper& mapper() const { return mapper_; }
+  const mapping::GmmStore& store() const { return team_.store(); }
   const MappingTotals& totals() const { return totals_; }
   const sharing::MapOutbox& outbox() const { return outbox_; }
   /// Order-independent digest of the store (count, value), kept incrementally.
-  std::pair<std::uint64_t, std::uint64_t> digest() const { return {digest_.count(), digest_.value()}; }
+  std::pair<std::uint64_t, std::uint64_t> digest() const { return team_.digest(); }
   /// Components created by this robot (all incarnations) in the store.
   std::size_t ownComponents() const { return ownerView(robot_).components.count(); }
   /// This robot's view of one owner's data (as reported in telemetry).
@@ -88,27 +91,18 @@ class MappingNode {
   /// Rejects per sender and reason, cumulative.
   const std::map<std::uint16_t, RejectCounts>& rejectsBySender() const { return rejects_; }
   /// The same digest recomputed by a full scan (tests).
-  std::pair<std::uint64_t, std::uint64_t> scanDigest() const;
+  std::pair<std::uint64_t, std::uint64_t> scanDigest() const { return team_.scanDigest(); }
 
  private:
-  void keepTotal(mapping::ComponentId id, float total, bool raised_by_teammates = false);
-  /// Brings the digests up to date with the store's entry for `id`.
-  void touch(mapping::ComponentId id);
-  /// Components of `owner` with their support set to `owner`'s own contribution.
-  std::vector<mapping::GaussianComponent> componentsOf(std::uint16_t owner) const;
-
   std::uint16_t robot_;
   std::uint16_t incarnation_;
   mapping::FrameMapper mapper_;
-  sharing::TeamMapMerger merger_;
+  sharing::TeamMap team_;
   sharing::MapOutbox outbox_;
   sharing::TeamSync sync_;
   MappingTotals totals_;
   std::uint32_t seq_ = 0;
   std::uint64_t last_stamp_ns_ = 0;
-  sharing::StoreDigest digest_;                                  ///< the whole store, supports included
-  std::unordered_map<mapping::ComponentId, std::uint64_t> hash_;  ///< each stored component's digest hash
-  std::map<std::uint16_t, sharing::StoreDigest> shapes_;         ///< per owner, without supports
   std::map<std::uint16_t, std::pair<std::uint16_t, std::uint32_t>> heard_;  ///< sender -> (incarnation, last seq)
   std::map<std::uint16_t, RejectCounts> rejects_;
 };

@@ -34,6 +34,12 @@ struct GaussianComponent {
   bool in_range = true;                 ///< true: surface points; false: no-return (free-space) beams
 };
 
+/// Support a frame adds to one stored component (Sec. IV-B3): the robot's own evidence.
+struct SupportIncrement {
+  ComponentId id;
+  float delta = 0.0F;
+};
+
 }  // namespace murmur::mapping
 
 template <>

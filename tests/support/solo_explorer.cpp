@@ -12,13 +12,13 @@ double wallSeconds() { return util::steadySeconds(); }
 
 SoloResult runSolo(const scene::World& world, const SoloConfig& config,
                    const std::function<void(const SoloReplan&)>& on_replan,
-                   const std::function<void(const robot_agent::PlanningNode&, const mapping::FrameMapper&)>& on_finish) {
+                   const std::function<void(const robot_agent::PlanningNode&, const mapping::SoloMap&)>& on_finish) {
   SoloResult result;
   const render::CameraModel camera = render::CameraModel::fromConfig(config.camera);
   render::DepthRenderer renderer(world.mesh, config.render);
   const motion::CollisionChecker checker(world.mesh, config.collision);
   motion::RobotBody body(checker, config.start_W, config.start_yaw_rad, 0.0);
-  mapping::FrameMapper mapper(config.mapping, 1, 1, wallSeconds);
+  mapping::SoloMap mapper(config.mapping, 1, 1, wallSeconds);
   robot_agent::PlanningNode planner(config.planning, config.mapping.grid, 1, 1, 0x5eedULL);
   monitor::EvaluationGrid evaluation(world.bounds_W, config.evaluation);
   result.initial_entropy_bits = evaluation.initialEntropyBits();
@@ -30,8 +30,8 @@ SoloResult runSolo(const scene::World& world, const SoloConfig& config,
     std::vector<mapping::GaussianComponent> first = config.prior_components;
     if (config.prior_initial_support > 0.0F)
       for (mapping::GaussianComponent& c : first) c.support = std::min(c.support, config.prior_initial_support);
-    mapper.integrateRemote(first, 1);
-    for (const mapping::GaussianComponent& c : config.prior_components) mapper.raiseRemoteSupport(c.id, c.support, 1);
+    mapper.insert(first, 1);
+    for (const mapping::GaussianComponent& c : config.prior_components) mapper.raiseSupport(c.id, c.support, 1);
   }
   const int ticks = static_cast<int>(config.duration_s / config.tick_s + 0.5);
   for (int tick = 0; tick <= ticks; ++tick) {

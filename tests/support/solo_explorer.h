@@ -9,7 +9,7 @@
 
 #include "monitor/evaluation/evaluation_grid.h"
 #include "robot_agent/app/planning_node.h"
-#include "robot_agent/mapping/pipeline/frame_mapper.h"
+#include "robot_agent/mapping/pipeline/solo_map.h"
 #include "world_sim/motion/collision_checker.h"
 #include "world_sim/render/camera_model.h"
 #include "world_sim/render/depth_renderer.h"
@@ -70,6 +70,6 @@ struct SoloResult {
 /// `on_finish` (optional) inspects the planner and mapper at the end (diagnostics).
 SoloResult runSolo(const scene::World& world, const SoloConfig& config,
                    const std::function<void(const SoloReplan&)>& on_replan = {},
-                   const std::function<void(const robot_agent::PlanningNode&, const mapping::FrameMapper&)>& on_finish = {});
+                   const std::function<void(const robot_agent::PlanningNode&, const mapping::SoloMap&)>& on_finish = {});
 
 }  // namespace murmur::testing

@@ -60,8 +60,12 @@ GmmStore::Entry GmmStore::makeEntry(const GaussianComponent& c) const {
   e.component.covariance = 0.5F * (c.covariance + c.covariance.transpose());
   e.information = e.component.covariance.inverse();
   e.box_W = ellipsoidBox(e.component, config_.sigma_extent);
-  e.beam_box_W = e.box_W.merged(Aabb{c.origin_W, c.origin_W});
+  e.beam_box_W = beamBox(e.component, config_.sigma_extent);
   return e;
+}
+
+Aabb GmmStore::beamBox(const GaussianComponent& c, float sigma_extent) {
+  return ellipsoidBox(c, sigma_extent).merged(Aabb{c.origin_W, c.origin_W});
 }
 
 GmmStore::CellRange GmmStore::cellRange(const Aabb& box_W) const {

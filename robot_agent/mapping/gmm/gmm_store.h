@@ -93,6 +93,8 @@ class GmmStore {
   static bool isValid(const GaussianComponent& component);
   /// Bounding box of the k-sigma ellipsoid of `component`.
   static Aabb ellipsoidBox(const GaussianComponent& component, float sigma_extent);
+  /// The ellipsoid's box merged with the sensor origin: holds every beam sampled from `component`.
+  static Aabb beamBox(const GaussianComponent& component, float sigma_extent);
 
  private:
   using CellKey = std::uint64_t;

@@ -44,7 +44,6 @@ FrameMapper::FrameMapper(const Config& config, std::uint16_t robot, std::uint16_
       ids_(robot, incarnation),
       to_points_(config.points),
       grid_(config.grid, Eigen::Vector3f::Zero()),
-      store_(config.store),
       tracer_(config.mc),
       novelty_(config.novelty),
       updater_(config.updater),
@@ -53,7 +52,7 @@ FrameMapper::FrameMapper(const Config& config, std::uint16_t robot, std::uint16_
 }
 
 FrameResult FrameMapper::process(const sensor::DepthImage& image, const Eigen::Vector3d& robot_position_W,
-                                 std::uint64_t seed) {
+                                 std::uint64_t seed, const GmmStore& store) {
   FrameResult result;
   FrameStats& stats = result.stats;
   FrameTimings& t = stats.timings;
@@ -72,14 +71,14 @@ FrameResult FrameMapper::process(const sensor::DepthImage& image, const Eigen::V
   lap(t.points_s);
 
   // 2. Slide the grid; refill the exposed slabs from the GMM (Sec. IV-B1, Fig. 3).
-  const SlideResult slide = slideTo(robot_position_W, seed);
+  const SlideResult slide = slideTo(robot_position_W, seed, store);
   stats.slab_cells_refilled = slide.cells_refilled;
   stats.mc_components = slide.mc.components;
   stats.mc_samples = slide.mc.beams;
   lap(t.slide_s);
   if (converted != DepthToPoints::Status::kOk) {
     result.status = FrameResult::Status::kBadFrame;
-    stats.store_components = store_.size();
+    stats.store_components = store.size();
     t.total_s = now() - t_start;
     return result;
   }
@@ -106,14 +105,10 @@ FrameResult FrameMapper::process(const sensor::DepthImage& image, const Eigen::V
   stats.novel_points_bytes = stats.novel == 0 ? 0 : kBytesPerPoint * stats.novel + kBytesPerOrigin;
 
   // 4. Component updates: novel points the GMM already models raise supports (Sec. IV-B3).
-  const ComponentUpdater::Result updated = updater_.apply(beams, novel.novel, novel.free_space, store_);
+  ComponentUpdater::Result updated = updater_.match(beams, novel.novel, novel.free_space, store);
   stats.matched = updated.matched_points;
-  result.support_changes.reserve(updated.updated.size());
-  for (const ComponentId id : updated.updated) {
-    const GmmStore::Entry* e = store_.find(id);
-    if (e != nullptr) result.support_changes.push_back({id, e->component.support});
-  }
-  stats.support_updates = result.support_changes.size();
+  result.support_increments = std::move(updated.raised);
+  stats.support_updates = result.support_increments.size();
   lap(t.update_s);
 
   // 5. EM on the rest, returns and no-return beams fitted separately (Sec. IV-A).
@@ -126,7 +121,7 @@ FrameResult FrameMapper::process(const sensor::DepthImage& image, const Eigen::V
   }
   lap(t.em_s);
 
-  // 6. Snap to wire precision (every robot then holds bit-identical components), ids, store.
+  // 6. Snap to wire precision (every robot then holds bit-identical components), ids.
   result.added.reserve(fitted_.size());
   for (const GaussianComponent& c : fitted_) {
     std::optional<GaussianComponent> snapped = component_quantizer::snap(c);
@@ -135,16 +130,16 @@ FrameResult FrameMapper::process(const sensor::DepthImage& image, const Eigen::V
       continue;
     }
     snapped->id = ids_.next();
-    if (store_.insert(*snapped) != GmmStore::Status::kOk) {
+    if (!GmmStore::isValid(*snapped)) {
       ++stats.dropped_unrepresentable;  // valid on the wire but not for the store: same fate
       continue;
     }
     result.added.push_back(*snapped);
   }
   stats.new_components = result.added.size();
-  stats.store_components = store_.size();
-  stats.map_file_bytes = gmm_codec::encodedBytes(store_.size());
-  stats.map_wire_bytes = kBytesPerWireComponent * store_.size();
+  stats.store_components = store.size() + result.added.size();
+  stats.map_file_bytes = gmm_codec::encodedBytes(stats.store_components);
+  stats.map_wire_bytes = kBytesPerWireComponent * stats.store_components;
   stats.delta_bytes =
       kBytesPerWireComponent * stats.new_components + kBytesPerSupportUpdate * stats.support_updates;
   lap(t.insert_s);
@@ -152,11 +147,11 @@ FrameResult FrameMapper::process(const sensor::DepthImage& image, const Eigen::V
   return result;
 }
 
-SlideResult FrameMapper::slideTo(const Eigen::Vector3d& robot_position_W, std::uint64_t seed) {
+SlideResult FrameMapper::slideTo(const Eigen::Vector3d& robot_position_W, std::uint64_t seed, const GmmStore& store) {
   SlideResult result;
   const ExposedSlabs slabs = grid_.moveTo(robot_position_W.cast<float>());
   for (int i = 0; i < slabs.count; ++i) result.cells_refilled += slabs.boxes[static_cast<std::size_t>(i)].volume();
-  result.mc = tracer_.traceExposed(store_, slabs, seed, grid_);
+  result.mc = tracer_.traceExposed(store, slabs, seed, grid_);
   return result;
 }
 
@@ -172,42 +167,22 @@ void FrameMapper::gatherUnmatched(std::span<const std::uint32_t> unmatched) {
   }
 }
 
-RemoteResult FrameMapper::integrateRemote(std::span<const GaussianComponent> components, std::uint64_t seed) {
-  RemoteResult result;
+TraceResult FrameMapper::traceNew(std::span<const GaussianComponent> components, std::uint64_t seed) {
   const Aabb box_W = Aabb::ofCells(grid_.box(), grid_.config().resolution_m);
   std::vector<GaussianComponent> to_trace;
-  for (const GaussianComponent& c : components) {
-    const GmmStore::Status s = store_.insert(c);
-    if (s == GmmStore::Status::kDuplicateId) {
-      ++result.duplicates;
-      continue;
-    }
-    if (s != GmmStore::Status::kOk) {
-      ++result.invalid;
-      continue;
-    }
-    ++result.inserted;
-    const GmmStore::Entry* e = store_.find(c.id);
-    if (e != nullptr && e->beam_box_W.intersects(box_W)) to_trace.push_back(e->component);
-  }
+  for (const GaussianComponent& c : components)
+    if (GmmStore::beamBox(c, config_.store.sigma_extent).intersects(box_W)) to_trace.push_back(c);
   // Id order, as traceExposed uses: the grid then holds what a fresh rebuild would give.
   std::sort(to_trace.begin(), to_trace.end(),
             [](const GaussianComponent& a, const GaussianComponent& b) { return a.id < b.id; });
   const McRayTracer::Stats mc = tracer_.traceComponents(to_trace, seed, grid_);
-  result.traced = to_trace.size();
-  result.mc_samples = mc.beams;
-  return result;
+  return {to_trace.size(), mc.beams};
 }
 
-bool FrameMapper::raiseRemoteSupport(ComponentId id, float support, std::uint64_t seed) {
-  const GmmStore::Entry* before = store_.find(id);
-  if (before == nullptr) return false;
-  const float from = before->component.support;
-  if (!store_.setSupport(id, support)) return false;
-  const GmmStore::Entry* e = store_.find(id);
-  if (support > from && e->beam_box_W.intersects(Aabb::ofCells(grid_.box(), grid_.config().resolution_m)))
-    tracer_.traceSupportRaise(e->component, from, seed, grid_);
-  return true;
+void FrameMapper::traceRaise(const GaussianComponent& component, float from, std::uint64_t seed) {
+  if (component.support > from && GmmStore::beamBox(component, config_.store.sigma_extent)
+                                      .intersects(Aabb::ofCells(grid_.box(), grid_.config().resolution_m)))
+    tracer_.traceSupportRaise(component, from, seed, grid_);
 }
 
 }  // namespace murmur::mapping

@@ -58,20 +58,15 @@ struct FrameStats {
   FrameTimings timings;                    ///< per-step durations
 };
 
-/// New support of a component this frame raised.
-struct SupportChange {
-  ComponentId id;        ///< any owner's component
-  float support = 0.0F;  ///< absolute support in this robot's store after the frame
-};
-
-/// What one frame produced: what the robot publishes in its MapDelta, and the stats.
+/// What one frame produced: the robot's own evidence for its map's owner to apply (new
+/// components, support increments of stored ones), and the stats.
 struct FrameResult {
   /// Outcome of a frame.
   enum class Status { kOk, kBadFrame };
-  Status status = Status::kOk;                  ///< kBadFrame: image rejected, nothing changed but the grid's position
-  std::vector<GaussianComponent> added;         ///< new components, snapped to wire precision, ids assigned, ascending id
-  std::vector<SupportChange> support_changes;   ///< ascending id
-  FrameStats stats;                             ///< counts, bytes and timings
+  Status status = Status::kOk;                    ///< kBadFrame: image rejected, nothing produced but the grid's move
+  std::vector<GaussianComponent> added;           ///< new components, snapped to wire precision, ids assigned, ascending id
+  std::vector<SupportIncrement> support_increments;  ///< support the frame adds to stored components, ascending id
+  FrameStats stats;                               ///< counts, bytes and timings
 };
 
 /// What sliding the grid did.
@@ -80,18 +75,16 @@ struct SlideResult {
   McRayTracer::Stats mc;         ///< MC ray tracing of those cells
 };
 
-/// What integrating teammates' components did.
-struct RemoteResult {
-  std::size_t inserted = 0;   ///< new to the store
-  std::size_t duplicates = 0;  ///< ids already held (re-delivery): neither inserted nor traced again
-  std::size_t invalid = 0;    ///< rejected by the store (non-finite, non-SPD, negative support)
-  std::size_t traced = 0;     ///< of the inserted, those whose beams meet the local box
+/// What ray tracing components new to the store did.
+struct TraceResult {
+  std::size_t traced = 0;      ///< components whose beams meet the local box
   std::size_t mc_samples = 0;  ///< beams cast into the grid
 };
 
 /// The per-frame mapping pipeline of one robot (ARCHITECTURE.md section 3, Sec. IV): owns the
-/// sliding local grid and the global GMM. Pure: no clock (time source injected), no files, no
-/// DDS; randomness from the seeds passed in. Not thread-safe: one mapping thread owns it.
+/// sliding local grid; reads the global GMM (owned by the caller: sharing::TeamMap on a robot,
+/// SoloMap alone) and emits what a frame adds to it. Pure: no clock (time source injected), no
+/// files, no DDS; randomness from the seeds passed in. Not thread-safe: one mapping thread owns it.
 class FrameMapper {
  public:
   /// The sub-configs of every step (docs/mapping.md has the defaults and their reasons).
@@ -124,30 +117,28 @@ class FrameMapper {
   /// Seconds from an arbitrary epoch; the robot process passes a steady clock.
   using TimeSource = std::function<double()>;
 
-  /// Empty map of robot `robot` in its `incarnation`. Asserts a valid config.
+  /// The pipeline of robot `robot` in its `incarnation`, empty grid. Asserts a valid config.
   FrameMapper(const Config& config, std::uint16_t robot, std::uint16_t incarnation, TimeSource now_s = {});
 
-  /// Maps one depth image (seen from its pose T_W_C), the grid centred on robot_position_W.
+  /// Maps one depth image (seen from its pose T_W_C) against `store`, the grid centred on
+  /// robot_position_W: the frame goes into the grid; its new components and support increments
+  /// come back for the store's owner to apply (`store` is read only, as it was before the frame).
   /// `seed` drives MC ray tracing: pass the same seed every frame so that a refilled slab equals
   /// a fresh rebuild (Fig. 3).
-  FrameResult process(const sensor::DepthImage& image, const Eigen::Vector3d& robot_position_W, std::uint64_t seed);
-  /// Re-centres the grid on robot_position_W and refills the exposed slabs from the GMM
-  /// (process() does this first; also for moves without a frame, e.g. before integrateRemote).
-  SlideResult slideTo(const Eigen::Vector3d& robot_position_W, std::uint64_t seed);
-  /// Inserts teammates' components (already at wire precision) and ray traces the new ones whose
-  /// beams meet the local box into the grid. Never one's own: their frames are in the grid.
-  RemoteResult integrateRemote(std::span<const GaussianComponent> components, std::uint64_t seed);
-  /// Sets a teammate-reported absolute support of a stored component; false if unknown.
-  bool applySupport(ComponentId id, float support) { return store_.setSupport(id, support); }
-  /// Sets a stored component's support to a team total that teammates raised, and ray traces
-  /// the beams the raise adds into the grid when the component's beams meet the local box
-  /// (McRayTracer::traceSupportRaise), so that the grid holds what teammates' supports say, as a
-  /// fresh rebuild would. For raises by teammates only: one's own frames are in the grid already.
-  /// False if unknown or invalid.
-  bool raiseRemoteSupport(ComponentId id, float support, std::uint64_t seed);
+  FrameResult process(const sensor::DepthImage& image, const Eigen::Vector3d& robot_position_W, std::uint64_t seed,
+                      const GmmStore& store);
+  /// Re-centres the grid on robot_position_W and refills the exposed slabs from `store`
+  /// (process() does this first; also for moves without a frame, e.g. before tracing remote data).
+  SlideResult slideTo(const Eigen::Vector3d& robot_position_W, std::uint64_t seed, const GmmStore& store);
+  /// Ray traces components just inserted into the store (teammates' or a checkpoint's, as
+  /// inserted) into the grid, those whose beams meet the local box, in id order as a fresh
+  /// rebuild would. Never one's own frames' components: their frames are in the grid.
+  TraceResult traceNew(std::span<const GaussianComponent> components, std::uint64_t seed);
+  /// Ray traces the beams a teammates' raise of `component`'s support (from `from` to its
+  /// support now) adds, when its beams meet the local box (McRayTracer::traceSupportRaise), so
+  /// that the grid holds what teammates' supports say. For raises by teammates only.
+  void traceRaise(const GaussianComponent& component, float from, std::uint64_t seed);
 
-  /// The global GMM.
-  const GmmStore& store() const { return store_; }
   /// The sliding local grid.
   const OccupancyGrid& grid() const { return grid_; }
   /// Points of the last processed frame (frame W).
@@ -166,7 +157,6 @@ class FrameMapper {
   ComponentIdAllocator ids_;
   DepthToPoints to_points_;
   OccupancyGrid grid_;
-  GmmStore store_;
   McRayTracer tracer_;
   NoveltyFilter novelty_;
   ComponentUpdater updater_;

@@ -26,8 +26,8 @@ ComponentUpdater::ComponentUpdater(const Config& config) : config_(config) {
   assert(issues.empty() && "invalid ComponentUpdater::Config");
 }
 
-ComponentUpdater::Result ComponentUpdater::apply(const BeamBatch& beams, std::span<const std::uint32_t> novel,
-                                                 std::span<const std::uint8_t> free_space, GmmStore& store) const {
+ComponentUpdater::Result ComponentUpdater::match(const BeamBatch& beams, std::span<const std::uint32_t> novel,
+                                                 std::span<const std::uint8_t> free_space, const GmmStore& store) const {
   assert(novel.size() == free_space.size());
   assert(config_.d_ll <= store.config().sigma_extent * store.config().sigma_extent * 1.0001F);
   Result result;
@@ -63,12 +63,10 @@ ComponentUpdater::Result ComponentUpdater::apply(const BeamBatch& beams, std::sp
     ++result.matched_points;
     for (const auto& [e, inv] : matches) added[e->component.id] += inv / inv_sum;
   }
-  result.updated.reserve(added.size());
-  for (const auto& [id, delta] : added) {
-    store.addSupport(id, delta);
-    result.updated.push_back(id);
-  }
-  std::sort(result.updated.begin(), result.updated.end());
+  result.raised.reserve(added.size());
+  for (const auto& [id, delta] : added) result.raised.push_back({id, delta});
+  std::sort(result.raised.begin(), result.raised.end(),
+            [](const SupportIncrement& a, const SupportIncrement& b) { return a.id < b.id; });
   return result;
 }
 

@@ -30,9 +30,9 @@ class ComponentUpdater {
     void validate(config::Issues& issues) const;
   };
 
-  /// What a frame changed.
+  /// What a frame's points add to the components that model them.
   struct Result {
-    std::vector<ComponentId> updated;      ///< components whose support rose, ascending id
+    std::vector<SupportIncrement> raised;  ///< support each matched component gains, ascending id
     std::vector<std::uint32_t> unmatched;  ///< batch indices left for EM, ascending
     std::size_t matched_points = 0;        ///< novel points absorbed by existing components
   };
@@ -43,13 +43,14 @@ class ComponentUpdater {
   explicit ComponentUpdater(const Config& config);
 
   /// Matches the novel points `novel` of `beams` (with their free-space flags, as from
-  /// NoveltyFilter) against `store` and adds the fractional supports to it. A point matches the
+  /// NoveltyFilter) against `store` and returns the fractional supports they add (the store is
+  /// not changed: its owner applies them). A point matches the
   /// components k of its kind (in range or not) with d_nk = (z-mu_k)^T Sigma_k^-1 (z-mu_k) < d_ll,
   /// and each gets d_nk^-1 / sum_i d_ni^-1; all points are matched against the store as it was
   /// on entry (order-independent). Non-finite points are dropped (neither matched nor returned).
   /// Asserts d_ll <= store sigma_extent^2 (the index's reach).
-  Result apply(const BeamBatch& beams, std::span<const std::uint32_t> novel, std::span<const std::uint8_t> free_space,
-               GmmStore& store) const;
+  Result match(const BeamBatch& beams, std::span<const std::uint32_t> novel, std::span<const std::uint8_t> free_space,
+               const GmmStore& store) const;
 
  private:
   Config config_;

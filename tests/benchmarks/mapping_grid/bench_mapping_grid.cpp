@@ -265,7 +265,8 @@ void BM_NoveltyAndComponentUpdate(benchmark::State& state) {
   std::size_t novel = 0;
   for (auto _ : state) {
     const auto n = novelty.evaluate(grid, frame.batch());
-    const auto r = updater.apply(frame.batch(), n.novel, n.free_space, store);  // supports only grow
+    const auto r = updater.match(frame.batch(), n.novel, n.free_space, store);
+    for (const SupportIncrement& s : r.raised) store.addSupport(s.id, s.delta);  // supports only grow
     novel = n.novel.size();
     benchmark::DoNotOptimize(r.matched_points);
   }

@@ -19,7 +19,7 @@
 #include <octomap/OcTree.h>
 
 #include "robot_agent/mapping/gmm/gmm_codec.h"
-#include "robot_agent/mapping/pipeline/frame_mapper.h"
+#include "robot_agent/mapping/pipeline/solo_map.h"
 #include "tests/support/shared_data.h"
 #include "world_sim/render/camera_model.h"
 #include "world_sim/render/depth_renderer.h"
@@ -127,7 +127,7 @@ void BM_MappingStepAisle(benchmark::State& state) {
   double added = 0;
   double mc = 0;
   for (auto _ : state) {
-    FrameMapper mapper(FrameMapper::Config{}, 1, 1, threadCpuSeconds);
+    SoloMap mapper(FrameMapper::Config{}, 1, 1, threadCpuSeconds);
     total.clear();
     points.clear(); slide.clear(); novelty.clear(); integrate.clear(); update.clear(); em.clear(); insert.clear();
     novel = added = mc = 0;
@@ -173,7 +173,7 @@ void BM_MapSizeTour(benchmark::State& state) {
     return;
   }
   for (auto _ : state) {
-    FrameMapper mapper(FrameMapper::Config{}, 1, 1, threadCpuSeconds);
+    SoloMap mapper(FrameMapper::Config{}, 1, 1, threadCpuSeconds);
     octomap::OcTree tree(kOctomapResolutionM);
     FrameTimings sum;
     double mc_samples = 0.0;
@@ -189,7 +189,7 @@ void BM_MapSizeTour(benchmark::State& state) {
       sum.update_s += r.stats.timings.update_s;
       sum.em_s += r.stats.timings.em_s;
       mc_samples += static_cast<double>(r.stats.mc_samples);
-      const PointCloud& c = mapper.lastCloud();
+      const PointCloud& c = mapper.mapper().lastCloud();
       octomap::Pointcloud returns;
       octomap::Pointcloud no_returns;
       for (std::size_t i = 0; i < c.size(); ++i) {

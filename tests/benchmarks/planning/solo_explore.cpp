@@ -168,7 +168,7 @@ int main(int argc, char** argv) {
                  actions.c_str());
   };
   nlohmann::json diagnosis;
-  const auto finish = [&](const murmur::robot_agent::PlanningNode& planner, const murmur::mapping::FrameMapper&) {
+  const auto finish = [&](const murmur::robot_agent::PlanningNode& planner, const murmur::mapping::SoloMap&) {
     if (diagnose) diagnosis = diagnoseEnd(world, config, planner);
   };
   const murmur::testing::SoloResult result = murmur::testing::runSolo(world, config, progress, finish);

@@ -66,14 +66,14 @@ class Team {
     for (auto& [robot, node] : nodes_) {
       EXPECT_EQ(node->digest(), reference) << "robot " << robot;
       std::set<mapping::ComponentId> held;
-      for (const mapping::GmmStore::Entry* e : node->mapper().store().all()) held.insert(e->component.id);
+      for (const mapping::GmmStore::Entry* e : node->store().all()) held.insert(e->component.id);
       EXPECT_EQ(held, created) << "robot " << robot;
     }
   }
   /// Ids a node created (its own in the store; own components are never dropped locally).
   std::set<mapping::ComponentId> ownIds(std::uint16_t robot) {
     std::set<mapping::ComponentId> ids;
-    for (const mapping::GmmStore::Entry* e : node(robot).mapper().store().all())
+    for (const mapping::GmmStore::Entry* e : node(robot).store().all())
       if (e->component.id.robot() == robot) ids.insert(e->component.id);
     return ids;
   }

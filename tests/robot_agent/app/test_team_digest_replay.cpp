@@ -17,6 +17,7 @@
 
 #include "common/config/scenario_document.h"
 #include "robot_agent/app/mapping_node.h"
+#include "robot_agent/mapping/pipeline/solo_map.h"
 #include "robot_agent/sharing/store_checkpoint.h"
 #include "robot_agent/sharing/store_digest.h"
 #include "world_sim/app/world_sim_config.h"
@@ -148,7 +149,7 @@ sensor::DepthImage viewOf(const Rendered& r) { return {inputs().camera, r.depth_
 TEST(TeamDigestReplay, OneRobotAloneMapsItsFramesAndPrintsItsDigest) {
   const Inputs& in = inputs();
   ASSERT_EQ(in.frames.size(), static_cast<std::size_t>(kTeam));
-  mapping::FrameMapper mapper(mapping::FrameMapper::Config{}, 1, 1);
+  mapping::SoloMap mapper(mapping::FrameMapper::Config{}, 1, 1);
   for (const Rendered& r : in.frames.at(1)) mapper.process(viewOf(r), r.body_W, 1);
   sharing::StoreDigest digest;
   for (const mapping::GmmStore::Entry* e : mapper.store().all()) digest.add(e->component);

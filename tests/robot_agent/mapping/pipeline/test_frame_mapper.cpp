@@ -7,7 +7,7 @@
 
 #include <gtest/gtest.h>
 
-#include "robot_agent/mapping/pipeline/frame_mapper.h"
+#include "robot_agent/mapping/pipeline/solo_map.h"
 #include "tests/robot_agent/mapping/pipeline/rendered_frames.h"
 #include "world_sim/motion/collision_checker.h"
 
@@ -41,7 +41,7 @@ class FrameMapperRoom : public ::testing::Test {
   static test::RenderedFrame frame(const Eigen::Vector3d& body_W, double yaw_rad) {
     return source_->at(body_W, yaw_rad);
   }
-  static FrameResult process(FrameMapper& m, const test::RenderedFrame& f) {
+  static FrameResult process(SoloMap& m, const test::RenderedFrame& f) {
     return m.process(f.view(), f.body_W, kSeed);
   }
   static std::unique_ptr<scene::TriangleMesh> mesh_;
@@ -56,7 +56,7 @@ TEST_F(FrameMapperRoom, FirstFrameComponentsLieOnTheSurfaces) {
   constexpr double kOnSurfaceM = 0.03;
   constexpr double kMinFractionOnSurface = 0.8;
   constexpr double kMaxOffSurfaceM = 0.3;
-  FrameMapper mapper(roomConfig(), kRobot, kIncarnation);
+  SoloMap mapper(roomConfig(), kRobot, kIncarnation);
   const test::RenderedFrame f = frame({-1.0, 0.2, 1.4}, 0.3);
   const FrameResult r = process(mapper, f);
   ASSERT_EQ(r.status, FrameResult::Status::kOk);
@@ -85,7 +85,7 @@ TEST_F(FrameMapperRoom, FirstFrameComponentsLieOnTheSurfaces) {
 TEST_F(FrameMapperRoom, SameFrameAgainRaisesSupportsInsteadOfAddingComponents) {
   constexpr double kMaxRepeatNewFraction = 0.05;
   constexpr double kMaxRepeatNovelFraction = 0.2;
-  FrameMapper mapper(roomConfig(), kRobot, kIncarnation);
+  SoloMap mapper(roomConfig(), kRobot, kIncarnation);
   const test::RenderedFrame f = frame({-1.0, 0.2, 1.4}, 0.3);
   const FrameResult first = process(mapper, f);
   const FrameResult second = process(mapper, f);
@@ -96,21 +96,21 @@ TEST_F(FrameMapperRoom, SameFrameAgainRaisesSupportsInsteadOfAddingComponents) {
   // mostly grazing floor and ceiling beams, and those are absorbed by component updates.
   EXPECT_LE(static_cast<double>(second.stats.novel), kMaxRepeatNovelFraction * static_cast<double>(second.stats.points_in));
   EXPECT_GE(second.stats.matched, second.stats.em_points);  // most remaining novel points are absorbed
-  ASSERT_FALSE(second.support_changes.empty());
-  for (const SupportChange& s : second.support_changes) {
+  ASSERT_FALSE(second.support_increments.empty());
+  for (const SupportIncrement& s : second.support_increments) {
     const auto it = std::find_if(first.added.begin(), first.added.end(),
                                  [&](const GaussianComponent& c) { return c.id == s.id; });
     ASSERT_NE(it, first.added.end());
-    EXPECT_GT(s.support, it->support);
-    EXPECT_EQ(mapper.store().find(s.id)->component.support, s.support);
+    EXPECT_GT(s.delta, 0.0F);
+    EXPECT_EQ(mapper.store().find(s.id)->component.support, it->support + s.delta);  // applied once, as emitted
   }
-  EXPECT_TRUE(std::is_sorted(second.support_changes.begin(), second.support_changes.end(),
-                             [](const SupportChange& a, const SupportChange& b) { return a.id < b.id; }));
+  EXPECT_TRUE(std::is_sorted(second.support_increments.begin(), second.support_increments.end(),
+                             [](const SupportIncrement& a, const SupportIncrement& b) { return a.id < b.id; }));
 }
 
 TEST_F(FrameMapperRoom, NewAreaCreatesNewComponentsWithUniqueIds) {
   constexpr double kMinNewAreaFraction = 0.5;
-  FrameMapper mapper(roomConfig(), kRobot, kIncarnation);
+  SoloMap mapper(roomConfig(), kRobot, kIncarnation);
   const FrameResult first = process(mapper, frame({-1.0, 0.2, 1.4}, 0.3));
   const FrameResult behind = process(mapper, frame({-1.0, 0.2, 1.4}, 0.3 + kPi));
   EXPECT_GE(static_cast<double>(behind.added.size()), kMinNewAreaFraction * static_cast<double>(first.added.size()));
@@ -129,13 +129,13 @@ TEST_F(FrameMapperRoom, NewAreaCreatesNewComponentsWithUniqueIds) {
     }
   }
   EXPECT_EQ(mapper.store().size(), ids.size());
-  EXPECT_EQ(mapper.nextCounter(), expected_counter);
-  EXPECT_EQ(behind.added.front().origin_W, mapper.lastCloud().origin_W);
+  EXPECT_EQ(mapper.mapper().nextCounter(), expected_counter);
+  EXPECT_EQ(behind.added.front().origin_W, mapper.mapper().lastCloud().origin_W);
 }
 
 TEST_F(FrameMapperRoom, StatsAndInjectedTimeSource) {
   double clock_s = 0.0;
-  FrameMapper mapper(roomConfig(), kRobot, kIncarnation, [&clock_s] { return clock_s += 1.0; });
+  SoloMap mapper(roomConfig(), kRobot, kIncarnation, [&clock_s] { return clock_s += 1.0; });
   const FrameResult r = process(mapper, frame({0.0, -1.0, 1.5}, 1.0));
   const FrameStats& s = r.stats;
   EXPECT_EQ(s.raw_depth_bytes, 160U * 120U * 2U);
@@ -153,12 +153,12 @@ TEST_F(FrameMapperRoom, StatsAndInjectedTimeSource) {
   }
   EXPECT_EQ(s.timings.total_s, 7.0);
   // Without a time source, no clock is read at all: durations are 0.
-  FrameMapper no_clock(roomConfig(), kRobot, kIncarnation);
+  SoloMap no_clock(roomConfig(), kRobot, kIncarnation);
   EXPECT_EQ(process(no_clock, frame({0.0, -1.0, 1.5}, 1.0)).stats.timings.total_s, 0.0);
 }
 
 TEST_F(FrameMapperRoom, BadFrameChangesNothing) {
-  FrameMapper mapper(roomConfig(), kRobot, kIncarnation);
+  SoloMap mapper(roomConfig(), kRobot, kIncarnation);
   test::RenderedFrame f = frame({0.0, 0.0, 1.5}, 0.0);
   sensor::DepthImage v = f.view();
   v.depth_mm = v.depth_mm.first(10);  // inconsistent size
@@ -174,20 +174,20 @@ TEST_F(FrameMapperRoom, BadFrameChangesNothing) {
 TEST_F(FrameMapperRoom, IntegrateRemoteShowsATeammatesMap) {
   constexpr double kMinAgreement = 0.85;
   const Eigen::Vector3d centre(0.0, 0.0, 1.5);
-  FrameMapper a(roomConfig(), 1, 1);
+  SoloMap a(roomConfig(), 1, 1);
   OccupancyGrid direct(roomConfig().grid, centre.cast<float>());
   std::vector<GaussianComponent> shared;
   for (int k = 0; k < 4; ++k) {
     const test::RenderedFrame f = frame(centre, 0.5 * kPi * k + 0.2);
     const FrameResult r = a.process(f.view(), centre, kSeed);
-    test::integrateCloud(a.lastCloud(), direct);
+    test::integrateCloud(a.mapper().lastCloud(), direct);
     shared.insert(shared.end(), r.added.begin(), r.added.end());
   }
-  FrameMapper b(roomConfig(), 2, 1);
+  SoloMap b(roomConfig(), 2, 1);
   b.slideTo(centre, kSeed);
-  const RemoteResult rr = b.integrateRemote(shared, kSeed);
+  const InsertResult rr = b.insert(shared, kSeed);
   EXPECT_EQ(rr.inserted, shared.size());
-  EXPECT_EQ(rr.traced, shared.size());
+  EXPECT_EQ(rr.trace.traced, shared.size());
   EXPECT_EQ(b.store().size(), a.store().size());
   long long observed = 0;
   const double agreement = test::gridAgreement(b.grid(), direct, direct.box(), observed);
@@ -197,9 +197,9 @@ TEST_F(FrameMapperRoom, IntegrateRemoteShowsATeammatesMap) {
   // Re-delivery is idempotent: duplicates are neither inserted nor traced again.
   const long long before = b.grid().observedCellCount();
   const double entropy_before = b.grid().totalEntropyBits();
-  const RemoteResult again = b.integrateRemote(shared, kSeed);
+  const InsertResult again = b.insert(shared, kSeed);
   EXPECT_EQ(again.duplicates, shared.size());
-  EXPECT_EQ(again.traced, 0U);
+  EXPECT_EQ(again.trace.traced, 0U);
   EXPECT_EQ(b.grid().observedCellCount(), before);
   EXPECT_EQ(b.grid().totalEntropyBits(), entropy_before);
 }

@@ -13,7 +13,7 @@
 #include "robot_agent/mapping/em/mixture_likelihood.h"
 #include "robot_agent/mapping/frame/depth_to_points.h"
 #include "robot_agent/mapping/pipeline/component_quantizer.h"
-#include "robot_agent/mapping/pipeline/frame_mapper.h"
+#include "robot_agent/mapping/pipeline/solo_map.h"
 #include "tests/robot_agent/mapping/pipeline/rendered_frames.h"
 #include "world_sim/motion/collision_checker.h"
 
@@ -157,7 +157,7 @@ TEST(FrameMapperAws, FirstFrameComponentsLieOnTheSurfaces) {
   constexpr double kMinFractionOnSurface = 0.85;
   constexpr double kMaxOffSurfaceM = 1.0;
   if (!test::haveAwsWarehouse()) GTEST_SKIP() << "AWS warehouse not found: " << test::awsWarehousePath();
-  FrameMapper mapper(FrameMapper::Config{}, 3, 1);
+  SoloMap mapper(FrameMapper::Config{}, 3, 1);
   const test::RenderedFrame f = awsLongRangeSource().at(test::awsAislePoint(-7.0), 0.5 * kPi);
   const FrameResult r = mapper.process(f.view(), f.body_W, kSeed);
   ASSERT_EQ(r.status, FrameResult::Status::kOk);
@@ -192,7 +192,7 @@ TEST(FrameMapperAws, GridRebuiltAlongAPathAgreesWithDirectIntegration) {
   config.grid.size_x_cells = 80;
   config.grid.size_y_cells = 80;
   config.grid.size_z_cells = 40;
-  FrameMapper mapper(config, 1, 1);
+  SoloMap mapper(config, 1, 1);
   std::vector<PointCloud> clouds;
   long long refilled = 0;
   std::size_t mc_samples = 0;
@@ -207,7 +207,7 @@ TEST(FrameMapperAws, GridRebuiltAlongAPathAgreesWithDirectIntegration) {
       const test::RenderedFrame f = awsSource().at(test::awsAislePoint(y), yaw);
       const FrameResult r = mapper.process(f.view(), f.body_W, kSeed);
       ASSERT_EQ(r.status, FrameResult::Status::kOk);
-      clouds.push_back(mapper.lastCloud());
+      clouds.push_back(mapper.mapper().lastCloud());
       refilled += r.stats.slab_cells_refilled;
       mc_samples += r.stats.mc_samples;
       if (leg == 1 && k > steps / 2) {  // back where the map came from the GMM

@@ -6,7 +6,7 @@
 
 #include <gtest/gtest.h>
 
-#include "robot_agent/mapping/pipeline/frame_mapper.h"
+#include "robot_agent/mapping/pipeline/solo_map.h"
 
 namespace murmur::mapping {
 namespace {
@@ -43,8 +43,8 @@ long long differingCells(const OccupancyGrid& a, const OccupancyGrid& b) {
   return n;
 }
 
-FrameMapper receiverAt(const Eigen::Vector3d& centre_W, float surface_core_sigma = 0.0F) {
-  FrameMapper m(smallGrid(surface_core_sigma), 1, 1);
+SoloMap receiverAt(const Eigen::Vector3d& centre_W, float surface_core_sigma = 0.0F) {
+  SoloMap m(smallGrid(surface_core_sigma), 1, 1);
   m.slideTo(centre_W, kSeed);
   return m;
 }
@@ -55,15 +55,15 @@ TEST(RemoteSupportRaise, BeamByBeamTracesTheBeamsTheRaiseAddsSoTheGridEqualsAFre
   std::vector<GaussianComponent> first_supports = final_supports;
   for (GaussianComponent& c : first_supports) c.support = 12.0F;
 
-  FrameMapper fresh = receiverAt(centre);
-  fresh.integrateRemote(final_supports, kSeed);
-  FrameMapper raised = receiverAt(centre);
-  raised.integrateRemote(first_supports, kSeed);
-  FrameMapper set_only = receiverAt(centre);
-  set_only.integrateRemote(first_supports, kSeed);
+  SoloMap fresh = receiverAt(centre);
+  fresh.insert(final_supports, kSeed);
+  SoloMap raised = receiverAt(centre);
+  raised.insert(first_supports, kSeed);
+  SoloMap set_only = receiverAt(centre);
+  set_only.insert(first_supports, kSeed);
   for (const GaussianComponent& c : final_supports) {
-    ASSERT_TRUE(raised.raiseRemoteSupport(c.id, c.support, kSeed));
-    ASSERT_TRUE(set_only.applySupport(c.id, c.support));
+    ASSERT_TRUE(raised.raiseSupport(c.id, c.support, kSeed));
+    ASSERT_TRUE(set_only.setSupport(c.id, c.support));
   }
   // The fixed-point log-odds add exactly and no cell reaches a clamp here: bit-identical.
   EXPECT_EQ(differingCells(raised.grid(), fresh.grid()), 0);
@@ -77,12 +77,12 @@ TEST(RemoteSupportRaise, BeamByBeamTracesTheBeamsTheRaiseAddsSoTheGridEqualsAFre
 TEST(RemoteSupportRaise, BeamByBeamStepwiseRaisesEqualOneRaise) {
   const Eigen::Vector3d centre(1.0, 0.0, 1.5);
   const GaussianComponent c = wallPatch(3, 0.0F, 5.0F);
-  FrameMapper once = receiverAt(centre);
-  once.integrateRemote(std::vector<GaussianComponent>{c}, kSeed);
-  FrameMapper steps = receiverAt(centre);
-  steps.integrateRemote(std::vector<GaussianComponent>{c}, kSeed);
-  ASSERT_TRUE(once.raiseRemoteSupport(c.id, 240.0F, kSeed));
-  for (const float s : {17.5F, 60.0F, 60.0F, 239.2F, 240.0F}) ASSERT_TRUE(steps.raiseRemoteSupport(c.id, s, kSeed));
+  SoloMap once = receiverAt(centre);
+  once.insert(std::vector<GaussianComponent>{c}, kSeed);
+  SoloMap steps = receiverAt(centre);
+  steps.insert(std::vector<GaussianComponent>{c}, kSeed);
+  ASSERT_TRUE(once.raiseSupport(c.id, 240.0F, kSeed));
+  for (const float s : {17.5F, 60.0F, 60.0F, 239.2F, 240.0F}) ASSERT_TRUE(steps.raiseSupport(c.id, s, kSeed));
   EXPECT_EQ(differingCells(steps.grid(), once.grid()), 0);
 }
 
@@ -96,46 +96,46 @@ TEST(RemoteSupportRaise, HitsFirstRaisesComeCloseToAFreshTrace) {
   const std::vector<GaussianComponent> final_supports{wallPatch(1, -0.5F, 300.0F), wallPatch(2, 0.6F, 180.0F)};
   std::vector<GaussianComponent> first_supports = final_supports;
   for (GaussianComponent& c : first_supports) c.support = 12.0F;
-  FrameMapper fresh = receiverAt(centre, kHitsFirst);
-  fresh.integrateRemote(final_supports, kSeed);
-  FrameMapper raised = receiverAt(centre, kHitsFirst);
-  raised.integrateRemote(first_supports, kSeed);
-  FrameMapper set_only = receiverAt(centre, kHitsFirst);
-  set_only.integrateRemote(first_supports, kSeed);
+  SoloMap fresh = receiverAt(centre, kHitsFirst);
+  fresh.insert(final_supports, kSeed);
+  SoloMap raised = receiverAt(centre, kHitsFirst);
+  raised.insert(first_supports, kSeed);
+  SoloMap set_only = receiverAt(centre, kHitsFirst);
+  set_only.insert(first_supports, kSeed);
   for (const GaussianComponent& c : final_supports) {
-    ASSERT_TRUE(raised.raiseRemoteSupport(c.id, c.support, kSeed));
-    ASSERT_TRUE(set_only.applySupport(c.id, c.support));
+    ASSERT_TRUE(raised.raiseSupport(c.id, c.support, kSeed));
+    ASSERT_TRUE(set_only.setSupport(c.id, c.support));
   }
   EXPECT_LE(differingCells(raised.grid(), fresh.grid()), kMaxDiffering);
   EXPECT_GT(differingCells(set_only.grid(), fresh.grid()), 100);
 
   const GaussianComponent c = wallPatch(3, 0.0F, 5.0F);
-  FrameMapper once = receiverAt(centre, kHitsFirst);
-  once.integrateRemote(std::vector<GaussianComponent>{c}, kSeed);
-  FrameMapper steps = receiverAt(centre, kHitsFirst);
-  steps.integrateRemote(std::vector<GaussianComponent>{c}, kSeed);
-  ASSERT_TRUE(once.raiseRemoteSupport(c.id, 240.0F, kSeed));
-  for (const float s : {17.5F, 60.0F, 60.0F, 239.2F, 240.0F}) ASSERT_TRUE(steps.raiseRemoteSupport(c.id, s, kSeed));
+  SoloMap once = receiverAt(centre, kHitsFirst);
+  once.insert(std::vector<GaussianComponent>{c}, kSeed);
+  SoloMap steps = receiverAt(centre, kHitsFirst);
+  steps.insert(std::vector<GaussianComponent>{c}, kSeed);
+  ASSERT_TRUE(once.raiseSupport(c.id, 240.0F, kSeed));
+  for (const float s : {17.5F, 60.0F, 60.0F, 239.2F, 240.0F}) ASSERT_TRUE(steps.raiseSupport(c.id, s, kSeed));
   EXPECT_LE(differingCells(steps.grid(), once.grid()), kMaxDiffering);
 }
 
 TEST(RemoteSupportRaise, LowerSupportsAndComponentsAwayFromTheBoxTraceNothing) {
-  FrameMapper m = receiverAt({1.0, 0.0, 1.5});
+  SoloMap m = receiverAt({1.0, 0.0, 1.5});
   GaussianComponent far = wallPatch(4, 0.0F, 10.0F);
   far.origin_W += Eigen::Vector3f(40.0F, 0.0F, 0.0F);
   far.mean_W += Eigen::Vector3f(40.0F, 0.0F, 0.0F);
   const GaussianComponent near = wallPatch(5, 0.0F, 100.0F);
-  m.integrateRemote(std::vector<GaussianComponent>{far, near}, kSeed);
+  m.insert(std::vector<GaussianComponent>{far, near}, kSeed);
   const long long observed = m.grid().observedCellCount();
   const double entropy = m.grid().totalEntropyBits();
-  EXPECT_TRUE(m.raiseRemoteSupport(far.id, 500.0F, kSeed));   // beams never meet the box
-  EXPECT_TRUE(m.raiseRemoteSupport(near.id, 40.0F, kSeed));   // lowered: nothing to add
+  EXPECT_TRUE(m.raiseSupport(far.id, 500.0F, kSeed));   // beams never meet the box
+  EXPECT_TRUE(m.raiseSupport(near.id, 40.0F, kSeed));   // lowered: nothing to add
   EXPECT_EQ(m.grid().observedCellCount(), observed);
   EXPECT_EQ(m.grid().totalEntropyBits(), entropy);
   EXPECT_EQ(m.store().find(far.id)->component.support, 500.0F);
   EXPECT_EQ(m.store().find(near.id)->component.support, 40.0F);
-  EXPECT_FALSE(m.raiseRemoteSupport(ComponentId::make(3, 1, 99), 10.0F, kSeed));  // unknown id
-  EXPECT_FALSE(m.raiseRemoteSupport(near.id, -1.0F, kSeed));                      // invalid support
+  EXPECT_FALSE(m.raiseSupport(ComponentId::make(3, 1, 99), 10.0F, kSeed));  // unknown id
+  EXPECT_FALSE(m.raiseSupport(near.id, -1.0F, kSeed));                      // invalid support
 }
 
 }  // namespace

@@ -33,6 +33,11 @@ std::vector<Eigen::Vector3f> samplesOf(const GaussianComponent& c, int n, float 
   return out;
 }
 
+/// What the store's owner does with a match: adds each increment to its component.
+void applyTo(GmmStore& store, const ComponentUpdater::Result& r) {
+  for (const SupportIncrement& s : r.raised) store.addSupport(s.id, s.delta);
+}
+
 TEST(ComponentUpdater, PointsFromAComponentRaiseItsSupportOnly) {
   GmmStore store;
   const GaussianComponent wall = patch(1, Eigen::Vector3f(3.0F, 0.0F, 1.5F), true);
@@ -45,11 +50,13 @@ TEST(ComponentUpdater, PointsFromAComponentRaiseItsSupportOnly) {
   for (std::uint32_t i = 0; i < novel.size(); ++i) novel[i] = i;
   const std::vector<std::uint8_t> free_space(points.size(), 0);
   const ComponentUpdater updater;
-  const auto r = updater.apply(BeamBatch{wall.origin_W, points, in_range}, novel, free_space, store);
+  const auto r = updater.match(BeamBatch{wall.origin_W, points, in_range}, novel, free_space, store);
+  EXPECT_FLOAT_EQ(store.find(wall.id)->component.support, wall.support);  // matching leaves the store as it is
+  applyTo(store, r);
   EXPECT_TRUE(r.unmatched.empty());  // nothing left for EM: no new component
   EXPECT_EQ(r.matched_points, points.size());
-  ASSERT_EQ(r.updated.size(), 1U);
-  EXPECT_EQ(r.updated[0], wall.id);
+  ASSERT_EQ(r.raised.size(), 1U);
+  EXPECT_EQ(r.raised[0].id, wall.id);
   EXPECT_NEAR(store.find(wall.id)->component.support, wall.support + 300.0F, 1e-2F);
   EXPECT_FLOAT_EQ(store.find(far.id)->component.support, far.support);
   EXPECT_EQ(store.size(), 2U);
@@ -65,11 +72,12 @@ TEST(ComponentUpdater, FractionalSplitFollowsInverseDistances) {
   const std::vector<std::uint8_t> in_range{1};
   const std::vector<std::uint32_t> novel{0};
   const std::vector<std::uint8_t> free_space{0};
-  const auto r = ComponentUpdater().apply(BeamBatch{a.origin_W, z, in_range}, novel, free_space, store);
+  const auto r = ComponentUpdater().match(BeamBatch{a.origin_W, z, in_range}, novel, free_space, store);
+  applyTo(store, r);
   const float da = (0.1F * 0.1F) / (0.3F * 0.3F);
   const float db = (0.2F * 0.2F) / (0.3F * 0.3F);
   const float wa = (1.0F / da) / (1.0F / da + 1.0F / db);
-  EXPECT_EQ(r.updated.size(), 2U);
+  EXPECT_EQ(r.raised.size(), 2U);
   EXPECT_NEAR(store.find(a.id)->component.support - a.support, wa, 1e-4F);
   EXPECT_NEAR(store.find(b.id)->component.support - b.support, 1.0F - wa, 1e-4F);
 }
@@ -84,17 +92,19 @@ TEST(ComponentUpdater, FreeSpaceBeamsNeedANearbySensorOrigin) {
   for (std::uint32_t i = 0; i < novel.size(); ++i) novel[i] = i;
   const std::vector<std::uint8_t> free_space(points.size(), 1);
   const ComponentUpdater updater;  // d_s = 0.5 m
-  const auto far = updater.apply(BeamBatch{nr.origin_W + Eigen::Vector3f(0.0F, 0.8F, 0.0F), points, in_range}, novel,
+  const auto far = updater.match(BeamBatch{nr.origin_W + Eigen::Vector3f(0.0F, 0.8F, 0.0F), points, in_range}, novel,
                                  free_space, store);
+  applyTo(store, far);
   EXPECT_EQ(far.unmatched.size(), points.size());
   EXPECT_FLOAT_EQ(store.find(nr.id)->component.support, nr.support);
-  const auto near = updater.apply(BeamBatch{nr.origin_W + Eigen::Vector3f(0.0F, 0.2F, 0.0F), points, in_range}, novel,
+  const auto near = updater.match(BeamBatch{nr.origin_W + Eigen::Vector3f(0.0F, 0.2F, 0.0F), points, in_range}, novel,
                                   free_space, store);
+  applyTo(store, near);
   EXPECT_TRUE(near.unmatched.empty());
   EXPECT_NEAR(store.find(nr.id)->component.support, nr.support + 50.0F, 1e-3F);
   // In-range points never match a no-return component.
   const std::vector<std::uint8_t> hits(points.size(), 1);
-  const auto kinds = updater.apply(BeamBatch{nr.origin_W, points, hits}, novel, free_space, store);
+  const auto kinds = updater.match(BeamBatch{nr.origin_W, points, hits}, novel, free_space, store);
   EXPECT_EQ(kinds.unmatched.size(), points.size());
 }
 
