@@ -27,5 +27,5 @@ murmur_add_test(test_version_flags
   LINK murmur::build_info)
 if(MURMUR_BUILD_TESTS)
   # The test runs every built executable.
-  add_dependencies(test_version_flags murmur_programs)
+  add_dependencies(test_version_flags murmur_programs murmur_tools)
 endif()

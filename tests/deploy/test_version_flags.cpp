@@ -28,7 +28,7 @@ std::pair<std::string, int> capture(const std::string& command) {
 TEST(VersionFlags, EveryProgramNamesItselfTheVersionAndOneCommit) {
   const std::regex line(R"(^([a-z_]+) ([0-9]+\.[0-9]+\.[0-9]+) \(commit ([0-9a-f]{12}(-dirty)?|unknown)\)\n$)");
   for (const char* program : {"murmur_launch", "robot_agent", "world_sim", "monitor", "murmur_netns", "murmur_link_delayer",
-                              "map_safety"}) {
+                              "map_safety", "solo_explore"}) {
     const auto [out, status] = capture(std::string(MURMUR_BINARY_DIR) + "/bin/" + program + " --version");
     EXPECT_EQ(status, 0) << program;
     std::smatch m;

@@ -10,7 +10,7 @@ murmur_add_test(test_planning_grid_snapshot_builder SOURCES test_grid_snapshot_b
 murmur_add_test(test_planning_view_library SOURCES test_view_library.cpp LINK murmur::planning)
 murmur_add_test(test_planning_exploration_planner SOURCES test_exploration_planner.cpp LINK murmur::planning)
 murmur_add_test(test_planning_exploration_loop SOURCES test_exploration_loop.cpp LINK murmur::planning)
-murmur_add_test(test_planning_solo_exploration SOURCES test_solo_exploration.cpp LINK murmur::test_solo LABELS integration)
+murmur_add_test(test_planning_solo_exploration SOURCES test_solo_exploration.cpp LINK murmur::solo_explorer LABELS integration)
 murmur_add_test(test_planning_contact_map SOURCES test_contact_map.cpp LINK murmur::planning)
 murmur_add_test(test_planning_trail_retreat SOURCES test_trail_retreat.cpp LINK murmur::planning)
 murmur_add_test(test_planning_travel_graph SOURCES test_travel_graph.cpp LINK murmur::planning)

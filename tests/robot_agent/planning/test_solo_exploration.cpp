@@ -1,12 +1,12 @@
 // End to end, one robot: a small procedural room (10 x 10 x 3.2 m, two shelf rows, clutter),
-// rendered, mapped and planned with the production cores in lockstep (tests/support/solo_explorer).
+// rendered, mapped and planned with the production cores in lockstep (deploy/solo_explore/solo_explorer).
 // Ground truth: the simulator's collision count and the independent evaluation grid.
 #include <gtest/gtest.h>
 
-#include "tests/support/solo_explorer.h"
+#include "deploy/solo_explore/solo_explorer.h"
 #include "world_sim/scene/procedural_warehouse.h"
 
-namespace murmur::testing {
+namespace murmur::solo {
 namespace {
 
 constexpr double kDurationS = 240.0;  // an upper bound: it stops when done (measured 129.0 s; 157.5 s before the climb-slope rule, 65 s with beam-by-beam MC tracing)
@@ -51,4 +51,4 @@ TEST(SoloExploration, OneRobotExploresASmallRoomUntilDoneWithoutCollision) {
 }
 
 }  // namespace
-}  // namespace murmur::testing
+}  // namespace murmur::solo

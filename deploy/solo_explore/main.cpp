@@ -8,8 +8,9 @@
 #include <nlohmann/json.hpp>
 
 #include "common/config/scenario_document.h"
+#include "common/util/build_info.h"
 #include "robot_agent/mapping/gmm/gmm_file.h"
-#include "tests/support/solo_explorer.h"
+#include "deploy/solo_explore/solo_explorer.h"
 #include "world_sim/app/world_sim_config.h"
 #include "world_sim/motion/start_pose_sampler.h"
 #include "world_sim/scene/world_config.h"
@@ -38,7 +39,7 @@ struct SoloScenario {
 
 /// Unknown cells of the planner's last grid, binned by their distance to the true surface, and
 /// the views left with their gains: why exploration has not ended.
-nlohmann::json diagnoseEnd(const murmur::scene::World& world, const murmur::testing::SoloConfig& config,
+nlohmann::json diagnoseEnd(const murmur::scene::World& world, const murmur::solo::SoloConfig& config,
                            const murmur::robot_agent::PlanningNode& planner) {
   const murmur::planning::GridSnapshot& g = planner.snapshot();
   const auto& info = config.planning.planner.information;
@@ -102,6 +103,7 @@ int main(int argc, char** argv) {
   app.add_option("-s,--scenario", scenario_path, "Scenario YAML (default: built-in defaults)")->check(CLI::ExistingFile);
   app.add_option("--set", overrides, "Override a scenario key (repeatable)");
   app.add_option("--robot", robot, "Whose start pose to use (1-based)")->check(CLI::Range(1, 64));
+  app.set_version_flag("--version", murmur::util::versionLine("solo_explore"));
   app.add_flag("-q,--quiet", quiet, "No per-replan lines");
   app.add_flag("--diagnose", diagnose, "At the end: what the planner still counts as unknown, and the views left");
   app.add_option("--prior-gmm", prior_gmm,
@@ -123,7 +125,7 @@ int main(int argc, char** argv) {
     std::cerr << "solo_explore: " << e.what() << "\n";
     return 4;
   }
-  murmur::testing::SoloConfig config;
+  murmur::solo::SoloConfig config;
   config.camera = scenario.sensor.camera;
   config.render = scenario.sensor.render;
   config.collision = scenario.sim.collision;
@@ -158,7 +160,7 @@ int main(int argc, char** argv) {
     }
     config.start_W = starts[static_cast<std::size_t>(robot - 1)];
   }
-  const auto progress = [&](const murmur::testing::SoloReplan& r) {
+  const auto progress = [&](const murmur::solo::SoloReplan& r) {
     if (quiet) return;
     std::string actions;
     for (const int a : r.actions) actions += std::to_string(a) + " ";
@@ -171,7 +173,7 @@ int main(int argc, char** argv) {
   const auto finish = [&](const murmur::robot_agent::PlanningNode& planner, const murmur::mapping::SoloMap&) {
     if (diagnose) diagnosis = diagnoseEnd(world, config, planner);
   };
-  const murmur::testing::SoloResult result = murmur::testing::runSolo(world, config, progress, finish);
+  const murmur::solo::SoloResult result = murmur::solo::runSolo(world, config, progress, finish);
   double t90 = -1.0;
   const double final_reduction = result.entropy_reduction_bits.empty() ? 0.0 : result.entropy_reduction_bits.back().second;
   for (const auto& [t, bits] : result.entropy_reduction_bits)

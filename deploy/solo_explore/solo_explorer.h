@@ -15,7 +15,7 @@
 #include "world_sim/render/depth_renderer.h"
 #include "world_sim/scene/world.h"
 
-namespace murmur::testing {
+namespace murmur::solo {
 
 /// One robot exploring in-process: the same cores as world_sim, robot_agent and the monitor's
 /// evaluation grid, stepped in lockstep without DDS (tests and the exploration bench).
@@ -72,4 +72,4 @@ SoloResult runSolo(const scene::World& world, const SoloConfig& config,
                    const std::function<void(const SoloReplan&)>& on_replan = {},
                    const std::function<void(const robot_agent::PlanningNode&, const mapping::SoloMap&)>& on_finish = {});
 
-}  // namespace murmur::testing
+}  // namespace murmur::solo

@@ -1,9 +1,9 @@
-#include "tests/support/solo_explorer.h"
+#include "deploy/solo_explore/solo_explorer.h"
 
 #include "common/util/steady_clock.h"
 #include "world_sim/motion/robot_body.h"
 
-namespace murmur::testing {
+namespace murmur::solo {
 namespace {
 
 double wallSeconds() { return util::steadySeconds(); }
@@ -87,4 +87,4 @@ SoloResult runSolo(const scene::World& world, const SoloConfig& config,
   return result;
 }
 
-}  // namespace murmur::testing
+}  // namespace murmur::solo
