@@ -29,7 +29,7 @@ constexpr std::array<std::pair<ClockMode, const char*>, 2> enumNames(ClockMode) 
   return {{{ClockMode::kLockstep, "lockstep"}, {ClockMode::kFreeRunning, "free_running"}}};
 }
 
-/// Simulation clock (ARCHITECTURE section 1): lockstep by default, free-running for demos.
+/// Simulation clock (docs/architecture.md): lockstep by default, free-running for demos.
 struct ClockConfig {
   ClockMode mode = ClockMode::kLockstep;
   double tick_period_s = 0.1;         ///< simulated seconds per tick

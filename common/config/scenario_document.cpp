@@ -1,6 +1,7 @@
 #include "common/config/scenario_document.h"
 
 #include <algorithm>
+#include <cstdlib>
 #include <filesystem>
 
 namespace murmur::config {
@@ -55,7 +56,18 @@ std::string ScenarioDocument::baseDir() const {
   return base && base.IsScalar() ? base.Scalar() : "";
 }
 
-std::string ScenarioDocument::resolvePath(const std::string& path) const {
+std::string ScenarioDocument::resolvePath(const std::string& written) const {
+  std::string path = written;
+  if (path.rfind("${", 0) == 0) {
+    const std::size_t close = path.find('}');
+    if (close == std::string::npos) throw ConfigError("path '" + written + "': '${' without a closing '}'");
+    const std::string name = path.substr(2, close - 2);
+    const char* value = std::getenv(name.c_str());
+    if (value == nullptr || *value == '\0')
+      throw ConfigError("path '" + written + "' starts with ${" + name + "}, which is not set: set " + name +
+                        " to the folder it stands for");
+    path = std::string(value) + path.substr(close + 1);
+  }
   if (path.empty() || std::filesystem::path(path).is_absolute() || baseDir().empty()) return path;
   return (std::filesystem::path(baseDir()) / path).lexically_normal().string();
 }

@@ -52,8 +52,10 @@ class ScenarioDocument {
     return out.c_str();
   }
 
-  /// Resolves a path written in the scenario: absolute paths stay, relative ones are taken
-  /// from the folder of the scenario file the user gave (kept as `base_dir` in run copies).
+  /// Resolves a path written in the scenario: a leading `${NAME}` is the environment variable
+  /// NAME (ConfigError naming it when unset or empty); then absolute paths stay, relative ones
+  /// are taken from the folder of the scenario file the user gave (kept as `base_dir` in run
+  /// copies).
   std::string resolvePath(const std::string& path) const;
   /// Folder relative paths are resolved against ("" = the working directory).
   std::string baseDir() const;

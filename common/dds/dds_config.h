@@ -32,7 +32,7 @@ struct TeamTransportConfig {
   std::vector<std::string> initial_peers{"127.0.0.1"};
   /// Flow controller limit per robot participant, bytes per second (0 = unlimited).
   std::int64_t bandwidth_bytes_per_s = 0;
-  /// Flow controller period; 50-100 ms wastes little of the budget (ARCHITECTURE section 8).
+  /// Flow controller period; 50-100 ms wastes little of the budget (docs/network.md).
   int flow_period_ms = 100;
   /// Largest datagram: near the MTU so a lost fragment costs one repair, not 44.
   int max_message_size_bytes = 1400;
@@ -86,7 +86,7 @@ struct SecurityConfig {
   void validate(config::Issues& issues) const;
 };
 
-/// DDS settings of a run (ARCHITECTURE section 1: two domains per process).
+/// DDS settings of a run (docs/architecture.md: two domains per process).
 struct DdsConfig {
   int sim_domain = 10;           ///< SIM domain id (sensor/actuator bus)
   int team_domain = 11;          ///< TEAM domain id (radio network)

@@ -88,7 +88,7 @@ void applySecurity(fdds::DomainParticipantQos& qos, const SecurityConfig& config
   set("dds.sec.access.builtin.Access-Permissions.permissions", uri(files.permissions));
   set("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
 
-  // The authentication handshake sends datagrams of about 5 KB (measured, issue #9): with a
+  // The authentication handshake sends datagrams of about 5 KB (measured): with a
   // limit near the MTU every handshake fails without a clear error.
   const auto min_size = static_cast<std::uint32_t>(config.min_message_size_bytes);
   for (auto& transport : qos.transport().user_transports) {

@@ -4,7 +4,7 @@
 
 namespace murmur::dds {
 
-/// The two DDS domains of ARCHITECTURE section 1.
+/// The two DDS domains (docs/architecture.md).
 enum class Domain { kSim, kTeam };
 
 /// Every topic of the system. Names and QoS live in one place (qos_presets.cpp).

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Where and when the robots of an experiment folder collided (issue 8: zero collisions).
+"""Where and when the robots of an experiment folder collided (the target is none).
 
     /usr/bin/python3 deploy/experiments/collisions.py EXP [--configs E1,E2] [--radius 0.5] [--before 3.0]
 

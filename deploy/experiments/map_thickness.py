@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""How thick the team maps of an experiment folder are (issue 8: thin structures smeared).
+"""How thick the team maps of an experiment folder are (thin structures smeared into thick ones).
 
     /usr/bin/python3 deploy/experiments/map_thickness.py EXP [--configs E1] [--thick 0.1,0.2,0.4]
 

@@ -34,7 +34,7 @@ CONFIGS = ("E1", "E2", "E3", "E4")
 
 
 def parse(argv):
-    p = argparse.ArgumentParser(description="murmur experiment matrix (issue 8)")
+    p = argparse.ArgumentParser(description="murmur experiment matrix")
     p.add_argument("--scenario", required=True, help="scenario YAML (world, team, sensor; no sim.start_poses)")
     p.add_argument("--configs", default="E1,E2,E3,E4", help="comma-separated subset of E1,E2,E3,E4")
     p.add_argument("--trials", type=int, default=5)

@@ -19,7 +19,7 @@ import os
 import sys
 
 WORLDS = (
-    # (name, scenario, duration_s, the bar: (reachable fraction, by this time))
+    # (name, scenario, duration_s, the bar the table checks: (reachable fraction, by this time))
     ("office", "deploy/scenarios/office.yaml", 900.0, (0.90, 900.0)),
     ("tunnels", "deploy/scenarios/tunnels.yaml", 1800.0, (0.50, 1800.0)),
     ("cpr_office", "deploy/scenarios/cpr_office.yaml", 600.0, (0.90, 600.0)),

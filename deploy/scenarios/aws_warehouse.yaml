@@ -7,7 +7,7 @@ team:
   robots: 3
 world:
   kind: sdf
-  path: ../../../shared/data/worlds/aws_small_warehouse/worlds/small_warehouse.world
+  path: ${MURMUR_SHARED_DATA}/worlds/aws_small_warehouse/worlds/small_warehouse.world
 sim:
   start_poses:
     - [0.0, -8.0, 1.2, 90.0]

@@ -1,4 +1,4 @@
-# Experiments (issue 8, docs/experiments.md): the AWS RoboMaker small warehouse (roofed,
+# Experiments (docs/experiments.md): the AWS RoboMaker small warehouse (roofed,
 # 14.0 x 20.9 x 10.2 m) with three robots. The configuration is one key,
 # experiment.config: E1 | E2 | E3 | E4 (deploy/experiments/run_matrix.py sets it, with the
 # trial's sim.start_seed); start poses are sampled near the floor, so none are listed here.
@@ -9,7 +9,7 @@ team:
   robots: 3
 world:
   kind: sdf
-  path: ../../../shared/data/worlds/aws_small_warehouse/worlds/small_warehouse.world
+  path: ${MURMUR_SHARED_DATA}/worlds/aws_small_warehouse/worlds/small_warehouse.world
 sim:
   start_seed: 101
   start_sampler:

@@ -1,4 +1,4 @@
-# Experiments (issue 8, docs/experiments.md): the procedural large warehouse, 60 x 40 x 10 m
+# Experiments (docs/experiments.md): the procedural large warehouse, 60 x 40 x 10 m
 # (shelf rows, clutter, offices and a mezzanine at the +x end, no roof), three robots. The
 # configuration is one key, experiment.config: E1 | E2 | E3 | E4; start poses are sampled near
 # the floor from sim.start_seed (the runner sets one per trial, the same in every configuration).

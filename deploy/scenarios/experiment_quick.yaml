@@ -1,4 +1,4 @@
-# Experiments (issue 8): the quick matrix that CI runs end to end (tests/experiments): a small
+# Experiments: the quick matrix that CI runs end to end (tests/experiments): a small
 # procedural room-sized warehouse, two robots, a few simulated seconds. Checks the pipeline
 # (every file produced, numbers sane), not the science.
 name: experiment_quick

@@ -12,7 +12,7 @@
 namespace murmur::planning {
 
 /// The travel distance d(x) of Sec. V-C over the traversable (safe) cells of the local grid,
-/// by fast marching with the l1 closed-form update (ARCHITECTURE.md Sec. 9), and the distance
+/// by fast marching with the l1 closed-form update (docs/planning.md), and the distance
 /// reward R_dist(x_T) = max(d(x_0) - d(x_T), 0). Not thread-safe while computing; const
 /// queries are thread-safe.
 class DistanceField {

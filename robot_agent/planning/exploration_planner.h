@@ -22,7 +22,7 @@
 
 namespace murmur::planning {
 
-/// Sources of the distance reward R_dist (experiments E1/E2, E4, E3 of ARCHITECTURE.md Sec. 5).
+/// Sources of the distance reward R_dist (experiments E1/E2, E4, E3 of docs/experiments.md).
 enum class DistanceSource {
   kViewLibrary,  ///< views of the library (Sec. V-C)
   kFrontiers,    ///< frontier cells of the local grid (baseline)

@@ -20,7 +20,7 @@ void Mcts::Config::validate(config::Issues& issues) const {
 double Mcts::Config::explorationConstant() const {
   if (exploration_constant > 0.0) return exploration_constant;
   const double h = horizon;
-  return 0.18 * h * h + 0.31;  // first author's public MCTS defaults (ARCHITECTURE.md Sec. 9)
+  return 0.18 * h * h + 0.31;  // first author's public MCTS defaults (docs/planning.md)
 }
 
 std::int64_t Mcts::Config::iterationBudget() const {

@@ -55,9 +55,9 @@ class Mcts {
       v("normalize_rewards", normalize_rewards);
     }
     void validate(config::Issues& issues) const;
-    /// The UCT constant in use (ARCHITECTURE.md Sec. 9 default when not set).
+    /// The UCT constant in use (the default of docs/planning.md when not set).
     double explorationConstant() const;
-    /// The default iteration budget in use (ARCHITECTURE.md Sec. 9 default when not set).
+    /// The default iteration budget in use (the default of docs/planning.md when not set).
     std::int64_t iterationBudget() const;
   };
 

@@ -36,7 +36,7 @@ struct IngestCounts {
   std::uint16_t claimed_robot = 0;      ///< robot id in the sender's last sample (for logs; untrusted)
 };
 
-/// Per-sender admission of received TEAM samples against a flooding teammate (issue #9): a
+/// Per-sender admission of received TEAM samples against a flooding teammate: a
 /// token bucket of accepted bytes per sender (rate bytes_per_s, depth burst_bytes), a cap on
 /// one sample's size and on the number of senders tracked. Pure: time is passed in. Not
 /// thread-safe (the bus guards it).

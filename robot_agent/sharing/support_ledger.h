@@ -11,7 +11,7 @@
 
 namespace murmur::sharing {
 
-/// Supports as a grow-only counter per component (ARCHITECTURE section 2): one absolute value
+/// Supports as a grow-only counter per component (docs/sharing.md): one absolute value
 /// per (component, contributing robot), merged by max, summed in robot order. Duplicated,
 /// reordered or retransmitted updates converge to the same total, bit for bit, on every
 /// robot. Keeps, per contributor, an order-independent digest of its contributions (for the

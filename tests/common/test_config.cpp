@@ -122,6 +122,24 @@ TEST(Config, YamlSyntaxErrorGivesTheLine) {
   }
 }
 
+TEST(Config, APathMayStartWithAnEnvironmentVariable) {
+  const ScenarioDocument doc = ScenarioDocument::parse("base_dir: /scenarios\n");
+  ::setenv("MURMUR_TEST_WORLDS", "/data/worlds", 1);
+  EXPECT_EQ(doc.resolvePath("${MURMUR_TEST_WORLDS}/office/office.dae"), "/data/worlds/office/office.dae");
+  ::setenv("MURMUR_TEST_WORLDS", "relative/worlds", 1);  // a relative value is taken from the scenario's folder
+  EXPECT_EQ(doc.resolvePath("${MURMUR_TEST_WORLDS}/a.dae"), "/scenarios/relative/worlds/a.dae");
+  ::unsetenv("MURMUR_TEST_WORLDS");
+  try {
+    doc.resolvePath("${MURMUR_TEST_WORLDS}/a.dae");
+    FAIL() << "an unset variable must be an error";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("MURMUR_TEST_WORLDS"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(doc.resolvePath("${MURMUR_TEST_WORLDS/a.dae"), ConfigError);
+  EXPECT_EQ(doc.resolvePath("worlds/a.dae"), "/scenarios/worlds/a.dae");
+  EXPECT_EQ(doc.resolvePath("/abs/a.dae"), "/abs/a.dae");
+}
+
 TEST(Config, MissingFileIsNamed) {
   try {
     ScenarioDocument::loadFile("/nonexistent/scenario.yaml");

@@ -31,7 +31,7 @@ struct RobotRecord {
   std::uint32_t restarts = 0;
 };
 
-/// Decides when a lockstep tick is complete (ARCHITECTURE section 1): every live robot has
+/// Decides when a lockstep tick is complete (docs/architecture.md): every live robot has
 /// acked it, or has been silent for longer than the ack timeout and is declared dead so that
 /// one crash never hangs the team. Pure: the caller passes the time (wall seconds).
 class LockstepCoordinator {

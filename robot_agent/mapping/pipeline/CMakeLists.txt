@@ -1,4 +1,4 @@
-# Per-frame mapping pipeline (ARCHITECTURE.md section 3): the steps of frame/, em/, grid/, gmm/
+# Per-frame mapping pipeline (docs/mapping.md, "Per-frame order"): the steps of frame/, em/, grid/, gmm/
 # and update/ in order, plus snapping to the wire precision of idl/map_delta.idl.
 murmur_add_library(mapping_pipeline ALIAS murmur::mapping_pipeline
   SOURCES component_quantizer.cpp frame_mapper.cpp solo_map.cpp

@@ -35,7 +35,7 @@ struct FrameTimings {
   double total_s = 0.0;      ///< the whole process() call
 };
 
-/// Counts of one frame, for telemetry (ARCHITECTURE.md section 2, Telemetry).
+/// Counts of one frame, for telemetry (docs/monitor.md).
 struct FrameStats {
   std::size_t points_in = 0;               ///< points from the image (returns and no-return beams)
   std::size_t points_in_range = 0;         ///< of those, returns
@@ -81,7 +81,7 @@ struct TraceResult {
   std::size_t mc_samples = 0;  ///< beams cast into the grid
 };
 
-/// The per-frame mapping pipeline of one robot (ARCHITECTURE.md section 3, Sec. IV): owns the
+/// The per-frame mapping pipeline of one robot (docs/mapping.md, "Per-frame order"; Sec. IV): owns the
 /// sliding local grid; reads the global GMM (owned by the caller: sharing::TeamMap on a robot,
 /// SoloMap alone) and emits what a frame adds to it. Pure: no clock (time source injected), no
 /// files, no DDS; randomness from the seeds passed in. Not thread-safe: one mapping thread owns it.
