@@ -11,6 +11,7 @@
 #include "common/util/shutdown.h"
 #include "common/util/steady_clock.h"
 #include "monitor/evaluation/grid_file.h"
+#include "monitor/evaluation/top_down_view.h"
 #include "world_sim/scene/world_config.h"
 
 namespace murmur::monitor {
@@ -198,12 +199,22 @@ void MonitorApp::report(double now_s) {
   }
 }
 
-void MonitorApp::publishDashboard(double now_s) {
+void MonitorApp::publishDashboard(double now_s, bool final) {
   if (dashboard_.url().empty()) return;
   const nlohmann::json chunk = team_map_.ellipsesJson(ellipses_published_, team_map_.ellipseCount());
   dashboard_.appendEllipses(chunk["ellipses"]);
   ellipses_published_ = chunk["next"].get<std::size_t>();
   dashboard_.setState(dashboardState(now_s));
+  // The top-down view scans the whole evaluation grid: every kOccupancyPeriodS, and at the end.
+  if (grid_ && (final || now_s - occupancy_published_s_ >= kOccupancyPeriodS)) {
+    const TopDownView view = topDownView(*grid_);
+    dashboard_.setOccupancy({{"width", view.width},
+                             {"height", view.height},
+                             {"pixel_m", view.pixel_m},
+                             {"min_W", {view.min_W.x(), view.min_W.y()}},
+                             {"cells", view.encoded()}});
+    occupancy_published_s_ = now_s;
+  }
 }
 
 void MonitorApp::run() {
@@ -258,7 +269,7 @@ void MonitorApp::run() {
   collectReachable(0.0);
   const double now = util::steadySeconds();
   report(now);
-  publishDashboard(now);
+  publishDashboard(now, true);
   run_wall_s_ = now - start_s_;  // the summary's span: start to end of listening (not the plots)
   run_cpu_s_ = processCpuSeconds();
   if (!run_dir_.empty()) writeOutputs();

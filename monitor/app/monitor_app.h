@@ -55,7 +55,8 @@ class MonitorApp {
   void startReachableWhenSeeded();
   void collectReachable(double wait_s);
   void report(double now_s);
-  void publishDashboard(double now_s);
+  /// Publishes the dashboard's state (and, every kOccupancyPeriodS or when `final`, its top-down view).
+  void publishDashboard(double now_s, bool final = false);
   void writeOutputs();
   void runPlots();
   void takeScreenshot();
@@ -99,6 +100,8 @@ class MonitorApp {
   std::unique_ptr<FrameBacklog> backlog_;  ///< frames received, not yet evaluated (null when evaluation is off)
   std::size_t components_overheard_ = 0;
   std::size_t ellipses_published_ = 0;
+  static constexpr double kOccupancyPeriodS = 2.0;  ///< wall seconds between top-down views
+  double occupancy_published_s_ = -1e9;
   double run_wall_s_ = 0.0;   ///< start to the end of listening (set when run() ends)
   double run_cpu_s_ = -1.0;   ///< the process's CPU seconds at that moment
 };

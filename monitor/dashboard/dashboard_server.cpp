@@ -53,6 +53,15 @@ void DashboardServer::routes() {
     res.set_header("Cache-Control", "no-store");
     res.set_content(body, "application/json");
   });
+  server_->Get("/api/occupancy", [this](const httplib::Request&, httplib::Response& res) {
+    std::string body;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      body = occupancy_;
+    }
+    res.set_header("Cache-Control", "no-store");
+    res.set_content(body, "application/json");
+  });
   server_->Get("/api/components", [this](const httplib::Request& req, httplib::Response& res) {
     std::size_t since = 0;
     if (req.has_param("since")) {
@@ -126,6 +135,12 @@ void DashboardServer::setState(const nlohmann::json& state) {
   std::string body = state.dump();
   std::lock_guard<std::mutex> lock(mutex_);
   state_ = std::move(body);
+}
+
+void DashboardServer::setOccupancy(const nlohmann::json& occupancy) {
+  std::string body = occupancy.dump();
+  std::lock_guard<std::mutex> lock(mutex_);
+  occupancy_ = std::move(body);
 }
 
 void DashboardServer::appendEllipses(const nlohmann::json& rows) {

@@ -20,8 +20,8 @@ namespace murmur::monitor {
 
 /// The live dashboard's HTTP server (cpp-httplib): the page and its script (embedded in the
 /// binary), Chart.js from Debian's libjs-chart.js, and the JSON endpoints documented in
-/// docs/monitor.md (/api/state, /api/components). Serves on its own thread; the owner publishes
-/// snapshots with setState() and appendEllipses(), both thread-safe.
+/// docs/monitor.md (/api/state, /api/components, /api/occupancy). Serves on its own thread; the owner publishes
+/// snapshots with setState(), setOccupancy() and appendEllipses(), all thread-safe.
 class DashboardServer {
  public:
   struct Config {
@@ -60,6 +60,9 @@ class DashboardServer {
 
   /// Replaces the document served at /api/state.
   void setState(const nlohmann::json& state);
+  /// Replaces the document served at /api/occupancy (the evaluation grid's top-down view:
+  /// width, height, pixel_m, min_W, cells as one '0'/'1'/'2' character per pixel).
+  void setOccupancy(const nlohmann::json& occupancy);
   /// Appends ellipse rows ([robot, x_m, y_m, a_m, b_m, angle_rad] each) to /api/components.
   void appendEllipses(const nlohmann::json& rows);
   /// True when the Chart.js file exists under scripts_dir.
@@ -74,6 +77,7 @@ class DashboardServer {
   int port_ = 0;
   mutable std::mutex mutex_;
   std::string state_ = "{}";
+  std::string occupancy_ = "{}";
   std::vector<std::string> ellipses_;  ///< each row already serialized
 };
 

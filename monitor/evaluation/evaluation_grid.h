@@ -95,6 +95,8 @@ class EvaluationGrid {
   std::size_t knownCellCount() const;
   /// True when the cell with this index (CellLattice order) has had an update: known, free or occupied.
   bool isKnown(std::size_t index) const { return (clamp_state_[index] & kKnownBit) != 0; }
+  /// True when the cell with this index is more likely occupied than free (log-odds above 0).
+  bool isOccupied(std::size_t index) const { return log_odds_[index] > 0.0F; }
   /// The cells that became known in the last integrate() call (each cell appears in exactly one
   /// call's list over the grid's life), CellLattice indices; valid until the next integrate().
   std::span<const std::uint32_t> newlyKnownCells() const;

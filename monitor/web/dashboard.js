@@ -1,4 +1,5 @@
-// murmur monitor dashboard: polls /api/state (and /api/components incrementally) once a second.
+// murmur monitor dashboard: polls /api/state (and /api/components incrementally, /api/occupancy
+// every 2 s) once a second.
 'use strict';
 // Stacked kinds: a MapDelta as its two parts, components and supports (docs/monitor.md); its
 // total (map_delta) only for a state without the parts.
@@ -7,6 +8,10 @@ const KINDS_UNSPLIT = ['map_delta', 'view_delta', 'telemetry', 'point_delta'];
 const haveChart = typeof Chart !== 'undefined';
 const charts = {};
 const ellipses = [];
+// The evaluation grid from above (/api/occupancy), as an image of its pixels: walls dark,
+// free light, unknown grey; refetched every 2 s.
+let occupancy = null, occupancyImage = null, occupancyFetched = 0;
+const OCCUPANCY_COLOURS = { '0': [190, 190, 190, 255], '1': [250, 250, 250, 255], '2': [35, 35, 35, 255] };
 let nextEllipse = 0;
 let drawCount = 0;
 
@@ -91,15 +96,22 @@ function drawMap(s) {
   const boxW = (hi[0] - lo[0]) * scale, boxH = (hi[1] - lo[1]) * scale;
   ctx.strokeStyle = '#000'; ctx.lineWidth = 2;
   ctx.strokeRect(X(lo[0]), Y(hi[1]), boxW, boxH);
-  // Components are drawn clipped to the world box: a large one's 2-sigma ellipse reaches past
-  // the walls, and unclipped only the side with canvas to spare (the right) showed it, which
-  // made large ellipses look displaced toward +x.
+  // What the evaluation grid knows, and on request the team's GMM components, clipped to the
+  // world box (a large component's 2-sigma ellipse reaches past the walls).
   ctx.save();
   ctx.beginPath(); ctx.rect(X(lo[0]), Y(hi[1]), boxW, boxH); ctx.clip();
-  for (const e of ellipses) {
-    ctx.beginPath();
-    ctx.ellipse(X(e[1]), Y(e[2]), Math.max(0.5, e[3] * scale), Math.max(0.5, e[4] * scale), -e[5], 0, 2 * Math.PI);
-    ctx.fillStyle = robotColor(e[0], 0.25); ctx.fill();
+  if (occupancyImage) {
+    ctx.imageSmoothingEnabled = false;
+    const w = occupancy.width * occupancy.pixel_m, h = occupancy.height * occupancy.pixel_m;
+    ctx.drawImage(occupancyImage, X(occupancy.min_W[0]), Y(occupancy.min_W[1] + h), w * scale, h * scale);
+  }
+  const gmm = document.getElementById('show-gmm');
+  if (!occupancyImage || (gmm && gmm.checked)) {
+    for (const e of ellipses) {
+      ctx.beginPath();
+      ctx.ellipse(X(e[1]), Y(e[2]), Math.max(0.5, e[3] * scale), Math.max(0.5, e[4] * scale), -e[5], 0, 2 * Math.PI);
+      ctx.fillStyle = robotColor(e[0], 0.25); ctx.fill();
+    }
   }
   ctx.restore();
   document.getElementById('drawn').setAttribute('data-map-box',
@@ -143,6 +155,27 @@ function drawTable(s) {
   document.getElementById('robots').innerHTML = html;
 }
 
+async function fetchOccupancy() {
+  if (occupancy && Date.now() - occupancyFetched < 2000) return;
+  occupancyFetched = Date.now();
+  const o = await (await fetch('/api/occupancy', { cache: 'no-store' })).json();
+  if (!o.cells || o.cells.length !== o.width * o.height) return;
+  const c = document.createElement('canvas');
+  c.width = o.width; c.height = o.height;
+  const cx = c.getContext('2d');
+  const img = cx.createImageData(o.width, o.height);
+  for (let y = 0; y < o.height; ++y)
+    for (let x = 0; x < o.width; ++x)  // rows from y minimum; the image's first row is north
+      img.data.set(OCCUPANCY_COLOURS[o.cells[y * o.width + x]] || OCCUPANCY_COLOURS['0'], 4 * ((o.height - 1 - y) * o.width + x));
+  cx.putImageData(img, 0, 0);
+  occupancy = o; occupancyImage = c;
+  const count = ch => o.cells.split(ch).length - 1;
+  const marker = document.getElementById('drawn');
+  marker.setAttribute('data-occupancy', o.width + 'x' + o.height);
+  marker.setAttribute('data-occupancy-free', String(count('1')));
+  marker.setAttribute('data-occupancy-obstacles', String(count('2')));
+}
+
 async function fetchEllipses() {
   for (let i = 0; i < 20; ++i) {
     const res = await fetch('/api/components?since=' + nextEllipse, { cache: 'no-store' });
@@ -159,6 +192,7 @@ async function tick() {
     const s = await res.json();
     if (s.world_box) {
       await fetchEllipses();
+      await fetchOccupancy();
       document.getElementById('scenario').textContent = '- ' + s.scenario + ' (' + s.config_name + ')';
       const covered = coverageText(s);
       const explored = (s.entropy ? (100 * s.entropy.fraction_of_box).toFixed(2) + ' % of the box explored' : 'no evaluation') +

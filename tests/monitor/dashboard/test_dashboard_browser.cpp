@@ -32,6 +32,11 @@ TEST(DashboardBrowser, HeadlessChromiumDrawsTheChartsAndTheMap) {
   const TeamMapView map = testing::syntheticMap(kEllipses);
   server.setState(testing::syntheticState(map));
   server.appendEllipses(map.ellipsesJson(0, kEllipses)["ellipses"]);
+  // A 10 x 6 top-down view: a wall ring around free floor, one unknown pixel.
+  std::string cells;
+  for (int y = 0; y < 6; ++y)
+    for (int x = 0; x < 10; ++x) cells += (x == 0 || y == 0 || x == 9 || y == 5) ? '2' : (x == 4 && y == 3 ? '0' : '1');
+  server.setOccupancy({{"width", 10}, {"height", 6}, {"pixel_m", 0.5}, {"min_W", {0.0, 0.0}}, {"cells", cells}});
 
   const std::string dir = std::string(MURMUR_BINARY_DIR) + "/test_dashboard_browser";
   std::filesystem::create_directories(dir);
@@ -45,6 +50,9 @@ TEST(DashboardBrowser, HeadlessChromiumDrawsTheChartsAndTheMap) {
   EXPECT_EQ(attribute(dom, "data-charts"), "yes") << "Chart.js did not load";
   EXPECT_EQ(attribute(dom, "data-robot-markers"), "2");
   EXPECT_EQ(attribute(dom, "data-ellipses"), std::to_string(kEllipses));
+  EXPECT_EQ(attribute(dom, "data-occupancy"), "10x6");
+  EXPECT_EQ(attribute(dom, "data-occupancy-obstacles"), "28");  // the ring
+  EXPECT_EQ(attribute(dom, "data-occupancy-free"), "31");       // 8 x 4 inside, one unknown
   EXPECT_EQ(attribute(dom, "data-entropy-points"), "11");
   EXPECT_EQ(attribute(dom, "data-coverage-points"), "11");
   EXPECT_EQ(attribute(dom, "data-coverage"), "42.00 % of 1234.5 m3 reachable");

@@ -56,6 +56,18 @@ TEST(DashboardServer, ServesThePageTheStateAndTheComponentsIncrementally) {
   ASSERT_TRUE(bad);
   EXPECT_EQ(bad->status, 400);
 
+  // The top-down view: empty until the monitor publishes one, then exactly what it published.
+  auto none = client.Get("/api/occupancy");
+  ASSERT_TRUE(none);
+  EXPECT_EQ(nlohmann::json::parse(none->body), nlohmann::json::object());
+  const nlohmann::json occupancy = {{"width", 3}, {"height", 2}, {"pixel_m", 0.1}, {"min_W", {-1.0, -2.0}}, {"cells", "012210"}};
+  server.setOccupancy(occupancy);
+  auto view = client.Get("/api/occupancy");
+  ASSERT_TRUE(view);
+  EXPECT_EQ(view->get_header_value("Content-Type"), "application/json");
+  EXPECT_EQ(nlohmann::json::parse(view->body), occupancy);
+  EXPECT_NE(script->body.find("/api/occupancy"), std::string::npos);
+
   auto chart = client.Get("/scripts/chart.js");
   ASSERT_TRUE(chart);
   EXPECT_EQ(chart->status, server.chartJsAvailable() ? 200 : 404);

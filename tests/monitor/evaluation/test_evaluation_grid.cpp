@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -14,6 +15,7 @@
 
 #include "monitor/evaluation/evaluation_grid.h"
 #include "monitor/evaluation/grid_file.h"
+#include "monitor/evaluation/top_down_view.h"
 #include "world_sim/render/depth_renderer.h"
 #include "world_sim/scene/primitives.h"
 
@@ -311,6 +313,48 @@ TEST(EvaluationGrid, BtExportRoundTrips) {
   EXPECT_GT(occupied, 0u);
   EXPECT_EQ(read_occupied, occupied);
   EXPECT_EQ(writeGridBt(grid, "/nonexistent_dir/x.bt"), GridFileStatus::kCannotOpen);
+}
+
+// From above, the room after a full turn: its four walls are obstacle pixels, the floor between
+// them free (floor and ceiling are two cells of a mostly free column), nothing is left unknown
+// inside; an empty grid is all unknown; coarser pixels keep the walls.
+TEST(TopDownView, TheRoomReadsAsWallsAroundFreeFloor) {
+  EvaluationGrid empty(roomBox(), strideOne());
+  const TopDownView none = topDownView(empty);
+  EXPECT_TRUE(std::all_of(none.cells.begin(), none.cells.end(), [](std::uint8_t c) { return c == TopDownView::kUnknown; }));
+
+  EvaluationGrid grid(roomBox(), strideOne());
+  for (const RenderedFrame& f : frames()) grid.integrate(f.view());
+  const TopDownView view = topDownView(grid);
+  const CellLattice lattice = grid.lattice();  // the room's walls run through the middle of its edge columns
+  ASSERT_EQ(view.width, lattice.dims[0]);
+  ASSERT_EQ(view.height, lattice.dims[1]);
+  EXPECT_DOUBLE_EQ(view.pixel_m, kResM);
+  EXPECT_LT((view.min_W - grid.cellBounds_W().min().head<2>()).norm(), 1e-9);
+  int wall = 0, wall_obstacle = 0, inside = 0, inside_free = 0;
+  for (int y = 0; y < view.height; ++y)
+    for (int x = 0; x < view.width; ++x) {
+      const bool on_wall = x == 0 || y == 0 || x == view.width - 1 || y == view.height - 1;
+      const bool deep_inside = x >= 2 && y >= 2 && x < view.width - 2 && y < view.height - 2;
+      if (on_wall) {
+        ++wall;
+        wall_obstacle += view.at(x, y) == TopDownView::kObstacle;
+      } else if (deep_inside) {
+        ++inside;
+        inside_free += view.at(x, y) == TopDownView::kFree;
+      }
+    }
+  EXPECT_GE(wall_obstacle, 0.9 * wall) << wall_obstacle << " of " << wall;
+  EXPECT_GE(inside_free, 0.95 * inside) << inside_free << " of " << inside;
+  EXPECT_EQ(view.encoded().size(), view.cells.size());
+  EXPECT_EQ(view.encoded()[0], '0' + view.cells[0]);
+
+  const TopDownView coarse = topDownView(grid, 20);  // 61 x 41 columns: 4 x 4 columns a pixel
+  ASSERT_EQ(coarse.width, 16);
+  ASSERT_EQ(coarse.height, 11);
+  EXPECT_DOUBLE_EQ(coarse.pixel_m, 4 * kResM);
+  for (int x = 0; x < coarse.width; ++x) EXPECT_EQ(coarse.at(x, 0), TopDownView::kObstacle) << x;
+  EXPECT_EQ(coarse.at(8, 5), TopDownView::kFree);
 }
 
 }  // namespace
