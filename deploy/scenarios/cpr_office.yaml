@@ -10,7 +10,7 @@ team:
   robots: 3
 world:
   kind: mesh
-  path: ../../../shared/data/worlds/cpr_office/cpr_office_gazebo/meshes/office.dae
+  path: ${MURMUR_SHARED_DATA}/worlds/cpr_office/cpr_office_gazebo/meshes/office.dae
 sim:
   # Starts sampled from sim.start_seed inside the building's central open area (the mesh's box
   # also holds the outdoors, so the world gives no start region of its own).
