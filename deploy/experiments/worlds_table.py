@@ -67,6 +67,7 @@ def trial_record(run_dir, trial, seed_base=100):
         "start_seed": seed_base + trial,  # run_matrix.py: trial k runs sim.start_seed = seed_base + k
         "duration_s": (s.get("monitor") or {}).get("exploration", {}).get("duration_s"),
         "outcome": s.get("outcome"),
+        "build": (s.get("build") or {}).get("commit"),
         "reachable_m3": cov.get("reachable_m3"),
         "reachable_fraction": cov.get("reachable_fraction"),
         "time_to_reachable_fraction_s": cov.get("time_to_reachable_fraction_s") or {},
@@ -140,13 +141,16 @@ def markdown(data_dir):
              "| world | start seed | fraction at the bar's time | to 0.5 | to 0.9 | final fraction | collisions | outcome |",
              "|---|---|---|---|---|---|---|---|"]
     bars = []
+    builds = set()
     for world, scenario, duration_s, bar in WORLDS:
         data = read_json(os.path.join(data_dir, world + ".json"))
         if not data or not data.get("trials"):
             continue
         lines += world_rows(world, data["trials"], bar)
+        builds.update(t.get("build") or "unknown" for t in data["trials"])
         bars.append("%s: %.2f of the reachable volume by %.0f s (%s, %.0f s runs)" % (world, bar[0], bar[1], scenario, duration_s))
-    lines += ["", "The bar a trial must meet, with no collision: " + "; ".join(bars) + ".", "",
+    lines += ["", "The bar a trial must meet, with no collision: " + "; ".join(bars) + ".",
+              "Binaries of commit %s (`--version`, summary.json's `build`)." % ", ".join(sorted(builds)), "",
               "![Coverage of the reachable volume](results/worlds_coverage.png)", "", END]
     return "\n".join(lines) + "\n"
 
