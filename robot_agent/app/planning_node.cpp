@@ -129,12 +129,7 @@ ReplanOutcome PlanningNode::replan(const mapping::OccupancyGrid& grid, const Eig
   planning::ViewLibraryDelta taken = consumeVisitedViews(position_W, yaw_rad, now_s);
   views_ = worker_.library().size();  // before a search starts: from then on the worker owns the library
   const std::optional<planning::LeaveRegion> leave = supervisor_.leave();
-  if (!carried.empty()) {
-    carried.removed.insert(carried.removed.end(), taken.removed.begin(), taken.removed.end());
-    if (carried.seq == 0) carried.seq = taken.seq;
-    if (carried.stamp_ns == 0) carried.stamp_ns = taken.stamp_ns;
-    taken = std::move(carried);
-  }
+  taken.prepend(carried);  // a vetoed search's changes go out with this instant's
   // Stopped short of its plan, even close by: the plan no longer says where the body will be.
   if (config_.plan_ahead_s > 0.0 && plan_ && !stopped_ && replan_at_s_ > now_s + 1e-9) {
     if (const std::optional<motion::FlatState> start = plan_->evaluate(replan_at_s_)) {
@@ -151,11 +146,7 @@ ReplanOutcome PlanningNode::replan(const mapping::OccupancyGrid& grid, const Eig
                               std::move(outside_frontiers_W)};
   Searched searched = worker_.run(*snapshot_, request);
   // One delta for this instant: the views taken and Algorithm 1's changes (same stamp).
-  planning::ViewLibraryDelta& delta = searched.result.view_delta;
-  delta.upsert.insert(delta.upsert.begin(), taken.upsert.begin(), taken.upsert.end());
-  delta.removed.insert(delta.removed.begin(), taken.removed.begin(), taken.removed.end());
-  if (delta.seq == 0) delta.seq = taken.seq;
-  if (delta.stamp_ns == 0) delta.stamp_ns = taken.stamp_ns;
+  searched.result.view_delta.prepend(taken);
   ReplanOutcome out = finish(std::move(searched), now_s, leave);
   out.vetoed = vetoed;
   return out;

@@ -56,11 +56,7 @@ Searched SearchWorker::search(State& state, const PlanningSection& config, const
     return {std::move(result), &state.planner.safeSet()};
   planning::PlanResult escape = state.escape_planner.plan(snapshot, state.library, plan_request);
   // One delta for both library updates (same stamp; the second saw the first's changes).
-  planning::ViewLibraryDelta& d = escape.view_delta;
-  d.upsert.insert(d.upsert.begin(), result.view_delta.upsert.begin(), result.view_delta.upsert.end());
-  d.removed.insert(d.removed.begin(), result.view_delta.removed.begin(), result.view_delta.removed.end());
-  if (d.seq == 0) d.seq = result.view_delta.seq;
-  if (d.stamp_ns == 0) d.stamp_ns = result.view_delta.stamp_ns;
+  escape.view_delta.prepend(result.view_delta);
   return {std::move(escape), &state.escape_planner.safeSet(), true};
 }
 

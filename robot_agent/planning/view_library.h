@@ -61,6 +61,14 @@ struct ViewLibraryDelta {
   std::vector<ViewId> removed;      ///< views that fell below eps_view
   /// True if there is nothing to send.
   bool empty() const { return upsert.empty() && removed.empty(); }
+  /// Takes `earlier`'s entries in front of this delta's, so that one delta carries both
+  /// instants' changes; this delta's seq and stamp stay unless it has none.
+  void prepend(const ViewLibraryDelta& earlier) {
+    upsert.insert(upsert.begin(), earlier.upsert.begin(), earlier.upsert.end());
+    removed.insert(removed.begin(), earlier.removed.begin(), earlier.removed.end());
+    if (seq == 0) seq = earlier.seq;
+    if (stamp_ns == 0) stamp_ns = earlier.stamp_ns;
+  }
 };
 
 /// The library of informative views of Sec. V-D, Algorithm 1, and its replicated state. Each

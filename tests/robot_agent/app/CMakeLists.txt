@@ -1,5 +1,5 @@
 murmur_add_test(test_mapping_node_team SOURCES test_mapping_node_team.cpp LINK murmur::robot_agent_app)
-murmur_add_test(test_planning_node SOURCES test_planning_node.cpp LINK murmur::robot_agent_app)
+murmur_add_test(test_planning_node SOURCES test_planning_node.cpp test_planning_node_evidence.cpp LINK murmur::robot_agent_app)
 murmur_add_test(test_team_frontiers SOURCES test_team_frontiers.cpp LINK murmur::robot_agent_app)
 murmur_add_test(test_robot_agent_config SOURCES test_robot_agent_config.cpp LINK murmur::robot_agent_app)
 murmur_add_test(test_support_threshold_bytes

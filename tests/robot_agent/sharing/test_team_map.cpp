@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "robot_agent/sharing/team_map.h"
+#include "tests/robot_agent/sharing/flat_component.h"
 
 namespace murmur::sharing {
 namespace {
@@ -15,15 +16,7 @@ using mapping::GaussianComponent;
 
 constexpr int kTeam = 3;
 
-GaussianComponent component(std::uint16_t robot, std::uint32_t counter, float support) {
-  GaussianComponent c;
-  c.id = ComponentId::make(robot, 1, counter);
-  c.support = support;
-  c.mean_W = Eigen::Vector3f(static_cast<float>(counter), static_cast<float>(robot), 1.0F);
-  c.origin_W = Eigen::Vector3f(0.0F, static_cast<float>(robot), 1.0F);
-  c.covariance = Eigen::Vector3f(0.04F, 0.02F, 0.001F).asDiagonal();
-  return c;
-}
+constexpr auto* component = &testing::flatComponent;
 
 TeamMap map(std::uint16_t robot) { return TeamMap({}, TeamMapMerger::Config{}, robot, kTeam, 1); }
 

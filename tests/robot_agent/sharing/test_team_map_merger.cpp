@@ -7,6 +7,7 @@
 
 #include "robot_agent/sharing/store_digest.h"
 #include "robot_agent/sharing/team_map_merger.h"
+#include "tests/robot_agent/sharing/flat_component.h"
 
 namespace murmur::sharing {
 namespace {
@@ -16,15 +17,7 @@ using mapping::GaussianComponent;
 
 constexpr int kTeam = 3;
 
-GaussianComponent component(std::uint16_t robot, std::uint32_t counter, float support) {
-  GaussianComponent c;
-  c.id = ComponentId::make(robot, 1, counter);
-  c.support = support;
-  c.mean_W = Eigen::Vector3f(static_cast<float>(counter), static_cast<float>(robot), 1.0F);
-  c.origin_W = Eigen::Vector3f(0.0F, static_cast<float>(robot), 1.0F);
-  c.covariance = Eigen::Vector3f(0.04F, 0.02F, 0.001F).asDiagonal();
-  return c;
-}
+constexpr auto* component = &testing::flatComponent;
 
 /// A robot's view of the team map: the store, reduced to id -> component, plus the merger.
 struct Replica {
