@@ -57,12 +57,13 @@ struct PlanningSection {
   /// without hitting something again: it stops commanding motion and reports that it cannot
   /// move on (ReplanOutcome::pinned). 0: never.
   int give_up_after_hits = 3;
-  /// Stall watchdog: a robot whose plans have kept it within stall_radius_m of one point,
-  /// facing within stall_yaw_rad of one way, for stall_after_s simulated s while it still had
-  /// something to explore (a hover chosen again and again) must leave: its searches allow no
-  /// action that starts and ends inside that ball (planning::LeaveRegion) until it has left.
-  /// If nothing can leave, the replan has no safe plan (retreat, then give_up_after_s). Turning
-  /// in place to look around is not a stall. 0: off.
+  /// Stall watchdog: a robot whose plans have kept it within stall_radius_m of one point for
+  /// stall_after_s simulated s without turning to a way it has not faced there (more than
+  /// stall_yaw_rad from every way faced) while it still had something to explore (a hover or a
+  /// turn back and forth chosen again and again) must leave: its searches allow no action that
+  /// starts and ends inside that ball (planning::LeaveRegion) until it has left. If nothing can
+  /// leave, the replan has no safe plan (retreat, then give_up_after_s). Turning in place to
+  /// look somewhere new is not a stall. 0: off.
   double stall_after_s = 10.0;
   double stall_radius_m = 0.25;
   double stall_yaw_rad = 0.3;

@@ -1,5 +1,6 @@
 #include "robot_agent/planning/plan_supervisor.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace murmur::planning {
@@ -12,11 +13,19 @@ const char* toString(SupervisorState state) {
 
 std::optional<LeaveRegion> PlanSupervisor::watch(const Eigen::Vector3d& position_W, double yaw_rad, double now_s) {
   if (config_.stall_after_s <= 0.0) return std::nullopt;
-  const bool moved = (position_W - still_W_).norm() > config_.stall_radius_m ||
-                     std::abs(std::remainder(yaw_rad - still_yaw_rad_, 2.0 * M_PI)) > config_.stall_yaw_rad;
-  if (still_since_s_ < 0.0 || moved) {  // moved, turned away, or starts watching
+  const bool moved = (position_W - still_W_).norm() > config_.stall_radius_m;
+  if (still_since_s_ < 0.0 || moved) {  // moved, or starts watching: a new ball, one way faced
     still_W_ = position_W;
-    still_yaw_rad_ = yaw_rad;
+    faced_yaws_rad_.assign(1, yaw_rad);
+    still_since_s_ = now_s;
+    leave_.reset();
+    return std::nullopt;
+  }
+  const bool new_way = std::all_of(faced_yaws_rad_.begin(), faced_yaws_rad_.end(), [&](double faced) {
+    return std::abs(std::remainder(yaw_rad - faced, 2.0 * M_PI)) > config_.stall_yaw_rad;
+  });
+  if (new_way) {  // turning to look somewhere it has not looked from here is exploring
+    faced_yaws_rad_.push_back(yaw_rad);
     still_since_s_ = now_s;
     leave_.reset();
     return std::nullopt;

@@ -3,6 +3,7 @@
 #include <array>
 #include <optional>
 #include <utility>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -66,8 +67,8 @@ struct ReplanDecision {
 };
 
 /// The rules around the planner's searches (docs/planning.md, "What makes a robot actually
-/// explore"): the stall watchdog (a robot whose plans keep it within stall_radius_m, facing
-/// within stall_yaw_rad, for stall_after_s must leave), retreat when nothing ahead is safe and
+/// explore"): the stall watchdog (a robot whose plans keep it within stall_radius_m for
+/// stall_after_s without facing a way it has not faced there must leave), retreat when nothing ahead is safe and
 /// it is not flying, braking when a search fails while it flies, giving up after give_up_after_s
 /// without a plan, done when nothing is left to gain. A pure state machine: time is passed in,
 /// decisions come out; no planner, grid or clock inside. Not thread-safe.
@@ -77,7 +78,7 @@ class PlanSupervisor {
     double give_up_after_s = 30.0;  ///< without a new plan this long: stuck (0: never)
     double stall_after_s = 10.0;    ///< standing still this long while exploring: must leave (0: off)
     double stall_radius_m = 0.25;
-    double stall_yaw_rad = 0.3;
+    double stall_yaw_rad = 0.3;     ///< a way faced counts as new beyond this from every other
     /// The plan's first action was confirmed by the robot's own evidence, the rest was not: a
     /// failed search while flying brakes. false: it brakes only when the plan leads closer.
     bool brake_on_failure = true;
@@ -89,8 +90,10 @@ class PlanSupervisor {
 
   const Config& config() const { return config_; }
   /// Follows where the robot has stood (true pose at a replan). Returns the ball its searches
-  /// must leave, once it has stood within stall_radius_m facing within stall_yaw_rad for
-  /// stall_after_s; moving or turning away starts the watch again.
+  /// must leave, once it has stood within stall_radius_m for stall_after_s without turning to a
+  /// new way (more than stall_yaw_rad from every way faced there); moving out of the ball starts
+  /// the watch again, turning to a new way restarts its clock. Turning back and forth between
+  /// ways already faced is a stall.
   std::optional<LeaveRegion> watch(const Eigen::Vector3d& position_W, double yaw_rad, double now_s);
   /// The ball the next search must leave, if any.
   const std::optional<LeaveRegion>& leave() const { return leave_; }
@@ -104,7 +107,9 @@ class PlanSupervisor {
   SupervisorState state_ = SupervisorState::kExploring;
   double last_plan_s_ = -1.0;  ///< when the last new plan was found (or the first decision)
   Eigen::Vector3d still_W_ = Eigen::Vector3d::Zero();
-  double still_yaw_rad_ = 0.0;
+  /// The ways faced while within the ball, each more than stall_yaw_rad from the others (at
+  /// most 2 pi / stall_yaw_rad of them).
+  std::vector<double> faced_yaws_rad_;
   double still_since_s_ = -1.0;  ///< < 0: not watching (no decision yet, or done)
   std::optional<LeaveRegion> leave_;
 };

@@ -427,11 +427,12 @@ TEST(PlanningNode, ARobotWhosePlansKeepItInPlaceMustLeaveAndIsStuckIfItCannot) {
   const ReplanOutcome moved = node.replan(grid, p + Eigen::Vector3d(0.5, 0.0, 0.0), 0.0, 30.0);
   EXPECT_FALSE(moved.left);
   EXPECT_EQ(moved.status, planning::PlannerStatus::kPlanned);
-  // Turning in place (looking around) is not standing still: 20 s of it, never made to leave.
+  // Turning in place to look around is not standing still: 20 s at 0.3 rad/s (not yet all
+  // around), never made to leave. PlanSupervisor's tests cover turning on past a full turn.
   PlanningNode turning(s, gridConfig(), 1, 1, 7);
   for (int tick = 0; tick < 200; ++tick) {
     const double t = tick / 10.0;
-    if (turning.dueAt(t)) EXPECT_FALSE(turning.replan(grid, p, 0.4 * t, t).left) << "t " << t;
+    if (turning.dueAt(t)) EXPECT_FALSE(turning.replan(grid, p, 0.3 * t, t).left) << "t " << t;
   }
 }
 

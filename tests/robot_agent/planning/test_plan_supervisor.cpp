@@ -100,5 +100,35 @@ TEST(PlanSupervisor, StandingStillForStallAfterSMustLeaveTurningAndDoneDoNot) {
   EXPECT_FALSE(s.watch(p, 0.5, 21.5));
 }
 
+TEST(PlanSupervisor, TurningBackAndForthBetweenWaysAlreadyFacedIsAStall) {
+  PlanSupervisor s(PlanSupervisor::Config{});
+  const double stall = s.config().stall_after_s;
+  const Eigen::Vector3d p(1.0, 2.0, 1.0);
+  // Two ways 0.8 rad apart, each faced at t = 0 and 0.5 s; then back and forth between them.
+  ASSERT_FALSE(s.watch(p, 0.7, 0.0));
+  ASSERT_FALSE(s.watch(p, 1.5, 0.5));
+  double t = 1.0;
+  for (int i = 0; t < 0.5 + stall; t += 0.5, ++i) ASSERT_FALSE(s.watch(p, i % 2 ? 0.75 : 1.45, t)) << t;
+  const std::optional<LeaveRegion> leave = s.watch(p, 0.7, t);
+  ASSERT_TRUE(leave) << "oscillating between ways already faced for stall_after_s";
+  EXPECT_EQ(leave->centre_W, p);
+}
+
+TEST(PlanSupervisor, TurningSteadilyToNewWaysIsNotAStallUntilAllAroundWasFaced) {
+  PlanSupervisor s(PlanSupervisor::Config{});
+  const double stall = s.config().stall_after_s;
+  const Eigen::Vector3d p(1.0, 2.0, 1.0);
+  // 0.5 rad/s in place, a watch every 0.5 s: a new way (0.25 rad on) at every second watch.
+  double t = 0.0, yaw = 0.0;
+  for (; yaw < 2.0 * M_PI + 0.3; t += 0.5, yaw += 0.25) ASSERT_FALSE(s.watch(p, yaw, t)) << "yaw " << yaw;
+  // All around faced: turning on brings nothing new, so it stalls stall_after_s later.
+  bool stalled = false;
+  for (const double until = t + stall + 1.0; t < until && !stalled; t += 0.5, yaw += 0.25)
+    stalled = s.watch(p, yaw, t).has_value();
+  EXPECT_TRUE(stalled);
+  // Moving out of the ball starts afresh.
+  EXPECT_FALSE(s.watch(p + Eigen::Vector3d(1.0, 0, 0), yaw, t));
+}
+
 }  // namespace
 }  // namespace murmur::planning
