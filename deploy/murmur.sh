@@ -19,7 +19,7 @@ PACKAGES=(
   libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libtinyxml2-dev libtbb-dev
   libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev libopencv-ml-dev
   libembree-dev libassimp-dev liboctomap-dev libcpp-httplib-dev
-  iproute2 nftables openssl python3 python3-matplotlib
+  iproute2 nftables openssl python3 python3-matplotlib python3-yaml
   libjs-chart.js chromium tshark
 )
 

@@ -58,8 +58,8 @@ struct ClockConfig {
 
 /// The sections every process reads.
 struct ScenarioCommon {
-  std::string name = "default";
-  std::string description;
+  std::string name = "default";  ///< the scenario's name (run folders and summaries carry it)
+  std::string description;       ///< one line for people
   double duration_s = 30.0;  ///< simulated seconds
   TeamConfig team;
   ClockConfig clock;

@@ -9,6 +9,9 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
+#include <cstdlib>
+#include <cstring>
 #include <chrono>
 #include <ctime>
 #include <filesystem>
@@ -125,10 +128,10 @@ void Launcher::prepare() {
       overrides.push_back("dds.team.data_multicast=" + network.team_data_multicast);
       doc = load();
       doc.read(config_);
-      std::cout << "[launch] TEAM user data by loopback multicast (" << network.team_data_multicast
+      notes() << "[launch] TEAM user data by loopback multicast (" << network.team_data_multicast
                 << "; --set launch.network.loopback_data_multicast=false sends one copy per reader)\n" << std::flush;
     } else {
-      std::cout << "[launch] loopback multicast does not work here: TEAM user data goes once per reader (unicast)\n" << std::flush;
+      notes() << "[launch] loopback multicast does not work here: TEAM user data goes once per reader (unicast)\n" << std::flush;
     }
   }
   // Without a geofence the robots would value what lies outside the world (an open-topped
@@ -139,7 +142,7 @@ void Launcher::prepare() {
     overrides.insert(overrides.end(), fence.begin(), fence.end());
     doc = load();
     doc.read(config_);
-    std::cout << "[launch] no geofence in the scenario: the world's bounds are the robots' geofence (" << fence[0] << ", "
+    notes() << "[launch] no geofence in the scenario: the world's bounds are the robots' geofence (" << fence[0] << ", "
               << fence[1] << ")\n" << std::flush;
   }
   // The monitor owns its section; the launcher only needs the dashboard's port to print its URL.
@@ -320,7 +323,40 @@ RunStatus Launcher::startAndSupervise() {
   return supervise();
 }
 
+std::ostream& Launcher::notes() const { return options_.check_only ? std::cerr : std::cout; }
+
+RunStatus Launcher::checkOnly() {
+  const bool temporary = options_.run_dir.empty();
+  if (temporary) {
+    std::string pattern = (fs::temp_directory_path() / "murmur-check-XXXXXX").string();
+    if (::mkdtemp(pattern.data()) == nullptr) {
+      std::cerr << "murmur_launch: cannot create a temporary folder for the checks: " << std::strerror(errno) << "\n";
+      return RunStatus::kBadScenario;
+    }
+    options_.run_dir = pattern;
+  }
+  RunStatus status = RunStatus::kOk;
+  try {
+    prepare();
+    if (checkScenario()) {
+      std::cout << config::ScenarioDocument::effective(config_) << "\n";
+    } else {
+      std::cerr << "murmur_launch: the scenario was rejected (see the messages above)\n";
+      status = RunStatus::kBadScenario;
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "murmur_launch: " << e.what() << "\n";
+    status = RunStatus::kBadScenario;
+  }
+  if (temporary) {
+    std::error_code ignored;
+    fs::remove_all(options_.run_dir, ignored);
+  }
+  return status;
+}
+
 RunStatus Launcher::run() {
+  if (options_.check_only) return checkOnly();
   const double start = util::steadySeconds();
   try {
     prepare();

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <memory>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -21,6 +22,10 @@ struct LauncherOptions {
   int domain_base = -1;      ///< SIM = base, TEAM = base + 1 (-1: from the scenario)
   std::string bin_dir;       ///< where world_sim, robot_agent and monitor are
   std::string log_level = "info";
+  /// Validate the scenario in every process, print the launcher's effective configuration on
+  /// stdout and exit, starting nothing (the processes' checks run in a temporary folder
+  /// unless run_dir is given).
+  bool check_only = false;
 };
 
 /// Exit codes of a run.
@@ -35,13 +40,17 @@ std::vector<std::string> defaultGeofence(const scene::WorldConfig& world, const 
 class Launcher {
  public:
   explicit Launcher(LauncherOptions options);
-  /// Runs the scenario to its end; returns the run's status.
+  /// Runs the scenario to its end (or only checks it, LauncherOptions::check_only); returns
+  /// the run's status.
   RunStatus run();
   const std::string& runDir() const { return run_dir_; }
 
  private:
   void prepare();
   bool checkScenario();
+  RunStatus checkOnly();
+  /// Where prepare()'s messages go: stdout, or stderr when stdout carries the configuration.
+  std::ostream& notes() const;
   std::vector<ProcessSpec> plan() const;
   RunStatus supervise();
   RunStatus startAndSupervise();

@@ -23,6 +23,9 @@ int main(int argc, char** argv) {
   app.add_option("--log-level", options.log_level, "Log level of every process")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}))
       ->capture_default_str();
+  app.add_flag("--check", options.check_only,
+               "Validate the scenario in world_sim, a robot and the monitor, print the launcher's effective "
+               "configuration and exit (starts nothing)");
   CLI11_PARSE(app, argc, argv);
   if (options.bin_dir.empty()) options.bin_dir = std::filesystem::canonical("/proc/self/exe").parent_path().string();
   launch::Launcher launcher(options);

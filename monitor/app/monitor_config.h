@@ -32,10 +32,10 @@ struct MonitorSection {
   bool plots = true;                 ///< write traffic.png / entropy.png at the end (python3 + matplotlib)
   std::string config_name;           ///< the run's configuration label in the summary (e.g. "E1"); "" = the scenario's name
   WireApportioner::Config wire_apportion;  ///< how measured wire bytes are split by kind
-  TerminalView::Config terminal;
-  DashboardServer::Config dashboard;
-  EvaluationGrid::Config evaluation;
-  ExplorationMetrics::Config metrics;
+  TerminalView::Config terminal;      ///< the live table in the terminal
+  DashboardServer::Config dashboard;  ///< the live web dashboard
+  EvaluationGrid::Config evaluation;  ///< the ground-truth grid that every robot's frames fill (docs/evaluation.md)
+  ExplorationMetrics::Config metrics;  ///< entropy, explored time and the paper's figures
   CoverageMetrics::Config coverage;  ///< coverage of the reachable volume (docs/evaluation.md)
 
   template <class V>

@@ -14,7 +14,7 @@ namespace murmur::robot_agent {
 /// The `planning` section: the planner plus when to replan.
 struct PlanningSection {
   bool enabled = true;                    ///< plan and fly (false: hover and only map)
-  planning::ExplorationPlanner::Config planner;
+  planning::ExplorationPlanner::Config planner;  ///< the search: primitives, rewards, safe set, MCTS
   double start_free_radius_m = 0.75;      ///< the launch site is clear (world_sim starts robots 0.8 m from anything): free around the first position
   double trail_free_radius_m = 0.3;       ///< the robot's body (0.3 m sphere) swept along its trail is free space
   int trail_length = 600;                 ///< past positions kept free in the planner's view
@@ -52,7 +52,7 @@ struct PlanningSection {
   /// then plan again from there. 0: off. (Still at a contact, it first backs straight off by
   /// bumper.back_off_m, in the same time.)
   double retreat_m = 0.5;
-  double retreat_duration_s = 3.0;
+  double retreat_duration_s = 3.0;  ///< how long the retreat (or the back-off) takes
   /// A robot stopped this many times at one spot (any way; bumper.stale_m) cannot get free
   /// without hitting something again: it stops commanding motion and reports that it cannot
   /// move on (ReplanOutcome::pinned). 0: never.
@@ -65,20 +65,22 @@ struct PlanningSection {
   /// leave, the replan has no safe plan (retreat, then give_up_after_s). Turning in place to
   /// look somewhere new is not a stall. 0: off.
   double stall_after_s = 10.0;
-  double stall_radius_m = 0.25;
-  double stall_yaw_rad = 0.3;
+  double stall_radius_m = 0.25;  ///< the stall watchdog's ball
+  double stall_yaw_rad = 0.3;    ///< a way faced counts as new beyond this from every way faced in the ball
+  /// Min corner of the box the robots may fly in (frame W); cells outside count as obstacles.
+  /// min > max on every axis (the default): the launcher sets the world's bounds.
   Eigen::Vector3d geofence_min_m{1.0, 1.0, 1.0};
-  Eigen::Vector3d geofence_max_m{-1.0, -1.0, -1.0};
+  Eigen::Vector3d geofence_max_m{-1.0, -1.0, -1.0};  ///< max corner of the geofence
   /// The distance reward's travel distance to views beyond the local grid runs along a roadmap
   /// of where the team has flown (planning::TravelGraph: the robot's trail and teammates'
   /// sensor origins), not in a straight line from the grid's faces (the paper's rule, false).
   bool roadmap_distance = true;
-  planning::TravelGraph::Config roadmap;
+  planning::TravelGraph::Config roadmap;  ///< the roadmap's spacing and reach
   /// The shared map proposes, the robot's own recent depth frames dispose: a plan's first
   /// action must keep planner.evidence against what the robot itself saw (planning::OwnEvidence),
   /// and a robot without a new plan brakes rather than fly on into actions that were not.
   bool confirm_with_own_evidence = true;
-  planning::OwnEvidence::Config own_evidence;
+  planning::OwnEvidence::Config own_evidence;  ///< the robot's own recent frames that confirm a plan's first action
 
   template <class V>
   void visitFields(V& v) {

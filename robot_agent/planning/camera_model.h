@@ -21,10 +21,10 @@ struct ViewPose {
 class CameraModel {
  public:
   struct Config {
-    int width_px = 320;
-    int height_px = 240;
+    int width_px = 320;   ///< image width the beams are spread over
+    int height_px = 240;  ///< image height
     double horizontal_fov_rad = 1.5707963267948966;  ///< square pixels: vertical fov follows
-    double max_range_m = 5.0;
+    double max_range_m = 5.0;  ///< beams end here (no return beyond)
     int beam_stride_px = 32;  ///< one beam every stride pixels in u and v (centred): 10 x 8 beams
 
     template <class V>

@@ -20,8 +20,8 @@ namespace murmur::planning {
 class InformationReward {
  public:
   struct Config {
-    CameraModel::Config camera;
-    BeamCsqmi::Config csqmi;
+    CameraModel::Config camera;  ///< the beams a view traces
+    BeamCsqmi::Config csqmi;     ///< the Cauchy-Schwarz mutual information of one beam
     double min_reach_probability = 1e-4;  ///< stop a beam once P(no return so far) drops below
     double known_free_below = 0.0;        ///< p <= this counts as known free (set to the map's lower clamp)
     double known_occupied_above = 1.0;    ///< p >= this counts as known occupied (the map's upper clamp)

@@ -27,14 +27,14 @@ class MotionPrimitiveLibrary {
  public:
   struct Config {
     double duration_s = 1.5;                              ///< tau, duration of every primitive
-    std::vector<double> forward_speeds_mps{0.0, 0.5, 1.0};
-    std::vector<double> yaw_rates_radps{-0.5, 0.0, 0.5};
-    std::vector<double> climb_rates_mps{-0.3, 0.0, 0.3};
+    std::vector<double> forward_speeds_mps{0.0, 0.5, 1.0};  ///< the actions' target speeds along the heading
+    std::vector<double> yaw_rates_radps{-0.5, 0.0, 0.5};    ///< the actions' yaw rates
+    std::vector<double> climb_rates_mps{-0.3, 0.0, 0.3};    ///< the actions' climb rates (+ up)
     /// Fly where the camera looks: an action may climb or descend only while moving forward,
     /// |climb rate| <= max_climb_slope x forward speed (0.6: 31 deg, inside the default camera's
     /// +-36.9 deg vertical field of view). A robot that rises or sinks in place flies into cells
-    /// its forward camera has never seen from that side (every collision of the session-7
-    /// experiments followed such a move). The planner checks it against its camera.
+    /// its forward camera has never seen from that side. The planner checks it against its
+    /// camera.
     double max_climb_slope = 0.6;
     double max_speed_mps = 1.5;          ///< bound on |velocity| (3D) along every segment
     double max_acceleration_mps2 = 2.0;  ///< bound on |acceleration| (3D)

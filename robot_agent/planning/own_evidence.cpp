@@ -132,8 +132,26 @@ bool OwnEvidence::seenFree(const Eigen::Vector3d& p_W, double now_s) const {
   return s && now_s - s->free_s <= config_.window_s && now_s - s->hit_s > config_.window_s;
 }
 
+bool OwnEvidence::seenFreeAround(const Eigen::Vector3d& p_W, double radius_m, double now_s) const {
+  if (!seenFree(p_W, now_s)) return false;
+  const double h = config_.resolution_m;
+  const Eigen::Vector3i lo = cellOf(p_W.array() - radius_m);
+  const Eigen::Vector3i hi = cellOf(p_W.array() + radius_m);
+  const double r2 = radius_m * radius_m;
+  for (int z = lo.z(); z <= hi.z(); ++z)
+    for (int y = lo.y(); y <= hi.y(); ++y)
+      for (int x = lo.x(); x <= hi.x(); ++x) {
+        const Eigen::Vector3d c = (Eigen::Vector3d(x, y, z).array() + 0.5) * h;
+        if ((c - p_W).squaredNorm() > r2) continue;
+        const Slot* s = find({x, y, z});
+        if (!s || now_s - s->free_s > config_.window_s || now_s - s->hit_s <= config_.window_s) return false;
+      }
+  return true;
+}
+
 void EvidenceRule::validate(config::Issues& issues) const {
   issues.check(veto_radius_m >= 0.0, "veto_radius_m", "must be >= 0");
+  issues.check(seen_free_radius_m >= 0.0, "seen_free_radius_m", "must be >= 0");
   issues.check(sample_interval_s > 0.0, "sample_interval_s", "must be > 0");
   issues.check(brake_step_m > 0.0, "brake_step_m", "must be > 0");
 }
@@ -141,7 +159,7 @@ void EvidenceRule::validate(config::Issues& issues) const {
 bool confirms(const OwnEvidence& evidence, const motion::PolySegment& segment, const EvidenceRule& rule, double now_s,
               double brake_mps2) {
   const auto keeps = [&](const Eigen::Vector3d& p) {
-    if (rule.require_seen_free && !evidence.seenFree(p, now_s)) return false;
+    if (rule.require_seen_free && !evidence.seenFreeAround(p, rule.seen_free_radius_m, now_s)) return false;
     return !evidence.occupiedNear(p, rule.veto_radius_m, now_s);
   };
   const int n = std::max(1, static_cast<int>(std::ceil(segment.duration_s / rule.sample_interval_s)));

@@ -57,6 +57,10 @@ class OwnEvidence {
   bool occupiedNear(const Eigen::Vector3d& p_W, double radius_m, double now_s) const;
   /// True if p_W's cell was seen free within the window and not occupied since.
   bool seenFree(const Eigen::Vector3d& p_W, double now_s) const;
+  /// True if every cell whose centre lies within radius_m of p_W (and p_W's own cell) was seen
+  /// free within the window and not occupied since: a body of that radius at p_W lies in space
+  /// the robot observed free.
+  bool seenFreeAround(const Eigen::Vector3d& p_W, double radius_m, double now_s) const;
 
  private:
   struct Slot {
@@ -84,6 +88,11 @@ struct EvidenceRule {
   /// that agrees with the camera never trips it).
   double veto_radius_m = 0.42;
   bool require_seen_free = true;  ///< every sample's cell was seen free by the robot (or its body)
+  /// With require_seen_free, every cell whose centre lies within this of a sample was seen free:
+  /// the body's whole volume, not only its centre, moves through observed space (a door jamb
+  /// beside the robot, outside the camera's field of view, is not assumed away). 0: the
+  /// sample's own cell only.
+  double seen_free_radius_m = 0.3;
   double sample_interval_s = 0.05;  ///< time between samples along the segment
   double brake_step_m = 0.1;        ///< spacing of the samples along each stopping path
 
@@ -91,6 +100,7 @@ struct EvidenceRule {
   void visitFields(V& v) {
     v("veto_radius_m", veto_radius_m);
     v("require_seen_free", require_seen_free);
+    v("seen_free_radius_m", seen_free_radius_m);
     v("sample_interval_s", sample_interval_s);
     v("brake_step_m", brake_step_m);
   }

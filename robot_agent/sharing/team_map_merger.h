@@ -51,7 +51,7 @@ class TeamMapMerger {
   struct Config {
     float max_support = 1.0e7F;            ///< larger supports are refused
     int max_components_per_delta = 8192;   ///< matches the IDL bound
-    int max_supports_per_delta = 65536;
+    int max_supports_per_delta = 65536;    ///< larger deltas are refused (the IDL bound)
     int max_held_updates = 200000;         ///< bound on updates waiting for their component
 
     template <class V>

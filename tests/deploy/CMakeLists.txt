@@ -29,3 +29,14 @@ if(MURMUR_BUILD_TESTS)
   # The test runs every built executable.
   add_dependencies(test_version_flags murmur_programs murmur_tools)
 endif()
+if(MURMUR_BUILD_TESTS)
+  # murmur_launch --check, and docs/configuration.md against the config structs and the
+  # programs' defaults; both run the built executables.
+  add_test(NAME deploy_launch_check
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_launch_check.py ${CMAKE_BINARY_DIR}/bin)
+  set_tests_properties(deploy_launch_check PROPERTIES TIMEOUT 240)
+  add_test(NAME docs_configuration_reference
+           COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/deploy/docs/config_reference.py --check
+                   --bin-dir ${CMAKE_BINARY_DIR}/bin --out ${CMAKE_SOURCE_DIR}/docs/configuration.md)
+  set_tests_properties(docs_configuration_reference PROPERTIES TIMEOUT 240)
+endif()

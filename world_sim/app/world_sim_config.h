@@ -18,8 +18,8 @@ namespace murmur::world_sim {
 
 /// The `sensor` section: every robot's depth camera and how world_sim renders it.
 struct SensorSection {
-  render::CameraModel::Config camera;
-  render::DepthRenderer::Config render;
+  render::CameraModel::Config camera;   ///< resolution, intrinsics, range, rate and mounting
+  render::DepthRenderer::Config render;  ///< the ray caster's threads and packets, and the noise
   std::uint64_t noise_seed = 1;  ///< base seed of the depth noise (mixed with robot and tick)
 
   template <class V>
@@ -33,13 +33,13 @@ struct SensorSection {
 
 /// The `sim` section: robot bodies and where they start.
 struct BodiesSection {
-  motion::CollisionChecker::Config collision;
+  motion::CollisionChecker::Config collision;  ///< the body robots collide with (a sphere)
   motion::ContactTracker::Config contact;  ///< when a contact with the world ends (collision events)
   /// Start poses [x, y, z, yaw_deg] per robot (robot i takes entry i-1); robots beyond the
   /// list are sampled in free space near the floor.
   std::vector<std::vector<double>> start_poses;
-  motion::StartPoseSampler::Config start_sampler;
-  std::uint64_t start_seed = 7;
+  motion::StartPoseSampler::Config start_sampler;  ///< where robots without a start pose start
+  std::uint64_t start_seed = 7;  ///< seed of the sampled start poses (a trial's seed)
   double command_wait_s = 2.0;  ///< wall seconds to wait for a command an ack announced
   /// End the run once every live robot has reported "nothing left to explore" for this long
   /// (simulated seconds); <= 0 runs to the scenario's duration.

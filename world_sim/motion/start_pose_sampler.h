@@ -16,15 +16,15 @@ namespace murmur::motion {
 struct StartPoseSampler {
   struct Config {
     double floor_z_m = 0.0;           ///< height of the floor in W (0 in sampleInWorld: the sampling box's lowest z)
-    double height_above_floor_m = 1.0;
+    double height_above_floor_m = 1.0;  ///< start height over the floor below
     double clearance_margin_m = 0.5;  ///< extra free distance beyond the robot radius (the launch site robots may assume free)
     double min_separation_m = 1.5;    ///< between any two starts
     double border_m = 0.5;            ///< kept away from the world bounds in x and y
-    int max_attempts = 20000;
+    int max_attempts = 20000;         ///< samples tried before the start is reported impossible
     /// The box sampleInWorld samples in, frame W, over the world's own start region (a mesh
     /// world has none: its box holds the outdoors too). Off while min > max on every axis.
     Eigen::Vector3d region_min_m{1.0, 1.0, 1.0};
-    Eigen::Vector3d region_max_m{-1.0, -1.0, -1.0};
+    Eigen::Vector3d region_max_m{-1.0, -1.0, -1.0};  ///< max corner of that box
 
     template <class V>
     void visitFields(V& v) {

@@ -17,9 +17,9 @@ struct CameraModel : sensor::PinholeCamera {
     int height = 120;               ///< pixels
     double hfov_deg = 90.0;         ///< horizontal field of view, used when fx_px <= 0
     double fx_px = 0.0;             ///< explicit intrinsics when > 0 (then fy_px, cx_px, cy_px too)
-    double fy_px = 0.0;
-    double cx_px = 0.0;
-    double cy_px = 0.0;
+    double fy_px = 0.0;             ///< vertical focal length (with fx_px > 0)
+    double cx_px = 0.0;             ///< principal point, column (with fx_px > 0)
+    double cy_px = 0.0;             ///< principal point, row (with fx_px > 0)
     double max_range_m = 10.0;      ///< on depth z, at most 65.535 m (uint16 millimetres)
     double rate_hz = 10.0;          ///< frames per simulated second
     Eigen::Vector3d mount_position_m{0.1, 0.0, 0.0};  ///< camera centre in B

@@ -17,10 +17,10 @@ namespace murmur::render {
 /// Sensor noise: depth z' = z + N(0, sigma), sigma = sigma_a_m + sigma_b_per_m * z^2, and each
 /// return dropped (encoded 0) with dropout_probability. Off by default.
 struct DepthNoise {
-  bool enabled = false;
-  double sigma_a_m = 0.001;
+  bool enabled = false;      ///< add the noise and the dropouts
+  double sigma_a_m = 0.001;  ///< noise at zero depth
   double sigma_b_per_m = 0.0019;  ///< about 1.9 mm at 1 m, 4.8 cm at 5 m (structured-light class)
-  double dropout_probability = 0.0;
+  double dropout_probability = 0.0;  ///< chance that a return is lost
 
   template <class V>
   void visitFields(V& v) {
@@ -39,7 +39,7 @@ class DepthRenderer {
     int threads = 1;      ///< threads per render() call, including the caller
     int packet_size = 16;  ///< 16 (4x4 tiles, rtcIntersect16) or 8 (4x2 tiles, rtcIntersect8)
     bool robust = false;   ///< Embree RTC_SCENE_FLAG_ROBUST (slower, avoids accuracy shortcuts)
-    DepthNoise noise;
+    DepthNoise noise;      ///< sensor noise and dropouts
 
     template <class V>
     void visitFields(V& v) {

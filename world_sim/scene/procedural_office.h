@@ -44,22 +44,22 @@ struct OfficePlan {
 class ProceduralOffice {
  public:
   struct Config {
-    std::uint64_t seed = 1;
+    std::uint64_t seed = 1;              ///< the same seed gives the same floor plan
     Eigen::Vector2d size_m{40.0, 30.0};  ///< outer footprint x, y
     double ceiling_height_m = 2.7;       ///< floor top to ceiling underside
     double wall_thickness_m = 0.12;      ///< every wall, exterior included
     double slab_thickness_m = 0.2;       ///< floor and ceiling slabs
     double hall_depth_m = 6.0;           ///< entrance hall along x
     double corridor_width_min_m = 1.6;   ///< clear width between corridor walls, drawn per corridor
-    double corridor_width_max_m = 2.2;
+    double corridor_width_max_m = 2.2;   ///< upper end of the corridors' width range
     int cross_corridors = 1;             ///< corridors along y joining the two main corridors
     double room_width_min_m = 3.0;       ///< room size along its corridor
-    double room_width_max_m = 5.5;
+    double room_width_max_m = 5.5;       ///< upper end of the rooms' size range
     double middle_row_depth_min_m = 3.8;  ///< depth of each of the two rows between the corridors
-    double middle_row_depth_max_m = 4.8;
+    double middle_row_depth_max_m = 4.8;  ///< upper end of that depth's range
     double door_width_min_m = 0.9;       ///< clear opening, drawn per door
-    double door_width_max_m = 1.2;
-    double door_height_m = 2.05;
+    double door_width_max_m = 1.2;       ///< upper end of the doors' width range
+    double door_height_m = 2.05;         ///< floor to lintel
     double connecting_door_probability = 0.3;  ///< chance of a door between neighbouring rooms
     double furniture_per_m2 = 0.25;      ///< furniture items tried per m^2 of room floor
     double body_radius_m = 0.35;         ///< furniture keeps a path this wide (each side) between the doors

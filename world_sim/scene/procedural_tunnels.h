@@ -84,27 +84,28 @@ struct TunnelNetwork {
 class ProceduralTunnels {
  public:
   struct Config {
-    std::uint64_t seed = 1;
-    int nodes_x = 7, nodes_y = 7;      ///< junction grid
+    std::uint64_t seed = 1;            ///< the same seed gives the same network
+    int nodes_x = 7;                   ///< junction grid along x
+    int nodes_y = 7;                   ///< junction grid along y
     double node_spacing_m = 16.0;      ///< grid pitch
     double node_jitter_m = 2.5;        ///< junctions move up to this far in x and y
     double loop_fraction = 0.6;        ///< share of the grid edges outside the spanning tree that are dug
     int dead_ends = 8;                 ///< spurs that end blind (fewer if they do not fit)
-    double dead_end_length_min_m = 5.0;
-    double dead_end_length_max_m = 8.0;
+    double dead_end_length_min_m = 5.0;  ///< length of a spur, drawn per spur in [min, max]
+    double dead_end_length_max_m = 8.0;  ///< upper end of the spurs' length range
     double width_min_m = 2.4;          ///< drawn per tunnel; roughness adds up to +-roughness_m per wall
-    double width_max_m = 3.6;
-    double height_min_m = 2.8;
-    double height_max_m = 3.7;
+    double width_max_m = 3.6;          ///< upper end of the tunnels' width range
+    double height_min_m = 2.8;         ///< floor to ceiling, drawn per tunnel in [min, max]
+    double height_max_m = 3.7;         ///< upper end of the tunnels' height range
     double max_slope_deg = 15.0;       ///< steepest ramp
     double elevation_range_m = 4.0;    ///< floors of junctions lie in [0, this]
     int chambers = 3;                  ///< including the start chamber
-    Eigen::Vector3d chamber_size_min_m{8.0, 8.0, 4.5};
-    Eigen::Vector3d chamber_size_max_m{12.0, 12.0, 5.5};
+    Eigen::Vector3d chamber_size_min_m{8.0, 8.0, 4.5};   ///< a chamber's x, y, height, drawn in [min, max]
+    Eigen::Vector3d chamber_size_max_m{12.0, 12.0, 5.5};  ///< upper end of the chambers' size range
     double open_ceiling_fraction = 0.05;  ///< share of the tunnels whose ceiling opens into a stope (the lowest first)
     double stope_clear_height_m = 10.5;   ///< floor to cap under an opening; above the camera's max_range_m (10 m)
     double roughness_m = 0.15;         ///< amplitude of the wall and ceiling noise
-    double roughness_wavelength_m = 2.0;
+    double roughness_wavelength_m = 2.0;  ///< scale of that noise along the walls
     double mesh_cell_m = 0.5;          ///< sampling of the distance field (triangles are about this size)
 
     template <class V>

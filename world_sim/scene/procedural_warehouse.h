@@ -23,27 +23,27 @@ struct Aisle {
 class ProceduralWarehouse {
  public:
   struct Config {
-    std::uint64_t seed = 1;
+    std::uint64_t seed = 1;  ///< the same seed gives the same warehouse
     Eigen::Vector3d size_m{40.0, 30.0, 8.0};  ///< outer footprint x, y and wall height
-    double wall_thickness_m = 0.2;
-    bool roof = false;
+    double wall_thickness_m = 0.2;  ///< exterior walls
+    bool roof = false;              ///< close the top (an open top lets the camera see the sky: no return)
     double perimeter_aisle_m = 3.0;      ///< free band between the walls and the shelving
     double aisle_width_m = 3.0;          ///< between shelf rows
     double cross_aisle_m = 3.0;          ///< between segments of one row
     double row_segment_length_m = 20.0;  ///< longest shelf run without a cross aisle
-    double shelf_depth_m = 1.2;
-    double shelf_height_m = 4.0;
-    int shelf_levels = 4;
+    double shelf_depth_m = 1.2;   ///< across a shelf row
+    double shelf_height_m = 4.0;  ///< top of the uprights
+    int shelf_levels = 4;         ///< shelf boards per bay
     double bay_length_m = 2.7;           ///< distance between uprights
     double box_fill_probability = 0.6;   ///< chance a bay level holds boxes
     double pillar_spacing_m = 10.0;      ///< columns inside the shelf rows; 0 = none
-    double pillar_size_m = 0.4;
+    double pillar_size_m = 0.4;          ///< square section of a column
     int clutter_count = 30;              ///< loose items against aisle edges and walls
     double clutter_max_size_m = 0.8;     ///< footprint of the largest loose item
     bool offices = true;                 ///< rooms with doors at the +x end
     bool mezzanine = true;               ///< slab over the +x end zone at office height
     double end_zone_depth_m = 6.0;       ///< depth of the offices / mezzanine zone
-    double office_height_m = 3.0;
+    double office_height_m = 3.0;        ///< walls of the offices, and the mezzanine's height
 
     template <class V>
     void visitFields(V& v) {

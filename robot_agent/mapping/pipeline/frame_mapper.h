@@ -89,7 +89,7 @@ class FrameMapper {
  public:
   /// The sub-configs of every step (docs/mapping.md has the defaults and their reasons).
   struct Config {
-    DepthToPoints::Config points;
+    DepthToPoints::Config points;  ///< which pixels become points, and the no-return beams
     OccupancyGrid::Config grid;
     GmmStore::Config store;
     McRayTracer::Config mc;

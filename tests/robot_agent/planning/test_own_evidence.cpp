@@ -72,7 +72,7 @@ TEST(OwnEvidence, AMalformedFrameChangesNothing) {
 TEST(OwnEvidence, AMotionIsConfirmedOnlyWhereItCanStopInsideWhatTheRobotSawFree) {
   OwnEvidence e(everyPixel());
   const Eigen::Vector3d p0(0.05, 0.05, 1.05);
-  e.markFree(p0, 0.3, 0.0);  // the body
+  e.markFree(p0, 0.75, 0.0);  // the launch site (planning.start_free_radius_m)
   e.integrate(WallFrame(p0, 3.0).image, 0.0);
   const MotionPrimitiveLibrary lib{MotionPrimitiveLibrary::Config{}};
   const EvidenceRule rule;
@@ -131,6 +131,41 @@ TEST(OwnEvidence, TheStopCheckedIsTheStopTheRobotFlies) {
   const auto back = lib.segment(restState(p0 + Eigen::Vector3d(1.32, 0, 0), 0.0), straight_fast, PrimitiveEnding::kMoving);
   ASSERT_TRUE(back);
   EXPECT_TRUE(confirms(e, *back, rule, 0.0, a_brake));
+}
+
+// The body's whole volume moves through space the robot saw, not only its centre: along a lane
+// of seen-free cells narrower than the body (a door jamb beside the robot that the camera never
+// saw leaves such a lane), the action is refused; along one wider than the body it is not.
+TEST(OwnEvidence, TheWholeBodyMustMoveThroughSpaceTheRobotSawFree) {
+  const MotionPrimitiveLibrary lib{MotionPrimitiveLibrary::Config{}};
+  int straight_fast = -1;
+  for (int a = 0; a < lib.size(); ++a)
+    if (lib.action(a).forward_speed_mps == 1.0 && lib.action(a).yaw_rate_radps == 0.0 && lib.action(a).climb_rate_mps == 0.0)
+      straight_fast = a;
+  ASSERT_GE(straight_fast, 0);
+  const Eigen::Vector3d p0(0.05, 0.05, 1.05);
+  const auto seg = lib.segment(restState(p0, 0.0), straight_fast, PrimitiveEnding::kMoving);
+  ASSERT_TRUE(seg);
+  // A lane along +x of the given radius, seen free (1.2 m of flight plus braking fit in 2 m).
+  const auto lane = [&](double radius_m) {
+    OwnEvidence e(everyPixel());
+    for (double x = -0.5; x <= 2.5; x += 0.05) e.markFree(p0 + Eigen::Vector3d(x, 0, 0), radius_m, 0.0);
+    return e;
+  };
+  EvidenceRule rule;
+  ASSERT_DOUBLE_EQ(rule.seen_free_radius_m, 0.3);
+  const OwnEvidence narrow = lane(0.2), wide = lane(0.36);
+  EXPECT_FALSE(confirms(narrow, *seg, rule, 0.0, 2.0)) << "cells 0.2-0.3 m beside the path were never seen";
+  EXPECT_TRUE(confirms(wide, *seg, rule, 0.0, 2.0));
+  EXPECT_TRUE(narrow.seenFreeAround(p0, 0.2, 0.0));
+  EXPECT_FALSE(narrow.seenFreeAround(p0, 0.3, 0.0));
+  // A body of 0.15 m fits the narrow lane; radius 0 checks the centre's cell only.
+  rule.seen_free_radius_m = 0.15;
+  EXPECT_TRUE(confirms(narrow, *seg, rule, 0.0, 2.0));
+  rule.seen_free_radius_m = 0.0;
+  EXPECT_TRUE(confirms(narrow, *seg, rule, 0.0, 2.0));
+  // Evidence past the window is forgotten.
+  EXPECT_FALSE(wide.seenFreeAround(p0, 0.3, wide.config().window_s + 1.0));
 }
 
 }  // namespace

@@ -42,9 +42,16 @@ TEST(SoloExploration, OneRobotExploresASmallRoomUntilDoneWithoutCollision) {
   EXPECT_GE(result.path_length_m, kMinPathM);
   ASSERT_FALSE(result.entropy_reduction_bits.empty());
   EXPECT_GE(result.entropy_reduction_bits.back().second / result.initial_entropy_bits, kMinReducedFraction);
-  // The reduction grows over the run: the second half adds to the first.
-  const auto& half = result.entropy_reduction_bits[result.entropy_reduction_bits.size() / 2];
-  EXPECT_GT(result.entropy_reduction_bits.back().second, half.second);
+  // Most of the room is seen early, not in a last-minute sweep: 90 % of the final reduction
+  // within the first half of the run (the rest is the corners and behind the shelves).
+  const double final_bits = result.entropy_reduction_bits.back().second;
+  double t90 = result.end_s;
+  for (const auto& [t, bits] : result.entropy_reduction_bits)
+    if (bits >= 0.9 * final_bits) {
+      t90 = t;
+      break;
+    }
+  EXPECT_LE(t90, 0.5 * result.end_s);
   int no_safe_plan = 0;
   for (const SoloReplan& r : result.replans) no_safe_plan += r.status == "no_safe_plan";
   EXPECT_LE(no_safe_plan, kMaxNoSafePlan);
