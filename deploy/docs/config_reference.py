@@ -224,23 +224,23 @@ def unit_of(key):
     return ""
 
 
-def walk(node, struct, structs, enums, prefix, rows, owner):
+def walk(node, struct, structs, enums, prefix, rows):
     known = {k: (t, d, s) for k, t, d, s in fields(struct, structs, node)} if struct else {}
     for key, value in node.items():
         path = prefix + key
         typ, doc, sub = known.get(key, ("", "", None))
         if isinstance(value, dict):
-            rows.append((path, None, doc or (sub.doc if sub else ""), owner))
-            walk(value, sub, structs, enums, path + ".", rows, owner)
+            rows.append((path, None, doc or (sub.doc if sub else "")))
+            walk(value, sub, structs, enums, path + ".", rows)
             continue
         if isinstance(value, list) and value and isinstance(value[0], dict):
-            rows.append((path, "(a list of maps)", doc or (sub.doc if sub else ""), owner))
-            walk(value[0], sub, structs, enums, path + "[].", rows, owner)
+            rows.append((path, "(a list of maps)", doc or (sub.doc if sub else "")))
+            walk(value[0], sub, structs, enums, path + "[].", rows)
             continue
         values = enums.get(inner_type(typ).split("::")[-1]) if typ else None
         if values:
             doc = (doc + " " if doc else "") + "One of: " + ", ".join("`%s`" % x for x in values) + "."
-        rows.append((path, fmt_value(value), doc, owner))
+        rows.append((path, fmt_value(value), doc))
 
 
 def effective(bin_dir, program, extra):
@@ -255,22 +255,20 @@ def effective(bin_dir, program, extra):
 
 def generate(bin_dir):
     structs, enums = load_sources()
-    rows, seen = [], set()
+    rows, seen, readers = [], set(), {}
     for program, extra, root in PROCESSES:
         doc = effective(bin_dir, program, extra)
         root_struct = (structs.get(root) or [None])[0]
         if root_struct is None:
             sys.exit("config_reference: no struct %s in the sources" % root)
+        for key in flatten(doc):
+            readers.setdefault(key, []).append(program)
         mine = []
-        walk(doc, root_struct, structs, enums, "", mine, program)
+        walk(doc, root_struct, structs, enums, "", mine)
         for row in mine:
             if row[0] not in seen:
                 seen.add(row[0])
                 rows.append(row)
-    readers = {}
-    for program, extra, _ in PROCESSES:
-        for row in flatten(effective(bin_dir, program, extra)):
-            readers.setdefault(row, []).append(program)
     return render(rows, readers)
 
 
@@ -304,7 +302,7 @@ def render(rows, readers):
         "",
     ]
     sections = []  # the top-level scalars first, as one section, then one per top-level map
-    for path, default, doc, _ in rows:
+    for path, default, doc in rows:
         top = path.split(".")[0] if ("." in path or default is None) else "top level"
         section = next((s for s in sections if s[0] == top), None)
         if section is None:

@@ -100,53 +100,30 @@ void OwnEvidence::integrate(const sensor::DepthImage& frame, double now_s) {
 }
 
 void OwnEvidence::markFree(const Eigen::Vector3d& centre_W, double radius_m, double now_s) {
-  const double h = config_.resolution_m;
   const Eigen::Vector3i lo = cellOf(centre_W.array() - radius_m);
   const Eigen::Vector3i hi = cellOf(centre_W.array() + radius_m);
   for (int z = lo.z(); z <= hi.z(); ++z)
     for (int y = lo.y(); y <= hi.y(); ++y)
-      for (int x = lo.x(); x <= hi.x(); ++x) {
-        const Eigen::Vector3d c = (Eigen::Vector3d(x, y, z).array() + 0.5) * h;
-        if ((c - centre_W).norm() <= radius_m) touch({x, y, z}).free_s = static_cast<float>(now_s);
-      }
+      for (int x = lo.x(); x <= hi.x(); ++x)
+        if ((cellCentre({x, y, z}) - centre_W).norm() <= radius_m) touch({x, y, z}).free_s = static_cast<float>(now_s);
 }
 
 bool OwnEvidence::occupiedNear(const Eigen::Vector3d& p_W, double radius_m, double now_s) const {
-  const double h = config_.resolution_m;
-  const Eigen::Vector3i lo = cellOf(p_W.array() - radius_m);
-  const Eigen::Vector3i hi = cellOf(p_W.array() + radius_m);
-  const double r2 = radius_m * radius_m;
-  for (int z = lo.z(); z <= hi.z(); ++z)
-    for (int y = lo.y(); y <= hi.y(); ++y)
-      for (int x = lo.x(); x <= hi.x(); ++x) {
-        const Slot* s = find({x, y, z});
-        if (!s || now_s - s->hit_s > config_.window_s) continue;
-        const Eigen::Vector3d c = (Eigen::Vector3d(x, y, z).array() + 0.5) * h;
-        if ((c - p_W).squaredNorm() <= r2) return true;
-      }
-  return false;
+  return anyCellWithin(p_W, radius_m, [&](const Slot* s) { return s && now_s - s->hit_s <= config_.window_s; });
 }
 
-bool OwnEvidence::seenFree(const Eigen::Vector3d& p_W, double now_s) const {
-  const Slot* s = find(cellOf(p_W));
+bool OwnEvidence::seenFree(const Eigen::Vector3d& p_W, double now_s) const { return freeAt(find(cellOf(p_W)), now_s); }
+
+bool OwnEvidence::seenFreeAround(const Eigen::Vector3d& p_W, double radius_m, double now_s) const {
+  return seenFree(p_W, now_s) && !anyCellWithin(p_W, radius_m, [&](const Slot* s) { return !freeAt(s, now_s); });
+}
+
+bool OwnEvidence::freeAt(const Slot* s, double now_s) const {
   return s && now_s - s->free_s <= config_.window_s && now_s - s->hit_s > config_.window_s;
 }
 
-bool OwnEvidence::seenFreeAround(const Eigen::Vector3d& p_W, double radius_m, double now_s) const {
-  if (!seenFree(p_W, now_s)) return false;
-  const double h = config_.resolution_m;
-  const Eigen::Vector3i lo = cellOf(p_W.array() - radius_m);
-  const Eigen::Vector3i hi = cellOf(p_W.array() + radius_m);
-  const double r2 = radius_m * radius_m;
-  for (int z = lo.z(); z <= hi.z(); ++z)
-    for (int y = lo.y(); y <= hi.y(); ++y)
-      for (int x = lo.x(); x <= hi.x(); ++x) {
-        const Eigen::Vector3d c = (Eigen::Vector3d(x, y, z).array() + 0.5) * h;
-        if ((c - p_W).squaredNorm() > r2) continue;
-        const Slot* s = find({x, y, z});
-        if (!s || now_s - s->free_s > config_.window_s || now_s - s->hit_s <= config_.window_s) return false;
-      }
-  return true;
+Eigen::Vector3d OwnEvidence::cellCentre(const Eigen::Vector3i& cell) const {
+  return (cell.cast<double>().array() + 0.5) * config_.resolution_m;
 }
 
 void EvidenceRule::validate(config::Issues& issues) const {

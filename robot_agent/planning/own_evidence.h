@@ -73,6 +73,22 @@ class OwnEvidence {
   std::size_t slotOf(const Eigen::Vector3i& cell) const;
   Slot& touch(const Eigen::Vector3i& cell);
   const Slot* find(const Eigen::Vector3i& cell) const;
+  /// Seen free within the window and not occupied since (`s` may be null: never seen).
+  bool freeAt(const Slot* s, double now_s) const;
+  Eigen::Vector3d cellCentre(const Eigen::Vector3i& cell) const;
+  /// True if `pred` holds for the slot (null when never seen) of some cell whose centre lies
+  /// within radius_m of p_W; stops at the first.
+  template <class Pred>
+  bool anyCellWithin(const Eigen::Vector3d& p_W, double radius_m, Pred&& pred) const {
+    const Eigen::Vector3i lo = cellOf(p_W.array() - radius_m);
+    const Eigen::Vector3i hi = cellOf(p_W.array() + radius_m);
+    const double r2 = radius_m * radius_m;
+    for (int z = lo.z(); z <= hi.z(); ++z)
+      for (int y = lo.y(); y <= hi.y(); ++y)
+        for (int x = lo.x(); x <= hi.x(); ++x)
+          if ((cellCentre({x, y, z}) - p_W).squaredNorm() <= r2 && pred(find({x, y, z}))) return true;
+    return false;
+  }
   /// Walks the cells from origin_W along unit dir_W for length_m (geometry::traverseSegment over
   /// the circular buffer); marks them free and, with `hit`, the last one occupied.
   void traceBeam(const Eigen::Vector3d& origin_W, const Eigen::Vector3d& dir_W, double length_m, bool hit, float now_s);

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "robot_agent/app/planning_node.h"
+#include "tests/support/fibonacci_sphere.h"
 
 namespace murmur::robot_agent::fixtures {
 
@@ -23,11 +24,7 @@ inline void integrateMisses(mapping::OccupancyGrid& grid, const Eigen::Vector3f&
                      float behind_m = 100.0F) {
   for (int r = 0; r < repeats; ++r)
     for (int i = 0; i < kHemisphereBeams; ++i) {
-      // Fibonacci sphere: even directions, no randomness.
-      const double z = 1.0 - 2.0 * (i + 0.5) / kHemisphereBeams;
-      const double phi = i * 2.399963229728653;
-      const Eigen::Vector3f d(static_cast<float>(std::sqrt(1 - z * z) * std::cos(phi)),
-                              static_cast<float>(std::sqrt(1 - z * z) * std::sin(phi)), static_cast<float>(z));
+      const Eigen::Vector3f d = testing::fibonacciDirection(i, kHemisphereBeams);  // even directions, no randomness
       if (d.x() * radius_m < -behind_m) continue;
       grid.integrateBeam(origin, origin + radius_m * d, false);
     }

@@ -10,6 +10,7 @@
 #include "robot_agent/app/planning_node.h"
 #include "robot_agent/app/team_frontiers.h"
 #include "robot_agent/fulldata/global_occupancy_grid.h"
+#include "tests/support/fibonacci_sphere.h"
 
 namespace murmur::robot_agent {
 namespace {
@@ -29,10 +30,7 @@ void integrateMisses(mapping::OccupancyGrid& local, fulldata::GlobalOccupancyGri
                      float radius_m, int repeats) {
   for (int r = 0; r < repeats; ++r)
     for (int i = 0; i < kSphereBeams; ++i) {
-      const double z = 1.0 - 2.0 * (i + 0.5) / kSphereBeams;
-      const double phi = i * 2.399963229728653;
-      const Eigen::Vector3f d(static_cast<float>(std::sqrt(1 - z * z) * std::cos(phi)),
-                              static_cast<float>(std::sqrt(1 - z * z) * std::sin(phi)), static_cast<float>(z));
+      const Eigen::Vector3f d = testing::fibonacciDirection(i, kSphereBeams);
       local.integrateBeam(origin, origin + radius_m * d, false);
       global.integrateBeam(origin, origin + radius_m * d, false);
     }

@@ -13,6 +13,14 @@ namespace {
 
 using testing::WallFrame;
 
+/// The action flying straight ahead at 1 m/s (no turn, no climb); -1 if the library has none.
+int straightFast(const MotionPrimitiveLibrary& lib) {
+  for (int a = 0; a < lib.size(); ++a)
+    if (lib.action(a).forward_speed_mps == 1.0 && lib.action(a).yaw_rate_radps == 0.0 && lib.action(a).climb_rate_mps == 0.0)
+      return a;
+  return -1;
+}
+
 OwnEvidence::Config everyPixel() {
   OwnEvidence::Config c;
   c.pixel_stride = 1;  // the test camera has 64 pixels across 90 degrees
@@ -78,10 +86,7 @@ TEST(OwnEvidence, AMotionIsConfirmedOnlyWhereItCanStopInsideWhatTheRobotSawFree)
   const EvidenceRule rule;
   // Straight ahead from rest to 1 m/s: 0.75 m, then 0.375 m of braking, well short of the
   // wall's 0.42 m veto: confirmed.
-  int straight_fast = -1;  // 1 m/s, no turn, no climb
-  for (int a = 0; a < lib.size(); ++a)
-    if (lib.action(a).forward_speed_mps == 1.0 && lib.action(a).yaw_rate_radps == 0.0 && lib.action(a).climb_rate_mps == 0.0)
-      straight_fast = a;
+  const int straight_fast = straightFast(lib);
   ASSERT_GE(straight_fast, 0);
   const auto fast = lib.segment(restState(p0, 0.0), straight_fast, PrimitiveEnding::kMoving);
   ASSERT_TRUE(fast);
@@ -109,10 +114,7 @@ TEST(OwnEvidence, TheStopCheckedIsTheStopTheRobotFlies) {
   const WallFrame wall(p0, 3.05);  // hits in the cells centred on x = 3.05
   e.integrate(wall.image, 0.0);
   const MotionPrimitiveLibrary lib{MotionPrimitiveLibrary::Config{}};
-  int straight_fast = -1;
-  for (int a = 0; a < lib.size(); ++a)
-    if (lib.action(a).forward_speed_mps == 1.0 && lib.action(a).yaw_rate_radps == 0.0 && lib.action(a).climb_rate_mps == 0.0)
-      straight_fast = a;
+  const int straight_fast = straightFast(lib);
   ASSERT_GE(straight_fast, 0);
   const double a_brake = 2.0;
   const EvidenceRule rule;
@@ -138,10 +140,7 @@ TEST(OwnEvidence, TheStopCheckedIsTheStopTheRobotFlies) {
 // saw leaves such a lane), the action is refused; along one wider than the body it is not.
 TEST(OwnEvidence, TheWholeBodyMustMoveThroughSpaceTheRobotSawFree) {
   const MotionPrimitiveLibrary lib{MotionPrimitiveLibrary::Config{}};
-  int straight_fast = -1;
-  for (int a = 0; a < lib.size(); ++a)
-    if (lib.action(a).forward_speed_mps == 1.0 && lib.action(a).yaw_rate_radps == 0.0 && lib.action(a).climb_rate_mps == 0.0)
-      straight_fast = a;
+  const int straight_fast = straightFast(lib);
   ASSERT_GE(straight_fast, 0);
   const Eigen::Vector3d p0(0.05, 0.05, 1.05);
   const auto seg = lib.segment(restState(p0, 0.0), straight_fast, PrimitiveEnding::kMoving);
