@@ -164,16 +164,22 @@ bool PlanningNode::planLeadsCloser(const planning::SafeSet& safe, double now_s) 
   return false;
 }
 
-std::optional<Eigen::Vector3d> PlanningNode::retreatTarget() const {
+std::optional<Eigen::Vector3d> PlanningNode::retreatTarget(double now_s) const {
   const auto free_max = static_cast<float>(config_.planner.safe_set.free_max_probability);
-  // Still where something stopped it: straight back, away from all that could have done so.
+  // The very flight a retreat commands (finish(), kRetreat), checked against what the robot saw.
+  const planning::ChordConfirmed confirmed = [&](const Eigen::Vector3d& from_W, const Eigen::Vector3d& to_W) {
+    const motion::PolyTrajectory flight = planning::restToRest(from_W, to_W, yaw_rad_, 0.0, config_.retreat_duration_s);
+    return worker_.confirmsWayBack(flight.segments().front(), now_s);
+  };
+  // Still where something stopped it: straight back, away from all that could have done so,
+  // the way its body just came (its own evidence holds the contact's surface within the body).
   if (const std::optional<planning::ContactMap::Contact> contact = contacts_.at(position_W_))
     if (std::optional<Eigen::Vector3d> back = planning::contactBackOffTarget(
             contact->stop_W, contact->direction_W, *snapshot_, config_.bumper.back_off_m, free_max))
       return back;
   if (config_.retreat_m <= 0.0) return std::nullopt;
   return planning::trailRetreatTarget(view_.trail(), position_W_, *snapshot_, config_.retreat_m, free_max,
-                                      retreat_starts_W_);
+                                      retreat_starts_W_, confirmed);
 }
 
 ReplanOutcome PlanningNode::finish(Searched searched, double now_s, const std::optional<planning::LeaveRegion>& left) {
@@ -191,7 +197,7 @@ ReplanOutcome PlanningNode::finish(Searched searched, double now_s, const std::o
   in.flying = on_plan && now_s < plan_->endTime();
   in.pinned = pinned_W_.has_value();
   const std::optional<Eigen::Vector3d> retreat =
-      result.status == planning::PlannerStatus::kNoSafePlan && !in.flying && !in.pinned ? retreatTarget() : std::nullopt;
+      result.status == planning::PlannerStatus::kNoSafePlan && !in.flying && !in.pinned ? retreatTarget(now_s) : std::nullopt;
   in.retreat_available = retreat.has_value();
   in.plan_leads_closer = in.flying && searched.safe && planLeadsCloser(*searched.safe, now_s);
   const planning::ReplanDecision d = supervisor_.decide(in);

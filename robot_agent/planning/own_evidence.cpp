@@ -112,6 +112,15 @@ bool OwnEvidence::occupiedNear(const Eigen::Vector3d& p_W, double radius_m, doub
   return anyCellWithin(p_W, radius_m, [&](const Slot* s) { return s && now_s - s->hit_s <= config_.window_s; });
 }
 
+double OwnEvidence::hitClearance(const Eigen::Vector3d& p_W, double radius_m, double now_s) const {
+  double nearest2 = radius_m * radius_m;
+  anyCellWithinAt(p_W, radius_m, [&](const Slot* s, double d2) {
+    if (s && now_s - s->hit_s <= config_.window_s) nearest2 = std::min(nearest2, d2);
+    return false;
+  });
+  return std::sqrt(nearest2);
+}
+
 bool OwnEvidence::seenFree(const Eigen::Vector3d& p_W, double now_s) const { return freeAt(find(cellOf(p_W)), now_s); }
 
 bool OwnEvidence::seenFreeAround(const Eigen::Vector3d& p_W, double radius_m, double now_s) const {
@@ -152,6 +161,22 @@ bool confirms(const OwnEvidence& evidence, const motion::PolySegment& segment, c
   const int m = std::max(1, static_cast<int>(std::ceil(speed * stop.duration() / rule.brake_step_m)));
   for (int i = 1; i <= m; ++i)
     if (!keeps(stop.evaluate(stop.duration() * i / m)->position_m)) return false;
+  return true;
+}
+
+bool confirmsWayBack(const OwnEvidence& evidence, const motion::PolySegment& segment, const EvidenceRule& rule,
+                     double now_s) {
+  const double start_clearance_m =
+      evidence.hitClearance(segment.evaluate(0.0).position_m, rule.veto_radius_m, now_s);
+  const int n = std::max(1, static_cast<int>(std::ceil(segment.duration_s / rule.sample_interval_s)));
+  for (int i = 0; i <= n; ++i) {
+    const Eigen::Vector3d p = segment.evaluate(segment.duration_s * i / n).position_m;
+    if (rule.require_seen_free && !evidence.seenFreeAround(p, rule.seen_free_radius_m, now_s)) return false;
+    // Inside the veto ball of a hit it started in, the body may only move away from it.
+    if (evidence.hitClearance(p, rule.veto_radius_m, now_s) <
+        std::min(rule.veto_radius_m, start_clearance_m) - 1e-9)
+      return false;
+  }
   return true;
 }
 

@@ -55,6 +55,9 @@ class OwnEvidence {
   /// True if a cell the robot saw occupied within the window has its centre within radius_m
   /// of p_W.
   bool occupiedNear(const Eigen::Vector3d& p_W, double radius_m, double now_s) const;
+  /// The distance from p_W to the nearest centre of a cell the robot saw occupied within the
+  /// window, if one lies within radius_m; radius_m otherwise.
+  double hitClearance(const Eigen::Vector3d& p_W, double radius_m, double now_s) const;
   /// True if p_W's cell was seen free within the window and not occupied since.
   bool seenFree(const Eigen::Vector3d& p_W, double now_s) const;
   /// True if every cell whose centre lies within radius_m of p_W (and p_W's own cell) was seen
@@ -76,18 +79,24 @@ class OwnEvidence {
   /// Seen free within the window and not occupied since (`s` may be null: never seen).
   bool freeAt(const Slot* s, double now_s) const;
   Eigen::Vector3d cellCentre(const Eigen::Vector3i& cell) const;
-  /// True if `pred` holds for the slot (null when never seen) of some cell whose centre lies
-  /// within radius_m of p_W; stops at the first.
+  /// True if `pred(slot, squared distance)` holds for the slot (null when never seen) of some
+  /// cell whose centre lies within radius_m of p_W (at that squared distance); stops at the first.
   template <class Pred>
-  bool anyCellWithin(const Eigen::Vector3d& p_W, double radius_m, Pred&& pred) const {
+  bool anyCellWithinAt(const Eigen::Vector3d& p_W, double radius_m, Pred&& pred) const {
     const Eigen::Vector3i lo = cellOf(p_W.array() - radius_m);
     const Eigen::Vector3i hi = cellOf(p_W.array() + radius_m);
     const double r2 = radius_m * radius_m;
     for (int z = lo.z(); z <= hi.z(); ++z)
       for (int y = lo.y(); y <= hi.y(); ++y)
         for (int x = lo.x(); x <= hi.x(); ++x)
-          if ((cellCentre({x, y, z}) - p_W).squaredNorm() <= r2 && pred(find({x, y, z}))) return true;
+          if (const double d2 = (cellCentre({x, y, z}) - p_W).squaredNorm(); d2 <= r2 && pred(find({x, y, z}), d2))
+            return true;
     return false;
+  }
+  /// anyCellWithinAt for a `pred(slot)` that ignores the distance.
+  template <class Pred>
+  bool anyCellWithin(const Eigen::Vector3d& p_W, double radius_m, Pred&& pred) const {
+    return anyCellWithinAt(p_W, radius_m, [&](const Slot* s, double) { return pred(s); });
   }
   /// Walks the cells from origin_W along unit dir_W for length_m (geometry::traverseSegment over
   /// the circular buffer); marks them free and, with `hit`, the last one occupied.
@@ -128,5 +137,13 @@ struct EvidenceRule {
 /// robot that flies it and finds no plan at its end stops inside space it has itself observed free.
 bool confirms(const OwnEvidence& evidence, const motion::PolySegment& segment, const EvidenceRule& rule, double now_s,
               double brake_mps2);
+
+/// True if `segment`, a flight from rest that ends at rest (a retreat), keeps `evidence` at
+/// now_s: every sample's body lies in space the robot saw free (with require_seen_free), and no
+/// sample comes closer to an own hit than veto_radius_m or than the segment's start already is.
+/// A robot that stopped near a surface seen after its stop was confirmed may still move away
+/// from it, never towards it.
+bool confirmsWayBack(const OwnEvidence& evidence, const motion::PolySegment& segment, const EvidenceRule& rule,
+                     double now_s);
 
 }  // namespace murmur::planning

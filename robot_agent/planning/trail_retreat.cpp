@@ -19,6 +19,11 @@ bool chordFree(const GridSnapshot& grid, const Eigen::Vector3d& a_W, const Eigen
   return true;
 }
 
+bool chordAccepted(const GridSnapshot& grid, const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W, float free_max,
+                   const ChordConfirmed& confirmed) {
+  return chordFree(grid, a_W, b_W, free_max) && (!confirmed || confirmed(a_W, b_W));
+}
+
 }  // namespace
 
 motion::PolyTrajectory restToRest(const Eigen::Vector3d& from_W, const Eigen::Vector3d& to_W, double yaw_rad,
@@ -56,14 +61,15 @@ motion::PolyTrajectory brakeToRest(const motion::FlatState& state, double start_
 std::optional<Eigen::Vector3d> trailRetreatTarget(const std::deque<Eigen::Vector3d>& trail_W,
                                                   const Eigen::Vector3d& position_W, const GridSnapshot& grid,
                                                   double distance_m, float free_max_probability,
-                                                  const std::vector<Eigen::Vector3d>& avoid_W) {
+                                                  const std::vector<Eigen::Vector3d>& avoid_W,
+                                                  const ChordConfirmed& confirmed) {
   int tried = 0;
   for (auto it = trail_W.rbegin(); it != trail_W.rend() && tried < kMaxCandidates; ++it) {
     if ((*it - position_W).norm() < distance_m) continue;
     if (std::any_of(avoid_W.begin(), avoid_W.end(), [&](const Eigen::Vector3d& a) { return (*it - a).norm() < distance_m; }))
       continue;
     ++tried;
-    if (chordFree(grid, position_W, *it, free_max_probability)) return *it;
+    if (chordAccepted(grid, position_W, *it, free_max_probability, confirmed)) return *it;
   }
   return std::nullopt;
 }

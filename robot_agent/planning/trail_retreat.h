@@ -1,6 +1,7 @@
 #pragma once
 
 #include <deque>
+#include <functional>
 #include <optional>
 #include <vector>
 
@@ -24,16 +25,22 @@ motion::PolyTrajectory restToRest(const Eigen::Vector3d& from_W, const Eigen::Ve
 motion::PolyTrajectory brakeToRest(const motion::FlatState& state, double start_s, double max_acceleration_mps2,
                                    double min_duration_s = 0.3);
 
+/// A second opinion on a straight rest-to-rest chord from `from_W` to `to_W` (the robot's own
+/// evidence, SearchWorker::confirmsChord): true if the body may fly it. Empty: no second opinion.
+using ChordConfirmed = std::function<bool(const Eigen::Vector3d& from_W, const Eigen::Vector3d& to_W)>;
+
 /// Where to back off to when nothing ahead is safe (docs/planning.md, "Retreat"): the newest
 /// point of the robot's own trail (oldest first) at least `distance_m` from `position_W` and
 /// from every point of `avoid_W` (where earlier retreats started: never back to where it was
 /// stuck) whose straight chord from there crosses only cells of `grid` at or below
-/// free_max_probability (sampled every half cell; the trail itself is carved free). nullopt if
-/// there is none.
+/// free_max_probability (sampled every half cell; the trail itself is carved free) and which
+/// `confirmed` accepts: the shared map's centre line alone says nothing of a body flown
+/// sideways past a corner it never faced. nullopt if there is none.
 std::optional<Eigen::Vector3d> trailRetreatTarget(const std::deque<Eigen::Vector3d>& trail_W,
                                                   const Eigen::Vector3d& position_W, const GridSnapshot& grid,
                                                   double distance_m, float free_max_probability,
-                                                  const std::vector<Eigen::Vector3d>& avoid_W = {});
+                                                  const std::vector<Eigen::Vector3d>& avoid_W = {},
+                                                  const ChordConfirmed& confirmed = {});
 
 /// Where to back off to from a contact (docs/planning.md, "Bumper"): the point distance_m
 /// straight back from `stop_W` against the unit `direction_W` the body was stopped going in, or,

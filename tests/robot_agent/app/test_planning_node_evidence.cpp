@@ -1,5 +1,6 @@
 // PlanningNode and the robot's own evidence: a plan searched ahead is confirmed again, when it is
-// adopted, against what the camera saw while the search ran.
+// adopted, against what the camera saw while the search ran; a retreat along the trail flies
+// only where that evidence shows the body's way free.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -80,6 +81,38 @@ TEST(PlanningNode, APlanSearchedAheadIsVetoedByWhatTheCameraSawMeanwhile) {
     EXPECT_LT(farthest_x(*vetoed.command), wall_x - veto_m + 0.1);
   }
   EXPECT_LE((vetoed.command->evaluate(action_end_s)->position_m - at_end.position_m).norm(), 1e-9);
+}
+
+// Nothing is safe in the shared map (a tube of the trail, thinner than the escape radius), so
+// after retreat_m of trail the node backs off along it (WithNothingSafeItBacksOffAlongItsOwnTrail)
+// if its own evidence confirms the way: a robot whose frames and body swept the trail does; one
+// that never took a frame, holding a shared map that calls the same chord free, does not.
+TEST(PlanningNode, ATrailRetreatFliesOnlyWhereTheRobotsOwnEvidenceShowsTheWayFree) {
+  const Eigen::Vector3f center(0.0F, 0.0F, 1.5F);
+  mapping::OccupancyGrid unknown(gridConfig(), center);
+  PlanningSection s = section(0.0);
+  s.start_free_radius_m = 0.0;
+  s.trail_free_radius_m = 0.3;
+  s.confirm_with_own_evidence = true;
+  const auto retreats = [&](bool observes) {
+    PlanningNode node(s, gridConfig(), 1, 1, 42);
+    for (int tick = 0, step = 0; tick < 300; ++tick) {
+      const double t = tick / 10.0;
+      const Eigen::Vector3d at = center.cast<double>() + Eigen::Vector3d(0.1 * step, 0.0, 0.0);
+      if (observes) {
+        const testing::WallFrame open_ahead(at, 0.0, false);  // no returns: free along +x
+        node.observe(open_ahead.image, at, t);
+      }
+      if (!node.dueAt(t)) continue;
+      ++step;  // the body crept along +x
+      const ReplanOutcome out = node.replan(unknown, at, 0.0, t);
+      EXPECT_EQ(out.status, planning::PlannerStatus::kNoSafePlan);
+      if (out.retreat) return true;
+    }
+    return false;
+  };
+  EXPECT_TRUE(retreats(true));
+  EXPECT_FALSE(retreats(false));
 }
 
 }  // namespace

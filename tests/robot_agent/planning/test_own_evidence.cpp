@@ -167,5 +167,32 @@ TEST(OwnEvidence, TheWholeBodyMustMoveThroughSpaceTheRobotSawFree) {
   EXPECT_FALSE(wide.seenFreeAround(p0, 0.3, wide.config().window_s + 1.0));
 }
 
+TEST(OwnEvidence, AWayBackStaysInSeenFreeSpaceAndMovesOnlyAwayFromWhatTheCameraSaw) {
+  // The camera at the origin saw a wall at x = 1; the body's trail came along -x to there.
+  const Eigen::Vector3d camera(0.05, 0.05, 1.05);
+  OwnEvidence e(everyPixel());
+  for (double x = -2.0; x <= 0.7; x += 0.05) e.markFree(camera + Eigen::Vector3d(x, 0, 0), 0.36, 0.0);
+  e.integrate(WallFrame(camera, 1.0).image, 0.0);
+  EvidenceRule rule;
+  const Eigen::Vector3d here = camera + Eigen::Vector3d(0.65, 0, 0);  // 0.35 m from the wall's cells
+  ASSERT_LT(e.hitClearance(here, rule.veto_radius_m, 0.0), rule.veto_radius_m);
+  ASSERT_TRUE(e.seenFreeAround(here, rule.seen_free_radius_m, 0.0));
+  const auto flight = [&](const Eigen::Vector3d& to) { return restToRest(here, to, 0.0, 0.0, 3.0).segments().front(); };
+  // Back along the trail: away from the wall, through space seen free. The forward rule
+  // refuses it (its start is inside the wall's veto ball).
+  const motion::PolySegment back = flight(camera + Eigen::Vector3d(-1.0, 0, 0));
+  EXPECT_TRUE(confirmsWayBack(e, back, rule, 0.0));
+  EXPECT_FALSE(confirms(e, back, rule, 0.0, 2.0));
+  // Towards the wall: closer than it is now.
+  EXPECT_FALSE(confirmsWayBack(e, flight(camera + Eigen::Vector3d(0.78, 0, 0)), rule, 0.0));
+  // Sideways out of the field of view: never seen, refused though it comes no closer.
+  EXPECT_FALSE(confirmsWayBack(e, flight(camera + Eigen::Vector3d(0.65, 1.5, 0)), rule, 0.0));
+  // With the wall at least the veto radius away, the way back keeps the veto radius.
+  EXPECT_DOUBLE_EQ(e.hitClearance(camera, rule.veto_radius_m, 0.0), rule.veto_radius_m);
+  EXPECT_NEAR(e.hitClearance(here, 1.0, 0.0), 0.35, 1e-9);  // the wall's cell centres lie at x = 1.05
+  // Old evidence is forgotten: the same way back is no longer confirmed.
+  EXPECT_FALSE(confirmsWayBack(e, back, rule, e.config().window_s + 1.0));
+}
+
 }  // namespace
 }  // namespace murmur::planning

@@ -106,6 +106,25 @@ TEST(TrailRetreat, SkipsAPointWhoseChordCutsThroughAnObstacle) {
   for (int k = 0; k <= 100; ++k) EXPECT_NE(g.cellOf(here + (*target - here) * (k / 100.0)), blocked);
 }
 
+TEST(TrailRetreat, SkipsAPointWhoseChordTheSecondOpinionRejects) {
+  std::deque<Eigen::Vector3d> trail;
+  for (int k = 0; k <= 20; ++k) trail.emplace_back(-1.0 + 0.1 * k, 0.0, 1.0);  // flew +x to (1, 0, 1)
+  const Eigen::Vector3d here = trail.back();
+  // The shared map is free everywhere; the second opinion accepts only chords ending at x <= 0.
+  std::vector<Eigen::Vector3d> asked;
+  const ChordConfirmed up_to_origin = [&](const Eigen::Vector3d& from_W, const Eigen::Vector3d& to_W) {
+    EXPECT_EQ(from_W, here);
+    asked.push_back(to_W);
+    return to_W.x() <= 1e-9;
+  };
+  const auto target = trailRetreatTarget(trail, here, freeGrid(), 0.5, 0.35F, {}, up_to_origin);
+  ASSERT_TRUE(target);
+  EXPECT_NEAR(target->x(), 0.0, 1e-9);  // the newest point it accepts
+  EXPECT_EQ(asked.size(), 6U);          // 0.5, 0.4, ..., 0.0: newest first, past 0.5 m
+  const ChordConfirmed never = [](const Eigen::Vector3d&, const Eigen::Vector3d&) { return false; };
+  EXPECT_FALSE(trailRetreatTarget(trail, here, freeGrid(), 0.5, 0.35F, {}, never));
+}
+
 TEST(TrailRetreat, NeverBacksOffToWhereAnEarlierRetreatStarted) {
   // Flew +x to A = (1, 0, 1), stuck there, retreated to B = (0.5, 0, 1), stuck again.
   std::deque<Eigen::Vector3d> trail;
