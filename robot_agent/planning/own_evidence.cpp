@@ -109,13 +109,16 @@ void OwnEvidence::markFree(const Eigen::Vector3d& centre_W, double radius_m, dou
 }
 
 bool OwnEvidence::occupiedNear(const Eigen::Vector3d& p_W, double radius_m, double now_s) const {
-  return anyCellWithin(p_W, radius_m, [&](const Slot* s) { return s && now_s - s->hit_s <= config_.window_s; });
+  const double r2 = radius_m * radius_m;
+  return anyCellInBox(p_W, Eigen::Vector3d::Constant(radius_m), [&](const Slot* s, const Eigen::Vector3d& off) {
+    return s && off.squaredNorm() <= r2 && now_s - s->hit_s <= config_.window_s;
+  });
 }
 
 double OwnEvidence::hitClearance(const Eigen::Vector3d& p_W, double radius_m, double now_s) const {
   double nearest2 = radius_m * radius_m;
-  anyCellWithinAt(p_W, radius_m, [&](const Slot* s, double d2) {
-    if (s && now_s - s->hit_s <= config_.window_s) nearest2 = std::min(nearest2, d2);
+  anyCellInBox(p_W, Eigen::Vector3d::Constant(radius_m), [&](const Slot* s, const Eigen::Vector3d& off) {
+    if (s && now_s - s->hit_s <= config_.window_s) nearest2 = std::min(nearest2, off.squaredNorm());
     return false;
   });
   return std::sqrt(nearest2);
@@ -123,8 +126,15 @@ double OwnEvidence::hitClearance(const Eigen::Vector3d& p_W, double radius_m, do
 
 bool OwnEvidence::seenFree(const Eigen::Vector3d& p_W, double now_s) const { return freeAt(find(cellOf(p_W)), now_s); }
 
-bool OwnEvidence::seenFreeAround(const Eigen::Vector3d& p_W, double radius_m, double now_s) const {
-  return seenFree(p_W, now_s) && !anyCellWithin(p_W, radius_m, [&](const Slot* s) { return !freeAt(s, now_s); });
+bool OwnEvidence::seenFreeAround(const Eigen::Vector3d& p_W, double radius_m, double half_height_m,
+                                 double now_s) const {
+  const double r2 = radius_m * radius_m;
+  return seenFree(p_W, now_s) &&
+         !anyCellInBox(p_W, Eigen::Vector3d(radius_m, radius_m, half_height_m),
+                       [&](const Slot* s, const Eigen::Vector3d& off) {
+                         return off.head<2>().squaredNorm() <= r2 && std::abs(off.z()) <= half_height_m &&
+                                !freeAt(s, now_s);
+                       });
 }
 
 bool OwnEvidence::freeAt(const Slot* s, double now_s) const {
@@ -138,6 +148,7 @@ Eigen::Vector3d OwnEvidence::cellCentre(const Eigen::Vector3i& cell) const {
 void EvidenceRule::validate(config::Issues& issues) const {
   issues.check(veto_radius_m >= 0.0, "veto_radius_m", "must be >= 0");
   issues.check(seen_free_radius_m >= 0.0, "seen_free_radius_m", "must be >= 0");
+  issues.check(seen_free_half_height_m >= 0.0, "seen_free_half_height_m", "must be >= 0");
   issues.check(sample_interval_s > 0.0, "sample_interval_s", "must be > 0");
   issues.check(brake_step_m > 0.0, "brake_step_m", "must be > 0");
 }
@@ -145,7 +156,7 @@ void EvidenceRule::validate(config::Issues& issues) const {
 bool confirms(const OwnEvidence& evidence, const motion::PolySegment& segment, const EvidenceRule& rule, double now_s,
               double brake_mps2) {
   const auto keeps = [&](const Eigen::Vector3d& p) {
-    if (rule.require_seen_free && !evidence.seenFreeAround(p, rule.seen_free_radius_m, now_s)) return false;
+    if (rule.require_seen_free && !evidence.seenFreeAround(p, rule.seen_free_radius_m, rule.seen_free_half_height_m, now_s)) return false;
     return !evidence.occupiedNear(p, rule.veto_radius_m, now_s);
   };
   const int n = std::max(1, static_cast<int>(std::ceil(segment.duration_s / rule.sample_interval_s)));
@@ -171,7 +182,7 @@ bool confirmsWayBack(const OwnEvidence& evidence, const motion::PolySegment& seg
   const int n = std::max(1, static_cast<int>(std::ceil(segment.duration_s / rule.sample_interval_s)));
   for (int i = 0; i <= n; ++i) {
     const Eigen::Vector3d p = segment.evaluate(segment.duration_s * i / n).position_m;
-    if (rule.require_seen_free && !evidence.seenFreeAround(p, rule.seen_free_radius_m, now_s)) return false;
+    if (rule.require_seen_free && !evidence.seenFreeAround(p, rule.seen_free_radius_m, rule.seen_free_half_height_m, now_s)) return false;
     // Inside the veto ball of a hit it started in, the body may only move away from it.
     if (evidence.hitClearance(p, rule.veto_radius_m, now_s) <
         std::min(rule.veto_radius_m, start_clearance_m) - 1e-9)

@@ -60,10 +60,11 @@ class OwnEvidence {
   double hitClearance(const Eigen::Vector3d& p_W, double radius_m, double now_s) const;
   /// True if p_W's cell was seen free within the window and not occupied since.
   bool seenFree(const Eigen::Vector3d& p_W, double now_s) const;
-  /// True if every cell whose centre lies within radius_m of p_W (and p_W's own cell) was seen
-  /// free within the window and not occupied since: a body of that radius at p_W lies in space
-  /// the robot observed free.
-  bool seenFreeAround(const Eigen::Vector3d& p_W, double radius_m, double now_s) const;
+  /// True if p_W's own cell and every cell whose centre lies within radius_m of p_W
+  /// horizontally and within half_height_m of it vertically (a disc of the body, a cylinder)
+  /// was seen free within the window and not occupied since: a body of that radius at p_W lies
+  /// in space the robot observed free, at its own height.
+  bool seenFreeAround(const Eigen::Vector3d& p_W, double radius_m, double half_height_m, double now_s) const;
 
  private:
   struct Slot {
@@ -79,24 +80,18 @@ class OwnEvidence {
   /// Seen free within the window and not occupied since (`s` may be null: never seen).
   bool freeAt(const Slot* s, double now_s) const;
   Eigen::Vector3d cellCentre(const Eigen::Vector3i& cell) const;
-  /// True if `pred(slot, squared distance)` holds for the slot (null when never seen) of some
-  /// cell whose centre lies within radius_m of p_W (at that squared distance); stops at the first.
+  /// True if `pred(slot, offset)` holds for the slot (null when never seen) of some cell whose
+  /// centre lies within half_extent of p_W on every axis (offset: centre - p_W); stops at the
+  /// first.
   template <class Pred>
-  bool anyCellWithinAt(const Eigen::Vector3d& p_W, double radius_m, Pred&& pred) const {
-    const Eigen::Vector3i lo = cellOf(p_W.array() - radius_m);
-    const Eigen::Vector3i hi = cellOf(p_W.array() + radius_m);
-    const double r2 = radius_m * radius_m;
+  bool anyCellInBox(const Eigen::Vector3d& p_W, const Eigen::Vector3d& half_extent, Pred&& pred) const {
+    const Eigen::Vector3i lo = cellOf(p_W - half_extent);
+    const Eigen::Vector3i hi = cellOf(p_W + half_extent);
     for (int z = lo.z(); z <= hi.z(); ++z)
       for (int y = lo.y(); y <= hi.y(); ++y)
         for (int x = lo.x(); x <= hi.x(); ++x)
-          if (const double d2 = (cellCentre({x, y, z}) - p_W).squaredNorm(); d2 <= r2 && pred(find({x, y, z}), d2))
-            return true;
+          if (pred(find({x, y, z}), Eigen::Vector3d(cellCentre({x, y, z}) - p_W))) return true;
     return false;
-  }
-  /// anyCellWithinAt for a `pred(slot)` that ignores the distance.
-  template <class Pred>
-  bool anyCellWithin(const Eigen::Vector3d& p_W, double radius_m, Pred&& pred) const {
-    return anyCellWithinAt(p_W, radius_m, [&](const Slot* s, double) { return pred(s); });
   }
   /// Walks the cells from origin_W along unit dir_W for length_m (geometry::traverseSegment over
   /// the circular buffer); marks them free and, with `hit`, the last one occupied.
@@ -113,11 +108,17 @@ struct EvidenceRule {
   /// that agrees with the camera never trips it).
   double veto_radius_m = 0.42;
   bool require_seen_free = true;  ///< every sample's cell was seen free by the robot (or its body)
-  /// With require_seen_free, every cell whose centre lies within this of a sample was seen free:
-  /// the body's whole volume, not only its centre, moves through observed space (a door jamb
-  /// beside the robot, outside the camera's field of view, is not assumed away). 0: the
-  /// sample's own cell only.
+  /// With require_seen_free, every cell whose centre lies within this of a sample horizontally
+  /// (and within seen_free_half_height_m vertically) was seen free: the body's width, not only
+  /// its centre, moves through observed space (a door jamb beside the robot, outside the
+  /// camera's field of view, is not assumed away). 0: the sample's own cell only.
   double seen_free_radius_m = 0.3;
+  /// The vertical half extent of that disc. A forward camera never sees the cells just above
+  /// and below its own body (at 0.3 m below and 0.2 m ahead they lie 56 degrees under its axis,
+  /// outside a +-37 degree field of view): a robot that stopped and turned could then never
+  /// move off in its new heading. Floors and ceilings are seen from afar and vetoed as hits
+  /// (veto_radius_m) and kept off by the map's collision radius.
+  double seen_free_half_height_m = 0.1;
   double sample_interval_s = 0.05;  ///< time between samples along the segment
   double brake_step_m = 0.1;        ///< spacing of the samples along each stopping path
 
@@ -126,6 +127,7 @@ struct EvidenceRule {
     v("veto_radius_m", veto_radius_m);
     v("require_seen_free", require_seen_free);
     v("seen_free_radius_m", seen_free_radius_m);
+    v("seen_free_half_height_m", seen_free_half_height_m);
     v("sample_interval_s", sample_interval_s);
     v("brake_step_m", brake_step_m);
   }
@@ -139,7 +141,7 @@ bool confirms(const OwnEvidence& evidence, const motion::PolySegment& segment, c
               double brake_mps2);
 
 /// True if `segment`, a flight from rest that ends at rest (a retreat), keeps `evidence` at
-/// now_s: every sample's body lies in space the robot saw free (with require_seen_free), and no
+/// now_s: every sample's body disc lies in space the robot saw free (with require_seen_free), and no
 /// sample comes closer to an own hit than veto_radius_m or than the segment's start already is.
 /// A robot that stopped near a surface seen after its stop was confirmed may still move away
 /// from it, never towards it.

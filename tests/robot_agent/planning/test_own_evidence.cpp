@@ -156,15 +156,44 @@ TEST(OwnEvidence, TheWholeBodyMustMoveThroughSpaceTheRobotSawFree) {
   const OwnEvidence narrow = lane(0.2), wide = lane(0.36);
   EXPECT_FALSE(confirms(narrow, *seg, rule, 0.0, 2.0)) << "cells 0.2-0.3 m beside the path were never seen";
   EXPECT_TRUE(confirms(wide, *seg, rule, 0.0, 2.0));
-  EXPECT_TRUE(narrow.seenFreeAround(p0, 0.2, 0.0));
-  EXPECT_FALSE(narrow.seenFreeAround(p0, 0.3, 0.0));
+  EXPECT_TRUE(narrow.seenFreeAround(p0, 0.15, 0.1, 0.0));
+  EXPECT_FALSE(narrow.seenFreeAround(p0, 0.3, 0.1, 0.0));
   // A body of 0.15 m fits the narrow lane; radius 0 checks the centre's cell only.
   rule.seen_free_radius_m = 0.15;
   EXPECT_TRUE(confirms(narrow, *seg, rule, 0.0, 2.0));
   rule.seen_free_radius_m = 0.0;
   EXPECT_TRUE(confirms(narrow, *seg, rule, 0.0, 2.0));
   // Evidence past the window is forgotten.
-  EXPECT_FALSE(wide.seenFreeAround(p0, 0.3, wide.config().window_s + 1.0));
+  EXPECT_FALSE(wide.seenFreeAround(p0, 0.3, 0.1, wide.config().window_s + 1.0));
+}
+
+// What a camera that stopped and turned has seen of its new heading: a slab at its own height,
+// wide but two cells thin (the cells just above and below its body lie outside its field of
+// view). The body's disc at its height must be seen free, not the cells above and below it.
+TEST(OwnEvidence, TheBodyMustBeSeenFreeAtItsOwnHeightNotAboveAndBelow) {
+  const MotionPrimitiveLibrary lib{MotionPrimitiveLibrary::Config{}};
+  const int straight_fast = straightFast(lib);
+  ASSERT_GE(straight_fast, 0);
+  const Eigen::Vector3d p0(0.05, 0.05, 1.0);  // on a cell boundary: the layers at 0.95 and 1.05
+  const auto seg = lib.segment(restState(p0, 0.0), straight_fast, PrimitiveEnding::kMoving);
+  ASSERT_TRUE(seg);
+  OwnEvidence slab(everyPixel());
+  for (double x = -0.5; x <= 2.5; x += 0.05)
+    for (double y = -0.4; y <= 0.4 + 1e-9; y += 0.05) slab.markFree(p0 + Eigen::Vector3d(x, y, 0), 0.12, 0.0);
+  ASSERT_FALSE(slab.seenFree(p0 + Eigen::Vector3d(0, 0, 0.15), 0.0));  // the layer above was never seen
+  EvidenceRule rule;
+  ASSERT_DOUBLE_EQ(rule.seen_free_half_height_m, 0.1);
+  EXPECT_TRUE(slab.seenFreeAround(p0, 0.3, 0.1, 0.0));
+  EXPECT_TRUE(confirms(slab, *seg, rule, 0.0, 2.0));
+  // A sphere of the body (half height 0.3) would ask for the unseen layers and never move off.
+  rule.seen_free_half_height_m = 0.3;
+  EXPECT_FALSE(confirms(slab, *seg, rule, 0.0, 2.0));
+  // The disc is as wide as the body: a slab narrower than it is refused.
+  OwnEvidence strip(everyPixel());
+  for (double x = -0.5; x <= 2.5; x += 0.05)
+    for (double y = -0.1; y <= 0.1 + 1e-9; y += 0.05) strip.markFree(p0 + Eigen::Vector3d(x, y, 0), 0.12, 0.0);
+  rule.seen_free_half_height_m = 0.1;
+  EXPECT_FALSE(confirms(strip, *seg, rule, 0.0, 2.0));
 }
 
 TEST(OwnEvidence, AWayBackStaysInSeenFreeSpaceAndMovesOnlyAwayFromWhatTheCameraSaw) {
@@ -176,7 +205,7 @@ TEST(OwnEvidence, AWayBackStaysInSeenFreeSpaceAndMovesOnlyAwayFromWhatTheCameraS
   EvidenceRule rule;
   const Eigen::Vector3d here = camera + Eigen::Vector3d(0.65, 0, 0);  // 0.35 m from the wall's cells
   ASSERT_LT(e.hitClearance(here, rule.veto_radius_m, 0.0), rule.veto_radius_m);
-  ASSERT_TRUE(e.seenFreeAround(here, rule.seen_free_radius_m, 0.0));
+  ASSERT_TRUE(e.seenFreeAround(here, rule.seen_free_radius_m, rule.seen_free_half_height_m, 0.0));
   const auto flight = [&](const Eigen::Vector3d& to) { return restToRest(here, to, 0.0, 0.0, 3.0).segments().front(); };
   // Back along the trail: away from the wall, through space seen free. The forward rule
   // refuses it (its start is inside the wall's veto ball).
