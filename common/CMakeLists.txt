@@ -12,6 +12,9 @@ murmur_add_library(murmur_motion ALIAS murmur::motion
   SOURCES motion/poly_trajectory.cpp
   PUBLIC_LINK Eigen3::Eigen)
 
+murmur_add_library(murmur_recording ALIAS murmur::recording
+  SOURCES recording/mcap_writer.cpp)
+
 include(${CMAKE_CURRENT_SOURCE_DIR}/foundation.cmake)
 
 # The build's version and commit (--version of every executable, summary.json).

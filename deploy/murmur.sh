@@ -3,7 +3,7 @@
 #   bash deploy/murmur.sh setup    install missing Debian packages (as root), nothing else
 #   bash deploy/murmur.sh build    setup + configure + build (Release) into build/, tests included
 #   bash deploy/murmur.sh run      setup + build the programs only + the default scenario with the live monitor
-#   bash deploy/murmur.sh test     build + the whole test suite through ctest
+#   bash deploy/murmur.sh test     build + the test tools (node, @mcap/core) + the whole test suite through ctest
 # Extra arguments after `run` go to murmur_launch (e.g. --set team.robots=5).
 set -euo pipefail
 
@@ -23,11 +23,18 @@ PACKAGES=(
   libjs-chart.js chromium tshark
 )
 
+# What only the tests need: node runs the MCAP format's reference reader and Foxglove's IDL
+# decoder on murmur's recordings.
+TEST_PACKAGES=(nodejs npm)
+# npm packages the tests use, installed into the build folder (never into the source tree).
+NPM_TEST_PACKAGES=("@mcap/core@2.2.2" "@foxglove/omgidl-parser@1.1.0" "@foxglove/omgidl-serialization@1.0.3")
+
 log() { printf '[murmur] %s\n' "$*"; }
 
+# setup [PACKAGE...]: installs the missing ones of PACKAGES and the given extra packages.
 setup() {
   local missing=()
-  for pkg in "${PACKAGES[@]}"; do
+  for pkg in "${PACKAGES[@]}" "$@"; do
     if ! dpkg-query -W -f='${Status}' "$pkg" 2>/dev/null | grep -q "install ok installed"; then
       missing+=("$pkg")
     fi
@@ -48,6 +55,21 @@ setup() {
     log "apt-get install failed (full log: /tmp/murmur-apt.log)"
     exit 1
   }
+}
+
+# test_tools: the test-only Debian packages and the npm packages in $BUILD_DIR/node.
+test_tools() {
+  setup "${TEST_PACKAGES[@]}"
+  if [ ! -d "$BUILD_DIR/node/node_modules/@foxglove/omgidl-serialization" ] || [ ! -d "$BUILD_DIR/node/node_modules/@mcap/core" ]; then
+    log "installing npm packages for the tests into $BUILD_DIR/node: ${NPM_TEST_PACKAGES[*]}"
+    mkdir -p "$BUILD_DIR/node"
+    npm install --prefix "$BUILD_DIR/node" --no-audit --no-fund --loglevel=error "${NPM_TEST_PACKAGES[@]}" \
+      > "$BUILD_DIR.npm.log" 2>&1 || {
+      tail -20 "$BUILD_DIR.npm.log"
+      log "npm install failed (full log: $BUILD_DIR.npm.log)"
+      exit 1
+    }
+  fi
 }
 
 # build [TARGET]: configures if needed and builds TARGET (default: everything, tests included).
@@ -83,6 +105,7 @@ case "$cmd" in
     ;;
   test)
     build
+    test_tools
     log "running the test suite"
     exec ctest --test-dir "$BUILD_DIR" --output-on-failure -j "$JOBS" --timeout 900 "$@"
     ;;

@@ -1,5 +1,5 @@
 # monitor: passive ground station (traffic, evaluation grid, live views, run reports).
-foreach(part evaluation traffic team terminal dashboard)
+foreach(part evaluation traffic team terminal dashboard recording)
   add_subdirectory(${part})
 endforeach()
 add_subdirectory(dds)

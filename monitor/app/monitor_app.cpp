@@ -78,6 +78,7 @@ MonitorApp::MonitorApp(MonitorConfig config, std::string run_dir, std::shared_pt
                world.bounds_W.sizes().x(), world.bounds_W.sizes().y(), world.bounds_W.sizes().z(),
                config_.monitor.evaluation.resolution_m, static_cast<long long>(grid_->initialEntropyBits()));
   }
+  if (!run_dir_.empty() && config_.monitor.recording.enabled) startRecording();
   if (coverage_on_) {
     const PlanningFenceKeys& fence = config_.planning;
     coverage_region_W_ = fence.hasGeofence() ? Eigen::AlignedBox3d(fence.geofence_min_m, fence.geofence_max_m) : world.bounds_W;
@@ -86,6 +87,26 @@ MonitorApp::MonitorApp(MonitorConfig config, std::string run_dir, std::shared_pt
                "first frame of each of the {} robots has given its position",
                config_.sim.collision.radius_m, fence.hasGeofence() ? "the geofence" : "the world's box", config_.common.team.robots);
   }
+}
+
+void MonitorApp::startRecording() {
+  const std::string path = run_dir_ + "/run.mcap";
+  mcap_file_.open(path, std::ios::binary | std::ios::trunc);
+  if (!mcap_file_) {
+    log_->error("cannot write {}: the run is not recorded", path);
+    return;
+  }
+  recorder_ = std::make_unique<RunRecorder>(config_.monitor.recording, mcap_file_);
+  bus_.keepCdr([this](dds::Topic topic) { return recorder_ && recorder_->records(topic); });
+  log_->info("recording what the monitor overhears to {} (MCAP, at most {:.0f} MB)", path, config_.monitor.recording.max_mb);
+}
+
+void MonitorApp::finishRecording() {
+  if (!recorder_) return;
+  recorder_->finish();
+  mcap_file_.close();
+  log_->info("run.mcap: {} messages, {:.1f} MB, {} samples left out past max_mb", recorder_->messages(),
+             static_cast<double>(recorder_->bytes()) / 1e6, recorder_->overBudget());
 }
 
 void MonitorApp::startReachableWhenSeeded() {
@@ -140,6 +161,7 @@ void MonitorApp::poll() {
   for (const TeamSample& s : bus_.drainTeam()) {
     for (const auto& [kind, bytes] : trafficKindsOf(s)) meter_.record(s.robot, kind, bytes, sim_s_);
     wire_.learnParticipant(s.participant, s.robot);
+    if (recorder_ && !s.cdr.empty()) recorder_->teamSample(s.topic, s.robot, sim_s_, s.cdr);
   }
   for (const WireSample& w : bus_.drainWire()) {
     wire_.record(w, sim_s_);
@@ -155,6 +177,7 @@ void MonitorApp::poll() {
   }
   for (const msg::Telemetry& t : bus_.drainTelemetry()) {
     last_telemetry_[t.robot()] = telemetryJson(t);
+    if (recorder_) recorder_->pose(t.robot(), static_cast<double>(t.stamp_ns()) * 1e-9, {t.x_m(), t.y_m(), t.z_m()}, t.yaw_rad());
     robots_.update(statusOf(t));
   }
 }
@@ -272,6 +295,7 @@ void MonitorApp::run() {
   publishDashboard(now, true);
   run_wall_s_ = now - start_s_;  // the summary's span: start to end of listening (not the plots)
   run_cpu_s_ = processCpuSeconds();
+  finishRecording();
   if (!run_dir_.empty()) writeOutputs();
   if (!dashboard_.url().empty() && config_.monitor.dashboard.linger_s > 0.0) {
     log_->info("dashboard: serving the final state for {:.0f} s more", config_.monitor.dashboard.linger_s);

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <deque>
+#include <fstream>
 #include <map>
 #include <memory>
 #include <string>
@@ -53,6 +54,9 @@ class MonitorApp {
   void poll();
   void evaluatePending(double budget_s);
   void startReachableWhenSeeded();
+  /// Opens run.mcap and starts the recorder (an error, not a failure, when the file cannot be made).
+  void startRecording();
+  void finishRecording();
   void collectReachable(double wait_s);
   void report(double now_s);
   /// Publishes the dashboard's state (and, every kOccupancyPeriodS or when `final`, its top-down view).
@@ -98,6 +102,8 @@ class MonitorApp {
   std::map<int, Eigen::Vector3d> first_p_W_;  ///< each robot's true position in its first frame: the seeds
   std::unique_ptr<ReachableJob> reachable_job_;  ///< running, or done and not yet collected
   std::unique_ptr<FrameBacklog> backlog_;  ///< frames received, not yet evaluated (null when evaluation is off)
+  std::ofstream mcap_file_;                 ///< run.mcap (open while recording)
+  std::unique_ptr<RunRecorder> recorder_;  ///< null: no recording
   std::size_t components_overheard_ = 0;
   std::size_t ellipses_published_ = 0;
   static constexpr double kOccupancyPeriodS = 2.0;  ///< wall seconds between top-down views

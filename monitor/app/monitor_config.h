@@ -11,6 +11,7 @@
 #include "monitor/evaluation/coverage_metrics.h"
 #include "monitor/evaluation/evaluation_grid.h"
 #include "monitor/evaluation/exploration_metrics.h"
+#include "monitor/recording/run_recorder.h"
 #include "monitor/terminal/terminal_view.h"
 #include "monitor/traffic/wire_apportion.h"
 #include "world_sim/motion/collision_checker.h"
@@ -37,6 +38,7 @@ struct MonitorSection {
   EvaluationGrid::Config evaluation;  ///< the ground-truth grid that every robot's frames fill (docs/evaluation.md)
   ExplorationMetrics::Config metrics;  ///< entropy, explored time and the paper's figures
   CoverageMetrics::Config coverage;  ///< coverage of the reachable volume (docs/evaluation.md)
+  RunRecorder::Config recording;     ///< run.mcap: what the monitor overheard (docs/monitor.md)
 
   template <class V>
   void visitFields(V& v) {
@@ -57,6 +59,7 @@ struct MonitorSection {
     v("evaluation", evaluation);
     v("metrics", metrics);
     v("coverage", coverage);
+    v("recording", recording);
   }
   void validate(config::Issues& issues) const {
     issues.check(print_period_s > 0.0, "print_period_s", "must be > 0");

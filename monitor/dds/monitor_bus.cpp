@@ -16,6 +16,23 @@ ParticipantPrefix prefixOf(const std::array<std::uint8_t, 16>& guid) {
   return p;
 }
 
+/// `message` serialised as the DDS writer did (CDR with its encapsulation header).
+template <class PubSubType>
+std::vector<std::uint8_t> cdrOf(typename PubSubType::type& message) {
+  PubSubType type;
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(type.getSerializedSizeProvider(&message)());
+  if (!type.serialize(&message, &payload)) return {};
+  return {payload.data, payload.data + payload.length};
+}
+
+/// The generated type a TypedReader reads.
+template <class Reader>
+struct PubSubOf;
+template <class PubSubType>
+struct PubSubOf<dds::TypedReader<PubSubType>> {
+  using type = PubSubType;
+};
+
 bool withoutStatistics() {
   // The monitor's own participants must not publish statistics (they would register Fast DDS's
   // statistics types under the names RtpsSentReader uses, and add traffic of their own).
@@ -63,7 +80,8 @@ std::vector<FrameSample> MonitorBus::drainFrames() {
 template <class Reader>
 void MonitorBus::drainCounts(Reader& reader, dds::Topic topic, std::vector<TeamSample>& out) {
   for (auto& received : reader.queue().drain()) {
-    out.push_back({topic, received.message.robot(), received.serialized_bytes, prefixOf(received.writer_guid), {}});
+    out.push_back({topic, received.message.robot(), received.serialized_bytes, prefixOf(received.writer_guid), {}, {}});
+    if (keep_cdr_ && keep_cdr_(topic)) out.back().cdr = cdrOf<typename PubSubOf<Reader>::type>(received.message);
     if constexpr (std::is_same_v<Reader, dds::TypedReader<msg::MapDeltaPubSubType>>) {
       out.back().map = mapDeltaBytes(received.message);
       for (MapEllipse& e : ellipsesOf(received.message)) ellipses_.push_back(e);
@@ -76,7 +94,9 @@ void MonitorBus::drainCounts(Reader& reader, dds::Topic topic, std::vector<TeamS
 std::vector<TeamSample> MonitorBus::drainTeam() {
   std::vector<TeamSample> out;
   for (auto& received : telemetry_reader_.queue().drain()) {
-    out.push_back({dds::Topic::kTelemetry, received.message.robot(), received.serialized_bytes, prefixOf(received.writer_guid), {}});
+    out.push_back({dds::Topic::kTelemetry, received.message.robot(), received.serialized_bytes, prefixOf(received.writer_guid), {}, {}});
+    if (keep_cdr_ && keep_cdr_(dds::Topic::kTelemetry))
+      out.back().cdr = cdrOf<msg::TelemetryPubSubType>(received.message);
     telemetry_.push_back(std::move(received.message));
   }
   drainCounts(map_reader_, dds::Topic::kMapDelta, out);

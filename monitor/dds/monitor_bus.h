@@ -1,5 +1,7 @@
 #pragma once
 
+#include <functional>
+
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -33,6 +35,9 @@ struct TeamSample {
   std::uint32_t bytes;  ///< CDR payload size
   ParticipantPrefix participant{};  ///< the writer's participant (attributes wire statistics to robots)
   MapDeltaBytes map{};  ///< a MapDelta's components / supports split (zeros for other topics)
+  /// The sample serialised again (CDR with its encapsulation header), when the bus was asked to
+  /// keep samples (keepCdr); empty otherwise.
+  std::vector<std::uint8_t> cdr;
 };
 
 /// The traffic kinds one overheard sample counts for, with its bytes in each: its topic label
@@ -61,6 +66,9 @@ class MonitorBus {
 
   /// Everything received on TEAM since the last call.
   std::vector<TeamSample> drainTeam();
+  /// From now on drainTeam() also gives each sample of a topic `keep` accepts as CDR (for the
+  /// recording).
+  void keepCdr(std::function<bool(dds::Topic)> keep) { keep_cdr_ = std::move(keep); }
   /// Telemetry samples received since the last call (also counted in drainTeam()).
   std::vector<msg::Telemetry> drainTelemetry();
   /// Depth frames received since the last call.
@@ -82,6 +90,7 @@ class MonitorBus {
   template <class Reader>
   void drainCounts(Reader& reader, dds::Topic topic, std::vector<TeamSample>& out);
 
+  std::function<bool(dds::Topic)> keep_cdr_;
   bool statistics_off_;  ///< set first: FASTDDS_STATISTICS is cleared before the participants exist
   dds::DdsNode sim_;
   dds::DdsNode team_;

@@ -6,10 +6,12 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <thread>
 
 #include "tests/integration/launch_runner.h"
+#include "tests/support/mcap_reference.h"
 #include "tests/support/test_domain.h"
 
 namespace murmur::testing {
@@ -52,6 +54,43 @@ const nlohmann::json* robotRecord(const nlohmann::json& world, int robot) {
   return nullptr;
 }
 
+/// run.mcap, read by the format's reference reader: every TEAM sample the monitor counted, under
+/// its topic, decodes by its IDL schema; each telemetry sample decodes to the position the
+/// monitor read from it (the robot's pose message stamped with the sample's time).
+void expectRecordingOfWhatTheMonitorHeard(const std::string& run_dir, const nlohmann::json& summary) {
+  ASSERT_TRUE(fs::exists(run_dir + "/run.mcap"));
+  const nlohmann::json r = readMcapWithReference(run_dir + "/run.mcap");
+  ASSERT_FALSE(r.is_null());
+  std::map<int, std::string> topic_of;
+  for (const nlohmann::json& c : r["channels"]) topic_of[c["id"].get<int>()] = c["topic"].get<std::string>();
+  std::map<std::string, int> counts;
+  std::map<std::string, nlohmann::json> poses;  // "robot/log time" -> translation
+  for (const nlohmann::json& m : r["messages"]) {
+    const std::string& topic = topic_of[m["channel"].get<int>()];
+    ++counts[topic];
+    ASSERT_FALSE(m["decoded"].is_null()) << topic;
+    if (topic.rfind("/robots/robot_", 0) == 0)
+      poses[topic.substr(14, topic.find('/', 14) - 14) + "/" + m["logTime"].get<std::string>()] = m["decoded"]["translation"];
+  }
+  for (const char* topic : {"map_delta", "view_delta", "point_delta", "telemetry"}) {
+    const nlohmann::json heard = jsonAt(summary, std::string("/monitor/topics/") + topic + "/samples");
+    EXPECT_EQ(counts["murmur/team/" + std::string(topic)], heard.is_number() ? heard.get<int>() : 0) << topic;
+  }
+  EXPECT_GT(counts["murmur/team/map_delta"], 0);
+  int matched = 0;
+  for (const nlohmann::json& m : r["messages"]) {
+    if (topic_of[m["channel"].get<int>()] != "murmur/team/telemetry") continue;
+    const nlohmann::json& t = m["decoded"];
+    EXPECT_TRUE(t["robot"] == 1 || t["robot"] == 2) << t.dump();
+    const auto pose = poses.find(std::to_string(t["robot"].get<int>()) + "/" + t["stamp_ns"].get<std::string>());
+    if (pose == poses.end()) continue;
+    ++matched;
+    EXPECT_NEAR(pose->second["x"].get<double>(), t["x_m"].get<double>(), 1e-3);
+    EXPECT_NEAR(pose->second["z"].get<double>(), t["z_m"].get<double>(), 1e-3);
+  }
+  EXPECT_EQ(matched, counts["murmur/team/telemetry"]);
+}
+
 TEST(Launch, TwoRobotsRunFiftyLockstepTicks) {
   TestDomains domains;
   const std::string run_dir = freshDir("lockstep");
@@ -70,6 +109,7 @@ TEST(Launch, TwoRobotsRunFiftyLockstepTicks) {
   EXPECT_TRUE(fs::exists(run_dir + "/traffic.csv"));
   EXPECT_TRUE(fs::exists(run_dir + "/entropy.csv"));
   EXPECT_TRUE(fs::exists(run_dir + "/evaluation_grid.bt"));
+  expectRecordingOfWhatTheMonitorHeard(run_dir, summary);
   // The independent evaluation saw the robots' frames.
   EXPECT_GT(jsonAt(summary, "/monitor/exploration/final_reduction_bits").get<double>(), 0.0) << logsOf(run_dir);
 

@@ -1,0 +1,72 @@
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <ostream>
+#include <span>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "common/config/config_issues.h"
+#include "common/dds/topics.h"
+#include "common/recording/mcap_writer.h"
+
+namespace murmur::monitor {
+
+/// What the monitor overheard, as an MCAP recording (run.mcap, docs/monitor.md): every TEAM
+/// sample as CDR under its DDS topic name with the message's IDL as an "omgidl" schema (Foxglove
+/// decodes them), and each robot's pose from its telemetry as a foxglove.FrameTransform (JSON,
+/// frame "world" to "robot_K"). Log times are simulated time. Past `max_bytes` it records no
+/// more and counts what it left out; `exclude` names kinds never recorded. Pure: writes to the
+/// stream it is given.
+class RunRecorder {
+ public:
+  struct Config {
+    bool enabled = true;  ///< write run.mcap in the run folder
+    /// Stop recording past this many bytes (the file stays valid; what is left out is counted).
+    double max_mb = 512.0;
+    /// Kinds left out: topic labels ("map_delta", "view_delta", "point_delta", "telemetry")
+    /// and "poses".
+    std::vector<std::string> exclude;
+
+    template <class V>
+    void visitFields(V& v) {
+      v("enabled", enabled);
+      v("max_mb", max_mb);
+      v("exclude", exclude);
+    }
+    void validate(config::Issues& issues) const;
+  };
+
+  RunRecorder(const Config& config, std::ostream& out);
+
+  /// True unless `topic`'s samples are excluded (the caller may skip serialising them).
+  bool records(dds::Topic topic) const;
+  /// One TEAM sample (CDR with its encapsulation header) of `topic` from `robot` at sim_s.
+  void teamSample(dds::Topic topic, int robot, double sim_s, std::span<const std::uint8_t> cdr);
+  /// A robot's pose (position, yaw about z) at sim_s.
+  void pose(int robot, double sim_s, const Eigen::Vector3d& p_W, double yaw_rad);
+  /// Ends the file (later samples are ignored).
+  void finish();
+
+  std::uint64_t bytes() const { return writer_.bytesWritten(); }
+  std::uint64_t messages() const { return writer_.messageCount(); }
+  /// Samples left out because the file reached max_mb.
+  std::uint64_t overBudget() const { return over_budget_; }
+
+ private:
+  bool admit(const std::string& kind);
+  std::uint16_t teamChannel(dds::Topic topic);
+
+  Config config_;
+  recording::McapWriter writer_;
+  bool finished_ = false;
+  std::map<dds::Topic, std::uint16_t> team_channels_;
+  std::uint16_t pose_schema_ = 0;
+  std::map<int, std::uint16_t> pose_channels_;
+  std::uint64_t over_budget_ = 0;
+};
+
+}  // namespace murmur::monitor
