@@ -59,7 +59,10 @@ setup() {
 
 # test_tools: the test-only Debian packages and the npm packages in $BUILD_DIR/node.
 test_tools() {
-  setup "${TEST_PACKAGES[@]}"
+  # A node and npm already on the PATH (e.g. from another repository) serve as well.
+  if ! command -v node > /dev/null || ! command -v npm > /dev/null; then
+    setup "${TEST_PACKAGES[@]}"
+  fi
   if [ ! -d "$BUILD_DIR/node/node_modules/@foxglove/omgidl-serialization" ] || [ ! -d "$BUILD_DIR/node/node_modules/@mcap/core" ]; then
     log "installing npm packages for the tests into $BUILD_DIR/node: ${NPM_TEST_PACKAGES[*]}"
     mkdir -p "$BUILD_DIR/node"
