@@ -5,7 +5,7 @@ set(MURMUR_TEST_DIRS
   common common/geometry idl
   world_sim/app world_sim/scene world_sim/render world_sim/motion world_sim/tools
   robot_agent/app robot_agent/dds robot_agent/mapping robot_agent/planning robot_agent/sharing robot_agent/fulldata experiments
-  monitor/traffic monitor/evaluation monitor/dashboard monitor/team monitor/terminal monitor/dds monitor/app
+  monitor/traffic monitor/evaluation monitor/dashboard monitor/team monitor/terminal monitor/dds monitor/app monitor/recording
   deploy integration network security fuzz)
 foreach(dir ${MURMUR_TEST_DIRS})
   add_subdirectory(${dir})

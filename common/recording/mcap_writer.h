@@ -44,6 +44,8 @@ class McapWriter {
 
   /// Bytes written so far (the file's size once finished).
   std::uint64_t bytesWritten() const { return offset_; }
+  /// bytesWritten() plus the open chunk's messages (what the file holds once that chunk is out).
+  std::uint64_t bytesIncludingOpenChunk() const { return offset_ + chunk_.size(); }
   std::uint64_t messageCount() const { return message_count_; }
 
  private:

@@ -167,10 +167,12 @@ void MonitorApp::poll() {
     wire_.record(w, sim_s_);
     wire_seen_ = true;
   }
-  for (const MapEllipse& e : bus_.drainEllipses()) {
+  const std::vector<MapEllipse> ellipses = bus_.drainEllipses();
+  for (const MapEllipse& e : ellipses) {
     ++components_overheard_;
     team_map_.addComponent(e);
   }
+  if (recorder_ && !ellipses.empty()) recorder_->mapComponents(sim_s_, ellipses);
   for (const ViewChanges& changes : bus_.drainViewChanges()) {
     for (const ViewMarker& v : changes.upsert) team_map_.upsertView(v);
     for (std::uint64_t id : changes.removed) team_map_.removeView(id);

@@ -77,6 +77,13 @@ void expectRecordingOfWhatTheMonitorHeard(const std::string& run_dir, const nloh
     EXPECT_EQ(counts["murmur/team/" + std::string(topic)], heard.is_number() ? heard.get<int>() : 0) << topic;
   }
   EXPECT_GT(counts["murmur/team/map_delta"], 0);
+  // The surface components as ellipsoids: some, never more than the monitor decoded.
+  std::size_t spheres = 0;
+  for (const nlohmann::json& m : r["messages"])
+    if (topic_of[m["channel"].get<int>()] == "/map/components")
+      for (const nlohmann::json& e : m["decoded"]["entities"]) spheres += e["spheres"].size();
+  EXPECT_GT(spheres, 0U);
+  EXPECT_LE(spheres, jsonAt(summary, "/monitor/summary/components/overheard").get<std::size_t>());
   int matched = 0;
   for (const nlohmann::json& m : r["messages"]) {
     if (topic_of[m["channel"].get<int>()] != "murmur/team/telemetry") continue;
