@@ -4,7 +4,7 @@ if(NOT TARGET murmur::netns)
 endif()
 
 murmur_add_library(murmur_launch_lib ALIAS murmur::launch
-  SOURCES process_supervisor.cpp launcher.cpp netns_session.cpp
+  SOURCES process_supervisor.cpp launcher.cpp netns_session.cpp namespace_forward.cpp
   PUBLIC_LINK murmur::config murmur::dds murmur::util murmur::cli murmur::netns murmur::world_scene)
 
 add_executable(murmur_launch main.cpp)

@@ -318,9 +318,24 @@ RunStatus Launcher::startAndSupervise() {
   cli::writeJson(run_dir_ + "/processes.json", pids);
   say("started world_sim, " + std::to_string(config_.common.team.robots) + " robots" +
       (config_.launch.monitor ? " and the monitor" : "") + (netns_ ? " in their network namespaces" : ""));
+  if (netns_ && config_.launch.monitor && dashboard_port_ > 0) forwardDashboard();
   if (supervisor_.consoleMode() == ConsoleMode::kLiveView)
     say("live table below; the processes' output is in " + run_dir_ + "/logs/ (their warnings and errors are shown here)");
   return supervise();
+}
+
+void Launcher::forwardDashboard() {
+  // The monitor's dashboard listens on the loopback of the run's host namespace: forward the
+  // same port here so that a browser on this machine reaches it.
+  const std::string ns = netns_->prefix() + "-host";
+  try {
+    dashboard_forward_ =
+        std::make_unique<NamespaceForward>(ns, static_cast<std::uint16_t>(dashboard_port_), static_cast<std::uint16_t>(dashboard_port_));
+    say("dashboard: http://127.0.0.1:" + std::to_string(dashboard_forward_->hostPort()) + "/ (forwarded into namespace " + ns + ")");
+  } catch (const std::exception& e) {
+    std::cerr << "murmur_launch: the dashboard in namespace " << ns << " is not reachable from here: " << e.what()
+              << " (ip netns exec " << ns << " curl http://127.0.0.1:" << dashboard_port_ << "/ reaches it)\n";
+  }
 }
 
 std::ostream& Launcher::notes() const { return options_.check_only ? std::cerr : std::cout; }
@@ -386,6 +401,7 @@ RunStatus Launcher::run() {
     supervisor_.signalAll(SIGKILL);
     while (supervisor_.anyRunning()) supervisor_.pump(100, [](const ProcessSupervisor::Child&) {});
   }
+  dashboard_forward_.reset();  // before its namespace goes
   if (netns_) {
     if (netns_->isUp()) cli::writeJson(run_dir_ + "/network.json", netns_->report(util::steadySeconds() - processes_start_));
     netns_->down();

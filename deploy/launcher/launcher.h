@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "deploy/launcher/launch_config.h"
+#include "deploy/launcher/namespace_forward.h"
 #include "deploy/launcher/netns_session.h"
 #include "deploy/launcher/process_supervisor.h"
 
@@ -54,6 +55,8 @@ class Launcher {
   std::vector<ProcessSpec> plan() const;
   RunStatus supervise();
   RunStatus startAndSupervise();
+  /// Netns mode: makes the dashboard's port reachable from this namespace and prints its URL.
+  void forwardDashboard();
   void writeSummary(RunStatus status, double wall_s);
   std::vector<std::string> commonArgs() const;
   void say(const std::string& text) { supervisor_.announce("[launch] " + text); }
@@ -67,6 +70,7 @@ class Launcher {
   ProcessSupervisor supervisor_;
   nlohmann::json deaths_ = nlohmann::json::array();
   std::unique_ptr<NetnsSession> netns_;  ///< set in netns mode
+  std::unique_ptr<NamespaceForward> dashboard_forward_;  ///< netns mode: the dashboard's port, reachable here
   double processes_start_ = 0.0;
 };
 

@@ -40,3 +40,7 @@ if(MURMUR_BUILD_TESTS)
                    --bin-dir ${CMAKE_BINARY_DIR}/bin --out ${CMAKE_SOURCE_DIR}/docs/configuration.md)
   set_tests_properties(docs_configuration_reference PROPERTIES TIMEOUT 240)
 endif()
+murmur_add_test(test_namespace_forward
+  SOURCES test_namespace_forward.cpp
+  LINK murmur::launch
+  LABELS network)
