@@ -166,8 +166,10 @@ bool PlanningNode::planLeadsCloser(const planning::SafeSet& safe, double now_s) 
 
 std::optional<Eigen::Vector3d> PlanningNode::retreatTarget(double now_s) const {
   const auto free_max = static_cast<float>(config_.planner.safe_set.free_max_probability);
-  // The very flight a retreat commands (finish(), kRetreat), checked against what the robot saw.
+  // A chord that retraces the trail flies through the volume the body itself swept; any other
+  // must keep what the robot saw (the very flight a retreat commands: finish(), kRetreat).
   const planning::ChordConfirmed confirmed = [&](const Eigen::Vector3d& from_W, const Eigen::Vector3d& to_W) {
+    if (planning::chordFollowsTrail(view_.trail(), from_W, to_W, kRetraceToleranceM)) return true;
     const motion::PolyTrajectory flight = planning::restToRest(from_W, to_W, yaw_rad_, 0.0, config_.retreat_duration_s);
     return worker_.confirmsWayBack(flight.segments().front(), now_s);
   };

@@ -114,10 +114,14 @@ class PlanningNode {
   /// robot is now (or leaves the grid).
   bool planLeadsCloser(const planning::SafeSet& safe, double now_s) const;
   /// Where to fly when nothing ahead is safe: straight back off a contact the robot is still
-  /// at, else back along its trail; nullopt if neither is free. A trail retreat must also keep
-  /// the robot's own evidence at now_s (SearchWorker::confirmsWayBack): it flies with its yaw
-  /// held, sideways or backwards, past what the camera may never have faced.
+  /// at, else back along its trail; nullopt if neither is free. A trail retreat must also
+  /// retrace the trail (within kRetraceToleranceM of it) or keep the robot's own evidence at
+  /// now_s (SearchWorker::confirmsWayBack): it flies with its yaw held, sideways or backwards,
+  /// past what the camera may never have faced.
   std::optional<Eigen::Vector3d> retreatTarget(double now_s) const;
+
+  /// A retreat chord this close to the trail everywhere retraces it (half a grid cell).
+  static constexpr double kRetraceToleranceM = 0.05;
 
   PlanningSection config_;
   PlannerView view_;

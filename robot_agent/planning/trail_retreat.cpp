@@ -74,6 +74,25 @@ std::optional<Eigen::Vector3d> trailRetreatTarget(const std::deque<Eigen::Vector
   return std::nullopt;
 }
 
+bool chordFollowsTrail(const std::deque<Eigen::Vector3d>& trail_W, const Eigen::Vector3d& from_W,
+                       const Eigen::Vector3d& to_W, double tolerance_m) {
+  if (trail_W.empty() || tolerance_m <= 0.0) return false;
+  const auto distanceToTrail = [&](const Eigen::Vector3d& p) {
+    double best = (p - trail_W.front()).norm();
+    for (std::size_t i = 1; i < trail_W.size(); ++i) {
+      const Eigen::Vector3d& a = trail_W[i - 1];
+      const Eigen::Vector3d ab = trail_W[i] - a;
+      const double t = ab.squaredNorm() > 0.0 ? std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
+      best = std::min(best, (a + t * ab - p).norm());
+    }
+    return best;
+  };
+  const int steps = std::max(1, static_cast<int>(std::ceil((to_W - from_W).norm() / tolerance_m)));
+  for (int k = 0; k <= steps; ++k)
+    if (distanceToTrail(from_W + (to_W - from_W) * (static_cast<double>(k) / steps)) > tolerance_m) return false;
+  return true;
+}
+
 std::optional<Eigen::Vector3d> contactBackOffTarget(const Eigen::Vector3d& stop_W, const Eigen::Vector3d& direction_W,
                                                     const GridSnapshot& grid, double distance_m,
                                                     float free_max_probability) {

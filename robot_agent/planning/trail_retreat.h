@@ -42,6 +42,12 @@ std::optional<Eigen::Vector3d> trailRetreatTarget(const std::deque<Eigen::Vector
                                                   const std::vector<Eigen::Vector3d>& avoid_W = {},
                                                   const ChordConfirmed& confirmed = {});
 
+/// True if every point of the straight chord from `from_W` to `to_W` (sampled every
+/// tolerance_m) lies within tolerance_m of the polyline of `trail_W` (oldest first): a retreat
+/// that retraces the way the body itself just flew, through the volume it swept.
+bool chordFollowsTrail(const std::deque<Eigen::Vector3d>& trail_W, const Eigen::Vector3d& from_W,
+                       const Eigen::Vector3d& to_W, double tolerance_m);
+
 /// Where to back off to from a contact (docs/planning.md, "Bumper"): the point distance_m
 /// straight back from `stop_W` against the unit `direction_W` the body was stopped going in, or,
 /// if that chord crosses a cell of `grid` above free_max_probability, the point 3/4 or 1/2 of

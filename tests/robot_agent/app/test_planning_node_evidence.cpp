@@ -84,21 +84,23 @@ TEST(PlanningNode, APlanSearchedAheadIsVetoedByWhatTheCameraSawMeanwhile) {
 }
 
 // Nothing is safe in the shared map (a tube of the trail, thinner than the escape radius), so
-// after retreat_m of trail the node backs off along it (WithNothingSafeItBacksOffAlongItsOwnTrail)
-// if its own evidence confirms the way: a robot whose frames and body swept the trail does; one
-// that never took a frame, holding a shared map that calls the same chord free, does not.
-TEST(PlanningNode, ATrailRetreatFliesOnlyWhereTheRobotsOwnEvidenceShowsTheWayFree) {
+// after retreat_m of trail the node backs off (WithNothingSafeItBacksOffAlongItsOwnTrail). The
+// trail zigzags 0.15 m sideways every 0.1 m, so no retreat chord retraces it: the chord must be
+// confirmed by the robot's own evidence. A robot whose frames and body swept the way has it; one
+// that never took a frame, holding a shared map that calls the same chord free, does not; along
+// a straight trail the chord retraces the swept volume and needs no frame.
+TEST(PlanningNode, ATrailRetreatRetracesTheTrailOrFliesWhereTheRobotsOwnEvidenceShowsTheWayFree) {
   const Eigen::Vector3f center(0.0F, 0.0F, 1.5F);
   mapping::OccupancyGrid unknown(gridConfig(), center);
   PlanningSection s = section(0.0);
   s.start_free_radius_m = 0.0;
   s.trail_free_radius_m = 0.3;
   s.confirm_with_own_evidence = true;
-  const auto retreats = [&](bool observes) {
+  const auto retreats = [&](bool observes, double zigzag_m) {
     PlanningNode node(s, gridConfig(), 1, 1, 42);
     for (int tick = 0, step = 0; tick < 300; ++tick) {
       const double t = tick / 10.0;
-      const Eigen::Vector3d at = center.cast<double>() + Eigen::Vector3d(0.1 * step, 0.0, 0.0);
+      const Eigen::Vector3d at = center.cast<double>() + Eigen::Vector3d(0.1 * step, zigzag_m * (step % 2), 0.0);
       if (observes) {
         const testing::WallFrame open_ahead(at, 0.0, false);  // no returns: free along +x
         node.observe(open_ahead.image, at, t);
@@ -111,8 +113,9 @@ TEST(PlanningNode, ATrailRetreatFliesOnlyWhereTheRobotsOwnEvidenceShowsTheWayFre
     }
     return false;
   };
-  EXPECT_TRUE(retreats(true));
-  EXPECT_FALSE(retreats(false));
+  EXPECT_TRUE(retreats(true, 0.15));
+  EXPECT_FALSE(retreats(false, 0.15));
+  EXPECT_TRUE(retreats(false, 0.0));
 }
 
 }  // namespace

@@ -125,6 +125,21 @@ TEST(TrailRetreat, SkipsAPointWhoseChordTheSecondOpinionRejects) {
   EXPECT_FALSE(trailRetreatTarget(trail, here, freeGrid(), 0.5, 0.35F, {}, never));
 }
 
+TEST(TrailRetreat, AChordRetracesTheTrailOnlyWhereItStaysOnIt) {
+  // Flew +x to (1, 0, 1), then +y to (1, 1, 1).
+  std::deque<Eigen::Vector3d> trail;
+  for (int k = 0; k <= 10; ++k) trail.emplace_back(0.1 * k, 0.0, 1.0);
+  for (int k = 1; k <= 10; ++k) trail.emplace_back(1.0, 0.1 * k, 1.0);
+  const Eigen::Vector3d here = trail.back();
+  EXPECT_TRUE(chordFollowsTrail(trail, here, {1.0, 0.4, 1.0}, 0.05));   // back along the last leg
+  EXPECT_TRUE(chordFollowsTrail(trail, here, {1.0, 0.0, 1.0}, 0.05));   // to the corner
+  EXPECT_FALSE(chordFollowsTrail(trail, here, {0.5, 0.0, 1.0}, 0.05));  // across the corner
+  EXPECT_FALSE(chordFollowsTrail(trail, here, {1.0, 0.4, 1.2}, 0.05));  // 0.2 m above it
+  EXPECT_TRUE(chordFollowsTrail(trail, here, {1.0, 0.4, 1.04}, 0.05));  // within the tolerance
+  EXPECT_FALSE(chordFollowsTrail({}, here, {1.0, 0.4, 1.0}, 0.05));
+  EXPECT_FALSE(chordFollowsTrail(trail, here, {1.0, 0.4, 1.0}, 0.0));
+}
+
 TEST(TrailRetreat, NeverBacksOffToWhereAnEarlierRetreatStarted) {
   // Flew +x to A = (1, 0, 1), stuck there, retreated to B = (0.5, 0, 1), stuck again.
   std::deque<Eigen::Vector3d> trail;
