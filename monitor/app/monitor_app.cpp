@@ -161,7 +161,7 @@ void MonitorApp::poll() {
   for (const TeamSample& s : bus_.drainTeam()) {
     for (const auto& [kind, bytes] : trafficKindsOf(s)) meter_.record(s.robot, kind, bytes, sim_s_);
     wire_.learnParticipant(s.participant, s.robot);
-    if (recorder_ && !s.cdr.empty()) recorder_->teamSample(s.topic, s.robot, sim_s_, s.cdr);
+    if (recorder_ && !s.cdr.empty()) recorder_->teamSample(s.topic, sim_s_, s.cdr);
   }
   for (const WireSample& w : bus_.drainWire()) {
     wire_.record(w, sim_s_);

@@ -103,8 +103,7 @@ std::uint16_t RunRecorder::teamChannel(dds::Topic topic) {
   return channel;
 }
 
-void RunRecorder::teamSample(dds::Topic topic, int robot, double sim_s, std::span<const std::uint8_t> cdr) {
-  (void)robot;  // the sample names its sender
+void RunRecorder::teamSample(dds::Topic topic, double sim_s, std::span<const std::uint8_t> cdr) {
   if (!admit(dds::topicLabel(topic))) return;
   const std::uint64_t t = nanoseconds(sim_s);
   writer_.write(teamChannel(topic), t, t, cdr);

@@ -52,8 +52,8 @@ class RunRecorder {
 
   /// True unless `topic`'s samples are excluded (the caller may skip serialising them).
   bool records(dds::Topic topic) const;
-  /// One TEAM sample (CDR with its encapsulation header) of `topic` from `robot` at sim_s.
-  void teamSample(dds::Topic topic, int robot, double sim_s, std::span<const std::uint8_t> cdr);
+  /// One TEAM sample (CDR with its encapsulation header; it names its sender) of `topic` at sim_s.
+  void teamSample(dds::Topic topic, double sim_s, std::span<const std::uint8_t> cdr);
   /// A robot's pose (position, yaw about z) at sim_s.
   void pose(int robot, double sim_s, const Eigen::Vector3d& p_W, double yaw_rad);
   /// Components the monitor decoded from map deltas at sim_s, as one SceneUpdate entity.

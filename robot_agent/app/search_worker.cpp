@@ -139,14 +139,8 @@ void SearchWorker::observe(const sensor::DepthImage& frame, const Eigen::Vector3
 
 bool SearchWorker::stillConfirmed(const planning::PlanResult& result, double now_s) const {
   assert(!busy());
-  if (result.trajectory.empty()) return true;
-  return confirmsMotion(result.trajectory.segments().front(), now_s);
-}
-
-bool SearchWorker::confirmsMotion(const motion::PolySegment& segment, double now_s) const {
-  assert(!busy());
-  if (!config_.confirm_with_own_evidence) return true;
-  return planning::confirms(state_->evidence, segment, config_.planner.evidence, now_s,
+  if (!config_.confirm_with_own_evidence || result.trajectory.empty()) return true;
+  return planning::confirms(state_->evidence, result.trajectory.segments().front(), config_.planner.evidence, now_s,
                             config_.planner.primitives.max_acceleration_mps2);
 }
 

@@ -81,10 +81,6 @@ class SearchWorker {
   /// during its search included (always true without confirm_with_own_evidence or a plan). A
   /// search started ahead decided on evidence up to plan_ahead_s old. Not while busy.
   bool stillConfirmed(const planning::PlanResult& result, double now_s) const;
-  /// True if the robot's own evidence at now_s confirms flying `segment` (and the stop from its
-  /// end) under the planner's evidence rule (always true without confirm_with_own_evidence).
-  /// Not while busy.
-  bool confirmsMotion(const motion::PolySegment& segment, double now_s) const;
   /// True if the robot's own evidence at now_s confirms `segment`, a flight from rest to rest
   /// (a retreat), under planning::confirmsWayBack (always true without
   /// confirm_with_own_evidence). Not while busy.

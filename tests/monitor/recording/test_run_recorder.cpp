@@ -53,7 +53,7 @@ TEST(RunRecorder, SamplesPosesAndEllipsoidsReadBackAsFoxgloveReadsThem) {
     t.x_m(4.5F);
     t.stamp_ns(2'500'000'000ULL);
     EXPECT_TRUE(recorder.records(dds::Topic::kTelemetry));
-    recorder.teamSample(dds::Topic::kTelemetry, 3, 2.6, cdrOf(t));
+    recorder.teamSample(dds::Topic::kTelemetry, 2.6, cdrOf(t));
     recorder.pose(3, 2.5, {4.5, 0.0, 1.0}, M_PI / 2.0);
     const std::vector<MapEllipse> components{surface, free_space};
     recorder.mapComponents(3.0, components);
