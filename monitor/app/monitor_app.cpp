@@ -242,6 +242,12 @@ void MonitorApp::publishDashboard(double now_s, bool final) {
   }
 }
 
+bool MonitorApp::allRobotsFinished() const {
+  for (const auto& [robot, status] : robots_.latest())
+    if (status.state != "finished") return false;
+  return true;
+}
+
 void MonitorApp::run() {
   start_s_ = util::steadySeconds();
   if (config_.monitor.dashboard.port != 0) {
@@ -278,7 +284,9 @@ void MonitorApp::run() {
     // After the final tick: evaluate the backlog, then drain a little longer.
     if (framesPending() > 0) idle_since = 0.0;
     else if (idle_since == 0.0) idle_since = now;
-    if (idle_since > 0.0 && now - idle_since >= config_.monitor.drain_after_final_s) break;
+    // Then the robots' last reports: each drains until its team agrees (robot.drain_timeout_s at most).
+    const bool robots_heard = allRobotsFinished() || now - final_at >= config_.robot.drain_timeout_s + config_.monitor.drain_after_final_s;
+    if (idle_since > 0.0 && now - idle_since >= config_.monitor.drain_after_final_s && robots_heard) break;
     if (now - final_at >= config_.monitor.max_backlog_drain_s + config_.monitor.drain_after_final_s) {
       log_->warn("{} frames still unevaluated {:.0f} s after the final tick: dropped", framesPending(), now - final_at);
       break;

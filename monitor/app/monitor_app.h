@@ -71,6 +71,8 @@ class MonitorApp {
   std::uint64_t framesEvaluated() const { return backlog_ ? backlog_->evaluated() : 0; }
   std::uint64_t framesDropped() const { return (backlog_ ? backlog_->dropped() : 0) + bus_.framesDropped(); }
   std::size_t framesPending() const { return backlog_ ? backlog_->pending() : 0; }
+  /// Every robot heard has sent its last report of the run (state finished).
+  bool allRobotsFinished() const;
 
   MonitorConfig config_;
   std::string run_dir_;

@@ -100,6 +100,18 @@ struct PlanningFenceKeys {
   bool hasGeofence() const { return (geofence_min_m.array() <= geofence_max_m.array()).all(); }
 };
 
+/// The key of the robots' `robot` section the monitor reads (the robots check the rest): how long
+/// a robot may drain after the final tick, which bounds the monitor's wait for its last report.
+struct RobotDrainKeys {
+  static constexpr bool kPartOfSection = true;
+  double drain_timeout_s = 5.0;  ///< after the final tick, wall seconds at most to deliver what waits
+
+  template <class V>
+  void visitFields(V& v) {
+    v("drain_timeout_s", drain_timeout_s);
+  }
+};
+
 /// The scenario sections the monitor reads.
 struct MonitorConfig {
   config::ScenarioCommon common;
@@ -108,6 +120,7 @@ struct MonitorConfig {
   scene::WorldConfig world;  ///< the same world as world_sim's: the evaluation grid covers its bounding box
   SimBodyKeys sim;
   PlanningFenceKeys planning;
+  RobotDrainKeys robot;
 
   template <class V>
   void visitFields(V& v) {
@@ -117,6 +130,7 @@ struct MonitorConfig {
     v("world", world);
     v("sim", sim);
     v("planning", planning);
+    v("robot", robot);
   }
   void validate(config::Issues& issues) const { common.validate(issues); }
 };

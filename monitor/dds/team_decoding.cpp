@@ -98,6 +98,7 @@ const char* stateName(msg::RobotState state) {
     case msg::STATE_EXPLORING: return "exploring";
     case msg::STATE_DONE: return "done";
     case msg::STATE_STOPPING: return "stopping";
+    case msg::STATE_FINISHED: return "finished";
   }
   return "?";
 }

@@ -18,7 +18,7 @@ struct RobotStatus {
   int incarnation = 0;
   std::uint32_t tick = 0;
   double stamp_s = 0.0;          ///< simulated time of the telemetry, seconds
-  std::string state;             ///< "starting", "exploring", "done", "stopping"
+  std::string state;             ///< "starting", "exploring", "done", "stopping", "finished"
   Eigen::Vector3d p_W = Eigen::Vector3d::Zero();  ///< estimated position, metres, frame W
   double yaw_rad = 0.0;
   std::uint32_t components = 0;  ///< in the robot's global GMM (all robots)

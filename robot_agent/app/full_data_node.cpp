@@ -22,13 +22,13 @@ FullDataNode::FullDataNode(const RobotAgentConfig& config, RobotBus& bus, std::u
                            std::string run_dir, std::shared_ptr<spdlog::logger> log)
     : robot_(robot),
       incarnation_(incarnation),
-      team_robots_(config.common.team.robots),
       run_dir_(std::move(run_dir)),
       log_(std::move(log)),
       robot_bus_(bus),
       mapper_(config.experiment.full_data, config.mapping.points, config.mapping.grid, config.mapping.novelty, robot,
               incarnation, config.common.team.robots, static_cast<double>(config.dds.team.bandwidth_bytes_per_s)),
-      bus_(bus.teamNode(), robot) {
+      bus_(bus.teamNode(), robot),
+      peers_(robot, config.common.team.robots) {
   if (config.planning.planner.distance_source == planning::DistanceSource::kFrontiers)
     frontiers_ = std::make_unique<TeamFrontiers>(config.mapping.grid, config.planning, config.experiment.full_data.global);
   log_->info("full-data mapping (baseline E2/E4): global occupancy grid, novel points shared as PointDelta{}",
@@ -43,9 +43,7 @@ void FullDataNode::onFrame(const sensor::DepthImage& image, const Eigen::Vector3
 }
 
 std::vector<PlanningNode::TeamPlace> FullDataNode::exchange() {
-  const double now = util::steadySeconds();
-  for (const sharing::PeerReport& report : robot_bus_.drainPeerReports())
-    if (report.robot != 0 && report.robot <= team_robots_) peers_.record(report, now);
+  for (const sharing::PeerReport& report : robot_bus_.drainPeerReports()) peers_.record(report);
   std::vector<PlanningNode::TeamPlace> places;
   for (const fulldata::PointBatch& batch : bus_.drain()) {
     const std::optional<fulldata::PointReject> reject = mapper_.onRemote(batch);
@@ -83,8 +81,8 @@ void FullDataNode::fillTelemetry(msg::Telemetry& t, std::uint64_t view_rejects) 
   RobotBus::setTeamView(t, {own});
 }
 
-bool FullDataNode::drainDone(double window_s) const {
-  return mapper_.outbox().empty() && peers_.agree(0, 0, window_s, util::steadySeconds());
+bool FullDataNode::drainDone() const {
+  return mapper_.outbox().empty() && peers_.agree(0, 0);
 }
 
 void FullDataNode::finish(int flush_timeout_ms) {

@@ -44,7 +44,7 @@ class FullDataNode : public MapBackend {
   /// The point pipeline's counters in the GMM pipeline's places.
   void fillTelemetry(msg::Telemetry& t, std::uint64_t view_rejects) const override;
   /// No own point batch waits and the teammates heard report the empty store too.
-  bool drainDone(double window_s) const override;
+  bool drainDone() const override;
   void mark(const char*, std::uint32_t) override {}
   void checkpoint() override {}
   /// Waits (bounded; 0: not at all) for the teammates' acknowledgements, then logs what the
@@ -55,7 +55,6 @@ class FullDataNode : public MapBackend {
  private:
   std::uint16_t robot_;
   std::uint16_t incarnation_;
-  int team_robots_;
   std::string run_dir_;
   std::shared_ptr<spdlog::logger> log_;
   RobotBus& robot_bus_;

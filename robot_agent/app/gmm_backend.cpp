@@ -22,7 +22,8 @@ GmmBackend::GmmBackend(const RobotAgentConfig& config, RobotBus& bus, std::uint1
       mapping_(config.mapping, config.network.merge, config.network.outbox, config.network.sync,
                static_cast<double>(config.dds.team.bandwidth_bytes_per_s), robot, incarnation, config.common.team.robots,
                util::steadySeconds),
-      checkpoint_file_(state_dir_, robot) {
+      checkpoint_file_(state_dir_, robot),
+      peers_(robot, config.common.team.robots) {
   recover();
 }
 
@@ -56,7 +57,7 @@ std::vector<PlanningNode::TeamPlace> GmmBackend::exchange() {
   const double now = util::steadySeconds();
   for (const sharing::PeerReport& report : bus_.drainPeerReports()) {
     if (report.robot == 0 || report.robot > team_robots_) continue;
-    peers_.record(report, now);
+    peers_.record(report);
     mapping_.onPeerReport(report, now);
   }
   for (const DecodedDelta& decoded : bus_.drainMapDeltas()) {
@@ -78,9 +79,9 @@ std::vector<PlanningNode::TeamPlace> GmmBackend::exchange() {
   return places;
 }
 
-bool GmmBackend::drainDone(double window_s) const {
+bool GmmBackend::drainDone() const {
   const auto [count, digest] = mapping_.digest();
-  return mapping_.outbox().empty() && peers_.agree(count, digest, window_s, util::steadySeconds());
+  return mapping_.outbox().empty() && peers_.agree(count, digest);
 }
 
 void GmmBackend::mark(const char* event, std::uint32_t tick) {

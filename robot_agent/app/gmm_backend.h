@@ -33,7 +33,7 @@ class GmmBackend : public MapBackend {
   const mapping::OccupancyGrid& localGrid() const override { return mapping_.mapper().grid(); }
   std::vector<Eigen::Vector3d> frontiers(const PlanningNode&) const override { return {}; }
   void fillTelemetry(msg::Telemetry& t, std::uint64_t view_rejects) const override;
-  bool drainDone(double window_s) const override;
+  bool drainDone() const override;
   void mark(const char* event, std::uint32_t tick) override;
   void checkpoint() override;
   void finish(int flush_timeout_ms) override;

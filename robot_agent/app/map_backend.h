@@ -33,9 +33,9 @@ class MapBackend {
   virtual std::vector<Eigen::Vector3d> frontiers(const PlanningNode& planner) const = 0;
   /// Fills the map's fields of telemetry; `view_rejects` are the view library's refused records.
   virtual void fillTelemetry(msg::Telemetry& t, std::uint64_t view_rejects) const = 0;
-  /// After the final tick: nothing of this robot waits to be sent and every teammate heard in the
-  /// last `window_s` wall seconds reports this robot's map digest.
-  virtual bool drainDone(double window_s) const = 0;
+  /// After the final tick: nothing of this robot waits to be sent and every teammate's latest
+  /// drain report carries this robot's map digest (PeerDigests).
+  virtual bool drainDone() const = 0;
   /// A moment of the run for the digest trace ("start", "change", "final_tick", "drained").
   virtual void mark(const char* event, std::uint32_t tick) = 0;
   /// Saves what a restart of this robot recovers (periodically and at the end).

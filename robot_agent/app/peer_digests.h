@@ -7,17 +7,28 @@
 
 namespace murmur::robot_agent {
 
-/// The map digests teammates last reported in telemetry, and when (wall seconds) each was heard:
-/// what a robot's drain compares its own digest with.
+/// The map digests teammates reported in telemetry while they drained (state STOPPING): what a
+/// robot's drain compares its own digest with. Only drain reports count: after the final tick no
+/// robot creates components, so a drain report holds all its sender made, and when every
+/// teammate's latest drain report equals this robot's digest, this robot holds the team's union.
+/// A teammate not heard draining (silent, lost reports, dead) never agrees: the drain's timeout
+/// bounds the wait.
 class PeerDigests {
  public:
-  void record(const sharing::PeerReport& report, double now_s) {
-    peers_[report.robot] = {report.store_count, report.store_digest, now_s};
+  /// `self` is this robot's id; teammates are 1..`team_robots` without it.
+  PeerDigests(std::uint16_t self, int team_robots) : self_(self), team_robots_(team_robots) {}
+
+  void record(const sharing::PeerReport& report) {
+    if (!report.stopping || report.robot == self_) return;
+    peers_[report.robot] = {report.store_count, report.store_digest};
   }
-  /// Every teammate heard within `window_s` of `now_s` reports (count, digest).
-  bool agree(std::uint64_t count, std::uint64_t digest, double window_s, double now_s) const {
-    for (const auto& [robot, peer] : peers_)
-      if (now_s - peer.heard_s <= window_s && (peer.count != count || peer.digest != digest)) return false;
+  /// Every teammate's latest drain report is (count, digest).
+  bool agree(std::uint64_t count, std::uint64_t digest) const {
+    for (int robot = 1; robot <= team_robots_; ++robot) {
+      if (robot == self_) continue;
+      const auto it = peers_.find(static_cast<std::uint16_t>(robot));
+      if (it == peers_.end() || it->second.count != count || it->second.digest != digest) return false;
+    }
     return true;
   }
 
@@ -25,8 +36,9 @@ class PeerDigests {
   struct Peer {
     std::uint64_t count = 0;
     std::uint64_t digest = 0;
-    double heard_s = -1e9;
   };
+  std::uint16_t self_;
+  int team_robots_;
   std::map<std::uint16_t, Peer> peers_;
 };
 

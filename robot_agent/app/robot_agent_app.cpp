@@ -64,8 +64,7 @@ void RobotAgentApp::drain(const TickEvent& last) {
       publishTelemetry(last, msg::STATE_STOPPING);
       last_telemetry = now;
     }
-    // Give teammates half a second of reports before trusting an agreement.
-    if (now - start >= 0.5 && map_->drainDone(0.6)) break;
+    if (map_->drainDone()) break;
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
 }
@@ -113,7 +112,12 @@ AgentOutcome RobotAgentApp::run() {
       map_->mark("final_tick", last_tick_);
       if (config_.network.share_map || config_.experiment.fullData()) drain(*tick);
       map_->mark("drained", last_tick_);
-      publishTelemetry(*tick, msg::STATE_STOPPING);
+      // Telemetry is best effort: three copies, so that the monitor (which waits for it) and
+      // draining teammates hear the last report under loss.
+      for (int copy = 0; copy < 3; ++copy) {
+        if (copy > 0) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+        publishTelemetry(*tick, msg::STATE_FINISHED);
+      }
       bus_.flush(2000);
       map_->finish(2000);
       ingest_log_.update(bus_.ingestReport(), util::steadySeconds(), true);

@@ -115,6 +115,7 @@ std::vector<sharing::PeerReport> RobotBus::drainPeerReports() {
     report.incarnation = t.incarnation();
     report.store_count = t.components();
     report.store_digest = t.map_digest();
+    report.stopping = t.state() == msg::STATE_STOPPING || t.state() == msg::STATE_FINISHED;
     for (const msg::OwnerView& v : t.team_view()) {
       sharing::OwnerView view;
       view.robot = v.robot();

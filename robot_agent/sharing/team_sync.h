@@ -27,6 +27,7 @@ struct PeerReport {
   std::uint64_t store_count = 0;   ///< components in its store
   std::uint64_t store_digest = 0;  ///< StoreDigest of its whole store
   std::vector<OwnerView> views;    ///< one per owner it holds data of, itself included
+  bool stopping = false;           ///< sent after its final tick (draining or drained)
 };
 
 /// Decides when a robot re-sends its own map to the team and returns a restarted teammate's

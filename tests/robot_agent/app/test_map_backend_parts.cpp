@@ -16,36 +16,48 @@
 namespace murmur::robot_agent {
 namespace {
 
-sharing::PeerReport report(std::uint16_t robot, std::uint64_t count, std::uint64_t digest) {
+sharing::PeerReport report(std::uint16_t robot, std::uint64_t count, std::uint64_t digest, bool stopping = true) {
   sharing::PeerReport r;
   r.robot = robot;
   r.store_count = count;
   r.store_digest = digest;
+  r.stopping = stopping;
   return r;
 }
 
-TEST(PeerDigests, NoTeammateHeardAgrees) {
-  const PeerDigests peers;
-  EXPECT_TRUE(peers.agree(5, 42, 0.6, 100.0));
+TEST(PeerDigests, ATeammateNotHeardDrainingNeverAgrees) {
+  PeerDigests peers(1, 3);
+  EXPECT_FALSE(peers.agree(5, 42));  // nobody heard
+  peers.record(report(2, 5, 42));
+  EXPECT_FALSE(peers.agree(5, 42));  // robot 3 silent: lost reports, or dead (the timeout bounds the wait)
+  peers.record(report(3, 5, 42, false));
+  EXPECT_FALSE(peers.agree(5, 42));  // robot 3 still exploring: its map may still grow
+  peers.record(report(3, 5, 42));
+  EXPECT_TRUE(peers.agree(5, 42));
 }
 
-TEST(PeerDigests, RecentTeammatesMustReportTheSameCountAndDigest) {
-  PeerDigests peers;
-  peers.record(report(2, 5, 42), 100.0);
-  peers.record(report(3, 5, 42), 100.2);
-  EXPECT_TRUE(peers.agree(5, 42, 0.6, 100.5));
-  EXPECT_FALSE(peers.agree(5, 43, 0.6, 100.5));  // same count, other digest
-  EXPECT_FALSE(peers.agree(6, 42, 0.6, 100.5));  // same digest value, other count
-  peers.record(report(3, 5, 41), 100.4);         // robot 3's newer report replaces its older one
-  EXPECT_FALSE(peers.agree(5, 42, 0.6, 100.5));
+TEST(PeerDigests, EveryTeammatesLatestDrainReportMustCarryTheSameCountAndDigest) {
+  PeerDigests peers(2, 3);
+  peers.record(report(1, 5, 42));
+  peers.record(report(3, 5, 42));
+  EXPECT_TRUE(peers.agree(5, 42));
+  EXPECT_FALSE(peers.agree(5, 43));  // same count, other digest
+  EXPECT_FALSE(peers.agree(6, 42));  // same digest value, other count
+  peers.record(report(3, 6, 41));    // robot 3's newer report replaces its older one
+  EXPECT_FALSE(peers.agree(5, 42));
+  EXPECT_FALSE(peers.agree(6, 41));  // robot 1 still reports (5, 42)
+  peers.record(report(1, 6, 41));
+  EXPECT_TRUE(peers.agree(6, 41));
 }
 
-TEST(PeerDigests, TeammatesNotHeardWithinTheWindowDoNotCount) {
-  PeerDigests peers;
-  peers.record(report(2, 5, 42), 100.0);
-  peers.record(report(3, 1, 7), 99.0);  // silent since: gone, or not yet heard again
-  EXPECT_TRUE(peers.agree(5, 42, 0.6, 100.5));
-  EXPECT_FALSE(peers.agree(5, 42, 2.0, 100.5));
+TEST(PeerDigests, ItsOwnReportAndAlienRobotsDoNotCount) {
+  PeerDigests peers(1, 2);
+  peers.record(report(1, 9, 9));  // its own telemetry, heard back
+  peers.record(report(7, 9, 9));  // not of this team
+  EXPECT_FALSE(peers.agree(9, 9));
+  peers.record(report(2, 9, 9));
+  EXPECT_TRUE(peers.agree(9, 9));
+  EXPECT_TRUE(PeerDigests(1, 1).agree(3, 4));  // a team of one agrees with itself
 }
 
 class PlanReportTest : public ::testing::Test {
