@@ -16,6 +16,8 @@ SafetyCounts& SafetyCounts::operator+=(const SafetyCounts& other) {
   safe += other.safe;
   colliding_safe += other.colliding_safe;
   colliding_safe_in_solid += other.colliding_safe_in_solid;
+  unknown += other.unknown;
+  unknown_open += other.unknown_open;
   return *this;
 }
 
@@ -69,8 +71,12 @@ BoxReport MapSafety::measureBox(const mapping::GmmStore& store, const Eigen::Vec
     const float p = snapshot.occupancy[static_cast<std::size_t>(i)];
     const bool free = p <= config_.safe.free_max_probability;
     const bool is_safe = safe.isSafeCell(i);
-    if (!free && !is_safe) continue;
     const bool in_solid = solid[static_cast<std::size_t>(i)] != 0;
+    if (p == 0.5F) {
+      ++n.unknown;
+      n.unknown_open += !in_solid && checker_.clearance(c, snapshot.resolution_m) >= half_cell_m ? 1 : 0;
+    }
+    if (!free && !is_safe) continue;
     const double truth = checker_.clearance(c, body_m + snapshot.resolution_m);
     if (free) {
       ++n.free;

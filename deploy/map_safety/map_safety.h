@@ -29,6 +29,8 @@ struct SafetyCounts {
   long long safe = 0;                     ///< the safe set lets the body's centre occupy them
   long long colliding_safe = 0;           ///< ... where the body touches a triangle or is inside a solid
   long long colliding_safe_in_solid = 0;  ///< ... of those, the cells inside a solid
+  long long unknown = 0;                  ///< no refilled beam touched them (p = 0.5 exactly)
+  long long unknown_open = 0;             ///< ... whose centre is outside every solid and off every surface
 
   SafetyCounts& operator+=(const SafetyCounts& other);
 };

@@ -15,7 +15,9 @@ nlohmann::json counts(const SafetyCounts& c) {
           {"free_cells_in_a_solid", c.free_in_solid},
           {"safe_cells", c.safe},
           {"colliding_safe_cells", c.colliding_safe},
-          {"colliding_safe_cells_in_a_solid", c.colliding_safe_in_solid}};
+          {"colliding_safe_cells_in_a_solid", c.colliding_safe_in_solid},
+          {"unknown_cells", c.unknown},
+          {"unknown_cells_open", c.unknown_open}};
 }
 
 nlohmann::json box(const BoxReport& b, bool at_point, int list) {

@@ -9,6 +9,6 @@ murmur_add_library(murmur_solo_explorer ALIAS murmur::solo_explorer
               murmur::world_scene)
 
 add_executable(solo_explore main.cpp)
-target_link_libraries(solo_explore PRIVATE murmur::solo_explorer murmur::world_sim_app murmur::build_info CLI11::CLI11
+target_link_libraries(solo_explore PRIVATE murmur::solo_explorer murmur::map_safety murmur::world_sim_app murmur::build_info CLI11::CLI11
                       nlohmann_json::nlohmann_json murmur::warnings)
 set_target_properties(solo_explore PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

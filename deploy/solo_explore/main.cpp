@@ -9,6 +9,7 @@
 
 #include "common/config/scenario_document.h"
 #include "common/util/build_info.h"
+#include "deploy/map_safety/mesh_solids.h"
 #include "robot_agent/mapping/gmm/gmm_file.h"
 #include "deploy/solo_explore/solo_explorer.h"
 #include "world_sim/app/world_sim_config.h"
@@ -75,17 +76,36 @@ nlohmann::json diagnoseEnd(const murmur::scene::World& world, const murmur::solo
         if ((c - here).norm() < 0.6 && p > config.planning.planner.safe_set.free_max_probability)
           near.push_back({{"d", (c - here).norm()}, {"p", p}, {"dz", c.z() - here.z()}, {"truth_clearance", checker.clearance(c, 0.5)}});
       }
+  // Each view's gain on the grid as it is and on the grid with every cell inside a solid of the
+  // world sealed (occupied): what it promises from rock the map lets its beams into.
+  murmur::planning::GridSnapshot sealed = g;
+  const std::vector<std::uint8_t> solid = murmur::map_safety::MeshSolids(world.mesh).cellMask(g.origin_W, g.resolution_m, g.dims);
+  for (std::size_t i = 0; i < solid.size(); ++i)
+    if (solid[i]) sealed.occupancy[i] = 1.0F;
+  murmur::planning::InformationReward reward(info);
+  double gain_sum = 0.0, sealed_sum = 0.0;
   nlohmann::json views = nlohmann::json::array();
-  for (const auto& v : planner.library().views())
+  for (const auto& v : planner.library().views()) {
+    const bool in_grid = g.contains(g.cellOf(v.pose.position_W));
+    const double now = in_grid ? reward.view(g, v.pose) : 0.0;
+    const double rock_sealed = in_grid ? reward.view(sealed, v.pose) : 0.0;
+    gain_sum += now;
+    sealed_sum += rock_sealed;
     views.push_back({{"pos", {v.pose.position_W.x(), v.pose.position_W.y(), v.pose.position_W.z()}},
                      {"yaw", v.pose.yaw_rad},
-                     {"gain_nats", v.gain_nats}});
+                     {"gain_nats", v.gain_nats},
+                     {"in_grid", in_grid},
+                     {"gain_on_grid_nats", now},
+                     {"gain_with_solids_sealed_nats", rock_sealed}});
+  }
   return {{"obstacles_near_last_plan_end", near},
           {"unknown_cells", unknown},
           {"unknown_by_surface_distance_m", {{"lt0.1", by_clearance[0]}, {"lt0.2", by_clearance[1]}, {"lt0.4", by_clearance[2]}, {"ge0.4", by_clearance[3]}}},
           {"unobserved_cells", unobserved},
           {"unobserved_by_surface_distance_m", {{"lt0.1", unobserved_by_clearance[0]}, {"lt0.2", unobserved_by_clearance[1]}, {"lt0.4", unobserved_by_clearance[2]}, {"ge0.4", unobserved_by_clearance[3]}}},
           {"p_histogram_deciles", histogram},
+          {"views_in_grid_gain_nats", gain_sum},
+          {"views_in_grid_gain_with_solids_sealed_nats", sealed_sum},
           {"views", views}};
 }
 

@@ -83,6 +83,7 @@ SoloResult runSolo(const scene::World& world, const SoloConfig& config,
     }
   }
   result.collisions = body.state().collisions;
+  planner.finishSearch();  // the library belongs to the worker while a search runs
   if (on_finish) on_finish(planner, mapper);
   return result;
 }

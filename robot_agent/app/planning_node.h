@@ -86,7 +86,14 @@ class PlanningNode {
   const std::optional<motion::PolyTrajectory>& currentPlan() const { return plan_; }
   /// The planner's view of the last replan's grid (known free carved, fence applied).
   const planning::GridSnapshot& snapshot() const { return *snapshot_; }
-  /// The view library and the roadmap; only while no search runs.
+  /// Waits for a search running on the worker and drops its outcome (the end of a run), so that
+  /// library() and roadmap() may be read.
+  void finishSearch() {
+    if (!pending_) return;
+    worker_.take();
+    pending_.reset();
+  }
+  /// The view library and the roadmap; only while no search runs (finishSearch()).
   const planning::ViewLibrary& library() const { return worker_.library(); }
   const planning::TravelGraph& roadmap() const { return worker_.roadmap(); }
 

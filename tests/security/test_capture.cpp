@@ -183,7 +183,12 @@ TEST(Capture, MarkerIsOnTheWireWithoutSecurityAndHiddenWithIt) {
   const RunResult secured = exchange(true);
   if (secured.skip) GTEST_SKIP() << *secured.skip;
   ASSERT_EQ(secured.received, kSamples) << "the secured exchange did not complete";
-  EXPECT_GT(secured.capture.size(), plain.capture.size()) << "the secured capture holds the handshake and the same samples";
+  // The authentication handshake travels in clear (its plugin class id names it): there in the
+  // secured capture only. (Comparing the captures' sizes instead failed under load: the
+  // unsecured run's reliable repairs outweighed the handshake.)
+  const std::string handshake = "DDS:Auth:PKI-DH";
+  EXPECT_NE(secured.capture.find(handshake), std::string::npos) << "no authentication handshake in the secured capture";
+  EXPECT_EQ(plain.capture.find(handshake), std::string::npos) << "an authentication handshake in the unsecured capture";
   EXPECT_FALSE(containsMarker(secured.capture)) << "the marker travelled in clear with DDS-Security on";
   RecordProperty("unsecured_capture_bytes", std::to_string(plain.capture.size()));
   RecordProperty("secured_capture_bytes", std::to_string(secured.capture.size()));
