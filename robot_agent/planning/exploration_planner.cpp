@@ -60,11 +60,15 @@ InformationReward::Config ExplorationPlanner::Config::defaultInformation() {
   InformationReward::Config c;
   c.known_free_below = 0.35;
   c.known_occupied_above = 0.69;
-  // Any evidence decides a cell for the reward (free below 0.5, occupied from 0.5): surface
-  // cells hit and grazed in turn never settle, and kept ~50 views alive after a room was
-  // explored (solo_explore --diagnose: 94 % of the cells still "unknown" lay within 0.1 m of a
-  // surface). Unobserved cells (exactly 0.5) remain the information.
-  c.observed_free_below = 0.5;
+  // Any evidence decides a cell for the reward: surface cells hit and grazed in turn never
+  // settle, and kept ~50 views alive after a room was explored (solo_explore --diagnose: 94 % of
+  // the cells still "unknown" lay within 0.1 m of a surface). Unobserved cells (exactly 0.5)
+  // remain the information. A cell with evidence is free for the reward only where it is free
+  // for the planner (p <= 0.35, two misses more than hits' worth); else it stops the beam. A
+  // single miss (p 0.40) is as often a Gaussian's tail cast through a wall as free space: with
+  // 0.5 here, the views of an explored start chamber of the tunnel world promised 444 nats, all
+  // but 1.3 of them from cells inside the rock (solo_explore --diagnose on a team map).
+  c.observed_free_below = c.known_free_below;
   return c;
 }
 
