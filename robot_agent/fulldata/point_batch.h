@@ -47,7 +47,7 @@ struct BatchBeams {
     in_range.resize(ends_W.size(), 0);
   }
   /// The view the grids integrate.
-  mapping::BeamBatch view(const Eigen::Vector3f& origin_W) const { return {origin_W, ends_W, in_range, {}}; }
+  mapping::BeamBatch view(const Eigen::Vector3f& origin_W) const { return {origin_W, ends_W, in_range}; }
 };
 
 /// Why a received batch was refused.

@@ -282,7 +282,8 @@ PlanResult ExplorationPlanner::plan(const GridSnapshot& grid, ViewLibrary& libra
       break;
   }
 
-  PlanConstraints constraints{request.must_leave};
+  PlanConstraints constraints;
+  constraints.leave = request.must_leave;
   if (request.evidence)
     constraints.first_action = FirstActionEvidence{request.evidence, config_.evidence, now_s,
                                                    config_.primitives.max_acceleration_mps2, start.position_m};

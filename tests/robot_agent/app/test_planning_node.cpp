@@ -154,9 +154,9 @@ TEST(PlanningNode, ARobotStoppedShortOfItsPlanNeverPlansIntoWhatStoppedIt) {
   const Eigen::Vector3d back_W = next.command->evaluate(next.command->endTime())->position_m;
   EXPECT_NEAR((back_W - stop.position_m).norm(), s.bumper.back_off_m, 1e-9);
   EXPECT_GT((stop.position_m - back_W).normalized().dot(contact.direction_W), 1.0 - 1e-9);
-  const auto keepsClear = [&](const motion::PolyTrajectory& plan) {
-    for (double t = plan.startTime(); t <= plan.endTime(); t += 0.05)
-      for (const Eigen::Vector3d& o : region) ASSERT_GT((plan.evaluate(t)->position_m - o).norm(), body_m) << "t " << t;
+  const auto keepsClear = [&](const motion::PolyTrajectory& flown) {
+    for (double t = flown.startTime(); t <= flown.endTime(); t += 0.05)
+      for (const Eigen::Vector3d& o : region) ASSERT_GT((flown.evaluate(t)->position_m - o).norm(), body_m) << "t " << t;
   };
   keepsClear(*next.command);
   // From where the retreat ends, the next plan keeps clear of them as well.
@@ -432,7 +432,9 @@ TEST(PlanningNode, ARobotWhosePlansKeepItInPlaceMustLeaveAndIsStuckIfItCannot) {
   PlanningNode turning(s, gridConfig(), 1, 1, 7);
   for (int tick = 0; tick < 200; ++tick) {
     const double t = tick / 10.0;
-    if (turning.dueAt(t)) EXPECT_FALSE(turning.replan(grid, p, 0.3 * t, t).left) << "t " << t;
+    if (turning.dueAt(t)) {
+      EXPECT_FALSE(turning.replan(grid, p, 0.3 * t, t).left) << "t " << t;
+    }
   }
 }
 
