@@ -132,8 +132,7 @@ bool OwnEvidence::seenFreeAround(const Eigen::Vector3d& p_W, double radius_m, do
   return seenFree(p_W, now_s) &&
          !anyCellInBox(p_W, Eigen::Vector3d(radius_m, radius_m, half_height_m),
                        [&](const Slot* s, const Eigen::Vector3d& off) {
-                         return off.head<2>().squaredNorm() <= r2 && std::abs(off.z()) <= half_height_m &&
-                                !freeAt(s, now_s);
+                         return off.squaredNorm() <= r2 && std::abs(off.z()) <= half_height_m && !freeAt(s, now_s);
                        });
 }
 
@@ -155,9 +154,14 @@ void EvidenceRule::validate(config::Issues& issues) const {
 
 bool confirms(const OwnEvidence& evidence, const motion::PolySegment& segment, const EvidenceRule& rule, double now_s,
               double brake_mps2) {
+  // A body that already stands inside a hit's veto ball (the camera found a surface nearer than
+  // the veto radius after it came there) may hover, turn and move away, never closer: an
+  // absolute veto would refuse even turning in place, and the robot could never look again.
+  const double start_clearance_m = evidence.hitClearance(segment.evaluate(0.0).position_m, rule.veto_radius_m, now_s);
+  const double keep_m = std::min(rule.veto_radius_m, start_clearance_m) - 1e-9;
   const auto keeps = [&](const Eigen::Vector3d& p) {
     if (rule.require_seen_free && !evidence.seenFreeAround(p, rule.seen_free_radius_m, rule.seen_free_half_height_m, now_s)) return false;
-    return !evidence.occupiedNear(p, rule.veto_radius_m, now_s);
+    return evidence.hitClearance(p, rule.veto_radius_m, now_s) >= keep_m;
   };
   const int n = std::max(1, static_cast<int>(std::ceil(segment.duration_s / rule.sample_interval_s)));
   for (int i = 0; i <= n; ++i)

@@ -60,10 +60,12 @@ class OwnEvidence {
   double hitClearance(const Eigen::Vector3d& p_W, double radius_m, double now_s) const;
   /// True if p_W's cell was seen free within the window and not occupied since.
   bool seenFree(const Eigen::Vector3d& p_W, double now_s) const;
-  /// True if p_W's own cell and every cell whose centre lies within radius_m of p_W
-  /// horizontally and within half_height_m of it vertically (a disc of the body, a cylinder)
-  /// was seen free within the window and not occupied since: a body of that radius at p_W lies
-  /// in space the robot observed free, at its own height.
+  /// True if p_W's own cell and every cell whose centre lies within radius_m of p_W and within
+  /// half_height_m of it vertically (the slice of a body sphere at its own height) was seen free
+  /// within the window and not occupied since: a body of that radius at p_W lies in space the
+  /// robot observed free, at its own height. The slice lies inside the sphere, so the body's
+  /// own volume (markFree with the same radius, every frame) keeps the place it hovers at
+  /// confirmed however long it stays.
   bool seenFreeAround(const Eigen::Vector3d& p_W, double radius_m, double half_height_m, double now_s) const;
 
  private:
@@ -108,8 +110,8 @@ struct EvidenceRule {
   /// that agrees with the camera never trips it).
   double veto_radius_m = 0.42;
   bool require_seen_free = true;  ///< every sample's cell was seen free by the robot (or its body)
-  /// With require_seen_free, every cell whose centre lies within this of a sample horizontally
-  /// (and within seen_free_half_height_m vertically) was seen free: the body's width, not only
+  /// With require_seen_free, every cell whose centre lies within this of a sample (and within
+  /// seen_free_half_height_m of it vertically) was seen free: the body's width, not only
   /// its centre, moves through observed space (a door jamb beside the robot, outside the
   /// camera's field of view, is not assumed away). 0: the sample's own cell only.
   double seen_free_radius_m = 0.3;

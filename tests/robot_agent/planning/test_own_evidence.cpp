@@ -104,6 +104,42 @@ TEST(OwnEvidence, AMotionIsConfirmedOnlyWhereItCanStopInsideWhatTheRobotSawFree)
   EXPECT_TRUE(confirms(e, *turn, veto_only, 0.0, 2.0));
 }
 
+// A robot that finds itself inside a hit's veto ball (the surface came into view after it
+// stopped there) may still hover, turn in place and back off; it may not come closer.
+TEST(OwnEvidence, InsideAVetoBallTheBodyMayStayTurnAndMoveAwayButNotCloser) {
+  OwnEvidence e(everyPixel());
+  const Eigen::Vector3d p0(0.05, 0.05, 1.05);
+  e.markFree(p0, 0.75, 0.0);
+  e.integrate(WallFrame(p0, 3.0).image, 0.0);  // the wall's cells at x in [3.0, 3.1)
+  const Eigen::Vector3d inside = p0 + Eigen::Vector3d(2.6, 0.0, 0.0);  // 0.4 m from the wall's cell centres
+  ASSERT_LT(e.hitClearance(inside, 0.42, 0.0), 0.42);
+  const MotionPrimitiveLibrary lib{MotionPrimitiveLibrary::Config{}};
+  const EvidenceRule rule;
+  int hover = -1, turn = -1, slow_ahead = -1;
+  for (int a = 0; a < lib.size(); ++a) {
+    const PrimitiveAction& m = lib.action(a);
+    if (m.climb_rate_mps != 0.0) continue;
+    if (m.forward_speed_mps == 0.0 && m.yaw_rate_radps == 0.0) hover = a;
+    if (m.forward_speed_mps == 0.0 && m.yaw_rate_radps > 0.0) turn = a;
+    if (m.forward_speed_mps == 0.5 && m.yaw_rate_radps == 0.0) slow_ahead = a;
+  }
+  ASSERT_GE(hover, 0);
+  ASSERT_GE(turn, 0);
+  ASSERT_GE(slow_ahead, 0);
+  for (const int a : {hover, turn}) {
+    const auto seg = lib.segment(restState(inside, 0.0), a, PrimitiveEnding::kMoving);
+    ASSERT_TRUE(seg);
+    EXPECT_TRUE(confirms(e, *seg, rule, 0.0, 2.0)) << "action " << a;
+  }
+  // Towards the wall: closer than it stands now.
+  const auto ahead = lib.segment(restState(inside, 0.0), slow_ahead, PrimitiveEnding::kMoving);
+  ASSERT_TRUE(ahead);
+  EXPECT_FALSE(confirms(e, *ahead, rule, 0.0, 2.0));
+  // Away from it, backwards along space the camera saw free (a flight that ends at rest).
+  const motion::PolySegment back = restToRest(inside, inside - Eigen::Vector3d(0.6, 0.0, 0.0), 0.0, 0.0, 1.5).segments().front();
+  EXPECT_TRUE(confirms(e, back, rule, 0.0, 2.0));
+}
+
 // The stop a confirmation checks is the one the robot flies (brakeToRest: 0.75 v^2 / a, a
 // smooth stop), not the idealised v^2 / 2a: a wall whose veto lies between the two ends
 // rejects the action.
@@ -191,7 +227,7 @@ TEST(OwnEvidence, TheBodyMustBeSeenFreeAtItsOwnHeightNotAboveAndBelow) {
   // The disc is as wide as the body: a slab narrower than it is refused.
   OwnEvidence strip(everyPixel());
   for (double x = -0.5; x <= 2.5; x += 0.05)
-    for (double y = -0.1; y <= 0.1 + 1e-9; y += 0.05) strip.markFree(p0 + Eigen::Vector3d(x, y, 0), 0.12, 0.0);
+    for (double y = -0.05; y <= 0.05 + 1e-9; y += 0.05) strip.markFree(p0 + Eigen::Vector3d(x, y, 0), 0.12, 0.0);  // 0.3 m wide
   rule.seen_free_half_height_m = 0.1;
   EXPECT_FALSE(confirms(strip, *seg, rule, 0.0, 2.0));
 }
@@ -207,11 +243,11 @@ TEST(OwnEvidence, AWayBackStaysInSeenFreeSpaceAndMovesOnlyAwayFromWhatTheCameraS
   ASSERT_LT(e.hitClearance(here, rule.veto_radius_m, 0.0), rule.veto_radius_m);
   ASSERT_TRUE(e.seenFreeAround(here, rule.seen_free_radius_m, rule.seen_free_half_height_m, 0.0));
   const auto flight = [&](const Eigen::Vector3d& to) { return restToRest(here, to, 0.0, 0.0, 3.0).segments().front(); };
-  // Back along the trail: away from the wall, through space seen free. The forward rule
-  // refuses it (its start is inside the wall's veto ball).
+  // Back along the trail: away from the wall, through space seen free. The forward rule takes
+  // it too (inside the wall's veto ball it only forbids coming closer).
   const motion::PolySegment back = flight(camera + Eigen::Vector3d(-1.0, 0, 0));
   EXPECT_TRUE(confirmsWayBack(e, back, rule, 0.0));
-  EXPECT_FALSE(confirms(e, back, rule, 0.0, 2.0));
+  EXPECT_TRUE(confirms(e, back, rule, 0.0, 2.0));
   // Towards the wall: closer than it is now.
   EXPECT_FALSE(confirmsWayBack(e, flight(camera + Eigen::Vector3d(0.78, 0, 0)), rule, 0.0));
   // Sideways out of the field of view: never seen, refused though it comes no closer.
