@@ -88,6 +88,8 @@ void ExplorationPlanner::Config::validate(config::Issues& issues) const {
   issues.check(nothing_to_gain_nats >= 0.0, "nothing_to_gain_nats", "must be >= 0");
   issues.check(never_closer_up_to_m >= 0.0, "never_closer_up_to_m", "must be >= 0 (0: off)");
   issues.check(start_traversable_m >= 0.0, "start_traversable_m", "must be >= 0");
+  issues.check(small_view_penalty_m >= 0.0, "small_view_penalty_m", "must be >= 0");
+  issues.check(full_view_gain_nats > 0.0, "full_view_gain_nats", "must be > 0");
   // The primitives may climb only inside the camera's vertical field of view (square pixels).
   const CameraModel::Config& cam = information.camera;
   if (cam.width_px > 0 && cam.height_px > 0) {
@@ -112,6 +114,11 @@ ExplorationPlanner::ExplorationPlanner(Config config)
   assert(issues.empty() && "invalid ExplorationPlanner::Config");
 }
 
+double ExplorationPlanner::smallViewPenaltyM(double gain_nats) const {
+  if (config_.small_view_penalty_m <= 0.0) return 0.0;
+  return config_.small_view_penalty_m * std::max(0.0, 1.0 - gain_nats / config_.full_view_gain_nats);
+}
+
 DistanceField::Stats ExplorationPlanner::computeViewDistances(const GridSnapshot& grid, const ViewLibrary& library) {
   const Eigen::Vector3d lo = grid.origin_W;
   const Eigen::Vector3d hi = grid.origin_W + grid.dims.cast<double>() * grid.resolution_m;
@@ -132,7 +139,7 @@ DistanceField::Stats ExplorationPlanner::computeGraphDistances(const GridSnapsho
   std::vector<TravelGraph::Target> targets;
   std::vector<bool> inside;
   for (const LibraryView& v : library.views()) {
-    targets.push_back({v.id.value, v.pose.position_W});
+    targets.push_back({v.id.value, v.pose.position_W, smallViewPenaltyM(v.gain_nats)});
     inside.push_back(grid.indexOf(v.pose.position_W).has_value());
   }
   graph.verify(targets, safe_);
@@ -147,7 +154,8 @@ DistanceField::Stats ExplorationPlanner::computeGraphDistances(const GridSnapsho
     if (inside[i]) {
       const std::int64_t idx = *grid.indexOf(targets[i].position_W);
       if (traversable[static_cast<std::size_t>(idx)]) {
-        seeds.push_back({idx, graph.claimPenaltyOf(targets[i].id)});  // a view a teammate is nearer to counts farther
+        // A view a teammate is nearer to counts farther, and so does a view worth little.
+        seeds.push_back({idx, graph.claimPenaltyOf(targets[i].id) + targets[i].penalty_m});
         ++stats.interior_sources;
       }
     } else {

@@ -116,6 +116,12 @@ class ExplorationPlanner {
     /// the safe set (the body's own sphere): a robot nearer a surface than the collision radius
     /// still has distances to its views (and is not done while it has some).
     double start_traversable_m = 0.3;
+    /// With the roadmap: a view's distance source starts this far times (1 - gain /
+    /// full_view_gain_nats) out, so that a view worth little (the last cells of a shaft's top
+    /// a forward camera never sees) does not outweigh a rich one a little farther. 0: every
+    /// view counts the same (the paper's).
+    double small_view_penalty_m = 0.0;
+    double full_view_gain_nats = 30.0;  ///< views worth this much or more count at their distance
 
     template <class V>
     void visitFields(V& v) {
@@ -134,6 +140,8 @@ class ExplorationPlanner {
       v("nothing_to_gain_nats", nothing_to_gain_nats);
       v("never_closer_up_to_m", never_closer_up_to_m);
       v("start_traversable_m", start_traversable_m);
+      v("small_view_penalty_m", small_view_penalty_m);
+      v("full_view_gain_nats", full_view_gain_nats);
     }
     /// Reports out-of-range values, nested keys prefixed.
     void validate(config::Issues& issues) const;
@@ -162,6 +170,8 @@ class ExplorationPlanner {
 
  private:
   DistanceField::Stats computeViewDistances(const GridSnapshot& grid, const ViewLibrary& library);
+  /// The distance added to a view's source for its gain (small_view_penalty_m).
+  double smallViewPenaltyM(double gain_nats) const;
   /// The field from the views in the grid and the roadmap's nodes in it (views beyond the
   /// roadmap's reach set the boundary values as in computeViewDistances).
   DistanceField::Stats computeGraphDistances(const GridSnapshot& grid, const ViewLibrary& library, TravelGraph& graph,

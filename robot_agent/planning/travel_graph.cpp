@@ -216,7 +216,7 @@ std::vector<bool> TravelGraph::solve(std::span<const Target> targets, const std:
   for (std::size_t i = 0; i < targets.size(); ++i) {
     const Target& t = targets[i];
     if (const auto it = verified_.find(t.id); it != verified_.end() && !it->second.empty()) {
-      const double extra = claimPenalty(it->second);
+      const double extra = claimPenalty(it->second) + t.penalty_m;
       for (const auto& [n, length] : it->second) seed(n, length + extra);
       reached[i] = true;
       kept.emplace(t.id, std::move(it->second));
@@ -225,7 +225,7 @@ std::vector<bool> TravelGraph::solve(std::span<const Target> targets, const std:
     if (i < local_only.size() && local_only[i]) continue;
     nodesNear(t.position_W, config_.attach_m, near);
     if (static_cast<int>(near.size()) > config_.max_target_links) near.resize(static_cast<std::size_t>(config_.max_target_links));
-    const double extra = !near.empty() && claimed(near.front()) ? config_.claim_penalty_m : 0.0;
+    const double extra = (!near.empty() && claimed(near.front()) ? config_.claim_penalty_m : 0.0) + t.penalty_m;
     for (const int n : near)
       seed(n, config_.attach_scale * (nodes_[static_cast<std::size_t>(n)].position_W - t.position_W).norm() + extra);
     reached[i] = !near.empty();

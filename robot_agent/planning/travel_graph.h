@@ -67,6 +67,7 @@ class TravelGraph {
   struct Target {
     std::uint64_t id = 0;
     Eigen::Vector3d position_W = Eigen::Vector3d::Zero();
+    double penalty_m = 0.0;  ///< added to every path to it (a view worth less counts farther)
   };
 
   /// The trail key of the robot's own trail (teammates' are robot << 16 | incarnation).

@@ -285,7 +285,7 @@ TEST(ExplorationPlanner, AClimbSlopeOutsideTheCameraViewIsReported) {
 TEST(ExplorationPlanner, EveryConfigFieldHasAKey) {
   EXPECT_EQ(testing::keysOf(ViewLibrary::Config{}).size(), 9U);
   const std::vector<std::string> keys = testing::keysOf(ExplorationPlanner::Config{});
-  EXPECT_EQ(keys.size(), 61U);
+  EXPECT_EQ(keys.size(), 63U);
   for (const char* key : {"problem.alpha", "mcts.horizon", "information.camera.beam_stride_px", "evidence.seen_free_radius_m",
                           "evidence.seen_free_half_height_m",
                           "view_library.eps_novelty_nats", "distance_source", "nothing_to_gain_nats"})

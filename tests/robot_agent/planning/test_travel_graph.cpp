@@ -44,6 +44,22 @@ TEST(TravelGraph, TravelAlongATrailIsItsLengthFromTheAttachedEnd) {
   // The straight line is 14.9 m: the roadmap does not cut the corner.
 }
 
+TEST(TravelGraph, ATargetsPenaltyAddsToEveryPathToIt) {
+  TravelGraph g(TravelGraph::Config{});
+  addPolyline(g, 7, {{0, 0, 1}, {20, 0, 1}}, 0.2);
+  const Eigen::Vector3d start(5, 0, 1);
+  // Two targets at the trail's ends: the near one (5 m) wins without penalties; with 10 m on
+  // it (a view worth little), the far one (15 m) is the nearer by 0.
+  const std::vector<TravelGraph::Target> plain{{1, {0, 0, 1}}, {2, {20, 0, 1}}};
+  g.solve(plain, {false, false});
+  const double near_plain = g.distanceAt(g.nodeAt(start));
+  EXPECT_NEAR(near_plain, 5.0, 0.3);
+  const std::vector<TravelGraph::Target> penalised{{1, {0, 0, 1}, 12.0}, {2, {20, 0, 1}}};
+  g.solve(penalised, {false, false});
+  EXPECT_NEAR(g.distanceAt(g.nodeAt(start)), 15.0, 0.3);
+  EXPECT_NEAR(g.distanceAt(g.nodeAt({0, 0, 1})), 12.0 + (near_plain - 5.0), 0.3);  // at the penalised one itself
+}
+
 TEST(TravelGraph, PlacesArrivingOutOfOrderChainAsInOrder) {
   std::vector<Eigen::Vector3d> places;
   for (int i = 0; i <= 40; ++i) places.push_back({0.2 * i, std::sin(0.3 * i), 1.0});
