@@ -152,17 +152,40 @@ void EvidenceRule::validate(config::Issues& issues) const {
   issues.check(brake_step_m > 0.0, "brake_step_m", "must be > 0");
 }
 
+namespace {
+
+/// The rule a body's sample must keep: its slice seen free, and no own hit nearer than the veto
+/// radius or, for a body that already stands inside a hit's veto ball (the camera found the
+/// surface after it came there), nearer than it stands at the start: it may hover, turn and
+/// move away, never closer (an absolute veto would refuse even turning in place).
+class BodyKeeps {
+ public:
+  BodyKeeps(const OwnEvidence& evidence, const EvidenceRule& rule, const Eigen::Vector3d& start_W, double now_s)
+      : evidence_(evidence),
+        rule_(rule),
+        now_s_(now_s),
+        // A hit nearer than this vetoes (the 2e-9 keep the start's own nearest hit out).
+        veto_m_(std::min(rule.veto_radius_m, evidence.hitClearance(start_W, rule.veto_radius_m, now_s)) - 2e-9) {}
+
+  bool operator()(const Eigen::Vector3d& p) const {
+    if (rule_.require_seen_free &&
+        !evidence_.seenFreeAround(p, rule_.seen_free_radius_m, rule_.seen_free_half_height_m, now_s_))
+      return false;
+    return !evidence_.occupiedNear(p, veto_m_, now_s_);
+  }
+
+ private:
+  const OwnEvidence& evidence_;
+  const EvidenceRule& rule_;
+  double now_s_;
+  double veto_m_;
+};
+
+}  // namespace
+
 bool confirms(const OwnEvidence& evidence, const motion::PolySegment& segment, const EvidenceRule& rule, double now_s,
               double brake_mps2) {
-  // A body that already stands inside a hit's veto ball (the camera found a surface nearer than
-  // the veto radius after it came there) may hover, turn and move away, never closer: an
-  // absolute veto would refuse even turning in place, and the robot could never look again.
-  const double start_clearance_m = evidence.hitClearance(segment.evaluate(0.0).position_m, rule.veto_radius_m, now_s);
-  const double keep_m = std::min(rule.veto_radius_m, start_clearance_m) - 1e-9;
-  const auto keeps = [&](const Eigen::Vector3d& p) {
-    if (rule.require_seen_free && !evidence.seenFreeAround(p, rule.seen_free_radius_m, rule.seen_free_half_height_m, now_s)) return false;
-    return evidence.hitClearance(p, rule.veto_radius_m, now_s) >= keep_m;
-  };
+  const BodyKeeps keeps(evidence, rule, segment.evaluate(0.0).position_m, now_s);
   const int n = std::max(1, static_cast<int>(std::ceil(segment.duration_s / rule.sample_interval_s)));
   for (int i = 0; i <= n; ++i)
     if (!keeps(segment.evaluate(segment.duration_s * i / n).position_m)) return false;
@@ -181,17 +204,11 @@ bool confirms(const OwnEvidence& evidence, const motion::PolySegment& segment, c
 
 bool confirmsWayBack(const OwnEvidence& evidence, const motion::PolySegment& segment, const EvidenceRule& rule,
                      double now_s) {
-  const double start_clearance_m =
-      evidence.hitClearance(segment.evaluate(0.0).position_m, rule.veto_radius_m, now_s);
+  // A flight from rest to rest: no stop after it to check.
+  const BodyKeeps keeps(evidence, rule, segment.evaluate(0.0).position_m, now_s);
   const int n = std::max(1, static_cast<int>(std::ceil(segment.duration_s / rule.sample_interval_s)));
-  for (int i = 0; i <= n; ++i) {
-    const Eigen::Vector3d p = segment.evaluate(segment.duration_s * i / n).position_m;
-    if (rule.require_seen_free && !evidence.seenFreeAround(p, rule.seen_free_radius_m, rule.seen_free_half_height_m, now_s)) return false;
-    // Inside the veto ball of a hit it started in, the body may only move away from it.
-    if (evidence.hitClearance(p, rule.veto_radius_m, now_s) <
-        std::min(rule.veto_radius_m, start_clearance_m) - 1e-9)
-      return false;
-  }
+  for (int i = 0; i <= n; ++i)
+    if (!keeps(segment.evaluate(segment.duration_s * i / n).position_m)) return false;
   return true;
 }
 
