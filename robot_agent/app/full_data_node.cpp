@@ -62,7 +62,7 @@ std::vector<PlanningNode::TeamPlace> FullDataNode::exchange() {
   return places;
 }
 
-std::vector<Eigen::Vector3d> FullDataNode::frontiers(const PlanningNode& planner) const {
+std::vector<Eigen::Vector3d> FullDataNode::frontiers(const PlanningNode& planner) {
   if (!frontiers_ || planner.searching()) return {};
   return frontiers_->centroids(mapper_.globalGrid(), planner);
 }

@@ -40,7 +40,7 @@ class FullDataNode : public MapBackend {
   const mapping::OccupancyGrid& localGrid() const override { return mapper_.localGrid(); }
   /// E4: the team map's frontier centroids, `planner`'s settled cells counting as known; empty
   /// in E2 and while `planner` searches (the search has its list).
-  std::vector<Eigen::Vector3d> frontiers(const PlanningNode& planner) const override;
+  std::vector<Eigen::Vector3d> frontiers(const PlanningNode& planner) override;
   /// The point pipeline's counters in the GMM pipeline's places.
   void fillTelemetry(msg::Telemetry& t, std::uint64_t view_rejects) const override;
   /// No own point batch waits and the teammates heard report the empty store too.

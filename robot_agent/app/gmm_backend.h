@@ -31,7 +31,7 @@ class GmmBackend : public MapBackend {
                std::uint32_t tick) override;
   std::vector<PlanningNode::TeamPlace> exchange() override;
   const mapping::OccupancyGrid& localGrid() const override { return mapping_.mapper().grid(); }
-  std::vector<Eigen::Vector3d> frontiers(const PlanningNode&) const override { return {}; }
+  std::vector<Eigen::Vector3d> frontiers(const PlanningNode&) override { return {}; }
   void fillTelemetry(msg::Telemetry& t, std::uint64_t view_rejects) const override;
   bool drainDone() const override;
   void mark(const char* event, std::uint32_t tick) override;

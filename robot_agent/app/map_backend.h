@@ -30,7 +30,7 @@ class MapBackend {
   /// The local grid the planner reads.
   virtual const mapping::OccupancyGrid& localGrid() const = 0;
   /// The team map's frontiers for a search starting now (E4); empty otherwise.
-  virtual std::vector<Eigen::Vector3d> frontiers(const PlanningNode& planner) const = 0;
+  virtual std::vector<Eigen::Vector3d> frontiers(const PlanningNode& planner) = 0;
   /// Fills the map's fields of telemetry; `view_rejects` are the view library's refused records.
   virtual void fillTelemetry(msg::Telemetry& t, std::uint64_t view_rejects) const = 0;
   /// After the final tick: nothing of this robot waits to be sent and every teammate's latest

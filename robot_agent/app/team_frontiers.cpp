@@ -15,13 +15,14 @@ fulldata::GlobalFrontiers::Config TeamFrontiers::rulesOf(const PlanningSection& 
 
 TeamFrontiers::TeamFrontiers(const mapping::OccupancyGrid::Config& cells, const PlanningSection& planning,
                              const fulldata::GlobalOccupancyGrid::Config& global)
-    : frontiers_(cells, rulesOf(planning, global)) {}
+    : tracker_(fulldata::GlobalFrontiers(cells, rulesOf(planning, global))) {}
 
 std::vector<Eigen::Vector3d> TeamFrontiers::centroids(const fulldata::GlobalOccupancyGrid& grid,
-                                                      const PlanningNode& planner) const {
+                                                      const PlanningNode& planner) {
   const fulldata::GlobalFrontiers::Settled settled = [&planner](const Eigen::Vector3i& cell) { return planner.settled(cell); };
   std::vector<Eigen::Vector3d> out;
-  for (const fulldata::FrontierCluster& c : frontiers_.clusters(grid, settled)) out.push_back(c.centroid_W);
+  tracker_.update(grid);
+  for (const fulldata::FrontierCluster& c : tracker_.clusters(settled)) out.push_back(c.centroid_W);
   return out;
 }
 

@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 
 #include "robot_agent/app/planning_node.h"
+#include "robot_agent/fulldata/frontier_tracker.h"
 #include "robot_agent/fulldata/global_frontiers.h"
 #include "robot_agent/fulldata/global_occupancy_grid.h"
 
@@ -14,7 +15,8 @@ namespace murmur::robot_agent {
 /// full-data global grid, with the planner's own free and unknown thresholds, inside the
 /// geofence (or the global grid's bounds without one), and the planner's settled cells
 /// counting as known. The planner keeps those outside its local grid as boundary targets
-/// (ExplorationPlanner::plan). One pass over the allocated blocks per call.
+/// (ExplorationPlanner::plan). Each call rescans only the blocks written since the last one
+/// (fulldata::FrontierTracker), so its cost follows what changed, not the size of the map.
 class TeamFrontiers {
  public:
   /// Frontier clustering in cubes of this edge (a handful of sources per room).
@@ -24,16 +26,17 @@ class TeamFrontiers {
   TeamFrontiers(const mapping::OccupancyGrid::Config& cells, const PlanningSection& planning,
                 const fulldata::GlobalOccupancyGrid::Config& global);
 
-  /// Centroids of the team map's frontier clusters, the cells `planner` settled counting as known.
-  std::vector<Eigen::Vector3d> centroids(const fulldata::GlobalOccupancyGrid& grid, const PlanningNode& planner) const;
+  /// Centroids of the team map's frontier clusters, the cells `planner` settled counting as
+  /// known (always the same `grid`: the tracker follows its changes).
+  std::vector<Eigen::Vector3d> centroids(const fulldata::GlobalOccupancyGrid& grid, const PlanningNode& planner);
   /// The extraction's rules.
-  const fulldata::GlobalFrontiers& frontiers() const { return frontiers_; }
+  const fulldata::GlobalFrontiers& frontiers() const { return tracker_.rules(); }
 
  private:
   static fulldata::GlobalFrontiers::Config rulesOf(const PlanningSection& planning,
                                                    const fulldata::GlobalOccupancyGrid::Config& global);
 
-  fulldata::GlobalFrontiers frontiers_;
+  fulldata::FrontierTracker tracker_;
 };
 
 }  // namespace murmur::robot_agent

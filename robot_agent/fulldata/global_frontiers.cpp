@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <map>
 #include <tuple>
 
 namespace murmur::fulldata {
@@ -55,55 +54,101 @@ bool GlobalFrontiers::isUnknown(int q) const {
   return std::abs(probabilityOfFixed(q) - 0.5) <= config_.unknown_band;
 }
 
-std::vector<Eigen::Vector3i> GlobalFrontiers::cells(const GlobalOccupancyGrid& grid, const Settled& settled) const {
+const std::array<Eigen::Vector3i, 6> GlobalFrontiers::kFaces = {
+    Eigen::Vector3i(-1, 0, 0), Eigen::Vector3i(1, 0, 0),  Eigen::Vector3i(0, -1, 0),
+    Eigen::Vector3i(0, 1, 0),  Eigen::Vector3i(0, 0, -1), Eigen::Vector3i(0, 0, 1)};
+
+void GlobalFrontiers::blockCandidates(const GlobalOccupancyGrid& grid, const Eigen::Vector3i& first,
+                                      std::vector<Candidate>& out) const {
   constexpr int kEdge = GlobalOccupancyGrid::kBlockEdge;
   using Cells = std::array<std::int16_t, GlobalOccupancyGrid::kBlockCells>;
-  const Eigen::Vector3i offsets[6] = {{-1, 0, 0}, {1, 0, 0}, {0, -1, 0}, {0, 1, 0}, {0, 0, -1}, {0, 0, 1}};
+  const Cells* values = grid.findBlockCells(first);
+  if (values == nullptr) return;  // all unknown: no free cell
   const auto at = [](const Cells& c, int x, int y, int z) { return c[static_cast<std::size_t>(x + kEdge * (y + kEdge * z))]; };
-  std::vector<Eigen::Vector3i> out;
-  // Only free cells can be frontiers, and free cells live in allocated blocks: scan those,
-  // with the six face neighbours of each block looked up once (nullptr: all unknown).
-  grid.forEachBlock([&](const Eigen::Vector3i& first, const Cells& values) {
-    const Cells* side[6];
-    for (int k = 0; k < 6; ++k) side[k] = grid.findBlockCells(first + offsets[k] * kEdge);
-    for (int z = 0; z < kEdge; ++z)
-      for (int y = 0; y < kEdge; ++y)
-        for (int x = 0; x < kEdge; ++x) {
-          if (!isFree(at(values, x, y, z))) continue;
-          const Eigen::Vector3i cell = first + Eigen::Vector3i(x, y, z);
-          if (!region_.contains(cell)) continue;
-          for (int k = 0; k < 6; ++k) {
-            const Eigen::Vector3i& o = offsets[k];
-            if (!region_.contains(cell + o)) continue;
-            const int lx = x + o.x(), ly = y + o.y(), lz = z + o.z();
-            const bool inside = lx >= 0 && lx < kEdge && ly >= 0 && ly < kEdge && lz >= 0 && lz < kEdge;
-            const Cells* block = inside ? &values : side[k];
-            const int q = block == nullptr ? 0 : at(*block, (lx + kEdge) % kEdge, (ly + kEdge) % kEdge, (lz + kEdge) % kEdge);
-            if (isUnknown(q) && !(settled && settled(cell + o))) {
-              out.push_back(cell);
-              break;
-            }
-          }
+  // Only free cells can be frontiers; the six face neighbours of the block are looked up once
+  // (nullptr: all unknown).
+  const Cells* side[6];
+  for (int k = 0; k < 6; ++k) side[k] = grid.findBlockCells(first + kFaces[static_cast<std::size_t>(k)] * kEdge);
+  for (int z = 0; z < kEdge; ++z)
+    for (int y = 0; y < kEdge; ++y)
+      for (int x = 0; x < kEdge; ++x) {
+        if (!isFree(at(*values, x, y, z))) continue;
+        const Eigen::Vector3i cell = first + Eigen::Vector3i(x, y, z);
+        if (!region_.contains(cell)) continue;
+        std::uint8_t faces = 0;
+        for (int k = 0; k < 6; ++k) {
+          const Eigen::Vector3i& o = kFaces[static_cast<std::size_t>(k)];
+          if (!region_.contains(cell + o)) continue;
+          const int lx = x + o.x(), ly = y + o.y(), lz = z + o.z();
+          const bool inside = lx >= 0 && lx < kEdge && ly >= 0 && ly < kEdge && lz >= 0 && lz < kEdge;
+          const Cells* block = inside ? values : side[k];
+          const int q = block == nullptr ? 0 : at(*block, (lx + kEdge) % kEdge, (ly + kEdge) % kEdge, (lz + kEdge) % kEdge);
+          if (isUnknown(q)) faces = static_cast<std::uint8_t>(faces | (1U << k));
         }
-  });
+        if (faces != 0) out.push_back({cell, faces});
+      }
+}
+
+bool GlobalFrontiers::isFrontier(const Candidate& candidate, const Settled& settled) {
+  if (!settled) return candidate.unknown_faces != 0;
+  for (int k = 0; k < 6; ++k)
+    if ((candidate.unknown_faces >> k) & 1U)
+      if (!settled(candidate.cell + kFaces[static_cast<std::size_t>(k)])) return true;
+  return false;
+}
+
+std::vector<Eigen::Vector3i> GlobalFrontiers::cells(const GlobalOccupancyGrid& grid, const Settled& settled) const {
+  std::vector<Candidate> candidates;
+  grid.forEachBlock([&](const Eigen::Vector3i& first, const auto&) { blockCandidates(grid, first, candidates); });
+  std::vector<Eigen::Vector3i> out;
+  for (const Candidate& c : candidates)
+    if (isFrontier(c, settled)) out.push_back(c.cell);
   std::sort(out.begin(), out.end(), [](const Eigen::Vector3i& a, const Eigen::Vector3i& b) { return zyx(a) < zyx(b); });
   return out;
 }
 
+std::vector<Eigen::Vector3i> GlobalFrontiers::blocksInOrder(const GlobalOccupancyGrid& grid) {
+  std::vector<Eigen::Vector3i> firsts;
+  firsts.reserve(grid.blockCount());
+  grid.forEachBlock([&](const Eigen::Vector3i& first, const auto&) { firsts.push_back(first); });
+  std::sort(firsts.begin(), firsts.end(), [](const Eigen::Vector3i& a, const Eigen::Vector3i& b) { return zyx(a) < zyx(b); });
+  return firsts;
+}
+
 std::vector<FrontierCluster> GlobalFrontiers::clusters(const GlobalOccupancyGrid& grid, const Settled& settled) const {
-  const double res = static_cast<double>(cells_.resolution_m);
-  std::map<std::tuple<int, int, int>, std::pair<Eigen::Vector3d, int>> bins;
-  for (const Eigen::Vector3i& c : cells(grid, settled)) {
-    const Eigen::Vector3d center_W = (c.cast<double>().array() + 0.5).matrix() * res;
-    const Eigen::Vector3i cube = (center_W / config_.cluster_edge_m).array().floor().cast<int>();
-    auto& [sum, n] = bins[zyx(cube)];
-    if (n == 0) sum.setZero();
-    sum += center_W;
-    ++n;
+  // Block by block in (z, y, x) order of their first cells, each block's cells in its own
+  // order: the order FrontierTracker bins in, so both give the same centroids to the bit.
+  Bins b = bins();
+  std::vector<Candidate> candidates;
+  for (const Eigen::Vector3i& first : blocksInOrder(grid)) {
+    candidates.clear();
+    blockCandidates(grid, first, candidates);
+    for (const Candidate& c : candidates)
+      if (isFrontier(c, settled)) b.add(c.cell);
   }
+  return b.clusters();
+}
+
+void GlobalFrontiers::Bins::add(const Eigen::Vector3i& cell) {
+  const Eigen::Vector3d center_W = (cell.cast<double>().array() + 0.5).matrix() * res_;
+  const Eigen::Vector3i cube = (center_W / cube_).array().floor().cast<int>();
+  const auto part = [](int v) { return static_cast<std::uint64_t>(static_cast<std::uint32_t>(v + (1 << 20)) & 0x1FFFFFU); };
+  const std::uint64_t key = part(cube.x()) | (part(cube.y()) << 21) | (part(cube.z()) << 42);
+  const auto [it, inserted] = index_.try_emplace(key, bins_.size());
+  if (inserted) bins_.push_back({cube, Eigen::Vector3d::Zero(), 0});
+  Bin& bin = bins_[it->second];
+  bin.sum += center_W;
+  ++bin.cells;
+}
+
+std::vector<FrontierCluster> GlobalFrontiers::Bins::clusters() const {
+  std::vector<const Bin*> order;
+  order.reserve(bins_.size());
+  for (const Bin& b : bins_) order.push_back(&b);
+  std::sort(order.begin(), order.end(), [](const Bin* a, const Bin* b) { return zyx(a->cube) < zyx(b->cube); });
   std::vector<FrontierCluster> out;
-  out.reserve(bins.size());
-  for (const auto& [key, bin] : bins) out.push_back({bin.first / bin.second, bin.second});
+  out.reserve(order.size());
+  for (const Bin* b : order) out.push_back({b->sum / b->cells, b->cells});
   return out;
 }
 

@@ -1,7 +1,9 @@
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <functional>
+#include <unordered_map>
 #include <vector>
 
 #include <Eigen/Core>
@@ -54,11 +56,52 @@ class GlobalFrontiers {
   /// count as known, so a free cell whose only unknown neighbours are settled is no frontier.
   using Settled = std::function<bool(const Eigen::Vector3i&)>;
 
+  /// A free region cell with unknown face neighbours inside the region, before the settled
+  /// test: bit k of unknown_faces is set when neighbour kFaces[k] is unknown.
+  struct Candidate {
+    Eigen::Vector3i cell;
+    std::uint8_t unknown_faces = 0;
+  };
+  /// The six face offsets, in the order of Candidate::unknown_faces' bits.
+  static const std::array<Eigen::Vector3i, 6> kFaces;
+
   /// Frontier cells in global cells, sorted ascending by (z, y, x).
   std::vector<Eigen::Vector3i> cells(const GlobalOccupancyGrid& grid, const Settled& settled = {}) const;
   /// The frontier cells binned in cubes of cluster_edge_m (aligned at the world origin),
   /// sorted by cube (z, y, x).
   std::vector<FrontierCluster> clusters(const GlobalOccupancyGrid& grid, const Settled& settled = {}) const;
+  /// The candidates of the block whose first cell is `first` (none if it is not allocated),
+  /// appended to `out` in the block's cell order. A candidate's status depends on its block
+  /// and the six blocks beside it only.
+  void blockCandidates(const GlobalOccupancyGrid& grid, const Eigen::Vector3i& first, std::vector<Candidate>& out) const;
+  /// True if the candidate has an unknown neighbour that is not settled: a frontier cell.
+  static bool isFrontier(const Candidate& candidate, const Settled& settled);
+  /// Bins frontier cells into clusters (cubes of cluster_edge_m); cells added in the same
+  /// order give bit-identical centroids.
+  class Bins {
+   public:
+    /// Bins in cubes of `cube_m` over cells of `resolution_m`.
+    Bins(double resolution_m, double cube_m) : res_(resolution_m), cube_(cube_m) {}
+    /// Adds one frontier cell.
+    void add(const Eigen::Vector3i& cell);
+    /// The clusters, sorted by cube (z, y, x).
+    std::vector<FrontierCluster> clusters() const;
+
+   private:
+    struct Bin {
+      Eigen::Vector3i cube;
+      Eigen::Vector3d sum;
+      int cells;
+    };
+    double res_;
+    double cube_;
+    std::unordered_map<std::uint64_t, std::size_t> index_;  ///< packed cube -> bins_
+    std::vector<Bin> bins_;
+  };
+  /// Empty bins with this extraction's cube edge.
+  Bins bins() const { return Bins(static_cast<double>(cells_.resolution_m), config_.cluster_edge_m); }
+  /// The allocated blocks' first cells sorted by (z, y, x): the order clusters() bins in.
+  static std::vector<Eigen::Vector3i> blocksInOrder(const GlobalOccupancyGrid& grid);
   /// The region in global cells (cells whose centres lie in [region_min_m, region_max_m]).
   const geometry::CellBox& region() const { return region_; }
 

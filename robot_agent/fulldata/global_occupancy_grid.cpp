@@ -66,6 +66,7 @@ int GlobalOccupancyGrid::indexInBlock(const Eigen::Vector3i& cell) {
 GlobalOccupancyGrid::Block* GlobalOccupancyGrid::blockFor(const Eigen::Vector3i& cell) {
   std::unique_ptr<Block>& slot = blocks_[blockKey(blockOf(cell))];
   if (!slot) slot = std::make_unique<Block>();
+  ++slot->version;
   return slot.get();
 }
 

@@ -79,11 +79,19 @@ class GlobalOccupancyGrid {
   void forEachBlock(F&& f) const {
     for (const auto& [key, block] : blocks_) f(firstCellOfKey(key), block->cells);
   }
+  /// Calls f(first_cell, version) for every allocated block, in no fixed order. A block's
+  /// version changes whenever one of its cells may have been written, so a reader that kept
+  /// the versions it saw knows which blocks to look at again (FrontierTracker).
+  template <class F>
+  void forEachBlockVersion(F&& f) const {
+    for (const auto& [key, block] : blocks_) f(firstCellOfKey(key), block->version);
+  }
 
  private:
   struct Block {
     std::array<std::int16_t, kBlockCells> cells{};
     std::array<std::uint64_t, kBlockCells / 64> hit_marks{};
+    std::uint64_t version = 0;  ///< incremented by every write access (blockFor)
   };
   static std::uint64_t blockKey(const Eigen::Vector3i& block);
   static Eigen::Vector3i firstCellOfKey(std::uint64_t key);

@@ -50,7 +50,7 @@ TEST(TeamFrontiers, CellsThePlannerSettledAreNoFrontierTheOthersStay) {
   PlanningSection s;
   s.planner.mcts.iterations = 50;
   PlanningNode node(s, gridConfig(), 1, 1, 7);
-  const TeamFrontiers team(gridConfig(), s, fulldata::GlobalOccupancyGrid::Config{});
+  TeamFrontiers team(gridConfig(), s, fulldata::GlobalOccupancyGrid::Config{});
   const fulldata::GlobalFrontiers::Settled settled = [&node](const Eigen::Vector3i& c) { return node.settled(c); };
 
   const std::vector<Eigen::Vector3i> before = team.frontiers().cells(global);
@@ -83,7 +83,7 @@ TEST(TeamFrontiers, TheGeofenceBoundsTheFrontiers) {
   s.geofence_min_m = Eigen::Vector3d(-0.5, -5.0, 0.0);
   s.geofence_max_m = Eigen::Vector3d(5.0, 5.0, 5.0);
   const PlanningNode node(s, gridConfig(), 1, 1, 7);
-  const TeamFrontiers team(gridConfig(), s, fulldata::GlobalOccupancyGrid::Config{});
+  TeamFrontiers team(gridConfig(), s, fulldata::GlobalOccupancyGrid::Config{});
   const std::vector<Eigen::Vector3d> fenced = team.centroids(global, node);
   ASSERT_FALSE(fenced.empty());
   for (const Eigen::Vector3d& p : fenced) EXPECT_GE(p.x(), -0.5 - 1e-9) << p.transpose();

@@ -5,5 +5,5 @@ murmur_add_test(test_point_bus
   SOURCES test_point_bus.cpp
   LINK murmur::point_bus murmur::test_support)
 murmur_add_test(test_global_frontiers
-  SOURCES test_global_frontiers.cpp
+  SOURCES test_global_frontiers.cpp test_frontier_tracker.cpp
   LINK murmur::fulldata murmur::planning_grid_adapter)

@@ -1,0 +1,1 @@
+murmur_add_benchmark(bench_fulldata_frontiers SOURCES bench_fulldata_frontiers.cpp LINK murmur::fulldata)
