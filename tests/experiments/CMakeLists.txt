@@ -11,6 +11,8 @@ if(MURMUR_BUILD_TESTS)
   set_tests_properties(experiments_map_thickness PROPERTIES TIMEOUT 60)
   add_test(NAME experiments_worlds_table COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_worlds_table.py)
   set_tests_properties(experiments_worlds_table PROPERTIES TIMEOUT 60)
+  add_test(NAME experiments_ab_table COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_ab_table.py)
+  set_tests_properties(experiments_ab_table PROPERTIES TIMEOUT 60)
 endif()
 murmur_add_test(test_experiment_runs
   SOURCES test_experiment_runs.cpp ../integration/launch_runner.cpp

@@ -105,6 +105,8 @@ void McRayTracer::Config::validate(config::Issues& issues) const {
   issues.check(truncate_sigma >= 1.0F && std::isfinite(truncate_sigma), "truncate_sigma", "must be >= 1");
   issues.check(surface_core_sigma >= 0.0F && std::isfinite(surface_core_sigma), "surface_core_sigma",
                "must be >= 0 (0: every beam alone)");
+  issues.check(in_plane_truncate_sigma == 0.0F || (in_plane_truncate_sigma >= 1.0F && std::isfinite(in_plane_truncate_sigma)),
+               "in_plane_truncate_sigma", "must be 0 (off) or >= 1");
 }
 
 McRayTracer::McRayTracer() : McRayTracer(Config{}) {}
@@ -124,12 +126,29 @@ int McRayTracer::sampleCount(float support) const {
 void McRayTracer::sample(const GaussianComponent& c, std::uint64_t seed, std::vector<Eigen::Vector3f>& out) const {
   const int n = sampleCount(c.support);
   if (n == 0) return;
-  const Eigen::LLT<Eigen::Matrix3f> llt(c.covariance);
-  if (llt.info() != Eigen::Success) return;  // store-validated components never take this path
-  const Eigen::Matrix3f L = llt.matrixL();
   std::uint64_t mix = seed ^ (c.id.value * 0xD1B54A32D192ED03ULL);
   NormalStream normals(geometry::splitmix64(mix));
   const float max_sq = config_.truncate_sigma * config_.truncate_sigma;
+  if (config_.in_plane_truncate_sigma > 0.0F && c.in_range) {
+    // In the eigenbasis (ascending eigenvalues: axis 0 is the normal): the ball, and the box
+    // on the two in-plane axes.
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3f> eig(c.covariance);
+    if (eig.info() != Eigen::Success) return;
+    const Eigen::Matrix3f A = eig.eigenvectors() * eig.eigenvalues().cwiseMax(0.0F).cwiseSqrt().asDiagonal();
+    const float box = config_.in_plane_truncate_sigma;
+    const auto outside = [&](const Eigen::Vector3f& z) {
+      return z.squaredNorm() > max_sq || std::abs(z(1)) > box || std::abs(z(2)) > box;
+    };
+    for (int k = 0; k < n; ++k) {
+      Eigen::Vector3f z(normals.next(), normals.next(), normals.next());
+      while (outside(z)) z = Eigen::Vector3f(normals.next(), normals.next(), normals.next());
+      out.push_back(c.mean_W + A * z);
+    }
+    return;
+  }
+  const Eigen::LLT<Eigen::Matrix3f> llt(c.covariance);
+  if (llt.info() != Eigen::Success) return;  // store-validated components never take this path
+  const Eigen::Matrix3f L = llt.matrixL();
   for (int k = 0; k < n; ++k) {
     Eigen::Vector3f z(normals.next(), normals.next(), normals.next());
     while (z.squaredNorm() > max_sq) z = Eigen::Vector3f(normals.next(), normals.next(), normals.next());

@@ -45,6 +45,14 @@ class McRayTracer {
     /// team with it covered 0.50 of the office's reachable volume in 300 s against 0.80 without.
     /// The safety layer (the robot's own evidence) guards flight instead.
     bool stop_at_surface_core = false;
+    /// > 0: a surface component's samples also stay within this many standard deviations
+    /// along each of its two larger axes (a box in its eigenbasis, inside the truncate_sigma
+    /// ball). A planar patch of uniform extent 2a has sigma a / sqrt(3) in its plane, so at
+    /// sqrt(3) (the default) the samples cover the patch and no more, where the Gaussian's
+    /// tails would reach past its edges: around a corner, through the next wall, into the rock
+    /// behind a curved tunnel wall. 0: only the ball (the paper's). No-return components keep
+    /// the ball.
+    float in_plane_truncate_sigma = 1.7320508F;
 
     /// Lists every field with its YAML key.
     template <class V>
@@ -54,6 +62,7 @@ class McRayTracer {
       v("truncate_sigma", truncate_sigma);
       v("surface_core_sigma", surface_core_sigma);
       v("stop_at_surface_core", stop_at_surface_core);
+      v("in_plane_truncate_sigma", in_plane_truncate_sigma);
     }
     /// Reports out-of-range values.
     void validate(config::Issues& issues) const;

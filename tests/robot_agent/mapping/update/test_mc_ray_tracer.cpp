@@ -1,7 +1,9 @@
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <vector>
 
+#include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
 #include "robot_agent/mapping/update/mc_ray_tracer.h"
@@ -202,6 +204,7 @@ TEST(McRayTracer, TraceComponentsMatchesStoreTraceAndSamplesAreDeterministic) {
   c.support = 20000.0F;
   McRayTracer::Config config;
   config.max_samples_per_component = 20000;
+  config.in_plane_truncate_sigma = 0.0F;  // the ball alone: its moments below
   const McRayTracer many(config);
   std::vector<Eigen::Vector3f> s1;
   std::vector<Eigen::Vector3f> s2;
@@ -252,6 +255,7 @@ TEST(McRayTracer, ASurfaceFreesNothingBehindItsCoreAsSeenFromItsOrigin) {
   stop.stop_at_surface_core = true;
   McRayTracer::Config paper;
   paper.stop_at_surface_core = false;
+  paper.in_plane_truncate_sigma = 0.0F;  // the paper's sampling: the whole 3-sigma ball
   OccupancyGrid stopped(roomGridConfig(), center), sampled(roomGridConfig(), center);
   McRayTracer(stop).traceComponents(wall, kSeed, stopped);
   McRayTracer(paper).traceComponents(wall, kSeed, sampled);
@@ -279,6 +283,64 @@ TEST(McRayTracer, ASurfaceFreesNothingBehindItsCoreAsSeenFromItsOrigin) {
   EXPECT_GT(hits, 100);
   // Samples in front of the face keep their place (tail hits in free space): few of them.
   EXPECT_LT(static_cast<double>(hits_off_face), 0.2 * static_cast<double>(hits));
+}
+
+}  // namespace
+}  // namespace murmur::mapping
+
+namespace murmur::mapping {
+namespace {
+
+// In-plane truncation keeps a planar patch's samples within sqrt(3) sigma along both in-plane
+// axes (a uniform patch's extent), its normal axis within the 3-sigma ball; the ball alone lets
+// samples past the patch's edges. A rotated patch checks that the box is taken in the
+// component's own axes.
+TEST(McRayTracer, InPlaneTruncationKeepsSamplesOnThePatch) {
+  GaussianComponent c;
+  c.id = ComponentId::make(1, 1, 7);
+  c.support = 4000.0F;
+  c.origin_W = Eigen::Vector3f(0.0F, 0.0F, 1.0F);
+  c.mean_W = Eigen::Vector3f(2.0F, 0.5F, 1.2F);
+  const Eigen::Matrix3f R = Eigen::AngleAxisf(0.7F, Eigen::Vector3f(0.3F, 1.0F, 0.2F).normalized()).toRotationMatrix();
+  const Eigen::Vector3f sigma(0.03F, 0.8F, 1.5F);  // normal, then the plane's two axes
+  c.covariance = R * sigma.cwiseAbs2().asDiagonal() * R.transpose();
+  c.in_range = true;
+  McRayTracer::Config box_config;
+  box_config.in_plane_truncate_sigma = std::sqrt(3.0F);
+  const McRayTracer boxed(box_config);
+  McRayTracer::Config ball_config;
+  ball_config.in_plane_truncate_sigma = 0.0F;
+  const McRayTracer ball(ball_config);
+  std::vector<Eigen::Vector3f> in_box;
+  std::vector<Eigen::Vector3f> in_ball;
+  boxed.sample(c, kSeed, in_box);
+  ball.sample(c, kSeed, in_ball);
+  ASSERT_EQ(in_box.size(), 4000U);
+  ASSERT_EQ(in_ball.size(), 4000U);
+  const auto along = [&](const Eigen::Vector3f& p, int axis) { return R.col(axis).dot(p - c.mean_W) / sigma(axis); };
+  float widest_box = 0.0F;
+  int ball_outside = 0;
+  for (const Eigen::Vector3f& p : in_box) {
+    const Eigen::Vector3f z(along(p, 0), along(p, 1), along(p, 2));
+    EXPECT_LE(z.norm(), 3.0F + 1e-3F);
+    widest_box = std::max({widest_box, std::abs(z(1)), std::abs(z(2))});
+  }
+  for (const Eigen::Vector3f& p : in_ball)
+    if (std::abs(along(p, 1)) > std::sqrt(3.0F) + 1e-3F || std::abs(along(p, 2)) > std::sqrt(3.0F) + 1e-3F) ++ball_outside;
+  EXPECT_LE(widest_box, std::sqrt(3.0F) + 1e-3F);
+  EXPECT_GT(widest_box, 1.6F);  // the box is filled to its edges
+  // P(|z| > sqrt 3) = 0.083 per axis: about 16 % of the ball's samples lie off the patch.
+  EXPECT_GT(ball_outside, 400);
+  // Free-space (no-return) components keep the ball.
+  c.in_range = false;
+  std::vector<Eigen::Vector3f> no_return;
+  boxed.sample(c, kSeed, no_return);
+  EXPECT_EQ(no_return, in_ball);
+  config::Issues issues;
+  McRayTracer::Config bad;
+  bad.in_plane_truncate_sigma = 0.5F;
+  bad.validate(issues);
+  EXPECT_EQ(issues.all().size(), 1U);
 }
 
 }  // namespace
