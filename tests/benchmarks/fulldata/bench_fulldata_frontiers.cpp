@@ -68,11 +68,12 @@ void BM_FrontiersFullPass(benchmark::State& state) {
 }
 BENCHMARK(BM_FrontiersFullPass)->Arg(800)->Arg(8000)->Unit(benchmark::kMillisecond);
 
-// The tracker's update and query after the same frame: rescans the frame's blocks and their
-// neighbours, then bins the cached frontier cells.
+// The tracker after the same frame: its update (the rescans of the frame's blocks and their
+// neighbours) and, with the second argument 1, the query that bins the cached frontier cells.
 void BM_FrontiersTracker(benchmark::State& state) {
   std::mt19937 rng(3);
   GlobalOccupancyGrid grid = makeGrid(static_cast<int>(state.range(0)), rng);
+  const bool query = state.range(1) != 0;
   FrontierTracker tracker(rules());
   tracker.update(grid);
   std::vector<Eigen::Vector3f> ends;
@@ -84,35 +85,17 @@ void BM_FrontiersTracker(benchmark::State& state) {
     grid.integrate(frame(rng, Eigen::Vector3f(4.0F, 4.0F, 1.6F), ends, in_range));
     state.ResumeTiming();
     rescanned += static_cast<double>(tracker.update(grid).blocks_rescanned);
-    clusters = tracker.clusters().size();
+    if (query) clusters = tracker.clusters().size();
     benchmark::DoNotOptimize(clusters);
   }
   state.counters["blocks"] = static_cast<double>(grid.blockCount());
-  state.counters["clusters"] = static_cast<double>(clusters);
-  state.counters["frontier_cells"] = static_cast<double>(tracker.cells().size());
   state.counters["rescanned"] = rescanned / static_cast<double>(state.iterations());
-}
-BENCHMARK(BM_FrontiersTracker)->Arg(800)->Arg(8000)->Unit(benchmark::kMillisecond);
-
-// The tracker's update alone (the rescans), without the query.
-void BM_FrontiersTrackerUpdate(benchmark::State& state) {
-  std::mt19937 rng(3);
-  GlobalOccupancyGrid grid = makeGrid(static_cast<int>(state.range(0)), rng);
-  FrontierTracker tracker(rules());
-  tracker.update(grid);
-  std::vector<Eigen::Vector3f> ends;
-  std::vector<std::uint8_t> in_range;
-  double rescanned = 0.0;
-  for (auto _ : state) {
-    state.PauseTiming();
-    grid.integrate(frame(rng, Eigen::Vector3f(4.0F, 4.0F, 1.6F), ends, in_range));
-    state.ResumeTiming();
-    rescanned += static_cast<double>(tracker.update(grid).blocks_rescanned);
+  if (query) {
+    state.counters["clusters"] = static_cast<double>(clusters);
+    state.counters["frontier_cells"] = static_cast<double>(tracker.cells().size());
   }
-  state.counters["blocks"] = static_cast<double>(grid.blockCount());
-  state.counters["rescanned"] = rescanned / static_cast<double>(state.iterations());
 }
-BENCHMARK(BM_FrontiersTrackerUpdate)->Arg(800)->Arg(8000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FrontiersTracker)->ArgsProduct({{800, 8000}, {1, 0}})->ArgNames({"blocks", "query"})->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace murmur::fulldata
