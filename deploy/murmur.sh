@@ -20,7 +20,7 @@ PACKAGES=(
   libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev libopencv-ml-dev
   libembree-dev libassimp-dev liboctomap-dev libcpp-httplib-dev
   iproute2 nftables openssl python3 python3-matplotlib python3-yaml
-  libjs-chart.js chromium tshark
+  libjs-chart.js libjs-three chromium tshark
 )
 
 # What only the tests need: node runs the MCAP format's reference reader and Foxglove's IDL

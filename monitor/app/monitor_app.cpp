@@ -226,9 +226,11 @@ void MonitorApp::report(double now_s) {
 
 void MonitorApp::publishDashboard(double now_s, bool final) {
   if (dashboard_.url().empty()) return;
-  const nlohmann::json chunk = team_map_.ellipsesJson(ellipses_published_, team_map_.ellipseCount());
-  dashboard_.appendEllipses(chunk["ellipses"]);
-  ellipses_published_ = chunk["next"].get<std::size_t>();
+  // The ellipses and the ellipsoids are the same components in the same order.
+  const std::size_t drawn = team_map_.ellipseCount();
+  dashboard_.appendEllipses(team_map_.ellipsesJson(ellipses_published_, drawn)["ellipses"]);
+  dashboard_.appendEllipsoids(team_map_.ellipsoidsJson(ellipses_published_, drawn)["ellipsoids"]);
+  ellipses_published_ = drawn;
   dashboard_.setState(dashboardState(now_s));
   // The top-down view scans the whole evaluation grid: every kOccupancyPeriodS, and at the end.
   if (grid_ && (final || now_s - occupancy_published_s_ >= kOccupancyPeriodS)) {

@@ -171,7 +171,7 @@ nlohmann::json MonitorApp::dashboardState(double now_s) {
     j["novel_points_bytes"] = s.novel_points_bytes;
     j["raw_depth_bytes"] = s.raw_depth_bytes;
     nlohmann::json trail = nlohmann::json::array();
-    for (const Eigen::Vector3d& p : robots_.trail(robot)) trail.push_back({p.x(), p.y()});
+    for (const Eigen::Vector3d& p : robots_.trail(robot)) trail.push_back({p.x(), p.y(), p.z()});
     j["trail"] = trail;
     point.novel_points_bytes += static_cast<double>(s.novel_points_bytes);
     point.raw_depth_bytes += static_cast<double>(s.raw_depth_bytes);
@@ -276,7 +276,7 @@ void MonitorApp::takeScreenshot() {
     return;
   }
   const HeadlessBrowser chromium(*browser, run_dir_ + "/logs/chromium_profile");
-  const BrowserRun shot = chromium.screenshot(dashboard_.url(), run_dir_ + "/dashboard.png", 2000, 15.0);
+  const BrowserRun shot = chromium.screenshot(dashboard_.url(), run_dir_ + "/dashboard.png", 2000, 30.0);
   std::error_code ec;
   std::filesystem::remove_all(run_dir_ + "/logs/chromium_profile", ec);
   if (std::filesystem::exists(run_dir_ + "/dashboard.png")) log_->info("dashboard screenshot: {}/dashboard.png", run_dir_);

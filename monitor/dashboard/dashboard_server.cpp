@@ -16,9 +16,13 @@ namespace murmur::monitor {
 
 namespace {
 
-constexpr std::size_t kMaxEllipsesPerRequest = 20000;  ///< keeps one response under ~1 MB
+constexpr std::size_t kMaxRowsPerRequest = 20000;  ///< keeps one response under ~1.5 MB
 
 std::string chartJsPath(const std::string& scripts_dir) { return scripts_dir + "/chart.js/chart.min.js"; }
+std::string threeJsPath(const std::string& scripts_dir) { return scripts_dir + "/three/build/three.min.js"; }
+std::string orbitControlsPath(const std::string& scripts_dir) {
+  return scripts_dir + "/three/examples/js/controls/OrbitControls.js";
+}
 
 }  // namespace
 
@@ -28,22 +32,19 @@ DashboardServer::~DashboardServer() { stop(); }
 
 bool DashboardServer::chartJsAvailable() const { return std::filesystem::exists(chartJsPath(config_.scripts_dir)); }
 
+bool DashboardServer::threeJsAvailable() const {
+  return std::filesystem::exists(threeJsPath(config_.scripts_dir)) && std::filesystem::exists(orbitControlsPath(config_.scripts_dir));
+}
+
 void DashboardServer::routes() {
   server_->Get("/", [](const httplib::Request&, httplib::Response& res) { res.set_content(kDashboardHtml, "text/html; charset=utf-8"); });
   server_->Get("/dashboard.js", [](const httplib::Request&, httplib::Response& res) {
     res.set_content(kDashboardJs, "application/javascript");
   });
-  server_->Get("/scripts/chart.js", [this](const httplib::Request&, httplib::Response& res) {
-    std::ifstream in(chartJsPath(config_.scripts_dir), std::ios::binary);
-    if (!in) {
-      res.status = 404;
-      res.set_content("Chart.js not installed (apt-get install libjs-chart.js)", "text/plain");
-      return;
-    }
-    std::ostringstream text;
-    text << in.rdbuf();
-    res.set_content(text.str(), "application/javascript");
-  });
+  server_->Get("/map3d.js", [](const httplib::Request&, httplib::Response& res) { res.set_content(kMap3dJs, "application/javascript"); });
+  serveScript("/scripts/chart.js", chartJsPath(config_.scripts_dir), "libjs-chart.js");
+  serveScript("/scripts/three.js", threeJsPath(config_.scripts_dir), "libjs-three");
+  serveScript("/scripts/orbit-controls.js", orbitControlsPath(config_.scripts_dir), "libjs-three");
   server_->Get("/api/state", [this](const httplib::Request&, httplib::Response& res) {
     std::string body;
     {
@@ -62,7 +63,26 @@ void DashboardServer::routes() {
     res.set_header("Cache-Control", "no-store");
     res.set_content(body, "application/json");
   });
-  server_->Get("/api/components", [this](const httplib::Request& req, httplib::Response& res) {
+  servePaged("/api/components", ellipses_, "ellipses");
+  servePaged("/api/ellipsoids", ellipsoids_, "ellipsoids");
+}
+
+void DashboardServer::serveScript(const std::string& route, const std::string& path, const std::string& package) {
+  server_->Get(route, [path, package](const httplib::Request&, httplib::Response& res) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) {
+      res.status = 404;
+      res.set_content(path + " not installed (apt-get install " + package + ")", "text/plain");
+      return;
+    }
+    std::ostringstream text;
+    text << in.rdbuf();
+    res.set_content(text.str(), "application/javascript");
+  });
+}
+
+void DashboardServer::servePaged(const std::string& route, const std::vector<std::string>& rows, const std::string& key) {
+  server_->Get(route, [this, &rows, key](const httplib::Request& req, httplib::Response& res) {
     std::size_t since = 0;
     if (req.has_param("since")) {
       try {
@@ -76,12 +96,12 @@ void DashboardServer::routes() {
     std::string body;
     {
       std::lock_guard<std::mutex> lock(mutex_);
-      const std::size_t begin = std::min(since, ellipses_.size());
-      const std::size_t end = std::min(ellipses_.size(), begin + kMaxEllipsesPerRequest);
-      body = "{\"next\": " + std::to_string(end) + ", \"total\": " + std::to_string(ellipses_.size()) + ", \"ellipses\": [";
+      const std::size_t begin = std::min(since, rows.size());
+      const std::size_t end = std::min(rows.size(), begin + kMaxRowsPerRequest);
+      body = "{\"next\": " + std::to_string(end) + ", \"total\": " + std::to_string(rows.size()) + ", \"" + key + "\": [";
       for (std::size_t i = begin; i < end; ++i) {
         if (i > begin) body += ',';
-        body += ellipses_[i];
+        body += rows[i];
       }
       body += "]}";
     }
@@ -143,12 +163,27 @@ void DashboardServer::setOccupancy(const nlohmann::json& occupancy) {
   occupancy_ = std::move(body);
 }
 
+namespace {
+
+std::vector<std::string> serializedRows(const nlohmann::json& rows) {
+  std::vector<std::string> out;
+  out.reserve(rows.size());
+  for (const nlohmann::json& row : rows) out.push_back(row.dump());
+  return out;
+}
+
+}  // namespace
+
 void DashboardServer::appendEllipses(const nlohmann::json& rows) {
-  std::vector<std::string> serialized;
-  serialized.reserve(rows.size());
-  for (const nlohmann::json& row : rows) serialized.push_back(row.dump());
+  std::vector<std::string> serialized = serializedRows(rows);
   std::lock_guard<std::mutex> lock(mutex_);
   for (std::string& s : serialized) ellipses_.push_back(std::move(s));
+}
+
+void DashboardServer::appendEllipsoids(const nlohmann::json& rows) {
+  std::vector<std::string> serialized = serializedRows(rows);
+  std::lock_guard<std::mutex> lock(mutex_);
+  for (std::string& s : serialized) ellipsoids_.push_back(std::move(s));
 }
 
 }  // namespace murmur::monitor

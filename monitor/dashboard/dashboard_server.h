@@ -19,9 +19,10 @@ class Server;
 namespace murmur::monitor {
 
 /// The live dashboard's HTTP server (cpp-httplib): the page and its script (embedded in the
-/// binary), Chart.js from Debian's libjs-chart.js, and the JSON endpoints documented in
-/// docs/monitor.md (/api/state, /api/components, /api/occupancy). Serves on its own thread; the owner publishes
-/// snapshots with setState(), setOccupancy() and appendEllipses(), all thread-safe.
+/// binary), Chart.js and three.js from Debian's libjs-chart.js and libjs-three, and the JSON
+/// endpoints documented in docs/monitor.md (/api/state, /api/components, /api/ellipsoids,
+/// /api/occupancy). Serves on its own thread; the owner publishes snapshots with setState(),
+/// setOccupancy(), appendEllipses() and appendEllipsoids(), all thread-safe.
 class DashboardServer {
  public:
   struct Config {
@@ -65,11 +66,20 @@ class DashboardServer {
   void setOccupancy(const nlohmann::json& occupancy);
   /// Appends ellipse rows ([robot, x_m, y_m, a_m, b_m, angle_rad] each) to /api/components.
   void appendEllipses(const nlohmann::json& rows);
+  /// Appends ellipsoid rows ([robot, x_m, y_m, z_m, a_m, b_m, c_m, qx, qy, qz, qw] each) to
+  /// /api/ellipsoids.
+  void appendEllipsoids(const nlohmann::json& rows);
   /// True when the Chart.js file exists under scripts_dir.
   bool chartJsAvailable() const;
+  /// True when three.js and its orbit controls exist under scripts_dir.
+  bool threeJsAvailable() const;
 
  private:
   void routes();
+  /// Serves `path` (a file under scripts_dir) at `route`, or 404 naming the Debian package.
+  void serveScript(const std::string& route, const std::string& path, const std::string& package);
+  /// Serves the append-only `rows` at `route`, paged with ?since=N, under the key `key`.
+  void servePaged(const std::string& route, const std::vector<std::string>& rows, const std::string& key);
 
   Config config_;
   std::unique_ptr<httplib::Server> server_;
@@ -78,7 +88,8 @@ class DashboardServer {
   mutable std::mutex mutex_;
   std::string state_ = "{}";
   std::string occupancy_ = "{}";
-  std::vector<std::string> ellipses_;  ///< each row already serialized
+  std::vector<std::string> ellipses_;    ///< each row already serialized
+  std::vector<std::string> ellipsoids_;  ///< each row already serialized
 };
 
 }  // namespace murmur::monitor

@@ -30,8 +30,10 @@ std::optional<std::string> HeadlessBrowser::find() {
 HeadlessBrowser::HeadlessBrowser(std::string browser, std::string profile_dir)
     : browser_(std::move(browser)), profile_dir_(std::move(profile_dir)) {}
 
-BrowserRun HeadlessBrowser::dumpDom(const std::string& url, int script_time_ms, double timeout_s) const {
-  return run({"--virtual-time-budget=" + std::to_string(script_time_ms), "--dump-dom", url}, timeout_s);
+BrowserRun HeadlessBrowser::dumpDom(const std::string& url, int script_time_ms, double timeout_s, int width, int height) const {
+  return run({"--virtual-time-budget=" + std::to_string(script_time_ms), "--hide-scrollbars",
+              "--window-size=" + std::to_string(width) + "," + std::to_string(height), "--dump-dom", url},
+             timeout_s);
 }
 
 BrowserRun HeadlessBrowser::screenshot(const std::string& url, const std::string& png_path, int script_time_ms,

@@ -24,11 +24,17 @@ class HeadlessBrowser {
   /// `browser`: the executable; `profile_dir`: a scratch user-data folder (created if missing).
   HeadlessBrowser(std::string browser, std::string profile_dir);
 
-  /// Loads `url`, lets its scripts run for `script_time_ms` of virtual time, prints the DOM.
-  BrowserRun dumpDom(const std::string& url, int script_time_ms, double timeout_s) const;
-  /// Loads `url` and saves a PNG of `width` x `height` pixels at `png_path`.
+  /// The window both calls use unless told otherwise: the whole dashboard, 3D view included.
+  static constexpr int kWidth = 1400, kHeight = 2300;
+
+  /// Loads `url` in a `width` x `height` window, lets its scripts run for `script_time_ms` of
+  /// virtual time, prints the DOM.
+  BrowserRun dumpDom(const std::string& url, int script_time_ms, double timeout_s, int width = kWidth,
+                     int height = kHeight) const;
+  /// Loads `url` and saves a PNG of `width` x `height` pixels at `png_path` (the same layout as
+  /// dumpDom's with the same window).
   BrowserRun screenshot(const std::string& url, const std::string& png_path, int script_time_ms, double timeout_s,
-                        int width = 1400, int height = 1500) const;
+                        int width = kWidth, int height = kHeight) const;
 
  private:
   BrowserRun run(std::vector<std::string> extra, double timeout_s) const;

@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 
-#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 #include <nlohmann/json.hpp>
 
@@ -131,13 +131,10 @@ void RunRecorder::mapComponents(double sim_s, std::span<const MapEllipse> compon
   nlohmann::json spheres = nlohmann::json::array();
   for (const MapEllipse& e : components) {
     if (!e.in_range && !config_.free_space_components) continue;
-    // Semi-axes along the covariance's eigenvectors (a right-handed frame for the quaternion).
-    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(e.cov_W);
-    if (eig.info() != Eigen::Success) continue;
-    Eigen::Matrix3d R = eig.eigenvectors();
-    if (R.determinant() < 0.0) R.col(2) = -R.col(2);
-    const Eigen::Quaterniond q(R);
-    const Eigen::Vector3d size = 2.0 * config_.ellipsoid_sigma * eig.eigenvalues().cwiseMax(0.0).cwiseSqrt();
+    const std::optional<Ellipsoid> solid = ellipsoidOf(e.cov_W, config_.ellipsoid_sigma);
+    if (!solid) continue;
+    const Eigen::Quaterniond& q = solid->rotation;
+    const Eigen::Vector3d size = 2.0 * solid->semi_axes_m;  // a cube's size: the diameters
     spheres.push_back({{"pose",
                         {{"position", {{"x", e.mean_W.x()}, {"y", e.mean_W.y()}, {"z", e.mean_W.z()}}},
                          {"orientation", {{"x", q.x()}, {"y", q.y()}, {"z", q.z()}, {"w", q.w()}}}}},

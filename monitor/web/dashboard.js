@@ -1,5 +1,5 @@
-// murmur monitor dashboard: polls /api/state (and /api/components incrementally, /api/occupancy
-// every 2 s) once a second.
+// murmur monitor dashboard: polls /api/state (and /api/components and /api/ellipsoids
+// incrementally, /api/occupancy every 2 s) once a second; the 3D view is map3d.js.
 'use strict';
 // Stacked kinds: a MapDelta as its two parts, components and supports (docs/monitor.md); its
 // total (map_delta) only for a state without the parts.
@@ -12,7 +12,7 @@ const ellipses = [];
 // free light, unknown grey; refetched every 2 s.
 let occupancy = null, occupancyImage = null, occupancyFetched = 0;
 const OCCUPANCY_COLOURS = { '0': [190, 190, 190, 255], '1': [250, 250, 250, 255], '2': [35, 35, 35, 255] };
-let nextEllipse = 0;
+let nextEllipse = 0, nextEllipsoid = 0;
 let drawCount = 0;
 
 function robotColor(robot, alpha) { return 'hsla(' + ((robot * 137) % 360) + ', 70%, 45%, ' + alpha + ')'; }
@@ -176,14 +176,22 @@ async function fetchOccupancy() {
   marker.setAttribute('data-occupancy-obstacles', String(count('2')));
 }
 
-async function fetchEllipses() {
+// Fetches the rows of an append-only list from `since` on (at most 20 pages per tick), hands
+// each page to `take`, returns the next index to ask for.
+async function fetchPaged(url, key, since, take) {
   for (let i = 0; i < 20; ++i) {
-    const res = await fetch('/api/components?since=' + nextEllipse, { cache: 'no-store' });
-    const page = await res.json();
-    for (const e of page.ellipses) ellipses.push(e);
-    nextEllipse = page.next;
-    if (nextEllipse >= page.total || page.ellipses.length === 0) break;
+    const page = await (await fetch(url + '?since=' + since, { cache: 'no-store' })).json();
+    take(page[key]);
+    since = page.next;
+    if (since >= page.total || page[key].length === 0) break;
   }
+  return since;
+}
+
+// A canvas's place on the page in CSS pixels: left, top, width, height.
+function pageRect(id) {
+  const r = document.getElementById(id).getBoundingClientRect();
+  return [r.left + window.scrollX, r.top + window.scrollY, r.width, r.height].map(v => v.toFixed(1)).join(',');
 }
 
 async function tick() {
@@ -191,7 +199,8 @@ async function tick() {
     const res = await fetch('/api/state', { cache: 'no-store' });
     const s = await res.json();
     if (s.world_box) {
-      await fetchEllipses();
+      nextEllipse = await fetchPaged('/api/components', 'ellipses', nextEllipse, rows => { for (const e of rows) ellipses.push(e); });
+      if (Map3d.status() === 'yes') nextEllipsoid = await fetchPaged('/api/ellipsoids', 'ellipsoids', nextEllipsoid, Map3d.addEllipsoids);
       await fetchOccupancy();
       document.getElementById('scenario').textContent = '- ' + s.scenario + ' (' + s.config_name + ')';
       const covered = coverageText(s);
@@ -202,6 +211,8 @@ async function tick() {
         ', ' + s.robots.length + ' robots, ' + ellipses.length + ' components drawn, ' + s.views.length + ' views' + (s.final ? ' (run finished)' : '');
       const points = drawCharts(s);
       const markers = drawMap(s);
+      const markers3d = Map3d.update(s);
+      showMap3dCount();
       drawTable(s);
       ++drawCount;
       const marker = document.getElementById('drawn');
@@ -214,6 +225,12 @@ async function tick() {
       marker.setAttribute('data-ellipses', String(ellipses.length));
       marker.setAttribute('data-charts', haveChart ? 'yes' : 'no');
       marker.setAttribute('data-sim-s', String(s.sim_s));
+      marker.setAttribute('data-3d', Map3d.status());
+      marker.setAttribute('data-ellipsoids', String(Map3d.drawn()));
+      marker.setAttribute('data-ellipsoids-hidden', String(Map3d.hidden()));
+      marker.setAttribute('data-3d-robot-markers', String(markers3d));
+      marker.setAttribute('data-map-rect', pageRect('map'));
+      marker.setAttribute('data-map3d-rect', pageRect('map3d'));
       marker.textContent = 'drawn';
     }
   } catch (err) {
@@ -222,5 +239,25 @@ async function tick() {
   setTimeout(tick, 1000);
 }
 
+// The 3D view's options: from the page's URL (?sigma=1|2&colour=height|owner&max=M|all), then
+// from its controls.
+function map3dOptions() {
+  const q = new URLSearchParams(window.location.search);
+  const sigma = document.getElementById('e3-sigma'), colour = document.getElementById('e3-colour'), max = document.getElementById('e3-max');
+  if (q.has('sigma')) sigma.value = q.get('sigma');
+  if (q.has('colour')) colour.value = q.get('colour');
+  if (q.has('max')) max.value = q.get('max');
+  const read = () => ({ sigma: +sigma.value || 1, colour: colour.value || 'height',
+                        maxAxisM: max.value === 'all' ? Infinity : (+max.value || Infinity) });
+  for (const control of [sigma, colour, max]) control.addEventListener('change', () => { Map3d.setOptions(read()); showMap3dCount(); });
+  return read();
+}
+
+function showMap3dCount() {
+  document.getElementById('e3-count').textContent = Map3d.drawn() + ' drawn' +
+    (Map3d.hidden() > 0 ? ', ' + Map3d.hidden() + ' larger ones left out' : '');
+}
+
 makeCharts();
+if (!Map3d.init(document.getElementById('map3d'), map3dOptions())) document.getElementById('nothree').style.display = 'block';
 tick();

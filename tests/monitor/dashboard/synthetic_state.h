@@ -59,7 +59,7 @@ inline TeamMapView syntheticMap(int n) {
   for (int i = 0; i < n; ++i) {
     MapEllipse e;
     e.id = static_cast<std::uint64_t>(i + 1);
-    e.robot = 1 + i % 2;
+    e.robot = i < n / 2 ? 1 : 2;  // two halves of the line: each owner's colour shows
     e.mean_W = Eigen::Vector3d(-18.0 + 36.0 * i / n, 10.0 * std::sin(0.05 * i), 1.0);
     e.cov_W = Eigen::Vector3d(0.04, 0.01, 0.01).asDiagonal();
     map.addComponent(e);

@@ -52,6 +52,23 @@ TEST(DashboardServer, ServesThePageTheStateAndTheComponentsIncrementally) {
   } while (next < static_cast<std::size_t>(kEllipses));
   EXPECT_EQ(total, static_cast<std::size_t>(kEllipses));
   EXPECT_GE(pages, 2U);
+  // The ellipsoids: the same components, paged the same way, whole.
+  server.appendEllipsoids(map.ellipsoidsJson(0, kEllipses)["ellipsoids"]);
+  nlohmann::json ellipsoids = nlohmann::json::array();
+  next = 0;
+  do {
+    auto chunk = client.Get(("/api/ellipsoids?since=" + std::to_string(next)).c_str());
+    ASSERT_TRUE(chunk);
+    const nlohmann::json j = nlohmann::json::parse(chunk->body);
+    for (const nlohmann::json& row : j["ellipsoids"]) ellipsoids.push_back(row);
+    next = j["next"].get<std::size_t>();
+  } while (next < static_cast<std::size_t>(kEllipses));
+  EXPECT_EQ(ellipsoids, map.ellipsoidsJson(0, kEllipses)["ellipsoids"]);
+  auto map3d = client.Get("/map3d.js");
+  ASSERT_TRUE(map3d);
+  EXPECT_NE(map3d->body.find("InstancedMesh"), std::string::npos);
+  EXPECT_NE(page->body.find("/map3d.js"), std::string::npos);
+  EXPECT_NE(script->body.find("/api/ellipsoids"), std::string::npos);
   auto bad = client.Get("/api/components?since=abc");
   ASSERT_TRUE(bad);
   EXPECT_EQ(bad->status, 400);
@@ -86,7 +103,7 @@ TEST(DashboardServer, ABusyPortIsAnErrorNotACrash) {
   EXPECT_TRUE(second.url().empty());
 }
 
-TEST(DashboardServer, MissingChartJsIsReportedAs404) {
+TEST(DashboardServer, MissingChartJsAndThreeJsAreReportedAs404) {
   DashboardServer::Config config;
   config.scripts_dir = "/nonexistent";
   DashboardServer server(config);
@@ -98,6 +115,13 @@ TEST(DashboardServer, MissingChartJsIsReportedAs404) {
   auto chart = client.Get("/scripts/chart.js");
   ASSERT_TRUE(chart);
   EXPECT_EQ(chart->status, 404);
+  EXPECT_FALSE(server.threeJsAvailable());
+  for (const char* script : {"/scripts/three.js", "/scripts/orbit-controls.js"}) {
+    auto three = client.Get(script);
+    ASSERT_TRUE(three);
+    EXPECT_EQ(three->status, 404) << script;
+    EXPECT_NE(three->body.find("libjs-three"), std::string::npos) << "the answer names the package";
+  }
 }
 
 }  // namespace

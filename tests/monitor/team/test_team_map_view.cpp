@@ -64,6 +64,55 @@ TEST(TeamMapView, DrawnEllipseIsTheTwoSigmaContourOfTheTopDownMarginal) {
   }
 }
 
+TEST(TeamMapView, EllipsoidIsTheTwoSigmaSurfaceOfTheComponent) {
+  // The same tilted component in 3D: the unit sphere scaled by (a, b, c) and rotated by q must
+  // land on the 2-sigma surface, (p - mu)^T Sigma^-1 (p - mu) = 4, at every direction.
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(0.7, Eigen::Vector3d(1.0, 2.0, 3.0).normalized()).toRotationMatrix();
+  MapEllipse c;
+  c.id = 1;
+  c.robot = 2;
+  c.mean_W = Eigen::Vector3d(10.0, -3.0, 2.0);
+  c.cov_W = R * Eigen::Vector3d(1.5 * 1.5, 0.6 * 0.6, 0.05 * 0.05).asDiagonal() * R.transpose();
+  TeamMapView view;
+  ASSERT_TRUE(view.addComponent(c));
+  const nlohmann::json page = view.ellipsoidsJson(0, 10);
+  ASSERT_EQ(page["total"].get<std::size_t>(), 1U);
+  const auto e = page["ellipsoids"][0];
+  EXPECT_EQ(e[0].get<int>(), 2);
+  const Eigen::Vector3d centre(e[1].get<double>(), e[2].get<double>(), e[3].get<double>());
+  EXPECT_NEAR((centre - c.mean_W).norm(), 0.0, kTol);
+  // Semi-axes ascending: 2 x (0.05, 0.6, 1.5).
+  EXPECT_NEAR(e[4].get<double>(), 0.1, kTol);
+  EXPECT_NEAR(e[5].get<double>(), 1.2, kTol);
+  EXPECT_NEAR(e[6].get<double>(), 3.0, kTol);
+  const Eigen::Quaterniond q(e[10].get<double>(), e[7].get<double>(), e[8].get<double>(), e[9].get<double>());
+  EXPECT_NEAR(q.norm(), 1.0, 1e-3);
+  const Eigen::Matrix3d M = q.normalized().toRotationMatrix() *
+                            Eigen::Vector3d(e[4].get<double>(), e[5].get<double>(), e[6].get<double>()).asDiagonal();
+  const Eigen::Matrix3d info = c.cov_W.inverse();
+  constexpr double kMahalanobisTol = 0.02;  // mm rounding of the axes, 1e-4 of the quaternion
+  for (int i = 0; i < 12; ++i)
+    for (int j = 0; j < 12; ++j) {
+      const double theta = M_PI * (i + 0.5) / 12.0, phi = 2.0 * M_PI * j / 12.0;
+      const Eigen::Vector3d unit(std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi), std::cos(theta));
+      const Eigen::Vector3d d = M * unit;
+      EXPECT_NEAR(std::sqrt(d.dot(info * d)), 2.0, kMahalanobisTol) << theta << " " << phi;
+    }
+}
+
+TEST(TeamMapView, EllipsoidsFollowTheEllipsesOneForOne) {
+  TeamMapView view;
+  for (std::uint64_t i = 0; i < 25; ++i) view.addComponent(rotated(i, 0.1 * static_cast<double>(i), 0.2, 0.1));
+  view.addComponent(rotated(3, 0.0, 0.2, 0.1));  // a repeat: neither list grows
+  const nlohmann::json ellipses = view.ellipsesJson(0, 100), ellipsoids = view.ellipsoidsJson(0, 100);
+  ASSERT_EQ(ellipsoids["total"], ellipses["total"]);
+  ASSERT_EQ(ellipsoids["ellipsoids"].size(), 25U);
+  const nlohmann::json later = view.ellipsoidsJson(20, 100);
+  EXPECT_EQ(later["next"].get<std::size_t>(), 25U);
+  ASSERT_EQ(later["ellipsoids"].size(), 5U);
+  EXPECT_NEAR(later["ellipsoids"][0][1].get<double>(), ellipses["ellipses"][20][1].get<double>(), kTol);
+}
+
 TEST(TeamMapView, DuplicatesAndFreeSpaceComponentsAreNotDrawn) {
   TeamMapView view;
   EXPECT_TRUE(view.addComponent(rotated(1, 0.0, 0.2, 0.1)));
@@ -91,6 +140,7 @@ TEST(TeamMapView, IncrementalFetchAndViews) {
   view.removeView(1234);
   ASSERT_EQ(view.viewCount(), 1U);
   EXPECT_DOUBLE_EQ(view.viewsJson()[0][4].get<double>(), 4.0);
+  EXPECT_DOUBLE_EQ(view.viewsJson()[0][5].get<double>(), 3.0);  // z
 }
 
 }  // namespace
