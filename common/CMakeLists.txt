@@ -13,7 +13,7 @@ murmur_add_library(murmur_motion ALIAS murmur::motion
   PUBLIC_LINK Eigen3::Eigen)
 
 murmur_add_library(murmur_recording ALIAS murmur::recording
-  SOURCES recording/mcap_writer.cpp)
+  SOURCES recording/mcap_writer.cpp recording/mcap_reader.cpp)
 
 include(${CMAKE_CURRENT_SOURCE_DIR}/foundation.cmake)
 

@@ -4,3 +4,4 @@ murmur_add_test(test_flow_controller SOURCES test_flow_controller.cpp LINK murmu
 murmur_add_test(test_qos_profiles SOURCES test_qos_profiles.cpp LINK murmur::dds murmur::test_support TIMEOUT 120)
 find_package(nlohmann_json 3 REQUIRED)
 murmur_add_test(test_mcap_writer SOURCES test_mcap_writer.cpp LINK murmur::recording nlohmann_json::nlohmann_json)
+murmur_add_test(test_mcap_reader SOURCES test_mcap_reader.cpp LINK murmur::recording)

@@ -6,12 +6,14 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <string>
 
 #include <Eigen/Geometry>
 
 #include "common/dds/topics.h"
+#include "common/recording/mcap_reader.h"
 #include "idl/telemetryPubSubTypes.h"
 #include "monitor/recording/run_recorder.h"
 #include "tests/support/mcap_reference.h"
@@ -62,8 +64,18 @@ TEST(RunRecorder, SamplesPosesAndEllipsoidsReadBackAsFoxgloveReadsThem) {
   }
   const nlohmann::json r = testing::readMcapWithReference(path);
   ASSERT_FALSE(r.is_null());
-  std::filesystem::remove(path);
   auto topics = byTopic(r);
+  {  // murmur's own stream reader (the replay's) finds what the reference reader finds
+    std::ifstream in(path, std::ios::binary);
+    const std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const recording::McapContents own = recording::readMcap(bytes);
+    std::map<std::string, std::size_t> own_counts;
+    for (const recording::McapMessage& m : own.messages) ++own_counts[own.channels.at(m.channel).topic];
+    EXPECT_EQ(own_counts.size(), topics.size());
+    for (const auto& [topic, list] : topics) EXPECT_EQ(own_counts[topic], list.size()) << topic;
+    EXPECT_TRUE(own.summary_crc_checked);
+  }
+  std::filesystem::remove(path);
 
   ASSERT_EQ(topics["murmur/team/telemetry"].size(), 1U);
   const nlohmann::json& sample = topics["murmur/team/telemetry"][0];
