@@ -24,6 +24,12 @@ msg::RobotState PlanReport::onOutcome(const ReplanOutcome& outcome, msg::RobotSt
     last_command_ = fmt::format("reward {:.3f} (information {:.3f} nats, distance gain {:.3f} m), actions {}",
                                 outcome.reward, outcome.information_nats, outcome.distance_gain_m,
                                 fmt::join(outcome.actions, " "));
+    if (outcome.retrace_m > 0.0) {
+      const Eigen::Vector3d to_W = outcome.command->evaluate(outcome.command->endTime())->position_m;
+      log_->info("retracing {:.1f} m of its own trail at t = {:.1f} s from ({:.2f}, {:.2f}, {:.2f}) to ({:.2f}, {:.2f}, "
+                 "{:.2f}): nothing ahead is safe and no straight way back is",
+                 outcome.retrace_m, now_s, p_W.x(), p_W.y(), p_W.z(), to_W.x(), to_W.y(), to_W.z());
+    }
     if (outcome.brake)
       log_->info("braking at t = {:.1f} s at ({:.2f}, {:.2f}, {:.2f}): no new plan ({}), so it stops where its own "
                  "camera confirmed the way",

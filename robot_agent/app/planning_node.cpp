@@ -184,6 +184,27 @@ std::optional<Eigen::Vector3d> PlanningNode::retreatTarget(double now_s) const {
                                       retreat_starts_W_, confirmed);
 }
 
+std::optional<PlanningNode::RetreatFlight> PlanningNode::retreatFlight(double now_s) const {
+  if (const std::optional<Eigen::Vector3d> target = retreatTarget(now_s))
+    return RetreatFlight{planning::restToRest(position_W_, *target, yaw_rad_, now_s, config_.retreat_duration_s), 0.0};
+  if (config_.retrace_m <= 0.0 || config_.retreat_m <= 0.0) return std::nullopt;
+  // Farther back for every retrace that already started here: the robot came back to where
+  // it was stuck, so the way out lies deeper in its own past.
+  const auto again = std::count_if(retrace_starts_W_.begin(), retrace_starts_W_.end(), [&](const Eigen::Vector3d& p) {
+    return (p - position_W_).norm() <= config_.stall_radius_m;
+  });
+  const double length_m = config_.retrace_m * static_cast<double>(1 << std::min<long>(again, 3));
+  std::vector<Eigen::Vector3d> path =
+      planning::trailRetracePath(view_.trail(), length_m, 2.0 * kRetraceToleranceM, kRetraceToleranceM);
+  if (path.size() < 2 || (path.back() - position_W_).norm() < config_.retreat_m) return std::nullopt;
+  path.front() = position_W_;  // from where the body is (the newest trail point, within 5 cm)
+  double flown_m = 0.0;
+  for (std::size_t i = 1; i < path.size(); ++i) flown_m += (path[i] - path[i - 1]).norm();
+  // The straight retreat's peak speed: 1.875 retreat_m / retreat_duration_s.
+  const double peak_speed_mps = 1.875 * config_.retreat_m / config_.retreat_duration_s;
+  return RetreatFlight{planning::restToRestPath(path, yaw_rad_, now_s, peak_speed_mps, kMinRetraceSegmentS), flown_m};
+}
+
 ReplanOutcome PlanningNode::finish(Searched searched, double now_s, const std::optional<planning::LeaveRegion>& left) {
   planning::PlanResult& result = searched.result;
   views_ = worker_.library().size();
@@ -198,8 +219,8 @@ ReplanOutcome PlanningNode::finish(Searched searched, double now_s, const std::o
   in.escape = searched.escape;
   in.flying = on_plan && now_s < plan_->endTime();
   in.pinned = pinned_W_.has_value();
-  const std::optional<Eigen::Vector3d> retreat =
-      result.status == planning::PlannerStatus::kNoSafePlan && !in.flying && !in.pinned ? retreatTarget(now_s) : std::nullopt;
+  const std::optional<RetreatFlight> retreat =
+      result.status == planning::PlannerStatus::kNoSafePlan && !in.flying && !in.pinned ? retreatFlight(now_s) : std::nullopt;
   in.retreat_available = retreat.has_value();
   in.plan_leads_closer = in.flying && searched.safe && planLeadsCloser(*searched.safe, now_s);
   const planning::ReplanDecision d = supervisor_.decide(in);
@@ -216,7 +237,12 @@ ReplanOutcome PlanningNode::finish(Searched searched, double now_s, const std::o
       break;
     case planning::ReplanAction::kRetreat:
       retreat_starts_W_.push_back(position_W_);
-      plan_ = planning::restToRest(position_W_, *retreat, yaw_rad_, now_s, config_.retreat_duration_s);
+      if (retreat->retrace_m > 0.0) {
+        retrace_starts_W_.push_back(position_W_);
+        if (retrace_starts_W_.size() > kMaxRetraceStarts) retrace_starts_W_.pop_front();
+      }
+      plan_ = retreat->trajectory;
+      out.retrace_m = retreat->retrace_m;
       replan_at_s_ = plan_->endTime();
       out.command = plan_;
       out.retreat = true;

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstdint>
+#include <deque>
 #include <memory>
 #include <optional>
 #include <span>
@@ -31,6 +32,7 @@ struct ReplanOutcome {
   bool pending = false;  ///< a replan started on the worker: its outcome comes from a later call
   bool stuck = false;    ///< no new plan for PlanningSection::give_up_after_s: the robot cannot move on
   bool retreat = false;  ///< `command` is a retreat along the trail (no safe plan ahead)
+  double retrace_m = 0.0;  ///< with retreat: > 0 when it retraces this much of the trail's path
   bool brake = false;    ///< `command` is a stop: no new plan while flying
   bool escape = false;   ///< `command` is a plan of the escape search (nothing was safe at the planner's radius)
   bool pinned = false;   ///< stopped give_up_after_hits times at this spot: stuck, and no command
@@ -126,6 +128,14 @@ class PlanningNode {
   /// now_s (SearchWorker::confirmsWayBack): it flies with its yaw held, sideways or backwards,
   /// past what the camera may never have faced.
   std::optional<Eigen::Vector3d> retreatTarget(double now_s) const;
+  /// A flight back when nothing ahead is safe.
+  struct RetreatFlight {
+    motion::PolyTrajectory trajectory;
+    double retrace_m = 0.0;  ///< > 0: a retrace of the trail, of this much path
+  };
+  /// The flight back, starting at now_s: to retreatTarget(), or, with none, retracing the
+  /// trail (PlanningSection::retrace_m); nullopt if neither exists.
+  std::optional<RetreatFlight> retreatFlight(double now_s) const;
 
   /// A retreat chord this close to the trail everywhere retraces it (half a grid cell).
   static constexpr double kRetraceToleranceM = 0.05;
@@ -142,6 +152,9 @@ class PlanningNode {
   double yaw_rad_ = 0.0;
   bool stopped_ = false;  ///< the last replan found the body stopped short of plan_ (the bumper)
   std::vector<Eigen::Vector3d> retreat_starts_W_;  ///< where retreats started since the last plan
+  std::deque<Eigen::Vector3d> retrace_starts_W_;   ///< where the last retraces started (kMaxRetraceStarts)
+  static constexpr std::size_t kMaxRetraceStarts = 32;
+  static constexpr double kMinRetraceSegmentS = 0.5;  ///< the shortest leg of a retrace
   std::optional<Eigen::Vector3d> pinned_W_;        ///< where the robot was stopped give_up_after_hits times
   std::uint64_t seed_;
   std::uint64_t replans_ = 0;

@@ -53,6 +53,12 @@ struct PlanningSection {
   /// bumper.back_off_m, in the same time.)
   double retreat_m = 0.5;
   double retreat_duration_s = 3.0;  ///< how long the retreat (or the back-off) takes
+  /// When no straight retreat is free either: retrace the robot's own trail, through the volume
+  /// its body swept, for up to this many metres of path (doubled for every earlier retrace that
+  /// started within stall_radius_m of here, up to 8 times), at the retreat's peak speed, then
+  /// plan again (planning::trailRetracePath). A robot that flew into a shaft or a dead end whose
+  /// shared map holds no safe way out flies back the way it came instead of giving up. 0: off.
+  double retrace_m = 4.0;
   /// A robot stopped this many times at one spot (any way; bumper.stale_m) cannot get free
   /// without hitting something again: it stops commanding motion and reports that it cannot
   /// move on (ReplanOutcome::pinned). 0: never.
@@ -97,6 +103,7 @@ struct PlanningSection {
     v("give_up_after_s", give_up_after_s);
     v("retreat_m", retreat_m);
     v("retreat_duration_s", retreat_duration_s);
+    v("retrace_m", retrace_m);
     v("give_up_after_hits", give_up_after_hits);
     v("stall_after_s", stall_after_s);
     v("stall_radius_m", stall_radius_m);
@@ -121,6 +128,7 @@ struct PlanningSection {
     issues.check(give_up_after_s >= 0.0, "give_up_after_s", "must be >= 0");
     issues.check(retreat_m >= 0.0, "retreat_m", "must be >= 0");
     issues.check(retreat_duration_s > 0.0, "retreat_duration_s", "must be > 0");
+    issues.check(retrace_m >= 0.0, "retrace_m", "must be >= 0 (0 = off)");
     issues.check(give_up_after_hits >= 0, "give_up_after_hits", "must be >= 0 (0: never)");
     issues.check(stall_after_s >= 0.0, "stall_after_s", "must be >= 0 (0: off)");
     issues.check(stall_radius_m > 0.0, "stall_radius_m", "must be > 0");

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <queue>
 
 namespace murmur::planning {
 namespace {
@@ -91,6 +93,67 @@ bool chordFollowsTrail(const std::deque<Eigen::Vector3d>& trail_W, const Eigen::
   for (int k = 0; k <= steps; ++k)
     if (distanceToTrail(from_W + (to_W - from_W) * (static_cast<double>(k) / steps)) > tolerance_m) return false;
   return true;
+}
+
+std::vector<Eigen::Vector3d> trailRetracePath(const std::deque<Eigen::Vector3d>& trail_W, double length_m, double hop_m,
+                                              double tolerance_m) {
+  const std::size_t n = trail_W.size();
+  if (n < 2 || length_m <= 0.0) return {};
+  // Dijkstra over the trail's points from the newest, path length capped at length_m.
+  constexpr double kUnreached = std::numeric_limits<double>::infinity();
+  std::vector<double> dist(n, kUnreached);
+  std::vector<std::size_t> previous(n, n);
+  using Entry = std::pair<double, std::size_t>;
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open;
+  dist[n - 1] = 0.0;
+  open.push({0.0, n - 1});
+  while (!open.empty()) {
+    const auto [d, i] = open.top();
+    open.pop();
+    if (d > dist[i]) continue;
+    const auto relax = [&](std::size_t j) {
+      const double nd = d + (trail_W[j] - trail_W[i]).norm();
+      if (nd <= length_m && nd < dist[j]) {
+        dist[j] = nd;
+        previous[j] = i;
+        open.push({nd, j});
+      }
+    };
+    if (i > 0) relax(i - 1);
+    if (i + 1 < n) relax(i + 1);
+    for (std::size_t j = 0; j < n; ++j)
+      if (j + 1 != i && j != i && j != i + 1 && (trail_W[j] - trail_W[i]).norm() <= hop_m) relax(j);
+  }
+  // The oldest point reached; the newest point's own neighbourhood does not count as a way back.
+  std::size_t target = n;
+  for (std::size_t j = 0; j < n && target == n; ++j)
+    if (dist[j] < kUnreached && (trail_W[j] - trail_W[n - 1]).norm() > tolerance_m) target = j;
+  if (target == n) return {};
+  std::vector<Eigen::Vector3d> path;
+  for (std::size_t j = target; j != n; j = previous[j]) path.push_back(trail_W[j]);
+  std::reverse(path.begin(), path.end());  // newest first
+  // Thin: from each kept point, extend the chord point by point while it still retraces the
+  // trail (an edge of the path always does: a flown segment, or a hop within 2 tolerance_m).
+  std::vector<Eigen::Vector3d> thinned{path.front()};
+  std::size_t from = 0;
+  while (from + 1 < path.size()) {
+    std::size_t next = from + 1;
+    while (next + 1 < path.size() && chordFollowsTrail(trail_W, path[from], path[next + 1], tolerance_m)) ++next;
+    thinned.push_back(path[next]);
+    from = next;
+  }
+  return thinned;
+}
+
+motion::PolyTrajectory restToRestPath(const std::vector<Eigen::Vector3d>& waypoints_W, double yaw_rad, double start_s,
+                                      double peak_speed_mps, double min_segment_s) {
+  std::vector<motion::PolySegment> segments;
+  for (std::size_t i = 1; i < waypoints_W.size(); ++i) {
+    const double d = (waypoints_W[i] - waypoints_W[i - 1]).norm();
+    const double T = std::max(min_segment_s, 1.875 * d / peak_speed_mps);
+    segments.push_back(restToRest(waypoints_W[i - 1], waypoints_W[i], yaw_rad, 0.0, T).segments().front());
+  }
+  return motion::PolyTrajectory(start_s, std::move(segments));
 }
 
 std::optional<Eigen::Vector3d> contactBackOffTarget(const Eigen::Vector3d& stop_W, const Eigen::Vector3d& direction_W,

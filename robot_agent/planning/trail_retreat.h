@@ -48,6 +48,22 @@ std::optional<Eigen::Vector3d> trailRetreatTarget(const std::deque<Eigen::Vector
 bool chordFollowsTrail(const std::deque<Eigen::Vector3d>& trail_W, const Eigen::Vector3d& from_W,
                        const Eigen::Vector3d& to_W, double tolerance_m);
 
+/// The way back along the robot's own trail (oldest first) from its newest point, for at most
+/// length_m of flight (docs/planning.md, "Retrace"): the trail as a graph whose edges join
+/// consecutive points (flown) and points within hop_m of each other (the same place passed
+/// twice, so a way back may leave an earlier retrace where it crossed older trail), searched
+/// for the oldest point within length_m of path. Returned as the points to fly through, the
+/// newest point first, thinned so that each straight chord between consecutive ones retraces
+/// the trail within tolerance_m (chordFollowsTrail): the volume the body itself swept. Empty if
+/// no point is reached past tolerance_m.
+std::vector<Eigen::Vector3d> trailRetracePath(const std::deque<Eigen::Vector3d>& trail_W, double length_m, double hop_m,
+                                              double tolerance_m);
+
+/// Rest-to-rest straight flights through `waypoints_W` (from its first point; restToRest each),
+/// each lasting 1.875 d / peak_speed_mps (its peak speed) or min_segment_s if longer, yaw held.
+motion::PolyTrajectory restToRestPath(const std::vector<Eigen::Vector3d>& waypoints_W, double yaw_rad, double start_s,
+                                      double peak_speed_mps, double min_segment_s);
+
 /// Where to back off to from a contact (docs/planning.md, "Bumper"): the point distance_m
 /// straight back from `stop_W` against the unit `direction_W` the body was stopped going in, or,
 /// if that chord crosses a cell of `grid` above free_max_probability, the point 3/4 or 1/2 of

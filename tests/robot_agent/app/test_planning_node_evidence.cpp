@@ -1,11 +1,14 @@
 // PlanningNode and the robot's own evidence: a plan searched ahead is confirmed again, when it is
 // adopted, against what the camera saw while the search ran; a retreat along the trail flies
 // only where that evidence shows the body's way free.
+#include <algorithm>
+#include <deque>
+#include <optional>
+
 #include <gtest/gtest.h>
 
-#include <algorithm>
-
 #include "robot_agent/app/planning_node.h"
+#include "robot_agent/planning/trail_retreat.h"
 #include "tests/robot_agent/app/planning_node_fixtures.h"
 #include "tests/support/wall_frame.h"
 
@@ -88,7 +91,8 @@ TEST(PlanningNode, APlanSearchedAheadIsVetoedByWhatTheCameraSawMeanwhile) {
 // trail zigzags 0.15 m sideways every 0.1 m, so no retreat chord retraces it: the chord must be
 // confirmed by the robot's own evidence. A robot whose frames and body swept the way has it; one
 // that never took a frame, holding a shared map that calls the same chord free, does not; along
-// a straight trail the chord retraces the swept volume and needs no frame.
+// a straight trail the chord retraces the swept volume and needs no frame. With the retrace on,
+// the robot without frames flies back through the zigzag itself, never off it.
 TEST(PlanningNode, ATrailRetreatRetracesTheTrailOrFliesWhereTheRobotsOwnEvidenceShowsTheWayFree) {
   const Eigen::Vector3f center(0.0F, 0.0F, 1.5F);
   mapping::OccupancyGrid unknown(gridConfig(), center);
@@ -96,26 +100,49 @@ TEST(PlanningNode, ATrailRetreatRetracesTheTrailOrFliesWhereTheRobotsOwnEvidence
   s.start_free_radius_m = 0.0;
   s.trail_free_radius_m = 0.3;
   s.confirm_with_own_evidence = true;
-  const auto retreats = [&](bool observes, double zigzag_m) {
-    PlanningNode node(s, gridConfig(), 1, 1, 42);
+  struct Flown {
+    std::optional<ReplanOutcome> retreat;
+    std::deque<Eigen::Vector3d> trail;
+  };
+  const auto fly = [&](const PlanningSection& config, bool observes, double zigzag_m) {
+    PlanningNode node(config, gridConfig(), 1, 1, 42);
+    Flown flown;
     for (int tick = 0, step = 0; tick < 300; ++tick) {
       const double t = tick / 10.0;
       const Eigen::Vector3d at = center.cast<double>() + Eigen::Vector3d(0.1 * step, zigzag_m * (step % 2), 0.0);
+      if (flown.trail.empty() || (flown.trail.back() - at).norm() > 0.05) flown.trail.push_back(at);
       if (observes) {
         const testing::WallFrame open_ahead(at, 0.0, false);  // no returns: free along +x
         node.observe(open_ahead.image, at, t);
       }
       if (!node.dueAt(t)) continue;
       ++step;  // the body crept along +x
-      const ReplanOutcome out = node.replan(unknown, at, 0.0, t);
+      ReplanOutcome out = node.replan(unknown, at, 0.0, t);
       EXPECT_EQ(out.status, planning::PlannerStatus::kNoSafePlan);
-      if (out.retreat) return true;
+      if (out.retreat) {
+        flown.retreat = std::move(out);
+        break;
+      }
     }
-    return false;
+    return flown;
   };
-  EXPECT_TRUE(retreats(true, 0.15));
-  EXPECT_FALSE(retreats(false, 0.15));
-  EXPECT_TRUE(retreats(false, 0.0));
+  PlanningSection straight_only = s;
+  straight_only.retrace_m = 0.0;
+  EXPECT_TRUE(fly(straight_only, true, 0.15).retreat);
+  EXPECT_FALSE(fly(straight_only, false, 0.15).retreat);
+  EXPECT_TRUE(fly(straight_only, false, 0.0).retreat);
+
+  ASSERT_GT(s.retrace_m, 0.0) << "the retrace is on by default";
+  const Flown retraced = fly(s, false, 0.15);
+  ASSERT_TRUE(retraced.retreat) << "no frames, zigzag trail: it retraces";
+  EXPECT_GT(retraced.retreat->retrace_m, 0.0);
+  const motion::PolyTrajectory& way = *retraced.retreat->command;
+  EXPECT_GE((way.evaluate(way.endTime())->position_m - way.evaluate(way.startTime())->position_m).norm(), s.retreat_m);
+  constexpr double kOnTrailM = 0.05 + 1e-6;  // PlanningNode::kRetraceToleranceM
+  for (double t = way.startTime(); t <= way.endTime(); t += 0.02) {
+    const Eigen::Vector3d p = way.evaluate(t)->position_m;
+    EXPECT_TRUE(planning::chordFollowsTrail(retraced.trail, p, p, kOnTrailM)) << "off the trail at " << p.transpose();
+  }
 }
 
 }  // namespace

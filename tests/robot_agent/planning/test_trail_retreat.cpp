@@ -177,5 +177,84 @@ TEST(TrailRetreat, AContactBacksStraightOffAsFarAsTheWayBackIsFree) {
   EXPECT_FALSE(contactBackOffTarget(stop, way, freeGrid(), 0.0, 0.35F));  // off
 }
 
+/// Appends points every 0.1 m from `a` to `b` (b included, a not unless the trail is empty).
+void line(std::deque<Eigen::Vector3d>& trail, const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  const int n = static_cast<int>(std::round((b - a).norm() / 0.1));
+  if (trail.empty()) trail.push_back(a);
+  for (int k = 1; k <= n; ++k) trail.push_back(a + (b - a) * (static_cast<double>(k) / n));
+}
+
+double pathLength(const std::vector<Eigen::Vector3d>& path) {
+  double m = 0.0;
+  for (std::size_t i = 1; i < path.size(); ++i) m += (path[i] - path[i - 1]).norm();
+  return m;
+}
+
+constexpr double kRetraceTolM = 0.05;
+
+TEST(TrailRetreat, ARetraceFliesBackDownTheShaftItClimbedAndRoundTheCorner) {
+  // Along a tunnel (x, 5 m), then up a shaft (z, 5 m); the robot at the shaft's top.
+  std::deque<Eigen::Vector3d> trail;
+  line(trail, {0, 0, 1}, {5, 0, 1});
+  line(trail, {5, 0, 1}, {5, 0, 6});
+  const std::vector<Eigen::Vector3d> down = trailRetracePath(trail, 4.0, 2 * kRetraceTolM, kRetraceTolM);
+  ASSERT_EQ(down.size(), 2U) << "one straight leg down the shaft";
+  EXPECT_LE((down.front() - Eigen::Vector3d(5, 0, 6)).norm(), kTolM);
+  EXPECT_LE((down.back() - Eigen::Vector3d(5, 0, 2)).norm(), 1e-6) << "4 m of path back";
+  // 7 m: down the shaft and 2 m back along the tunnel, the corner kept (a chord across it
+  // would leave the swept volume).
+  const std::vector<Eigen::Vector3d> round = trailRetracePath(trail, 7.0, 2 * kRetraceTolM, kRetraceTolM);
+  ASSERT_EQ(round.size(), 3U);
+  EXPECT_LE((round[1] - Eigen::Vector3d(5, 0, 1)).norm(), 1e-6);
+  EXPECT_LE((round[2] - Eigen::Vector3d(3, 0, 1)).norm(), 1e-6);
+  EXPECT_LE(pathLength(round), 7.0 + 1e-9);
+  for (std::size_t i = 1; i < round.size(); ++i) EXPECT_TRUE(chordFollowsTrail(trail, round[i - 1], round[i], kRetraceTolM));
+}
+
+TEST(TrailRetreat, ARetraceAfterAnEarlierRetraceGoesOnIntoTheOlderTrail) {
+  // Tunnel, shaft climbed, an earlier retrace down 3 m, and the climb back up to the top: the
+  // newest trail walked backwards goes down and then up again (the earlier retrace reversed);
+  // the way back must instead leave it where it crosses the older trail and go on down the
+  // shaft and into the tunnel.
+  std::deque<Eigen::Vector3d> trail;
+  line(trail, {0, 0, 1}, {5, 0, 1});
+  line(trail, {5, 0, 1}, {5, 0, 5});
+  line(trail, {5, 0.01, 5}, {5, 0.01, 2});
+  line(trail, {5, 0.02, 2}, {5, 0.02, 5});
+  const std::vector<Eigen::Vector3d> path = trailRetracePath(trail, 6.0, 2 * kRetraceTolM, kRetraceTolM);
+  ASSERT_GE(path.size(), 2U);
+  EXPECT_LE((path.back() - Eigen::Vector3d(3, 0, 1)).norm(), 0.15) << path.back().transpose();
+  EXPECT_LE(pathLength(path), 6.0 + 1e-9);
+  for (std::size_t i = 1; i < path.size(); ++i) EXPECT_TRUE(chordFollowsTrail(trail, path[i - 1], path[i], kRetraceTolM));
+}
+
+TEST(TrailRetreat, NoRetraceWithoutATrail) {
+  EXPECT_TRUE(trailRetracePath({}, 4.0, 0.1, kRetraceTolM).empty());
+  EXPECT_TRUE(trailRetracePath({Eigen::Vector3d(1, 2, 3)}, 4.0, 0.1, kRetraceTolM).empty());
+  std::deque<Eigen::Vector3d> trail;
+  line(trail, {0, 0, 1}, {2, 0, 1});
+  EXPECT_TRUE(trailRetracePath(trail, 0.0, 0.1, kRetraceTolM).empty()) << "no length, no way back";
+}
+
+TEST(TrailRetreat, ARetracePathStopsAtRestAtEveryWaypointWithinItsPeakSpeed) {
+  const std::vector<Eigen::Vector3d> waypoints{{5, 0, 6}, {5, 0, 1}, {3, 0, 1}};
+  constexpr double kPeak = 0.3125;  // 1.875 x 0.5 m / 3 s, the straight retreat's
+  const motion::PolyTrajectory t = restToRestPath(waypoints, 0.7, 10.0, kPeak, 0.5);
+  ASSERT_EQ(t.segments().size(), 2U);
+  EXPECT_NEAR(t.duration(), 1.875 * 5.0 / kPeak + 1.875 * 2.0 / kPeak, 1e-9);
+  double at = 10.0;
+  for (std::size_t i = 0; i < waypoints.size(); ++i) {
+    const motion::FlatState s = *t.evaluate(std::min(at, t.endTime()));
+    EXPECT_LE((s.position_m - waypoints[i]).norm(), 1e-9) << "waypoint " << i;
+    EXPECT_LE(s.velocity_mps.norm(), 1e-9) << "at rest at waypoint " << i;
+    EXPECT_NEAR(s.yaw_rad, 0.7, 1e-12);
+    if (i + 1 < waypoints.size()) at += t.segments()[i].duration_s;
+  }
+  double fastest = 0.0;
+  for (double time = 10.0; time <= t.endTime(); time += 0.01) fastest = std::max(fastest, t.evaluate(time)->velocity_mps.norm());
+  EXPECT_LE(fastest, kPeak + 1e-6);
+  EXPECT_GE(fastest, 0.99 * kPeak);
+}
+
 }  // namespace
 }  // namespace murmur::planning
