@@ -24,6 +24,18 @@ MapEllipse rotated(std::uint64_t id, double angle_rad, double sx_m, double sy_m)
   return e;
 }
 
+/// A large component tilted out of the x-y plane (a slanted surface): Sigma = R diag(s^2) R^T
+/// with R about a skew axis, standard deviations 1.5, 0.6 and 0.05 m.
+MapEllipse tilted() {
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(0.7, Eigen::Vector3d(1.0, 2.0, 3.0).normalized()).toRotationMatrix();
+  MapEllipse c;
+  c.id = 1;
+  c.robot = 2;
+  c.mean_W = Eigen::Vector3d(10.0, -3.0, 2.0);
+  c.cov_W = R * Eigen::Vector3d(1.5 * 1.5, 0.6 * 0.6, 0.05 * 0.05).asDiagonal() * R.transpose();
+  return c;
+}
+
 TEST(TeamMapView, EllipseAxesAndAngleFromTheCovariance) {
   TeamMapView view;  // 2 sigma
   ASSERT_TRUE(view.addComponent(rotated(1, 0.5, 0.4, 0.1)));
@@ -42,12 +54,7 @@ TEST(TeamMapView, DrawnEllipseIsTheTwoSigmaContourOfTheTopDownMarginal) {
   // A large component tilted out of the x-y plane (a slanted surface): Sigma = R diag(s^2) R^T
   // with R about a skew axis, so z mixes into x and y. Its top-down shadow at 2 sigma is the set
   // p with (p - mu)^T Sigma_xy^-1 (p - mu) = 4, centred on the mean: no offset along x.
-  const Eigen::Matrix3d R = Eigen::AngleAxisd(0.7, Eigen::Vector3d(1.0, 2.0, 3.0).normalized()).toRotationMatrix();
-  MapEllipse c;
-  c.id = 1;
-  c.robot = 2;
-  c.mean_W = Eigen::Vector3d(10.0, -3.0, 2.0);
-  c.cov_W = R * Eigen::Vector3d(1.5 * 1.5, 0.6 * 0.6, 0.05 * 0.05).asDiagonal() * R.transpose();
+  const MapEllipse c = tilted();
   TeamMapView view;
   ASSERT_TRUE(view.addComponent(c));
   const auto e = view.ellipsesJson(0, 1)["ellipses"][0];
@@ -67,12 +74,7 @@ TEST(TeamMapView, DrawnEllipseIsTheTwoSigmaContourOfTheTopDownMarginal) {
 TEST(TeamMapView, EllipsoidIsTheTwoSigmaSurfaceOfTheComponent) {
   // The same tilted component in 3D: the unit sphere scaled by (a, b, c) and rotated by q must
   // land on the 2-sigma surface, (p - mu)^T Sigma^-1 (p - mu) = 4, at every direction.
-  const Eigen::Matrix3d R = Eigen::AngleAxisd(0.7, Eigen::Vector3d(1.0, 2.0, 3.0).normalized()).toRotationMatrix();
-  MapEllipse c;
-  c.id = 1;
-  c.robot = 2;
-  c.mean_W = Eigen::Vector3d(10.0, -3.0, 2.0);
-  c.cov_W = R * Eigen::Vector3d(1.5 * 1.5, 0.6 * 0.6, 0.05 * 0.05).asDiagonal() * R.transpose();
+  const MapEllipse c = tilted();
   TeamMapView view;
   ASSERT_TRUE(view.addComponent(c));
   const nlohmann::json page = view.ellipsoidsJson(0, 10);
