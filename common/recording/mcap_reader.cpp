@@ -3,14 +3,13 @@
 #include <array>
 #include <cstring>
 
+#include "common/recording/mcap_format.h"
 #include "common/recording/mcap_writer.h"
 
 namespace murmur::recording {
 namespace {
 
-constexpr std::array<std::uint8_t, 8> kMagic{0x89, 'M', 'C', 'A', 'P', '0', '\r', '\n'};
-constexpr std::uint8_t kHeader = 0x01, kFooter = 0x02, kSchema = 0x03, kChannel = 0x04, kMessage = 0x05,
-                       kChunk = 0x06, kDataEnd = 0x0F;
+using namespace mcap;  // the format's opcodes and magic, shared with McapWriter
 constexpr std::size_t kRecordPrefix = 9;  ///< opcode and content length
 constexpr std::size_t kFooterContent = 20;
 
